@@ -1,0 +1,1 @@
+//! Autonomous driver: path following on a track, and scripted manoeuvres

@@ -1,0 +1,1 @@
+//! Steering-wheel force feedback: clip-aware scaling and hard safety limits

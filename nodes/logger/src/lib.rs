@@ -1,0 +1,1 @@
+//! Records every rigsim topic to MCAP

@@ -1,0 +1,1 @@
+//! The rigsim vehicle model and the 1 kHz physics node

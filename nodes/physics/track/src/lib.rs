@@ -1,0 +1,1 @@
+//! Track description, road surface queries and lap distance

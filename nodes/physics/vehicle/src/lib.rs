@@ -1,0 +1,1 @@
+//! Dallara F312 vehicle data and suspension kinematics solved from the hardpoints
