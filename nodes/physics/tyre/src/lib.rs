@@ -5,6 +5,7 @@
 //! Pure library: no bus, no clock; evaluation is allocation-free and deterministic.
 //! Axes: ISO-W (TYDEX W) contact-patch axes, as MFeval; SI units.
 
+pub mod analysis;
 pub mod mf;
 pub mod params;
 pub mod reference;
