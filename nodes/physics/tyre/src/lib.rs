@@ -9,6 +9,7 @@ pub mod analysis;
 pub mod mf;
 pub mod params;
 pub mod reference;
+pub mod relax;
 pub mod tir;
 pub mod tir_writer;
 
