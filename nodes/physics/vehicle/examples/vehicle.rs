@@ -1,0 +1,15 @@
+//! Runs the `rigsim vehicle` commands of this crate until the root CLI wires them in:
+//! `cargo run -p rigsim-vehicle --example vehicle -- info vehicles/f312 [--json]`.
+
+use clap::Parser;
+use rigsim_vehicle::cli::{run, VehicleCommand};
+
+#[derive(Parser)]
+struct Args {
+    #[command(subcommand)]
+    cmd: VehicleCommand,
+}
+
+fn main() -> anyhow::Result<()> {
+    run(Args::parse().cmd)
+}
