@@ -110,6 +110,21 @@ impl SourceFile {
         }
     }
 
+    /// An error at the line that assigns `key` (`table.name`: the first `name =` after `[table]`),
+    /// for checks that run after parsing, when the value's span is no longer at hand.
+    pub fn error_at_key(&self, key: &str, message: impl Into<String>) -> LoadError {
+        let (table, name) = key.rsplit_once('.').unwrap_or(("", key));
+        let header = format!("[{table}]");
+        let start = if table.is_empty() { Some(0) } else { self.text.lines().position(|l| l.trim() == header) };
+        let line = start.and_then(|s0| {
+            self.text.lines().skip(s0).position(|l| {
+                let t = l.trim_start();
+                t.strip_prefix(name).is_some_and(|rest| rest.trim_start().starts_with('='))
+            }).map(|p| s0 + p + 1)
+        });
+        LoadError { file: self.path.clone(), key: Some(key.to_string()), line, message: message.into() }
+    }
+
     /// Parses the whole file into `T`; unknown keys, missing keys and wrong types are errors with a line.
     pub fn parse<T: DeserializeOwned>(&self) -> Result<T, LoadError> {
         toml::from_str(&self.text).map_err(|e| LoadError {

@@ -61,9 +61,8 @@ impl Vehicle {
         ] {
             let ok = matches!((spring, strut), (Spring::Rotational { .. }, StrutKind::Damper) | (Spring::Linear { .. }, StrutKind::Coilover));
             if !ok {
-                return Err(springs_file.error(
+                return Err(springs_file.error_at_key(
                     name,
-                    None,
                     format!("{axle} spring kind does not fit the hardpoints: a rotational spring needs rocker_damper/damper_chassis points, a linear one rocker_coilover/coilover_chassis"),
                 ));
             }
@@ -73,9 +72,8 @@ impl Vehicle {
             let s = geom.pose_metrics(&CornerPose::design());
             let want = self.setup.static_setup.camber_rad[i];
             if (s.camber_rad - want).abs() > 0.05f64.to_radians() {
-                return Err(setup_file.error(
+                return Err(setup_file.error_at_key(
                     key,
-                    None,
                     format!(
                         "static camber {:.3} deg does not match the hardpoints ({:.3} deg from P9/P10); camber is set by the geometry",
                         want.to_degrees(),

@@ -1,0 +1,241 @@
+//! Kinematics solver and K&C tables of the F312, checked against the linkage constraints, left/right
+//! symmetry, hand calculations from the App. C table, and the thesis's own figures.
+
+use rigsim_vehicle::{Corner, CornerPose, Vehicle};
+use std::path::Path;
+
+fn vehicle() -> Vehicle {
+    Vehicle::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../vehicles/f312")).unwrap()
+}
+
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+#[test]
+fn solved_linkage_keeps_every_link_length_to_1e_9_m() {
+    let v = vehicle();
+    for c in Corner::ALL {
+        let g = v.corner_geometry(c);
+        let mut guess = CornerPose::design();
+        for i in -8..=8 {
+            for j in -5..=5 {
+                let (z, s) = (i as f64 * 0.005, j as f64 * 0.005);
+                let p = g.solve(z, s, &guess).unwrap();
+                for k in 0..5 {
+                    let len = (p.upright_point(&g.outer_m[k]) - g.inner_at(k, p.rack_travel_m)).norm();
+                    assert!((len - g.link_lengths_m[k]).abs() < 1e-9, "{c:?} link {k} at z={z} s={s}");
+                }
+                let push = (p.upright_point(&g.pushrod_outer_m) - g.rocker_point(&g.rocker_pushrod_m, p.rocker_rad)).norm();
+                assert!((push - g.pushrod_length_m).abs() < 1e-9, "{c:?} pushrod");
+                // The upright is rigid (R is a rotation) and the wheel centre is at the asked travel.
+                let wc = p.upright_point(&g.wheel_centre_m);
+                assert!((wc.z - g.wheel_centre_m.z - z).abs() < 1e-12);
+                assert!((p.rotation.matrix().determinant() - 1.0).abs() < 1e-12);
+                guess = p;
+            }
+        }
+    }
+}
+
+#[test]
+fn left_and_right_are_mirror_images() {
+    let v = vehicle();
+    for (l, r) in [(Corner::FL, Corner::FR), (Corner::RL, Corner::RR)] {
+        for (z, s) in [(0.0, 0.0), (0.02, 0.01), (-0.03, -0.015), (0.01, 0.02)] {
+            // The left corner at rack +s is the mirror of the right corner at rack -s.
+            let a = v.corner_sample(l, z, s).unwrap();
+            let b = v.corner_sample(r, z, -s).unwrap();
+            let close = |x: f64, y: f64, what: &str| assert!((x - y).abs() < 1e-9, "{l:?}/{r:?} z={z} s={s} {what}: {x} vs {y}");
+            close(a.camber_rad, b.camber_rad, "camber");
+            close(a.toe_in_rad, b.toe_in_rad, "toe");
+            close(a.steer_rad, -b.steer_rad, "steer");
+            close(a.caster_rad, b.caster_rad, "caster");
+            close(a.kpi_rad, b.kpi_rad, "kpi");
+            close(a.mechanical_trail_m, b.mechanical_trail_m, "trail");
+            close(a.scrub_radius_m, b.scrub_radius_m, "scrub");
+            close(a.spring_ratio, b.spring_ratio, "spring ratio");
+            close(a.wheel_centre_m.x, b.wheel_centre_m.x, "wc x");
+            close(a.wheel_centre_m.y, -b.wheel_centre_m.y, "wc y");
+            close(a.contact_point_m.z, b.contact_point_m.z, "cp z");
+        }
+    }
+}
+
+/// Hand calculation from the App. C numbers (table frame, mm), independent of the loader and frames:
+/// kingpin axis P7 -> P6, ground plane at the contact point's Z, right-hand corner (|Y| outboard).
+struct Hand {
+    caster_deg: f64,
+    kpi_deg: f64,
+    trail_mm: f64,
+    scrub_mm: f64,
+    kp_offset_wc_mm: f64,
+    camber_deg: f64,
+}
+
+fn hand(p6: [f64; 3], p7: [f64; 3], p9: [f64; 3], p10: [f64; 3]) -> Hand {
+    let (dx, din, dz) = (p6[0] - p7[0], p7[1].abs() - p6[1].abs(), p6[2] - p7[2]);
+    let at = |z: f64| (p7[0] + dx * (z - p7[2]) / dz, p7[1].abs() - din * (z - p7[2]) / dz);
+    let (gx, gy) = at(p9[2]);
+    let (_, wy) = at(p10[2]);
+    Hand {
+        caster_deg: (-dx / dz).atan() / DEG,
+        kpi_deg: (din / dz).atan() / DEG,
+        trail_mm: gx - p9[0],
+        scrub_mm: p9[1].abs() - gy,
+        kp_offset_wc_mm: p10[1].abs() - wy,
+        camber_deg: -((p9[1].abs() - p10[1].abs()) / (p10[2] - p9[2])).atan() / DEG,
+    }
+}
+
+#[test]
+fn static_values_equal_a_direct_computation_from_the_hardpoints() {
+    let v = vehicle();
+    // App. C front P6, P7, P9, P10 and rear P6, P7, P9, P10.
+    let front = hand([-65.9, -663.7, 347.3], [-23.9, -697.2, 201.8], [0.0, -797.5, -26.5], [0.0, -781.1, 242.0]);
+    let rear = hand([25.0, -623.5, 364.5], [85.0, -680.0, 170.0], [0.0, -770.0, -39.5], [0.0, -757.1, 238.7]);
+    // shared/data/f312-hardpoints.md: caster ~16.1 deg, KPI ~13.0 deg, axis meets the ground ~42 mm ahead.
+    assert!((front.caster_deg - 16.1).abs() < 0.05 && (front.kpi_deg - 13.0).abs() < 0.05 && (front.trail_mm - 42.0).abs() < 0.1);
+    for (corners, h) in [([Corner::FL, Corner::FR], &front), ([Corner::RL, Corner::RR], &rear)] {
+        for c in corners {
+            let s = v.corner_sample(c, 0.0, 0.0).unwrap();
+            let ok = |x: f64, y: f64, tol: f64, what: &str| assert!((x - y).abs() < tol, "{c:?} {what}: solver {x} vs hand {y}");
+            ok(s.caster_rad / DEG, h.caster_deg, 1e-9, "caster deg");
+            ok(s.kpi_rad / DEG, h.kpi_deg, 1e-9, "kpi deg");
+            ok(s.mechanical_trail_m * 1e3, h.trail_mm, 1e-6, "trail mm");
+            ok(s.scrub_radius_m * 1e3, h.scrub_mm, 1e-6, "scrub mm");
+            ok(s.kingpin_offset_at_wheel_centre_m * 1e3, h.kp_offset_wc_mm, 1e-6, "kingpin offset at wc mm");
+            ok(s.camber_rad / DEG, h.camber_deg, 1e-9, "camber deg");
+            ok(s.toe_in_rad, 0.0, 1e-12, "toe (0 in setup.toml)");
+        }
+    }
+    // Tracks from the contact points equal the F312 figures of thesis Table 2.1 (1595 / 1540 mm).
+    let cp = |c| v.corner_sample(c, 0.0, 0.0).unwrap().contact_point_m;
+    assert!(((cp(Corner::FL).y - cp(Corner::FR).y) - 1.595).abs() < 1e-9);
+    assert!(((cp(Corner::RL).y - cp(Corner::RR).y) - 1.540).abs() < 1e-9);
+}
+
+#[test]
+fn steering_ratio_is_the_steering_arm_lever_over_the_pinion_radius() {
+    let v = vehicle();
+    // Rack travel per radian of steering wheel: pinion pitch radius 15.60 mm / 2 (thesis §2.3.3).
+    let pinion = v.steering.pinion_radius_m();
+    assert!((pinion - 0.0078).abs() < 1e-12);
+    // Steering-arm lever directly from the hardpoints (table frame, right-hand corner): a rotation w
+    // about the kingpin axis k (P7 -> P6) moves the tie-rod outer end P8 by w k x (P8 - P7); the rigid
+    // tie rod (unit u from P5 to P8) passes its component along u to the rack (along y):
+    // ds = w ((k x r) . u) / u_y. The wheel heading (from the cambered spin axis s) yaws by
+    // w (k_z - k_y s_z / s_y). Lever = ds / d(steer).
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let norm = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    let unit = |a: [f64; 3]| { let n = norm(a); [a[0] / n, a[1] / n, a[2] / n] };
+    let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let (p5, p6, p7, p8) = ([127.0, -170.0, 427.5], [-65.9, -663.7, 347.3], [-23.9, -697.2, 201.8], [31.5, -723.0, 322.3]);
+    let (p9, p10) = ([0.0, -797.5, -26.5], [0.0, -781.1, 242.0]);
+    let k = unit(sub(p6, p7));
+    let u = unit(sub(p8, p5));
+    let s = unit(cross([1.0, 0.0, 0.0], sub(p9, p10)));
+    let lever_mm = (dot(cross(k, sub(p8, p7)), u) / u[1] / (k[2] - k[1] * s[2] / s[1])).abs();
+    let ratio_geom = lever_mm * 1e-3 / pinion;
+    for c in [Corner::FL, Corner::FR] {
+        let smp = v.corner_sample(c, 0.0, 0.0).unwrap();
+        // The solver holds the wheel-centre height while steering, the hand formula turns the upright
+        // about the fixed kingpin axis; the difference is the bump-steer coupling (0.03 % for the F312), so 0.1 % is asserted.
+        let ratio = smp.steering_arm_lever_m / pinion;
+        println!("{c:?}: steering ratio solver {ratio:.4}, hardpoint formula {ratio_geom:.4}");
+        assert!((ratio / ratio_geom - 1.0).abs() < 1e-3, "{c:?}: solver ratio {ratio} vs geometry {ratio_geom}");
+        assert!(smp.steer_per_rack_rad_per_m > 0.0, "rack to the left steers left");
+    }
+    let summary = rigsim_vehicle::summary::Summary::compute(&v).unwrap();
+    assert!((summary.steering_ratio - 0.5 * (v.corner_sample(Corner::FL, 0.0, 0.0).unwrap().steering_arm_lever_m
+        + v.corner_sample(Corner::FR, 0.0, 0.0).unwrap().steering_arm_lever_m) / pinion).abs() < 1e-12);
+}
+
+#[test]
+fn damper_ratio_is_rocker_rate_times_the_damper_lever() {
+    // Chain rule, independent of the finite differences: d(compression)/dz = dtheta/dz x lever, with
+    // lever = (a x (P14 - P13)) . (unit from the chassis end to P14) at the solved rocker angle.
+    let v = vehicle();
+    for c in Corner::ALL {
+        let g = v.corner_geometry(c);
+        for z in [-0.02, 0.0, 0.015] {
+            let (s, p) = g.sample(z, 0.0, &CornerPose::design()).unwrap();
+            let p14 = g.rocker_point(&g.rocker_strut_m, p.rocker_rad);
+            let lever = g.rocker_axis.cross(&(p14 - g.rocker_pivot_m)).dot(&(p14 - g.strut_chassis_m).normalize());
+            let want = -s.arb_ratio_rad_per_m * lever; // compression = length decrease
+            assert!((s.damper_ratio - want).abs() < 1e-6 * want.abs().max(1.0), "{c:?} z={z}: {} vs {want}", s.damper_ratio);
+        }
+    }
+}
+
+#[test]
+fn roll_stiffness_distribution_matches_the_thesis_63_percent() {
+    // Thesis §5.1.5: with the Barcelona springs (17.0 N*m/deg front, 800 lbf/in rear) the bars
+    // 184.6 / 74 kg*m/deg give 63 % front roll stiffness. Our wheel rates come from the solved motion
+    // ratios, so this checks the rocker and pushrod geometry end to end.
+    let s = rigsim_vehicle::summary::Summary::compute(&vehicle()).unwrap();
+    assert!((s.front_roll_stiffness_fraction - 0.63).abs() < 0.01, "{}", s.front_roll_stiffness_fraction);
+}
+
+#[test]
+fn kc_table_interpolates_camber_and_toe_within_0_01_deg() {
+    let v = vehicle();
+    let tables = v.build_kc_tables().unwrap();
+    let mut worst: f64 = 0.0;
+    for c in Corner::ALL {
+        let t = &tables.corners[c.index()];
+        let g = v.corner_geometry(c);
+        let (zmin, dz, nz) = t.travel_grid();
+        let (smin, ds, ns) = t.rack_grid();
+        let mut guess = CornerPose::design();
+        // Cell centres (worst case of bilinear interpolation) of every other cell.
+        for i in (0..nz - 1).step_by(2) {
+            let cols: Vec<usize> = if ns > 1 { (0..ns - 1).step_by(2).collect() } else { vec![0] };
+            for j in cols {
+                let z = zmin + (i as f64 + 0.5) * dz;
+                let s = if ns > 1 { smin + (j as f64 + 0.5) * ds } else { 0.0 };
+                let (direct, p) = g.sample(z, s, &guess).unwrap();
+                guess = p;
+                let look = tables.corner_kc(c, z, s);
+                let e = ((look.camber_rad - direct.camber_rad).abs()).max((look.toe_in_rad - direct.toe_in_rad).abs()) / DEG;
+                worst = worst.max(e);
+                assert!(e < 0.01, "{c:?} z={z} s={s}: interpolation error {e} deg");
+                // Exact at the nodes.
+                let node = tables.corner_kc(c, zmin + i as f64 * dz, smin + j as f64 * ds);
+                let (direct_node, _) = g.sample(zmin + i as f64 * dz, smin + j as f64 * ds, &guess).unwrap();
+                assert!((node.camber_rad - direct_node.camber_rad).abs() < 1e-10);
+            }
+        }
+    }
+    println!("worst camber/toe interpolation error at cell centres: {worst:.5} deg");
+}
+
+#[test]
+fn kc_tables_are_deterministic_and_clamp_outside_the_grid() {
+    let v = vehicle();
+    let a = v.build_kc_tables().unwrap();
+    let b = v.build_kc_tables().unwrap();
+    assert_eq!(a, b);
+    let edge = a.corner_kc(Corner::FL, 0.04, 0.025);
+    let beyond = a.corner_kc(Corner::FL, 0.10, 0.08);
+    assert_eq!(edge, beyond);
+    // Rear corners ignore the rack.
+    assert_eq!(a.corner_kc(Corner::RL, 0.01, 0.0), a.corner_kc(Corner::RL, 0.01, 0.02));
+}
+
+#[test]
+fn bump_and_rack_move_the_wheel_the_expected_way() {
+    let v = vehicle();
+    let s0 = v.corner_sample(Corner::FL, 0.0, 0.0).unwrap();
+    let up = v.corner_sample(Corner::FL, 0.02, 0.0).unwrap();
+    // Bump: wheel centre 20 mm higher (definition), rocker turns positive, strut compresses.
+    assert!((up.wheel_centre_m.z - s0.wheel_centre_m.z - 0.02).abs() < 1e-12);
+    assert!(up.rocker_rad > 0.0 && up.strut_compression_m > 0.0);
+    // Rack to the left steers both front wheels left; the left (inner) wheel more (positive Ackermann).
+    let l = v.corner_sample(Corner::FL, 0.0, 0.01).unwrap();
+    let r = v.corner_sample(Corner::FR, 0.0, 0.01).unwrap();
+    assert!(l.steer_rad > 0.0 && r.steer_rad > 0.0);
+    assert!(l.steer_rad > r.steer_rad, "inner wheel steers more (positive Ackermann)");
+    // Static contact point and wheel centre are P9 and P10 (vehicle frame, front left).
+    assert!((s0.contact_point_m - nalgebra::Vector3::new(0.0, 0.7975, 0.0)).norm() < 1e-12);
+    assert!((s0.wheel_centre_m - nalgebra::Vector3::new(0.0, 0.7811, 0.2685)).norm() < 1e-12);
+}
