@@ -82,13 +82,14 @@ pub fn render_text(s: &Summary) -> String {
         s.steering_ratio, s.steering_arm_lever_mm, s.ackermann_percent_at_10mm_rack.map_or("-".to_string(), |a| format!("{a:.0} %")));
     let _ = writeln!(o, "roll centre height front {:.1} mm / rear {:.1} mm; anti-dive {:.1} %, anti-squat {:.1} %",
         s.front_roll_centre_height_mm, s.rear_roll_centre_height_mm, s.anti_dive_percent, s.anti_squat_percent);
-    let _ = writeln!(o, "\ncorner  load_N  camber  toe    caster  KPI    trail_mm scrub_mm kp_off_mm  spring_MR  damper_MR  wheel_rate_N/mm");
+    let _ = writeln!(o, "\ncorner  load_N  camber  toe    caster  KPI    trail_mm scrub_mm kp_off_mm  spring_MR  damper_MR  wheel_rate_N/mm  camber_gain  bump_toe_in");
     for (name, c) in [("fl", &s.fl), ("fr", &s.fr), ("rl", &s.rl), ("rr", &s.rr)] {
-        let _ = writeln!(o, "{name:<6} {:7.1} {:6.2} {:6.3} {:6.2} {:6.2} {:8.1} {:8.1} {:9.1} {:10.3} {:10.3} {:12.1}",
+        let _ = writeln!(o, "{name:<6} {:7.1} {:6.2} {:6.3} {:6.2} {:6.2} {:8.1} {:8.1} {:9.1} {:10.3} {:10.3} {:12.1} {:12.3} {:12.4}",
             c.static_load_n, c.camber_deg, c.toe_deg, c.caster_deg, c.kpi_deg, c.mechanical_trail_mm, c.scrub_radius_mm,
-            c.kingpin_offset_at_wheel_centre_mm, c.spring_motion_ratio, c.damper_motion_ratio, c.wheel_rate_n_per_mm);
+            c.kingpin_offset_at_wheel_centre_mm, c.spring_motion_ratio, c.damper_motion_ratio, c.wheel_rate_n_per_mm,
+            c.camber_gain_deg_per_10mm, c.bump_toe_in_deg_per_10mm);
     }
-    let _ = writeln!(o, "(angles in deg; spring MR front in rad of rocker per m of wheel travel, rear m/m)");
+    let _ = writeln!(o, "(angles in deg, toe positive in; camber gain and bump toe-in in deg per 10 mm of bump; spring MR front in rad of rocker per m of wheel travel, rear m/m)");
     for a in &s.aero {
         let _ = writeln!(o, "aero at {:.0} km/h: downforce front {:.0} N, rear {:.0} N, drag {:.0} N", a.speed_kmh, a.front_downforce_n, a.rear_downforce_n, a.drag_n);
     }

@@ -20,7 +20,8 @@ pub struct CornerSummary {
     pub scrub_radius_mm: f64,
     pub kingpin_offset_at_wheel_centre_mm: f64,
     pub camber_gain_deg_per_10mm: f64,
-    pub bump_steer_deg_per_10mm: f64,
+    /// Toe-in change per 10 mm of bump at fixed rack (positive = more toe-in), deg.
+    pub bump_toe_in_deg_per_10mm: f64,
     /// rad of rocker per m of wheel travel (front torsion spring) or m/m (rear coil-over).
     pub spring_motion_ratio: f64,
     pub damper_motion_ratio: f64,
@@ -107,14 +108,15 @@ impl Summary {
         let corner = |c: Corner, x: &KcSample| CornerSummary {
             static_load_n: v.static_wheel_load_n(c),
             camber_deg: x.camber_rad.to_degrees(),
-            toe_deg: x.toe_in_rad.to_degrees(),
+            // (+ 0.0 turns a -0.0 into 0.0 for printing)
+            toe_deg: x.toe_in_rad.to_degrees() + 0.0,
             caster_deg: x.caster_rad.to_degrees(),
             kpi_deg: x.kpi_rad.to_degrees(),
             mechanical_trail_mm: x.mechanical_trail_m * 1e3,
             scrub_radius_mm: x.scrub_radius_m * 1e3,
             kingpin_offset_at_wheel_centre_mm: x.kingpin_offset_at_wheel_centre_m * 1e3,
             camber_gain_deg_per_10mm: x.camber_gain_rad_per_m.to_degrees() * 0.01,
-            bump_steer_deg_per_10mm: x.bump_steer_rad_per_m.to_degrees() * 0.01,
+            bump_toe_in_deg_per_10mm: -c.side().sign() * x.bump_steer_rad_per_m.to_degrees() * 0.01,
             spring_motion_ratio: x.spring_ratio,
             damper_motion_ratio: x.damper_ratio,
             arb_motion_ratio_rad_per_m: x.arb_ratio_rad_per_m,
