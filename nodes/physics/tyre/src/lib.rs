@@ -6,6 +6,7 @@
 //! Axes: ISO-W (TYDEX W) contact-patch axes, as MFeval; SI units.
 
 pub mod analysis;
+pub mod cli;
 pub mod mf;
 pub mod params;
 pub mod reference;
@@ -13,6 +14,6 @@ pub mod relax;
 pub mod tir;
 pub mod tir_writer;
 
-pub use mf::{Mode, TyreInput, TyreOutput};
+pub use mf::{Mode, TyreForces, TyreInput, TyreOutput};
 pub use params::MfCoefficients;
 pub use tir::{MfVersion, TirError, Tyre};

@@ -4,7 +4,7 @@ mod steady;
 mod types;
 
 pub use radius::effective_rolling_radius;
-pub use steady::evaluate;
+pub use steady::{evaluate, evaluate_forces, TyreForces};
 pub use types::{Mode, TyreInput, TyreOutput, OUTPUT_COLUMNS};
 
 use crate::tir::Tyre;
@@ -13,6 +13,12 @@ impl Tyre {
     /// Evaluate the steady-state Magic Formula at one operating point (no allocation).
     pub fn evaluate(&self, input: &TyreInput, mode: Mode) -> TyreOutput {
         steady::evaluate(self, input, mode)
+    }
+
+    /// Forces and moments only (Fx, Fy, Mx, My, Mz, trail, Mzr, mu, Kya, Kxk): the fast path
+    /// for the vehicle model; identical numbers to [`Tyre::evaluate`].
+    pub fn evaluate_forces(&self, input: &TyreInput, mode: Mode) -> TyreForces {
+        steady::evaluate_forces(self, input, mode)
     }
 
     /// Cornering stiffness dFy/dalpha at alpha = 0 [N/rad] (ISO-W: negative for a normal tyre),

@@ -20,6 +20,18 @@ fn sign(x: f64) -> f64 {
     if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
 }
 
+/// cos(atan(x)) = 1/sqrt(1+x²) (exact identity, cheaper).
+#[inline]
+fn cos_atan(x: f64) -> f64 {
+    1.0 / (1.0 + x * x).sqrt()
+}
+
+/// x^e with the common exponents 0 and 1 exact and cheap.
+#[inline]
+fn pow(x: f64, e: f64) -> f64 {
+    if e == 0.0 { 1.0 } else if e == 1.0 { x } else { x.powf(e) }
+}
+
 /// `sign` with sign(0) = 1, used by MFeval to keep `x + eps·sign(x)` away from zero.
 #[inline]
 fn sign1(x: f64) -> f64 {
@@ -79,7 +91,7 @@ struct Fy0 {
 
 impl State {
     /// MFeval `parseInputs` + `calculateBasic` for one point.
-    pub fn new(p: &MfCoefficients, version: MfVersion, input: &TyreInput, mode: Mode) -> State {
+    pub fn new(p: &MfCoefficients, version: MfVersion, input: &TyreInput, mode: Mode, need_radius: bool) -> State {
         let mut fz = input.fz_n.max(0.0);
         if input.fz_n.is_nan() { fz = f64::NAN; }
         let (ufz, ukappa, ualpha0, ugamma, vcx) = (fz, input.kappa, input.alpha_rad, input.gamma_rad, input.vx_mps);
@@ -122,7 +134,10 @@ impl State {
         }
         let ualpha = if vcx == 0.0 { 0.0 } else { ualpha0 };
         let dpi = (pr - p.NOMPRES) / p.NOMPRES;
-        let (re, romega, omega) = radius::effective_rolling_radius(p, vcx, ufz, ukappa, dpi, input.omega_radps);
+        // Re/omega only matter for turn slip and the extras: skipped on the forces-only path.
+        let (re, romega, omega) = if need_radius || mode.turn_slip {
+            radius::effective_rolling_radius(p, vcx, ufz, ukappa, dpi, input.omega_radps)
+        } else { (f64::NAN, f64::NAN, f64::NAN) };
         let fz0p = p.LFZO * p.FNOMIN;
         let dfz = (fz - fz0p) / fz0p;
 
@@ -161,8 +176,8 @@ impl State {
 fn fx0(p: &MfCoefficients, s: &State) -> (f64, f64, f64) {
     let (fz, dfz, dpi) = (s.fz, s.dfz, s.dpi);
     let zeta1 = if s.mode.turn_slip {
-        let bxp = p.PDXP1 * (1.0 + p.PDXP2 * dfz) * (p.PDXP3 * s.kappa).atan().cos();
-        (bxp * p.UNLOADED_RADIUS * s.phi).atan().cos()
+        let bxp = p.PDXP1 * (1.0 + p.PDXP2 * dfz) * cos_atan(p.PDXP3 * s.kappa);
+        cos_atan(bxp * p.UNLOADED_RADIUS * s.phi)
     } else { 1.0 };
     let cx = p.PCX1 * p.LCX;
     let mut mux = (p.PDX1 + p.PDX2 * dfz) * (1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi)
@@ -195,10 +210,10 @@ fn fy0(p: &MfCoefficients, s: &State, gamma_star: f64, turn_slip: bool) -> Fy0 {
     let (mut zeta2, mut zeta3) = (1.0, 1.0);
     if turn_slip {
         let phi = s.phi;
-        zeta3 = (p.PKYP1 * r0 * r0 * phi * phi).atan().cos();
-        let byp = p.PDYP1 * (1.0 + p.PDYP2 * dfz) * (p.PDYP3 * s.alpha.tan()).atan().cos();
+        zeta3 = cos_atan(p.PKYP1 * r0 * r0 * phi * phi);
+        let byp = p.PDYP1 * (1.0 + p.PDYP2 * dfz) * cos_atan(p.PDYP3 * s.alpha.tan());
         let rp = r0 * phi.abs();
-        zeta2 = (byp * (rp + p.PDYP4 * rp.sqrt())).atan().cos();
+        zeta2 = cos_atan(byp * (rp + p.PDYP4 * rp.sqrt()));
     }
     let gs = gamma_star;
     let kya = p.PKY1 * fz0p * (1.0 + p.PPY1 * dpi) * (1.0 - p.PKY3 * gs.abs())
@@ -251,23 +266,39 @@ fn fy0(p: &MfCoefficients, s: &State, gamma_star: f64, turn_slip: bool) -> Fy0 {
     Fy0 { fy0: f, muy, kya, shy, svy, by, cy, zeta2 }
 }
 
-/// Combined-slip weighting of Fy (book 4.E58–4.E67). Returns (Fy, Gyk, SVyk).
-fn fy_combined(p: &MfCoefficients, s: &State, zeta2: f64, fy0: f64, muy: f64) -> (f64, f64, f64) {
-    let (fz, dfz, gs, as_) = (s.fz, s.dfz, s.gamma_star, s.alpha_star);
-    let dvyk = muy * fz * (p.RVY1 + p.RVY2 * dfz + p.RVY3 * gs) * (p.RVY4 * as_).atan().cos() * zeta2;
-    let mut svyk = dvyk * (p.RVY5 * (p.RVY6 * s.kappa).atan()).sin() * p.LVYKA;
+/// Combined-slip weighting of Fy (book 4.E58–4.E67): the slip-dependent factors, shared by
+/// the main evaluation and the camber-free one inside Mz (MFeval evaluates both with the
+/// actual gamma*, so Gyk is the same; only muy and zeta2 differ in SVyk).
+#[derive(Clone, Copy)]
+struct FyWeights {
+    gyk: f64,
+    /// SVyk / (muy·Fz·zeta2).
+    svyk_per_muy_fz: f64,
+}
+
+fn fy_weights(p: &MfCoefficients, s: &State) -> FyWeights {
+    let (dfz, gs, as_) = (s.dfz, s.gamma_star, s.alpha_star);
+    let mut svyk = (p.RVY1 + p.RVY2 * dfz + p.RVY3 * gs) * cos_atan(p.RVY4 * as_)
+        * (p.RVY5 * (p.RVY6 * s.kappa).atan()).sin() * p.LVYKA;
     let shyk = p.RHY1 + p.RHY2 * dfz;
     let mut eyk = p.REY1 + p.REY2 * dfz;
     if s.mode.limit_checks && eyk > 1.0 { eyk = 1.0; }
     let cyk = p.RCY1;
-    let byk = (p.RBY1 + p.RBY4 * gs * gs) * (p.RBY2 * (as_ - p.RBY3)).atan().cos() * p.LYKA;
+    let byk = (p.RBY1 + p.RBY4 * gs * gs) * cos_atan(p.RBY2 * (as_ - p.RBY3)) * p.LYKA;
     let ks = s.kappa + shyk;
     let b0 = byk * shyk;
     let gyk0 = (cyk * (b0 - eyk * (b0 - b0.atan())).atan()).cos();
     let b1 = byk * ks;
     let gyk = (cyk * (b1 - eyk * (b1 - b1.atan())).atan()).cos() / gyk0;
     if s.is_low_speed { svyk *= s.reduction_smooth; }
-    (gyk * fy0 + svyk, gyk, svyk)
+    FyWeights { gyk, svyk_per_muy_fz: svyk }
+}
+
+/// Combined Fy = Gyk·Fy0 + SVyk. Returns (Fy, Gyk, SVyk).
+#[inline]
+fn fy_combined(w: &FyWeights, s: &State, zeta2: f64, fy0: f64, muy: f64) -> (f64, f64, f64) {
+    let svyk = muy * s.fz * zeta2 * w.svyk_per_muy_fz;
+    (w.gyk * fy0 + svyk, w.gyk, svyk)
 }
 
 /// Combined-slip weighting of Fx (book 4.E50–4.E57).
@@ -276,7 +307,7 @@ fn fx_combined(p: &MfCoefficients, s: &State, fx0: f64) -> f64 {
     let mut exa = p.REX1 + p.REX2 * s.dfz;
     if s.mode.limit_checks && exa > 1.0 { exa = 1.0; }
     let shxa = p.RHX1;
-    let bxa = (p.RBX1 + p.RBX3 * s.gamma_star * s.gamma_star) * (p.RBX2 * s.kappa).atan().cos() * p.LXAL;
+    let bxa = (p.RBX1 + p.RBX3 * s.gamma_star * s.gamma_star) * cos_atan(p.RBX2 * s.kappa) * p.LXAL;
     let alphas = s.alpha_star + shxa;
     let b0 = bxa * shxa;
     let gxa0 = (cxa * (b0 - exa * (b0 - b0.atan())).atan()).cos();
@@ -310,7 +341,7 @@ fn my(p: &MfCoefficients, s: &State, fx: f64) -> f64 {
         -r0 * fz * p.LMY * base
     } else {
         -r0 * fz0 * p.LMY * (base + (p.QSY5 + p.QSY6 * (fz / fz0)) * s.gamma * s.gamma)
-            * ((fz / fz0).powf(p.QSY7) * (s.p / p.NOMPRES).powf(p.QSY8))
+            * (pow(fz / fz0, p.QSY7) * pow(s.p / p.NOMPRES, p.QSY8))
     };
     if vcx < 0.0 { m = -m; }
     let high = p.VXLOW / vcx.abs() - 1.0;
@@ -326,14 +357,60 @@ fn my(p: &MfCoefficients, s: &State, fx: f64) -> f64 {
     m
 }
 
+/// Forces and moments without the extras (radii, contact patch, stiffnesses).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TyreForces {
+    pub fx: f64,
+    pub fy: f64,
+    pub fz: f64,
+    pub mx: f64,
+    pub my: f64,
+    pub mz: f64,
+    /// Pneumatic trail [m].
+    pub trail_m: f64,
+    /// Residual aligning torque [N·m].
+    pub mzr: f64,
+    pub mux: f64,
+    /// Lateral friction coefficient (made ≥ 0 with limit checks, as MFeval).
+    pub muy: f64,
+    /// Cornering stiffness [N/rad].
+    pub kya_nprad: f64,
+    /// Longitudinal slip stiffness [N].
+    pub kxk_n: f64,
+}
+
+/// Forces and moments only: the hot path for the vehicle model (skips the effective rolling
+/// radius iteration unless turn slip needs omega, and the extras). Same numbers as [`evaluate`].
+pub fn evaluate_forces(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreForces {
+    let s = State::new(&tyre.p, tyre.version, input, mode, false);
+    forces(&tyre.p, &s).0
+}
+
 /// Evaluate one operating point. No allocation; deterministic.
 pub fn evaluate(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreOutput {
     let p = &tyre.p;
-    let s = State::new(p, tyre.version, input, mode);
+    let s = State::new(p, tyre.version, input, mode, true);
+    let (f, f0kya) = forces(p, &s);
+    let (rho, rl, cz) = radius::loaded_radius(p, tyre.version, &s, f.fx, f.fy);
+    let (a, b) = radius::contact_patch(p, tyre.version, s.ufz, s.dpi);
+    let (cx, cy, sigmax, sigmay) = radius::relaxation(p, &s, f.kxk_n, f0kya);
+    TyreOutput {
+        fx: f.fx, fy: f.fy, fz: f.fz, mx: f.mx, my: f.my, mz: f.mz, kappa: s.ukappa_low, alpha_rad: s.ualpha,
+        gamma_rad: s.ugamma, phit_per_m: s.phit, vx_mps: s.vcx, pressure_pa: s.p, re_m: s.re,
+        rho_m: rho, contact_length_m: 2.0 * a, trail_m: f.trail_m, mux: f.mux, muy: f.muy, omega_radps: s.omega, rl_m: rl,
+        contact_width_m: 2.0 * b, mzr: f.mzr, cx_npm: cx, cy_npm: cy, cz_npm: cz, kya_nprad: f.kya_nprad,
+        sigmax_m: sigmax, sigmay_m: sigmay, kxk_n: f.kxk_n,
+    }
+}
+
+/// MFeval `doForcesAndMoments` for one point. Returns the forces and Kya.
+fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
+    let mode = s.mode;
     let r0 = p.UNLOADED_RADIUS;
 
     let (fx0v, mux, kxk) = fx0(p, &s);
     let f0 = fy0(p, &s, s.gamma_star, mode.turn_slip);
+    let wy = fy_weights(p, &s);
 
     // ---- calculateMz0: the pieces of the aligning moment (book 4.E31–4.E47, paper A58/A60).
     let fzm = if mode.limit_checks { if s.fz <= 0.0 { 0.0 } else { s.fz_low } } else { s.fz };
@@ -343,7 +420,7 @@ pub fn evaluate(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreOutput {
     let shf = f0.shy + f0.svy / kya_prime;
     let alphar = s.alpha_star + shf;
     let alphat = s.alpha_star + sht;
-    let zeta5 = if mode.turn_slip { (p.QDTP1 * r0 * s.phi).atan().cos() } else { 1.0 };
+    let zeta5 = if mode.turn_slip { cos_atan(p.QDTP1 * r0 * s.phi) } else { 1.0 };
     // Paper (A60): QDZ3 multiplies gamma, not |gamma*| as in book 4.E43 (MFeval: matches TNO).
     let dt = (p.QDZ1 + p.QDZ2 * dfz) * (1.0 - p.PPZ1 * dpi) * (1.0 + p.QDZ3 * gamma + p.QDZ4 * gamma * gamma)
         * fzm * (r0 / s.fz0p) * p.LTR * zeta5;
@@ -362,7 +439,7 @@ pub fn evaluate(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreOutput {
     if mode.turn_slip {
         zeta0 = 0.0;
         zeta2 = f0.zeta2;
-        zeta6 = (p.QBRP1 * r0 * s.phi).atan().cos();
+        zeta6 = cos_atan(p.QBRP1 * r0 * s.phi);
         let mut mzp_inf = p.QCRP1 * f0.muy.abs() * r0 * fzm * (fzm / s.fz0p).sqrt() * p.LMP;
         if mzp_inf < 0.0 { mzp_inf = 1e-6; }
         let cdrp = p.QDRP1;
@@ -370,7 +447,7 @@ pub fn evaluate(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreOutput {
         let kzgr0 = fzm * r0 * (p.QDZ8 * p.QDZ9 * dfz + (p.QDZ10 + p.QDZ11 * dfz * gamma.abs())) * p.LKZC;
         let bdrp = kzgr0 / (cdrp * ddrp * (1.0 - s.epsilong));
         let drp = ddrp * (cdrp * (bdrp * r0 * s.phit).atan()).sin();
-        let (_, gyk, _) = fy_combined(p, &s, f0.zeta2, f0.fy0, f0.muy);
+        let (_, gyk, _) = fy_combined(&wy, &s, f0.zeta2, f0.fy0, f0.muy);
         let mzp90 = mzp_inf * (2.0 / PI) * (p.QCRP2 * r0 * s.phit.abs()).atan() * gyk;
         let x = mzp90 / drp.abs();
         if x > 1.0 {
@@ -393,7 +470,7 @@ pub fn evaluate(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreOutput {
 
     // ---- combined forces and moments
     let fx = fx_combined(p, &s, fx0v);
-    let (fy, _, _) = fy_combined(p, &s, f0.zeta2, f0.fy0, f0.muy);
+    let (fy, _, _) = fy_combined(&wy, &s, f0.zeta2, f0.fy0, f0.muy);
     let mxv = mx(p, &s, fy);
     let myv = my(p, &s, fx);
 
@@ -405,8 +482,8 @@ pub fn evaluate(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreOutput {
     let arg = (br * alphar_eq).atan();
     let mut mzr = dr * if cr_imag { (cr * arg).cosh() } else { (cr * arg).cos() };
     // Fy0 and Gyk without camber (MFeval keeps turn slip on here and uses gamma* in Gyk).
-    let f0_sub = fy0(p, &s, 0.0, mode.turn_slip);
-    let (_, gyk_sub, svyk_sub) = fy_combined(p, &s, 1.0, f0_sub.fy0, f0_sub.muy);
+    let f0_sub = if s.gamma_star == 0.0 { f0 } else { fy0(p, &s, 0.0, mode.turn_slip) };
+    let (_, gyk_sub, svyk_sub) = fy_combined(&wy, &s, 1.0, f0_sub.fy0, f0_sub.muy);
     let fy_prime = gyk_sub * f0_sub.fy0;
     let ba = bt * alphat_eq;
     // MFeval: t multiplied by LFZO, as TNO's dteval does.
@@ -417,18 +494,7 @@ pub fn evaluate(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreOutput {
     }
     let mz = if s.mf52 { -t * (fy - svyk_sub) + mzr + sarm * fx } else { -t * fy_prime + mzr + sarm * fx };
 
-    // ---- extras
-    let (rho, rl, cz) = radius::loaded_radius(p, tyre.version, &s, fx, fy);
-    let (a, b) = radius::contact_patch(p, tyre.version, s.ufz, s.dpi);
-    let (cx, cy, sigmax, sigmay) = radius::relaxation(p, &s, kxk, f0.kya);
     let mut muy = f0.muy;
     if mode.limit_checks && muy < 0.0 { muy = muy.abs(); }
-
-    TyreOutput {
-        fx, fy, fz: s.ufz, mx: mxv, my: myv, mz, kappa: s.ukappa_low, alpha_rad: s.ualpha,
-        gamma_rad: s.ugamma, phit_per_m: s.phit, vx_mps: s.vcx, pressure_pa: s.p, re_m: s.re,
-        rho_m: rho, contact_length_m: 2.0 * a, trail_m: t, mux, muy, omega_radps: s.omega, rl_m: rl,
-        contact_width_m: 2.0 * b, mzr, cx_npm: cx, cy_npm: cy, cz_npm: cz, kya_nprad: f0.kya,
-        sigmax_m: sigmax, sigmay_m: sigmay, kxk_n: kxk,
-    }
+    (TyreForces { fx, fy, fz: s.ufz, mx: mxv, my: myv, mz, trail_m: t, mzr, mux, muy, kya_nprad: f0.kya, kxk_n: kxk }, f0.kya)
 }
