@@ -1,1 +1,9 @@
-//! Pedals: throttle and hydraulic brake line pressure from a 12-bit USB HID controller
+//! # rigsim-inputs — the pedals
+//!
+//! Throttle (120° rotary sensor, 0–5 V) and hydraulic brake line pressure (one pressure sensor in
+//! the line, up to ≈110 bar) read through a 12-bit USB HID joystick board (Leo Bodnar BU0836
+//! style), thesis §2.2.2.
+//!
+//! Pure library modules, tested without a device or a clock:
+//! - [`hid`]: report-descriptor parser and input-report decoder.
+pub mod hid;
