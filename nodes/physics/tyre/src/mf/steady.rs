@@ -32,6 +32,18 @@ fn pow(x: f64, e: f64) -> f64 {
     if e == 0.0 { 1.0 } else if e == 1.0 { x } else { x.powf(e) }
 }
 
+/// sin(c·atan(u)); for the usual c = 2 the exact identity 2u/(1+u²).
+#[inline]
+fn sin_c_atan(c: f64, u: f64) -> f64 {
+    if c == 2.0 { 2.0 * u / (1.0 + u * u) } else { (c * u.atan()).sin() }
+}
+
+/// Magic Formula weighting cos(C·atan(B·x − E·(B·x − atan(B·x)))); 1 exactly at B·x = 0.
+#[inline]
+fn mf_cos(c: f64, bx: f64, e: f64) -> f64 {
+    if bx == 0.0 { 1.0 } else { (c * (bx - e * (bx - bx.atan())).atan()).cos() }
+}
+
 /// `sign` with sign(0) = 1, used by MFeval to keep `x + eps·sign(x)` away from zero.
 #[inline]
 fn sign1(x: f64) -> f64 {
@@ -65,7 +77,8 @@ pub(crate) struct State {
     pub fz0p: f64,
     pub alpha_star: f64,
     pub gamma_star: f64,
-    pub alpha_prime: f64,
+    /// cos(alpha') = Vcx/V'c (book 4.E6; cos(acos(x)) taken as x).
+    pub cos_alpha_prime: f64,
     pub lmux_star: f64,
     pub lmuy_star: f64,
     pub omega: f64,
@@ -161,12 +174,12 @@ impl State {
             (alpha, gamma)
         };
         let vc_prime = vc + EPS * sign1(vc);
-        let alpha_prime = (vcx / vc_prime).acos();
+        let cos_alpha_prime = vcx / vc_prime;
         // LMUV = 0 (not in MF6.1 files) and Amu = 1 make the primed/starred scalings equal.
         State {
             mode, mf52: version == MfVersion::Mf52, fz, kappa, alpha, gamma, phit, p: pr, fz_low,
             ufz, ukappa, ukappa_low, ualpha, ugamma, vcx, is_low_speed, reduction_smooth, dpi, dfz,
-            fz0p, alpha_star, gamma_star, alpha_prime, lmux_star: p.LMUX, lmuy_star: p.LMUY,
+            fz0p, alpha_star, gamma_star, cos_alpha_prime, lmux_star: p.LMUX, lmuy_star: p.LMUY,
             omega, romega, re, phi, epsilong,
         }
     }
@@ -217,18 +230,18 @@ fn fy0(p: &MfCoefficients, s: &State, gamma_star: f64, turn_slip: bool) -> Fy0 {
     }
     let gs = gamma_star;
     let kya = p.PKY1 * fz0p * (1.0 + p.PPY1 * dpi) * (1.0 - p.PKY3 * gs.abs())
-        * (p.PKY4 * ((fz / fz0p) / ((p.PKY2 + p.PKY5 * gs * gs) * (1.0 + p.PPY2 * dpi))).atan()).sin()
+        * sin_c_atan(p.PKY4, (fz / fz0p) / ((p.PKY2 + p.PKY5 * gs * gs) * (1.0 + p.PPY2 * dpi)))
         * zeta3 * p.LKY;
     let svyg = fz * (p.PVY3 + p.PVY4 * dfz) * gs * p.LKYC * s.lmuy_star * zeta2;
     let kyg0 = if s.mf52 {
-        let kya0 = p.PKY1 * fz0p * (p.PKY4 * (fz / (p.PKY2 * fz0p)).atan()).sin() * p.LKYC;
+        let kya0 = p.PKY1 * fz0p * sin_c_atan(p.PKY4, fz / (p.PKY2 * fz0p)) * p.LKYC;
         (p.PHY3 * kya0 + fz * (p.PVY3 + p.PVY4 * dfz)) * p.LKYC
     } else {
         fz * (p.PKY6 + p.PKY7 * dfz) * (1.0 + p.PPY5 * dpi) * p.LKYC
     };
     let (zeta0, zeta4) = if turn_slip {
         let kya0 = p.PKY1 * fz0p * (1.0 + p.PPY1 * dpi)
-            * (p.PKY4 * ((fz / fz0p) / (p.PKY2 * (1.0 + p.PPY2 * dpi))).atan()).sin() * zeta3 * p.LKY;
+            * sin_c_atan(p.PKY4, (fz / fz0p) / (p.PKY2 * (1.0 + p.PPY2 * dpi))) * zeta3 * p.LKY;
         let kya_prime = kya + EPS * sign1(kya);
         let kyao_prime = kya0 + EPS * sign1(kya0);
         let chyp = p.PHYP1;
@@ -286,10 +299,7 @@ fn fy_weights(p: &MfCoefficients, s: &State) -> FyWeights {
     let cyk = p.RCY1;
     let byk = (p.RBY1 + p.RBY4 * gs * gs) * cos_atan(p.RBY2 * (as_ - p.RBY3)) * p.LYKA;
     let ks = s.kappa + shyk;
-    let b0 = byk * shyk;
-    let gyk0 = (cyk * (b0 - eyk * (b0 - b0.atan())).atan()).cos();
-    let b1 = byk * ks;
-    let gyk = (cyk * (b1 - eyk * (b1 - b1.atan())).atan()).cos() / gyk0;
+    let gyk = mf_cos(cyk, byk * ks, eyk) / mf_cos(cyk, byk * shyk, eyk);
     if s.is_low_speed { svyk *= s.reduction_smooth; }
     FyWeights { gyk, svyk_per_muy_fz: svyk }
 }
@@ -309,10 +319,7 @@ fn fx_combined(p: &MfCoefficients, s: &State, fx0: f64) -> f64 {
     let shxa = p.RHX1;
     let bxa = (p.RBX1 + p.RBX3 * s.gamma_star * s.gamma_star) * cos_atan(p.RBX2 * s.kappa) * p.LXAL;
     let alphas = s.alpha_star + shxa;
-    let b0 = bxa * shxa;
-    let gxa0 = (cxa * (b0 - exa * (b0 - b0.atan())).atan()).cos();
-    let b1 = bxa * alphas;
-    let gxa = (cxa * (b1 - exa * (b1 - b1.atan())).atan()).cos() / gxa0;
+    let gxa = mf_cos(cxa, bxa * alphas, exa) / mf_cos(cxa, bxa * shxa, exa);
     gxa * fx0
 }
 
@@ -324,8 +331,8 @@ fn mx(p: &MfCoefficients, s: &State, fy: f64) -> f64 {
     let (fz0, r0, g) = (p.FNOMIN, p.UNLOADED_RADIUS, s.gamma);
     r0 * fz * p.LMX * (p.QSX1 * p.LVMX - p.QSX2 * g * (1.0 + p.PPMX1 * s.dpi) - p.QSX12 * g * g.abs()
         + p.QSX3 * fy / fz0
-        + p.QSX4 * (p.QSX5 * ((p.QSX6 * fz / fz0).powi(2)).atan()).cos()
-            * (p.QSX7 * g + p.QSX8 * (p.QSX9 * fy / fz0).atan()).sin()
+        + if p.QSX4 == 0.0 { 0.0 } else { p.QSX4 * (p.QSX5 * ((p.QSX6 * fz / fz0).powi(2)).atan()).cos()
+            * (p.QSX7 * g + p.QSX8 * (p.QSX9 * fy / fz0).atan()).sin() }
         + p.QSX10 * (p.QSX11 * fz / fz0).atan() * g)
         + r0 * fy * p.LMX * (p.QSX13 + p.QSX14 * g.abs())
 }
@@ -487,7 +494,7 @@ fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
     let fy_prime = gyk_sub * f0_sub.fy0;
     let ba = bt * alphat_eq;
     // MFeval: t multiplied by LFZO, as TNO's dteval does.
-    let mut t = dt * (ct * (ba - et * (ba - ba.atan())).atan()).cos() * s.alpha_prime.cos() * p.LFZO;
+    let mut t = dt * (ct * (ba - et * (ba - ba.atan())).atan()).cos() * s.cos_alpha_prime * p.LFZO;
     if s.is_low_speed {
         t *= s.reduction_smooth;
         mzr *= s.reduction_smooth;
