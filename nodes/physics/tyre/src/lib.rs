@@ -10,6 +10,7 @@ pub mod cli;
 pub mod mf;
 pub mod params;
 pub mod reference;
+pub mod tbc;
 pub mod relax;
 pub mod tir;
 pub mod tir_writer;
