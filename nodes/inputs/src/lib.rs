@@ -6,4 +6,12 @@
 //!
 //! Pure library modules, tested without a device or a clock:
 //! - [`hid`]: report-descriptor parser and input-report decoder.
+//! - [`calibration`]: the calibration file (TOML, units in key names), load/validate/save.
+//! - [`processing`]: counts → volts → bar / travel, dead zones, curves, low-pass, fault
+//!   detection, the disconnect policy.
+pub mod calibration;
 pub mod hid;
+pub mod processing;
+
+pub use calibration::Calibration;
+pub use processing::{Binding, PedalOutput, PedalProcessor, PedalReading};

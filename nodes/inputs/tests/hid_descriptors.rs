@@ -94,3 +94,28 @@ fn bad_reports_are_refused_not_half_read() {
     let m = map_of("bu0836-joystick.desc.hex");
     assert_eq!(m.decode(&[0; 19]), Err(ReportError::TooShort { report_id: 0, got: 19, expected: 20 }));
 }
+
+#[test]
+fn raw_report_through_calibration_to_bar() {
+    use rigsim_inputs::{Binding, Calibration, PedalProcessor};
+    use rigsim_schemas::DeviceStatus;
+    let m = map_of("bu0836-joystick.desc.hex");
+    let cal = Calibration::default(); // throttle X, brake Y
+    let b = Binding::new(&cal, &m).unwrap();
+    let r = reports("bu0836-reports.hex");
+    let reading = b.reading(&m.decode(&r[2]).unwrap()).unwrap();
+    let mut p = PedalProcessor::new(&cal, 1e-3);
+    let o = p.step(0, Some(&reading));
+    assert_eq!(o.status, DeviceStatus::Live);
+    // Throttle: (2048 − 410) / (3686 − 410) = 0.5; dead zones 0.02 each: (0.5 − 0.02) / 0.96 = 0.5.
+    assert!((o.throttle - 0.5).abs() < 1e-12, "{}", o.throttle);
+    // Brake: 2253 × 5 / 4096 = 2.750244 V → (2.250244 / 4) × 160 = 90.00977 bar; u = /110 = 0.818271;
+    // dead zone 0.01: (0.818271 − 0.01) / 0.99 × 110 = 89.8078 bar.
+    assert!((o.brake_bar - 89.8078).abs() < 1e-3, "{}", o.brake_bar);
+    assert!(o.gear_up && !o.gear_down);
+    // A device without the configured axis is refused with the axes it has.
+    let mut cal2 = Calibration::default();
+    cal2.brake.axis = "Brake".into();
+    let e = Binding::new(&cal2, &m).unwrap_err();
+    assert!(e.contains("brake.axis = Brake") && e.contains("X, Y, Z, Rx, Ry, Rz, Slider, Dial"), "{e}");
+}
