@@ -96,7 +96,8 @@ impl SpeedProfile {
         }
     }
 
-    /// Target speed, m/s, at lap distance `s_m` (linear between samples).
+    /// Target speed, m/s, at lap distance `s_m`. v² is interpolated linearly between samples,
+    /// i.e. constant acceleration within a step, as the passes assumed.
     pub fn speed_at(&self, s_m: f64) -> f64 {
         let s = if self.closed {
             s_m.rem_euclid(self.length_m)
@@ -106,7 +107,11 @@ impl SpeedProfile {
         let x = s / self.spacing_m;
         let i = (x.floor() as usize).min(self.v_mps.len() - 2);
         let t = x - i as f64;
-        self.v_mps[i] + t * (self.v_mps[i + 1] - self.v_mps[i])
+        let (a, b) = (
+            self.v_mps[i] * self.v_mps[i],
+            self.v_mps[i + 1] * self.v_mps[i + 1],
+        );
+        (a + t * (b - a)).max(0.0).sqrt()
     }
 
     /// d(v²/2)/ds at `s_m`, m/s²: the acceleration the profile implies there.
