@@ -10,6 +10,7 @@
 //! - [`processing`]: counts → volts → bar / travel, dead zones, curves, low-pass, fault
 //!   detection, the disconnect policy.
 pub mod calibration;
+pub mod device;
 pub mod hid;
 pub mod processing;
 
