@@ -1,0 +1,170 @@
+//! Start-up sign check. rigsim's convention: positive torque turns the wheel anticlockwise and the
+//! encoder then reads a positive (increasing) angle. A motor or encoder wired the other way round
+//! would make every self-aligning torque push the wheel towards the lock — a runaway. So before any
+//! physics torque is applied, the node commands a small positive torque and watches the encoder:
+//!
+//! * angle rises by `min_angle` → **passed**, full gain may fade in;
+//! * angle falls by `min_angle` → **failed: inverted**;
+//! * neither within `timeout` (wheel held hard, at the end stop, motor off) → **failed: no motion**.
+//!
+//! A failure is fail-safe: the output stays at zero and the node reports it; [`SignCheck::restart`]
+//! tries again (e.g. on a `SimControl::Reset`).
+
+use crate::config::SignCheckConfig;
+
+/// Outcome so far.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SignCheckState {
+    /// Not started yet (no valid encoder reading so far).
+    Waiting,
+    /// Test torque applied since `elapsed_ms`, watching the angle from `start_angle_rad`.
+    Running { start_angle_rad: f64, elapsed_ms: f64 },
+    /// Encoder moved positive under positive torque.
+    Passed,
+    /// Encoder moved negative under positive torque: motor or encoder reversed.
+    FailedInverted,
+    /// The wheel did not move far enough within the timeout.
+    FailedNoMotion,
+    /// Check switched off in the config.
+    Skipped,
+}
+
+impl SignCheckState {
+    /// True once full gain may be applied.
+    pub fn allows_output(self) -> bool {
+        matches!(self, SignCheckState::Passed | SignCheckState::Skipped)
+    }
+    /// True when the check failed (output held at zero).
+    pub fn failed(self) -> bool {
+        matches!(self, SignCheckState::FailedInverted | SignCheckState::FailedNoMotion)
+    }
+    /// A human-readable line for status and warnings.
+    pub fn describe(self) -> String {
+        match self {
+            SignCheckState::Waiting => "sign check: waiting for the encoder".into(),
+            SignCheckState::Running { elapsed_ms, .. } => format!("sign check: running ({elapsed_ms:.0} ms)"),
+            SignCheckState::Passed => "sign check: passed".into(),
+            SignCheckState::Skipped => "sign check: skipped (disabled in config)".into(),
+            SignCheckState::FailedInverted => "sign check FAILED: positive torque turned the wheel negative (motor or encoder reversed); output held at zero".into(),
+            SignCheckState::FailedNoMotion => "sign check FAILED: wheel did not move under the test torque (held, at the stop, or motor off); output held at zero".into(),
+        }
+    }
+}
+
+/// The check's state machine. Time is passed in.
+#[derive(Debug, Clone)]
+pub struct SignCheck {
+    cfg: SignCheckConfig,
+    state: SignCheckState,
+}
+
+impl SignCheck {
+    pub fn new(cfg: SignCheckConfig) -> Self {
+        let state = if cfg.enabled { SignCheckState::Waiting } else { SignCheckState::Skipped };
+        Self { cfg, state }
+    }
+
+    /// Starts over (after a failure, or after an e-stop interrupted it).
+    pub fn restart(&mut self) {
+        if !self.state.allows_output() {
+            self.state = SignCheckState::Waiting;
+        }
+    }
+
+    /// Interrupts a running check (e-stop): it starts again from the wheel's new position.
+    pub fn interrupt(&mut self) {
+        if matches!(self.state, SignCheckState::Running { .. }) {
+            self.state = SignCheckState::Waiting;
+        }
+    }
+
+    pub fn state(&self) -> SignCheckState {
+        self.state
+    }
+
+    /// Advances by `dt_ms` with the current encoder angle; returns the test torque to command
+    /// [Nm] (0 unless the check is running).
+    pub fn step(&mut self, angle_rad: f64, dt_ms: f64) -> f64 {
+        let dt = if dt_ms.is_finite() { dt_ms.max(0.0) } else { 0.0 };
+        match self.state {
+            SignCheckState::Waiting => {
+                if angle_rad.is_finite() {
+                    self.state = SignCheckState::Running { start_angle_rad: angle_rad, elapsed_ms: 0.0 };
+                    self.cfg.torque_nm
+                } else {
+                    0.0
+                }
+            }
+            SignCheckState::Running { start_angle_rad, elapsed_ms } => {
+                let elapsed = elapsed_ms + dt;
+                let moved = if angle_rad.is_finite() { angle_rad - start_angle_rad } else { 0.0 };
+                if moved >= self.cfg.min_angle_rad {
+                    self.state = SignCheckState::Passed;
+                    0.0
+                } else if moved <= -self.cfg.min_angle_rad {
+                    self.state = SignCheckState::FailedInverted;
+                    0.0
+                } else if elapsed >= self.cfg.timeout_ms {
+                    self.state = SignCheckState::FailedNoMotion;
+                    0.0
+                } else {
+                    self.state = SignCheckState::Running { start_angle_rad, elapsed_ms: elapsed };
+                    self.cfg.torque_nm
+                }
+            }
+            _ => 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cfg() -> SignCheckConfig {
+        SignCheckConfig { enabled: true, torque_nm: 1.0, min_angle_rad: 0.02, timeout_ms: 100.0 }
+    }
+
+    #[test]
+    fn passes_when_wheel_moves_positive() {
+        let mut sc = SignCheck::new(cfg());
+        assert_eq!(sc.step(0.5, 1.0), 1.0);
+        assert_eq!(sc.step(0.51, 1.0), 1.0);
+        assert_eq!(sc.step(0.521, 1.0), 0.0);
+        assert_eq!(sc.state(), SignCheckState::Passed);
+        assert!(sc.state().allows_output());
+    }
+
+    #[test]
+    fn fails_inverted_when_wheel_moves_negative() {
+        let mut sc = SignCheck::new(cfg());
+        sc.step(0.0, 1.0);
+        assert_eq!(sc.step(-0.03, 1.0), 0.0);
+        assert_eq!(sc.state(), SignCheckState::FailedInverted);
+        // Fail safe: stays failed and at zero.
+        assert_eq!(sc.step(1.0, 1.0), 0.0);
+        assert!(sc.state().failed());
+        sc.restart();
+        assert_eq!(sc.state(), SignCheckState::Waiting);
+    }
+
+    #[test]
+    fn fails_no_motion_after_timeout() {
+        let mut sc = SignCheck::new(cfg());
+        let mut last = 1.0;
+        for _ in 0..=100 {
+            last = sc.step(0.0, 1.0);
+        }
+        assert_eq!(last, 0.0);
+        assert_eq!(sc.state(), SignCheckState::FailedNoMotion);
+    }
+
+    #[test]
+    fn waits_for_a_finite_encoder_and_can_be_skipped() {
+        let mut sc = SignCheck::new(cfg());
+        assert_eq!(sc.step(f64::NAN, 1.0), 0.0);
+        assert_eq!(sc.state(), SignCheckState::Waiting);
+        let sc = SignCheck::new(SignCheckConfig { enabled: false, ..cfg() });
+        assert!(sc.state().allows_output());
+    }
+}
