@@ -31,6 +31,26 @@ pub enum TyreCommand {
         /// Speed [m/s] (default: the file's LONGVL).
         #[arg(long)]
         vx: Option<f64>,
+        /// PNG plot (default: the CSV path with extension .png).
+        #[arg(long)]
+        png: Option<PathBuf>,
+    },
+    /// Convert a Magic Formula .tir file into an rFactor TBC compound (thesis App. B method).
+    ToTbc {
+        /// TNO .tir file.
+        file: PathBuf,
+        /// Static wheel load for the camber analysis [N] (thesis: 120 kg front, 165 kg rear).
+        #[arg(long)]
+        static_load: f64,
+        /// Load of the pneumatic-trail measurement [N] (thesis: 980.7 front, 1471.0 rear).
+        #[arg(long)]
+        trail_load: f64,
+        /// Output TBC text file.
+        #[arg(long)]
+        out: PathBuf,
+        /// Compound name.
+        #[arg(long, default_value = "converted")]
+        name: String,
     },
     /// Compare the Magic Formula against MFeval reference CSVs in DIR and print the error table.
     CheckReference {
@@ -56,12 +76,32 @@ pub enum TyreCommand {
 /// Run one command, printing a summary to stdout.
 pub fn run(cmd: TyreCommand) -> Result<()> {
     match cmd {
-        TyreCommand::Curves { file, fz, out, mode, gamma, vx } => {
+        TyreCommand::Curves { file, fz, out, mode, gamma, vx, png } => {
             let tyre = Tyre::from_file(&file)?;
             let mode = parse_mode(mode)?;
-            let csv = curves_csv(&tyre, &fz, mode, gamma, vx.unwrap_or(tyre.p.LONGVL))?;
+            let vx = vx.unwrap_or(tyre.p.LONGVL);
+            let csv = curves_csv(&tyre, &fz, mode, gamma, vx)?;
             write_atomic(&out, csv.as_bytes())?;
             println!("wrote {} ({} loads × 3 curves) from {}", out.display(), fz.len(), file.display());
+            let png = png.unwrap_or_else(|| out.with_extension("png"));
+            write_png(&png, &tyre, &fz, mode, gamma, vx)?;
+            let colours: Vec<String> = fz.iter().enumerate()
+                .map(|(i, f)| format!("{} = {f} N", crate::plot::LOAD_COLOURS[i % crate::plot::LOAD_COLOURS.len()].0)).collect();
+            println!("wrote {} (panels: Fy-alpha, Fx-kappa, Mz-alpha; {})", png.display(), colours.join(", "));
+        }
+        TyreCommand::ToTbc { file, static_load, trail_load, out, name } => {
+            let tyre = Tyre::from_file(&file)?;
+            let settings = crate::tbc::convert::ConversionSettings::thesis(static_load, trail_load);
+            let c = crate::tbc::convert::mf_to_tbc(&tyre, &settings, &name).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+            let text = crate::tbc::write_tbc(&c, &format!("converted by rigsim-tyre from {} (thesis App. B method)", file.display()));
+            write_atomic(&out, text.as_bytes())?;
+            println!("wrote {}", out.display());
+            println!("DryLatLong=({:.4}, {:.4}) LoadSensLat=({:.6}, {:.4}, {}) LoadSensLong=({:.6}, {:.4}, {})",
+                c.dry_lat_long.0, c.dry_lat_long.1, c.load_sens_lat.0, c.load_sens_lat.1, c.load_sens_lat.2,
+                c.load_sens_long.0, c.load_sens_long.1, c.load_sens_long.2);
+            println!("LatPeak=({:.4}, {:.4}, {}) LongPeak=({:.4}, {:.4}, {}) CamberLatLong=({:.4}, {:.4}, {:.4}) PneumaticTrail={:.4e}",
+                c.lat_peak.0, c.lat_peak.1, c.lat_peak.2, c.long_peak.0, c.long_peak.1, c.long_peak.2,
+                c.camber_lat_long.0, c.camber_lat_long.1, c.camber_lat_long.2, c.pneumatic_trail_m_per_n);
         }
         TyreCommand::CheckReference { dir } => {
             let report = crate::reference::check_reference(&dir)?;
@@ -110,6 +150,22 @@ pub fn curves_csv(tyre: &Tyre, loads_n: &[f64], mode: Mode, gamma: f64, vx: f64)
         }
     }
     Ok(s)
+}
+
+/// Draw the curves PNG via a temporary file in the same folder, then rename.
+fn write_png(path: &Path, tyre: &Tyre, loads: &[f64], mode: Mode, gamma: f64, vx: f64) -> Result<()> {
+    let mut panels: [crate::plot::Panel; 3] = Default::default();
+    for (i, &fz) in loads.iter().enumerate() {
+        let sweep = |f: &dyn Fn(f64) -> (f64, f64)| (0..=120).map(|j| f(-0.3 + 0.005 * j as f64)).collect::<Vec<_>>();
+        panels[0].push((i, sweep(&|a| (a, tyre.evaluate(&TyreInput::new(fz, 0.0, a, gamma, 0.0, vx), mode).fy))));
+        panels[1].push((i, sweep(&|k| (k, tyre.evaluate(&TyreInput::new(fz, k, 0.0, gamma, 0.0, vx), mode).fx))));
+        panels[2].push((i, sweep(&|a| (a, tyre.evaluate(&TyreInput::new(fz, 0.0, a, gamma, 0.0, vx), mode).mz))));
+    }
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let tmp = tempfile::Builder::new().suffix(".png").tempfile_in(dir).with_context(|| format!("temporary file in {}", dir.display()))?;
+    crate::plot::plot_curves(tmp.path(), &panels)?;
+    tmp.persist(path).with_context(|| format!("renaming into {}", path.display()))?;
+    Ok(())
 }
 
 /// Read `Fz,kappa,alpha,gamma,phit,Vx` rows; errors name the file, line and column.

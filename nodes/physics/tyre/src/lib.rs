@@ -9,6 +9,7 @@ pub mod analysis;
 pub mod cli;
 pub mod mf;
 pub mod params;
+pub mod plot;
 pub mod reference;
 pub mod tbc;
 pub mod relax;

@@ -5,10 +5,11 @@ use rigsim_tyre::tbc::*;
 use rigsim_tyre::{MfCoefficients, Tyre};
 use std::path::PathBuf;
 
+/// The App. A parameter table, copied verbatim from the thesis text
+/// (shared/seed/thesis-steering-forces-f3-simulator.txt, "Parameter Value Description" to
+/// "Figure A.1").
 fn thesis_text() -> String {
-    std::fs::read_to_string("/work/shared/seed/thesis-steering-forces-f3-simulator.txt")
-        .or_else(|_| std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/thesis_app_a.txt")))
-        .unwrap()
+    std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/thesis_app_a.txt")).unwrap()
 }
 
 /// A made-up curve (the thesis does not print the baseline slip-curve data): rises to 1 at
