@@ -65,7 +65,7 @@ impl Grid {
                 let k = c.k_a[j].abs().max(c.k_b[j].abs());
                 pad = pad.max(h * h * k / 8.0 + 1e-3);
             }
-            let mid = (first + last + 1) / 2;
+            let mid = (first + last).div_ceil(2);
             chunks.push(Chunk {
                 first,
                 min: [min[0] - pad, min[1] - pad],

@@ -49,9 +49,7 @@ impl LapTimer {
     pub fn update(&mut self, s_m: f64, time_s: f64) -> Option<f64> {
         self.now_s = time_s;
         let l = self.lap_length_m;
-        let Some((s0, t0)) = self.prev.replace((s_m, time_s)) else {
-            return None;
-        };
+        let (s0, t0) = self.prev.replace((s_m, time_s))?;
         // Signed progress, wrapped to (−L/2, L/2].
         let mut ds = (s_m - s0).rem_euclid(l);
         if ds > 0.5 * l {

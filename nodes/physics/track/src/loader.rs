@@ -252,6 +252,9 @@ fn segments_from_points(
     Ok((start, segs))
 }
 
+/// Picks a profile key's value and flags the fields that do not belong in that table.
+type KeyPicker = dyn Fn(&RawKey) -> (Option<f64>, [bool; 3]);
+
 fn wrap_pi(a: f64) -> f64 {
     (a + PI).rem_euclid(2.0 * PI) - PI
 }
@@ -439,7 +442,7 @@ fn build(raw: TrackFile, file: &Path) -> Result<Track, TrackError> {
         let n = line.s.len() - 1;
         line.x[n] = start.x_m;
         line.y[n] = start.y_m;
-        line.heading[n] = line.heading[n] - c.residual_heading_rad;
+        line.heading[n] -= c.residual_heading_rad;
     }
     let length = line.length_m;
 
@@ -512,7 +515,7 @@ fn build(raw: TrackFile, file: &Path) -> Result<Track, TrackError> {
 
     let profile = |table: &str,
                    keys: &[RawKey],
-                   pick: &dyn Fn(&RawKey) -> (Option<f64>, [bool; 3]),
+                   pick: &KeyPicker,
                    unit: &str,
                    key: &str,
                    default: f64,

@@ -35,15 +35,15 @@ fn fresnel(z: f64) -> (f64, f64) {
     let a = PI / 2.0;
     let (mut c, mut s) = (0.0, 0.0);
     let mut fact = 1.0; // (2n)! then (2n+1)!
-    for n in 0..30 {
+    for n in 0..30i32 {
         let n2 = 2 * n;
         if n > 0 {
             fact *= (n2 - 1) as f64 * n2 as f64;
         }
         let sign = if n % 2 == 0 { 1.0 } else { -1.0 };
-        c += sign * a.powi(n2 as i32) * z.powi(4 * n as i32 + 1) / (fact * (4 * n + 1) as f64);
+        c += sign * a.powi(n2) * z.powi(4 * n + 1) / (fact * (4 * n + 1) as f64);
         let fact1 = fact * (n2 + 1) as f64;
-        s += sign * a.powi(n2 as i32 + 1) * z.powi(4 * n as i32 + 3) / (fact1 * (4 * n + 3) as f64);
+        s += sign * a.powi(n2 + 1) * z.powi(4 * n + 3) / (fact1 * (4 * n + 3) as f64);
     }
     (c, s)
 }
