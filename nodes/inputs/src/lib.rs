@@ -13,6 +13,7 @@ pub mod calibration;
 pub mod device;
 pub mod hid;
 pub mod processing;
+pub mod source;
 
 pub use calibration::Calibration;
 pub use processing::{Binding, PedalOutput, PedalProcessor, PedalReading};
