@@ -11,7 +11,9 @@ pub fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
     for i in 1..=n {
         let x = lo + (hi - lo) * i as f64 / n as f64;
         let v = f(x);
-        if v > best.1 { best = (x, v); }
+        if v > best.1 {
+            best = (x, v);
+        }
     }
     let h = (hi - lo) / n as f64;
     let (mut a, mut b) = ((best.0 - h).max(lo), (best.0 + h).min(hi));
@@ -19,11 +21,19 @@ pub fn maximise(f: impl Fn(f64) -> f64, lo: f64, hi: f64) -> (f64, f64) {
     for _ in 0..80 {
         let c = b - g * (b - a);
         let d = a + g * (b - a);
-        if f(c) > f(d) { b = d } else { a = c }
+        if f(c) > f(d) {
+            b = d
+        } else {
+            a = c
+        }
     }
     let x = 0.5 * (a + b);
     let v = f(x);
-    if v >= best.1 { (x, v) } else { best }
+    if v >= best.1 {
+        (x, v)
+    } else {
+        best
+    }
 }
 
 fn point(tyre: &Tyre, fz: f64, kappa: f64, alpha: f64, gamma: f64) -> TyreInput {
@@ -32,18 +42,36 @@ fn point(tyre: &Tyre, fz: f64, kappa: f64, alpha: f64, gamma: f64) -> TyreInput 
 
 /// Peak |Fy|/Fz over slip angle in ±`alpha_max` at κ = 0; returns (alpha at peak [rad], mu).
 pub fn peak_lateral(tyre: &Tyre, fz: f64, gamma: f64, mode: Mode) -> (f64, f64) {
-    let f = |a: f64| tyre.evaluate(&point(tyre, fz, 0.0, a, gamma), mode).fy.abs() / fz;
+    let f = |a: f64| {
+        tyre.evaluate(&point(tyre, fz, 0.0, a, gamma), mode)
+            .fy
+            .abs()
+            / fz
+    };
     let pos = maximise(f, 0.0, 0.5);
     let neg = maximise(|a| f(-a), 0.0, 0.5);
-    if neg.1 > pos.1 { (-neg.0, neg.1) } else { pos }
+    if neg.1 > pos.1 {
+        (-neg.0, neg.1)
+    } else {
+        pos
+    }
 }
 
 /// Peak |Fx|/Fz over slip ratio in ±0.6 at α = 0; returns (kappa at peak, mu).
 pub fn peak_longitudinal(tyre: &Tyre, fz: f64, gamma: f64, mode: Mode) -> (f64, f64) {
-    let f = |k: f64| tyre.evaluate(&point(tyre, fz, k, 0.0, gamma), mode).fx.abs() / fz;
+    let f = |k: f64| {
+        tyre.evaluate(&point(tyre, fz, k, 0.0, gamma), mode)
+            .fx
+            .abs()
+            / fz
+    };
     let pos = maximise(f, 0.0, 0.6);
     let neg = maximise(|k| f(-k), 0.0, 0.6);
-    if neg.1 > pos.1 { (-neg.0, neg.1) } else { pos }
+    if neg.1 > pos.1 {
+        (-neg.0, neg.1)
+    } else {
+        pos
+    }
 }
 
 /// Lateral grip multiplier mu_y(Fz)/mu_y(`fz_ref`) (thesis §4.2.3 uses fz_ref = 100 N).

@@ -76,24 +76,62 @@ pub enum TyreCommand {
 /// Run one command, printing a summary to stdout.
 pub fn run(cmd: TyreCommand) -> Result<()> {
     match cmd {
-        TyreCommand::Curves { file, fz, out, mode, gamma, vx, png } => {
+        TyreCommand::Curves {
+            file,
+            fz,
+            out,
+            mode,
+            gamma,
+            vx,
+            png,
+        } => {
             let tyre = Tyre::from_file(&file)?;
             let mode = parse_mode(mode)?;
             let vx = vx.unwrap_or(tyre.p.LONGVL);
             let csv = curves_csv(&tyre, &fz, mode, gamma, vx)?;
             write_atomic(&out, csv.as_bytes())?;
-            println!("wrote {} ({} loads × 3 curves) from {}", out.display(), fz.len(), file.display());
+            println!(
+                "wrote {} ({} loads × 3 curves) from {}",
+                out.display(),
+                fz.len(),
+                file.display()
+            );
             let png = png.unwrap_or_else(|| out.with_extension("png"));
             write_png(&png, &tyre, &fz, mode, gamma, vx)?;
-            let colours: Vec<String> = fz.iter().enumerate()
-                .map(|(i, f)| format!("{} = {f} N", crate::plot::LOAD_COLOURS[i % crate::plot::LOAD_COLOURS.len()].0)).collect();
-            println!("wrote {} (panels: Fy-alpha, Fx-kappa, Mz-alpha; {})", png.display(), colours.join(", "));
+            let colours: Vec<String> = fz
+                .iter()
+                .enumerate()
+                .map(|(i, f)| {
+                    format!(
+                        "{} = {f} N",
+                        crate::plot::LOAD_COLOURS[i % crate::plot::LOAD_COLOURS.len()].0
+                    )
+                })
+                .collect();
+            println!(
+                "wrote {} (panels: Fy-alpha, Fx-kappa, Mz-alpha; {})",
+                png.display(),
+                colours.join(", ")
+            );
         }
-        TyreCommand::ToTbc { file, static_load, trail_load, out, name } => {
+        TyreCommand::ToTbc {
+            file,
+            static_load,
+            trail_load,
+            out,
+            name,
+        } => {
             let tyre = Tyre::from_file(&file)?;
             let settings = crate::tbc::convert::ConversionSettings::thesis(static_load, trail_load);
-            let c = crate::tbc::convert::mf_to_tbc(&tyre, &settings, &name).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
-            let text = crate::tbc::write_tbc(&c, &format!("converted by rigsim-tyre from {} (thesis App. B method)", file.display()));
+            let c = crate::tbc::convert::mf_to_tbc(&tyre, &settings, &name)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+            let text = crate::tbc::write_tbc(
+                &c,
+                &format!(
+                    "converted by rigsim-tyre from {} (thesis App. B method)",
+                    file.display()
+                ),
+            );
             write_atomic(&out, text.as_bytes())?;
             println!("wrote {}", out.display());
             println!("DryLatLong=({:.4}, {:.4}) LoadSensLat=({:.6}, {:.4}, {}) LoadSensLong=({:.6}, {:.4}, {})",
@@ -110,13 +148,23 @@ pub fn run(cmd: TyreCommand) -> Result<()> {
                 bail!("{} values outside tolerance", report.failures());
             }
         }
-        TyreCommand::Eval { file, input, mode, out } => {
+        TyreCommand::Eval {
+            file,
+            input,
+            mode,
+            out,
+        } => {
             let tyre = Tyre::from_file(&file)?;
             let mode = parse_mode(mode)?;
             let rows = read_operating_points(&input)?;
             let csv = eval_csv(&tyre, &rows, mode)?;
             write_atomic(&out, csv.as_bytes())?;
-            println!("wrote {} ({} rows, mode {})", out.display(), rows.len(), mode.number());
+            println!(
+                "wrote {} ({} rows, mode {})",
+                out.display(),
+                rows.len(),
+                mode.number()
+            );
         }
     }
     Ok(())
@@ -153,27 +201,77 @@ pub fn curves_csv(tyre: &Tyre, loads_n: &[f64], mode: Mode, gamma: f64, vx: f64)
 }
 
 /// Draw the curves PNG via a temporary file in the same folder, then rename.
-fn write_png(path: &Path, tyre: &Tyre, loads: &[f64], mode: Mode, gamma: f64, vx: f64) -> Result<()> {
+fn write_png(
+    path: &Path,
+    tyre: &Tyre,
+    loads: &[f64],
+    mode: Mode,
+    gamma: f64,
+    vx: f64,
+) -> Result<()> {
     let mut panels: [crate::plot::Panel; 3] = Default::default();
     for (i, &fz) in loads.iter().enumerate() {
-        let sweep = |f: &dyn Fn(f64) -> (f64, f64)| (0..=120).map(|j| f(-0.3 + 0.005 * j as f64)).collect::<Vec<_>>();
-        panels[0].push((i, sweep(&|a| (a, tyre.evaluate(&TyreInput::new(fz, 0.0, a, gamma, 0.0, vx), mode).fy))));
-        panels[1].push((i, sweep(&|k| (k, tyre.evaluate(&TyreInput::new(fz, k, 0.0, gamma, 0.0, vx), mode).fx))));
-        panels[2].push((i, sweep(&|a| (a, tyre.evaluate(&TyreInput::new(fz, 0.0, a, gamma, 0.0, vx), mode).mz))));
+        let sweep = |f: &dyn Fn(f64) -> (f64, f64)| {
+            (0..=120)
+                .map(|j| f(-0.3 + 0.005 * j as f64))
+                .collect::<Vec<_>>()
+        };
+        panels[0].push((
+            i,
+            sweep(&|a| {
+                (
+                    a,
+                    tyre.evaluate(&TyreInput::new(fz, 0.0, a, gamma, 0.0, vx), mode)
+                        .fy,
+                )
+            }),
+        ));
+        panels[1].push((
+            i,
+            sweep(&|k| {
+                (
+                    k,
+                    tyre.evaluate(&TyreInput::new(fz, k, 0.0, gamma, 0.0, vx), mode)
+                        .fx,
+                )
+            }),
+        ));
+        panels[2].push((
+            i,
+            sweep(&|a| {
+                (
+                    a,
+                    tyre.evaluate(&TyreInput::new(fz, 0.0, a, gamma, 0.0, vx), mode)
+                        .mz,
+                )
+            }),
+        ));
     }
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let tmp = tempfile::Builder::new().suffix(".png").tempfile_in(dir).with_context(|| format!("temporary file in {}", dir.display()))?;
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let tmp = tempfile::Builder::new()
+        .suffix(".png")
+        .tempfile_in(dir)
+        .with_context(|| format!("temporary file in {}", dir.display()))?;
     crate::plot::plot_curves(tmp.path(), &panels)?;
-    tmp.persist(path).with_context(|| format!("renaming into {}", path.display()))?;
+    tmp.persist(path)
+        .with_context(|| format!("renaming into {}", path.display()))?;
     Ok(())
 }
 
 /// Read `Fz,kappa,alpha,gamma,phit,Vx` rows; errors name the file, line and column.
 pub fn read_operating_points(path: &Path) -> Result<Vec<[f64; 6]>> {
     const COLS: [&str; 6] = ["Fz", "kappa", "alpha", "gamma", "phit", "Vx"];
-    let mut rdr = csv::Reader::from_path(path).with_context(|| format!("opening {}", path.display()))?;
-    let header: Vec<String> = rdr.headers().with_context(|| format!("{}: header", path.display()))?
-        .iter().map(|h| h.trim().to_string()).collect();
+    let mut rdr =
+        csv::Reader::from_path(path).with_context(|| format!("opening {}", path.display()))?;
+    let header: Vec<String> = rdr
+        .headers()
+        .with_context(|| format!("{}: header", path.display()))?
+        .iter()
+        .map(|h| h.trim().to_string())
+        .collect();
     if header.len() < 6 || header[..6] != COLS {
         bail!("{}: header must start with Fz,kappa,alpha,gamma,phit,Vx (SI: N, -, rad, rad, 1/m, m/s); found {}",
             path.display(), header.join(","));
@@ -185,7 +283,12 @@ pub fn read_operating_points(path: &Path) -> Result<Vec<[f64; 6]>> {
         let mut r = [0.0; 6];
         for (j, name) in COLS.iter().enumerate() {
             let txt = rec.get(j).unwrap_or("").trim();
-            r[j] = txt.parse::<f64>().with_context(|| format!("{}: line {line}, column {name}: '{txt}' is not a number", path.display()))?;
+            r[j] = txt.parse::<f64>().with_context(|| {
+                format!(
+                    "{}: line {line}, column {name}: '{txt}' is not a number",
+                    path.display()
+                )
+            })?;
         }
         rows.push(r);
     }
@@ -195,26 +298,40 @@ pub fn read_operating_points(path: &Path) -> Result<Vec<[f64; 6]>> {
 /// Evaluate rows; output header = six inputs then MFeval's columns (with `iKya` computed as
 /// MFeval does for one call: forward difference of Fy over the rows, last value repeated).
 pub fn eval_csv(tyre: &Tyre, rows: &[[f64; 6]], mode: Mode) -> Result<String> {
-    let outs: Vec<TyreOutput> = rows.iter().map(|r| tyre.evaluate(&TyreInput::new(r[0], r[1], r[2], r[3], r[4], r[5]), mode)).collect();
+    let outs: Vec<TyreOutput> = rows
+        .iter()
+        .map(|r| tyre.evaluate(&TyreInput::new(r[0], r[1], r[2], r[3], r[4], r[5]), mode))
+        .collect();
     // MFeval differentiates against the processed alpha; without limit checks that is the input.
-    let alpha: Vec<f64> = rows.iter().map(|r| {
-        let mut a = r[2];
-        if mode.limit_checks {
-            let speed_sum = r[5].abs() + (a.tan() * r[5]).abs();
-            if speed_sum < tyre.p.VXLOW { a *= speed_sum / tyre.p.VXLOW; }
-            a = a.clamp(tyre.p.ALPMIN, tyre.p.ALPMAX);
-        }
-        a
-    }).collect();
+    let alpha: Vec<f64> = rows
+        .iter()
+        .map(|r| {
+            let mut a = r[2];
+            if mode.limit_checks {
+                let speed_sum = r[5].abs() + (a.tan() * r[5]).abs();
+                if speed_sum < tyre.p.VXLOW {
+                    a *= speed_sum / tyre.p.VXLOW;
+                }
+                a = a.clamp(tyre.p.ALPMIN, tyre.p.ALPMAX);
+            }
+            a
+        })
+        .collect();
     let ikya: Vec<f64> = if outs.len() > 1 {
-        let mut d: Vec<f64> = (0..outs.len() - 1).map(|i| (outs[i + 1].fy - outs[i].fy) / (alpha[i + 1] - alpha[i])).collect();
+        let mut d: Vec<f64> = (0..outs.len() - 1)
+            .map(|i| (outs[i + 1].fy - outs[i].fy) / (alpha[i + 1] - alpha[i]))
+            .collect();
         d.push(*d.last().unwrap());
         d
-    } else { vec![0.0; outs.len()] };
+    } else {
+        vec![0.0; outs.len()]
+    };
     let mut s = String::from("Fz,kappa,alpha,gamma,phit,Vx");
     let kxk_pos = OUTPUT_COLUMNS.len() - 1; // MFeval order: ..., sigmay, iKya, Kxk
     for (i, c) in OUTPUT_COLUMNS.iter().enumerate() {
-        if i == kxk_pos { s.push_str(",iKya"); }
+        if i == kxk_pos {
+            s.push_str(",iKya");
+        }
         s.push(',');
         s.push_str(c);
     }
@@ -222,7 +339,10 @@ pub fn eval_csv(tyre: &Tyre, rows: &[[f64; 6]], mode: Mode) -> Result<String> {
     for (k, (r, o)) in rows.iter().zip(&outs).enumerate() {
         let mut line = r.iter().map(|v| fmt(*v)).collect::<Vec<_>>().join(",");
         for (i, v) in o.values().iter().enumerate() {
-            if i == kxk_pos { line.push(','); line.push_str(&fmt(ikya[k])); }
+            if i == kxk_pos {
+                line.push(',');
+                line.push_str(&fmt(ikya[k]));
+            }
             line.push(',');
             line.push_str(&fmt(*v));
         }
@@ -234,14 +354,30 @@ pub fn eval_csv(tyre: &Tyre, rows: &[[f64; 6]], mode: Mode) -> Result<String> {
 
 /// Shortest round-trip decimal; NaN/Inf spelled as MFeval's CSVs do.
 fn fmt(v: f64) -> String {
-    if v.is_nan() { "NaN".into() } else if v.is_infinite() { if v > 0.0 { "Inf".into() } else { "-Inf".into() } } else { format!("{v}") }
+    if v.is_nan() {
+        "NaN".into()
+    } else if v.is_infinite() {
+        if v > 0.0 {
+            "Inf".into()
+        } else {
+            "-Inf".into()
+        }
+    } else {
+        format!("{v}")
+    }
 }
 
 /// Write via a temporary file in the same folder, then rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).with_context(|| format!("creating a temporary file in {}", dir.display()))?;
-    tmp.write_all(bytes).with_context(|| format!("writing {}", path.display()))?;
-    tmp.persist(path).with_context(|| format!("renaming into {}", path.display()))?;
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+        .with_context(|| format!("creating a temporary file in {}", dir.display()))?;
+    tmp.write_all(bytes)
+        .with_context(|| format!("writing {}", path.display()))?;
+    tmp.persist(path)
+        .with_context(|| format!("renaming into {}", path.display()))?;
     Ok(())
 }

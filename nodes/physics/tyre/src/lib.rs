@@ -11,8 +11,8 @@ pub mod mf;
 pub mod params;
 pub mod plot;
 pub mod reference;
-pub mod tbc;
 pub mod relax;
+pub mod tbc;
 pub mod tir;
 pub mod tir_writer;
 

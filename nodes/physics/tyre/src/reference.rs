@@ -73,11 +73,17 @@ pub struct Report {
 impl Report {
     /// True when no compared value is outside its tolerance.
     pub fn all_pass(&self) -> bool {
-        self.files.iter().all(|f| f.columns.iter().all(|c| c.failures == 0))
+        self.files
+            .iter()
+            .all(|f| f.columns.iter().all(|c| c.failures == 0))
     }
     /// Total failing values.
     pub fn failures(&self) -> usize {
-        self.files.iter().flat_map(|f| f.columns.iter()).map(|c| c.failures).sum()
+        self.files
+            .iter()
+            .flat_map(|f| f.columns.iter())
+            .map(|c| c.failures)
+            .sum()
     }
 }
 
@@ -85,10 +91,24 @@ impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         for file in &self.files {
             writeln!(f, "{} (mode {}, {} rows)", file.file, file.mode, file.rows)?;
-            writeln!(f, "  {:<8} {:>6} {:>5} {:>12} {:>12} {:>12} {:>5}  note", "column", "rows", "excl", "max_abs", "max_rel", "scale", "fail")?;
+            writeln!(
+                f,
+                "  {:<8} {:>6} {:>5} {:>12} {:>12} {:>12} {:>5}  note",
+                "column", "rows", "excl", "max_abs", "max_rel", "scale", "fail"
+            )?;
             for c in &file.columns {
-                writeln!(f, "  {:<8} {:>6} {:>5} {:>12.3e} {:>12.3e} {:>12.3e} {:>5}  {}", c.name, c.compared, c.excluded,
-                    c.max_abs, c.max_rel, c.scale, c.failures, c.note)?;
+                writeln!(
+                    f,
+                    "  {:<8} {:>6} {:>5} {:>12.3e} {:>12.3e} {:>12.3e} {:>5}  {}",
+                    c.name,
+                    c.compared,
+                    c.excluded,
+                    c.max_abs,
+                    c.max_rel,
+                    c.scale,
+                    c.failures,
+                    c.note
+                )?;
             }
         }
         write!(f, "total failing values: {}", self.failures())
@@ -105,7 +125,10 @@ pub fn check_reference(dir: impl AsRef<Path>) -> Result<Report> {
         .collect();
     names.sort();
     if names.is_empty() {
-        bail!("{}: no mfeval_<tir>_mode<NNN>.csv files found", dir.display());
+        bail!(
+            "{}: no mfeval_<tir>_mode<NNN>.csv files found",
+            dir.display()
+        );
     }
     let mut report = Report::default();
     for name in names {
@@ -121,35 +144,63 @@ struct Row {
 
 fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
     let stem = name.trim_start_matches("mfeval_").trim_end_matches(".csv");
-    let Some(pos) = stem.rfind("_mode") else { bail!("{name}: file name lacks _mode<NNN>") };
+    let Some(pos) = stem.rfind("_mode") else {
+        bail!("{name}: file name lacks _mode<NNN>")
+    };
     let (tir_name, mode_str) = (&stem[..pos], &stem[pos + 5..]);
-    let mode_no: u32 = mode_str.parse().with_context(|| format!("{name}: mode '{mode_str}' is not a number"))?;
+    let mode_no: u32 = mode_str
+        .parse()
+        .with_context(|| format!("{name}: mode '{mode_str}' is not a number"))?;
     let mode = Mode::from_mfeval(mode_no).map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
     let tyre = Tyre::from_file(dir.join(format!("{tir_name}.tir")))?;
 
     let path = dir.join(name);
-    let mut rdr = csv::Reader::from_path(&path).with_context(|| format!("opening {}", path.display()))?;
+    let mut rdr =
+        csv::Reader::from_path(&path).with_context(|| format!("opening {}", path.display()))?;
     let header: Vec<String> = rdr.headers()?.iter().map(|s| s.to_string()).collect();
     let inputs = ["Fz", "kappa", "alpha", "gamma", "phit", "Vx"];
     for (i, want) in inputs.iter().enumerate() {
         if header.get(i).map(String::as_str) != Some(*want) {
-            bail!("{}: column {} must be {want}, found {:?}", path.display(), i + 1, header.get(i));
+            bail!(
+                "{}: column {} must be {want}, found {:?}",
+                path.display(),
+                i + 1,
+                header.get(i)
+            );
         }
     }
     let mut rows = Vec::new();
     for (i, rec) in rdr.records().enumerate() {
         let rec = rec.with_context(|| format!("{}: row {}", path.display(), i + 2))?;
-        let vals: Vec<f64> = rec.iter().enumerate().map(|(j, v)| parse_val(v).with_context(||
-            format!("{}: line {}, column {}: '{v}' is not a number", path.display(), i + 2, header[j]))).collect::<Result<_>>()?;
+        let vals: Vec<f64> = rec
+            .iter()
+            .enumerate()
+            .map(|(j, v)| {
+                parse_val(v).with_context(|| {
+                    format!(
+                        "{}: line {}, column {}: '{v}' is not a number",
+                        path.display(),
+                        i + 2,
+                        header[j]
+                    )
+                })
+            })
+            .collect::<Result<_>>()?;
         let mut input = [0.0; 6];
         input.copy_from_slice(&vals[..6]);
-        rows.push(Row { input, reference: vals });
+        rows.push(Row {
+            input,
+            reference: vals,
+        });
     }
 
-    let outs: Vec<TyreOutput> = rows.iter().map(|r| {
-        let [fz, kappa, alpha, gamma, phit, vx] = r.input;
-        tyre.evaluate(&TyreInput::new(fz, kappa, alpha, gamma, phit, vx), mode)
-    }).collect();
+    let outs: Vec<TyreOutput> = rows
+        .iter()
+        .map(|r| {
+            let [fz, kappa, alpha, gamma, phit, vx] = r.input;
+            tyre.evaluate(&TyreInput::new(fz, kappa, alpha, gamma, phit, vx), mode)
+        })
+        .collect();
     let ikya = instantaneous_kya(&tyre, &rows, &outs, mode);
 
     let col = |n: &str| header.iter().position(|h| h == n);
@@ -165,19 +216,43 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
         let note: &'static str = if qfz2_zero {
             "excluded: Q_FZ2 = 0, MFeval 0/0 (rho = 0, Cz = Inf)"
         } else if solver {
-            if cname == "Cz" { "MFeval fminsearch: tol rel 2e-6 m/rho" } else { "MFeval fminsearch: tol 2e-6 m" }
+            if cname == "Cz" {
+                "MFeval fminsearch: tol rel 2e-6 m/rho"
+            } else {
+                "MFeval fminsearch: tol 2e-6 m"
+            }
         } else if mode.turn_slip && matches!(cname, "Mz" | "Mzr") {
             "phit = 0 rows excluded (MFeval NaN)"
         } else if cname == "iKya" {
             "forward difference of our Fy over the sweep"
-        } else { "rel 1e-6 / abs 1e-6*scale" };
-        let mut st = ColumnStat { name: cname.to_string(), compared: 0, excluded: 0, max_abs: 0.0, max_rel: 0.0,
-            scale: 0.0, failures: 0, note };
+        } else {
+            "rel 1e-6 / abs 1e-6*scale"
+        };
+        let mut st = ColumnStat {
+            name: cname.to_string(),
+            compared: 0,
+            excluded: 0,
+            max_abs: 0.0,
+            max_rel: 0.0,
+            scale: 0.0,
+            failures: 0,
+            note,
+        };
         let excluded = |ri: usize| -> bool {
             let r = &rows[ri];
-            if qfz2_zero { return true; }
-            if mode.turn_slip && matches!(cname, "Mz" | "Mzr") && r.input[4] == 0.0 { return true; }
-            if solver && rl_col.map(|c| r.reference[c] > tyre.p.UNLOADED_RADIUS).unwrap_or(false) { return true; }
+            if qfz2_zero {
+                return true;
+            }
+            if mode.turn_slip && matches!(cname, "Mz" | "Mzr") && r.input[4] == 0.0 {
+                return true;
+            }
+            if solver
+                && rl_col
+                    .map(|c| r.reference[c] > tyre.p.UNLOADED_RADIUS)
+                    .unwrap_or(false)
+            {
+                return true;
+            }
             false
         };
         for (ri, r) in rows.iter().enumerate() {
@@ -191,7 +266,10 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
                 st.excluded += 1;
                 continue;
             }
-            let ours = match oi { Some(k) => outs[ri].values()[k], None => ikya[ri] };
+            let ours = match oi {
+                Some(k) => outs[ri].values()[k],
+                None => ikya[ri],
+            };
             let refv = r.reference[ci];
             st.compared += 1;
             if refv.is_nan() && ours.is_nan() || (refv.is_infinite() && ours == refv) {
@@ -208,7 +286,11 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
                 st.max_rel = st.max_rel.max(d / refv.abs());
             }
             let tol = if solver {
-                if cname == "Cz" { SOLVER_TOL_M / outs[ri].rho_m.abs().max(1e-12) * refv.abs() } else { SOLVER_TOL_M }
+                if cname == "Cz" {
+                    SOLVER_TOL_M / outs[ri].rho_m.abs().max(1e-12) * refv.abs()
+                } else {
+                    SOLVER_TOL_M
+                }
             } else {
                 REL_TOL * refv.abs().max(st.scale)
             };
@@ -218,7 +300,12 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
         }
         columns.push(st);
     }
-    Ok(FileReport { file: name.to_string(), mode: mode_no, rows: rows.len(), columns })
+    Ok(FileReport {
+        file: name.to_string(),
+        mode: mode_no,
+        rows: rows.len(),
+        columns,
+    })
 }
 
 /// MFeval's `iKya`: diff(Fy)./diff(alpha) along one call (here: one sweep of consecutive rows
@@ -231,20 +318,30 @@ fn instantaneous_kya(tyre: &Tyre, rows: &[Row], outs: &[TyreOutput], mode: Mode)
             let p = &tyre.p;
             let vx = r.input[5];
             let speed_sum = vx.abs() + (a.tan() * vx).abs();
-            if speed_sum < p.VXLOW { a *= speed_sum / p.VXLOW; }
+            if speed_sum < p.VXLOW {
+                a *= speed_sum / p.VXLOW;
+            }
             a = a.clamp(p.ALPMIN, p.ALPMAX);
         }
         a
     };
-    let same = |a: &Row, b: &Row| a.input[0] == b.input[0] && a.input[1] == b.input[1] && a.input[3] == b.input[3]
-        && a.input[4] == b.input[4] && a.input[5] == b.input[5];
+    let same = |a: &Row, b: &Row| {
+        a.input[0] == b.input[0]
+            && a.input[1] == b.input[1]
+            && a.input[3] == b.input[3]
+            && a.input[4] == b.input[4]
+            && a.input[5] == b.input[5]
+    };
     let mut start = 0;
     while start < rows.len() {
         let mut end = start + 1;
-        while end < rows.len() && same(&rows[start], &rows[end]) { end += 1; }
+        while end < rows.len() && same(&rows[start], &rows[end]) {
+            end += 1;
+        }
         if end - start > 1 {
             for i in start..end - 1 {
-                res[i] = (outs[i + 1].fy - outs[i].fy) / (processed_alpha(&rows[i + 1]) - processed_alpha(&rows[i]));
+                res[i] = (outs[i + 1].fy - outs[i].fy)
+                    / (processed_alpha(&rows[i + 1]) - processed_alpha(&rows[i]));
             }
             res[end - 1] = res[end - 2];
         }

@@ -86,20 +86,33 @@ pub struct SlipRelaxation {
 fn exp_step(x: f64, a: f64, s: f64, dt: f64) -> f64 {
     let ad = a * dt;
     let decay = (-ad).exp();
-    let gain = if ad > 1e-9 { -(-ad).exp_m1() / a } else { dt * (1.0 - 0.5 * ad) };
+    let gain = if ad > 1e-9 {
+        -(-ad).exp_m1() / a
+    } else {
+        dt * (1.0 - 0.5 * ad)
+    };
     x * decay + s * gain
 }
 
 impl SlipRelaxation {
     /// A relaxed (zero-deflection) state.
     pub fn new(params: RelaxationParams, enabled: bool) -> Self {
-        SlipRelaxation { enabled, params, u_m: 0.0, v_m: 0.0 }
+        SlipRelaxation {
+            enabled,
+            params,
+            u_m: 0.0,
+            v_m: 0.0,
+        }
     }
 
     /// Low-speed damping weight w(Vx) in [0, 1].
     fn low_speed_weight(&self, vx: f64) -> f64 {
         let vl = self.params.vx_low_mps;
-        if vx.abs() >= vl { 0.0 } else { 0.5 * (1.0 + (std::f64::consts::PI * vx.abs() / vl).cos()) }
+        if vx.abs() >= vl {
+            0.0
+        } else {
+            0.5 * (1.0 + (std::f64::consts::PI * vx.abs() / vl).cos())
+        }
     }
 
     /// Advance the deflections by `dt_s` with the kinematics held, and return the slips at the
@@ -108,7 +121,10 @@ impl SlipRelaxation {
         let vxa = k.vx_mps.abs();
         if !self.enabled {
             let v = vxa.max(self.params.vx_low_mps);
-            return TransientSlip { kappa: -k.vsx_mps / v, alpha_rad: (k.vsy_mps / v).atan() };
+            return TransientSlip {
+                kappa: -k.vsx_mps / v,
+                alpha_rad: (k.vsy_mps / v).atan(),
+            };
         }
         let (sx, sy) = (k.sigma_x_m.max(1e-4), k.sigma_y_m.max(1e-4));
         self.u_m = exp_step(self.u_m, vxa / sx, -k.vsx_mps, dt_s);
@@ -127,7 +143,10 @@ impl SlipRelaxation {
         let d = self.params.damp_vlow_s * w;
         let kappa = self.u_m / sx - d / sx * k.vsx_mps;
         let tan_a = self.v_m / sy - d / sy * k.vsy_mps;
-        TransientSlip { kappa, alpha_rad: tan_a.atan() }
+        TransientSlip {
+            kappa,
+            alpha_rad: tan_a.atan(),
+        }
     }
 
     /// Reset to zero deflection.

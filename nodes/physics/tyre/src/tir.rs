@@ -16,11 +16,23 @@ use std::path::Path;
 #[derive(Debug, thiserror::Error)]
 pub enum TirError {
     #[error("{file}: cannot read: {source}")]
-    Io { file: String, source: std::io::Error },
+    Io {
+        file: String,
+        source: std::io::Error,
+    },
     #[error("{file}:{line}: key {key}: {msg}")]
-    Bad { file: String, line: usize, key: String, msg: String },
+    Bad {
+        file: String,
+        line: usize,
+        key: String,
+        msg: String,
+    },
     #[error("{file}: required key {key} is missing ({msg})")]
-    Missing { file: String, key: String, msg: String },
+    Missing {
+        file: String,
+        key: String,
+        msg: String,
+    },
 }
 
 /// Which Magic Formula equations a file selects via `FITTYP`.
@@ -46,18 +58,35 @@ pub struct UnknownKey {
 
 /// Keys without which a file is rejected (a silent library default would hide a broken file).
 pub const REQUIRED_KEYS: &[&str] = &[
-    "FITTYP", "UNLOADED_RADIUS", "WIDTH", "FNOMIN", "VERTICAL_STIFFNESS", "PCX1", "PDX1", "PKX1",
-    "PCY1", "PDY1", "PKY1",
+    "FITTYP",
+    "UNLOADED_RADIUS",
+    "WIDTH",
+    "FNOMIN",
+    "VERTICAL_STIFFNESS",
+    "PCX1",
+    "PDX1",
+    "PKX1",
+    "PCY1",
+    "PDY1",
+    "PKY1",
 ];
 
 /// String-valued keys (not used by the equations, kept for the record).
 const STRING_KEYS: &[&str] = &[
-    "FILE_TYPE", "FILE_FORMAT", "TYRESIDE", "PROPERTY_FILE_FORMAT", "FUNCTION_NAME",
+    "FILE_TYPE",
+    "FILE_FORMAT",
+    "TYRESIDE",
+    "PROPERTY_FILE_FORMAT",
+    "FUNCTION_NAME",
 ];
 
 /// The `[UNITS]` the equations assume; anything else is rejected rather than silently misread.
 const SI_UNITS: &[(&str, &str)] = &[
-    ("LENGTH", "meter"), ("FORCE", "newton"), ("ANGLE", "radians"), ("MASS", "kg"), ("TIME", "second"),
+    ("LENGTH", "meter"),
+    ("FORCE", "newton"),
+    ("ANGLE", "radians"),
+    ("MASS", "kg"),
+    ("TIME", "second"),
 ];
 
 /// A parsed tyre property file: typed coefficients plus what the parser noticed.
@@ -80,7 +109,10 @@ impl Tyre {
     pub fn from_file(path: impl AsRef<Path>) -> Result<Tyre, TirError> {
         let path = path.as_ref();
         let name = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|source| TirError::Io { file: name.clone(), source })?;
+        let bytes = std::fs::read(path).map_err(|source| TirError::Io {
+            file: name.clone(),
+            source,
+        })?;
         let text = String::from_utf8_lossy(&bytes);
         let tyre = Tyre::parse(&text, &name)?;
         if !tyre.unknown.is_empty() {
@@ -99,7 +131,10 @@ impl Tyre {
         let mut section = String::new();
         let mut shape_rows = 0;
         let bad = |line: usize, key: &str, msg: String| TirError::Bad {
-            file: source.to_string(), line, key: key.to_string(), msg,
+            file: source.to_string(),
+            line,
+            key: key.to_string(),
+            msg,
         };
         for (idx, raw) in text.split('\n').enumerate() {
             let line_no = idx + 1;
@@ -109,7 +144,11 @@ impl Tyre {
             }
             if line.starts_with('[') {
                 let Some(end) = line.find(']') else {
-                    return Err(bad(line_no, line, "section header without closing ']'".into()));
+                    return Err(bad(
+                        line_no,
+                        line,
+                        "section header without closing ']'".into(),
+                    ));
                 };
                 section = line[1..end].trim().to_ascii_uppercase();
                 continue;
@@ -136,7 +175,10 @@ impl Tyre {
                     None => return Err(bad(line_no, &key, "unterminated quoted string".into())),
                 }
             } else {
-                let v = match rest.find('$') { Some(d) => &rest[..d], None => rest };
+                let v = match rest.find('$') {
+                    Some(d) => &rest[..d],
+                    None => rest,
+                };
                 (v.trim().to_string(), false)
             };
             if section == "UNITS" {
@@ -156,16 +198,34 @@ impl Tyre {
                 if STRING_KEYS.contains(&key.as_str()) {
                     strings.push((key, value));
                 } else if MfCoefficients::KEYS.contains(&key.as_str()) {
-                    return Err(bad(line_no, &key, format!("expected a number, found '{value}'")));
+                    return Err(bad(
+                        line_no,
+                        &key,
+                        format!("expected a number, found '{value}'"),
+                    ));
                 } else {
-                    unknown.push(UnknownKey { section: section.clone(), key, value, line: line_no });
+                    unknown.push(UnknownKey {
+                        section: section.clone(),
+                        key,
+                        value,
+                        line: line_no,
+                    });
                 }
                 continue;
             }
             // The inertia MASS shares its name with the units MASS; MFeval calls it MASS1.
-            let field = if key == "MASS" { "MASS1".to_string() } else { key.clone() };
+            let field = if key == "MASS" {
+                "MASS1".to_string()
+            } else {
+                key.clone()
+            };
             let Some(&known) = MfCoefficients::KEYS.iter().find(|k| **k == field) else {
-                unknown.push(UnknownKey { section: section.clone(), key, value, line: line_no });
+                unknown.push(UnknownKey {
+                    section: section.clone(),
+                    key,
+                    value,
+                    line: line_no,
+                });
                 continue;
             };
             let v: f64 = parse_number(&value)
@@ -180,8 +240,11 @@ impl Tyre {
         }
         for key in REQUIRED_KEYS {
             if !seen.contains(key) {
-                return Err(TirError::Missing { file: source.to_string(), key: key.to_string(),
-                    msg: "every Magic Formula file must define it".into() });
+                return Err(TirError::Missing {
+                    file: source.to_string(),
+                    key: key.to_string(),
+                    msg: "every Magic Formula file must define it".into(),
+                });
             }
         }
         let version = match p.FITTYP as i64 {
@@ -197,16 +260,37 @@ impl Tyre {
         if version == MfVersion::Mf52 {
             p.FITTYP = 6.0;
         }
-        let positive = [("UNLOADED_RADIUS", p.UNLOADED_RADIUS), ("FNOMIN", p.FNOMIN),
-            ("VERTICAL_STIFFNESS", p.VERTICAL_STIFFNESS), ("NOMPRES", p.NOMPRES), ("LONGVL", p.LONGVL)];
+        let positive = [
+            ("UNLOADED_RADIUS", p.UNLOADED_RADIUS),
+            ("FNOMIN", p.FNOMIN),
+            ("VERTICAL_STIFFNESS", p.VERTICAL_STIFFNESS),
+            ("NOMPRES", p.NOMPRES),
+            ("LONGVL", p.LONGVL),
+        ];
         for (k, v) in positive {
             if v <= 0.0 {
-                return Err(TirError::Bad { file: source.to_string(), line: 0, key: k.into(),
-                    msg: format!("must be > 0, found {v}") });
+                return Err(TirError::Bad {
+                    file: source.to_string(),
+                    line: 0,
+                    key: k.into(),
+                    msg: format!("must be > 0, found {v}"),
+                });
             }
         }
-        let defaulted = MfCoefficients::KEYS.iter().copied().filter(|k| !seen.contains(k)).collect();
-        Ok(Tyre { source: source.to_string(), p, version, strings, unknown, defaulted, shape_rows })
+        let defaulted = MfCoefficients::KEYS
+            .iter()
+            .copied()
+            .filter(|k| !seen.contains(k))
+            .collect();
+        Ok(Tyre {
+            source: source.to_string(),
+            p,
+            version,
+            strings,
+            unknown,
+            defaulted,
+            shape_rows,
+        })
     }
 
     /// Build a tyre directly from coefficients (e.g. a fitted or generated file).
@@ -216,18 +300,27 @@ impl Tyre {
     }
 
     /// Keys present in the file but unused by this crate (kept, not evaluated).
-    pub fn unknown_keys(&self) -> &[UnknownKey] { &self.unknown }
+    pub fn unknown_keys(&self) -> &[UnknownKey] {
+        &self.unknown
+    }
 
     /// Numeric keys absent from the file, which therefore carry MFeval's `readTIR` default.
-    pub fn defaulted_keys(&self) -> &[&'static str] { &self.defaulted }
+    pub fn defaulted_keys(&self) -> &[&'static str] {
+        &self.defaulted
+    }
 
     /// String-valued keys (FILE_TYPE, TYRESIDE, units, ...).
     pub fn string_value(&self, key: &str) -> Option<&str> {
-        self.strings.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+        self.strings
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
     }
 
     /// Number of rows of the obsolete MF 5.2 `[SHAPE]` table (kept but unused, as in MFeval).
-    pub fn shape_rows(&self) -> usize { self.shape_rows }
+    pub fn shape_rows(&self) -> usize {
+        self.shape_rows
+    }
 }
 
 /// Parse a .tir number: accepts Fortran-style `D` exponents as well as `E`.
@@ -236,5 +329,7 @@ fn parse_number(s: &str) -> Option<f64> {
     if s.is_empty() {
         return None;
     }
-    s.parse::<f64>().ok().or_else(|| s.replace(['d', 'D'], "e").parse::<f64>().ok())
+    s.parse::<f64>()
+        .ok()
+        .or_else(|| s.replace(['d', 'D'], "e").parse::<f64>().ok())
 }

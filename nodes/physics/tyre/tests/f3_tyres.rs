@@ -9,14 +9,22 @@ const G: f64 = 9.81;
 const M: Mode = Mode::M121;
 
 fn tyre(side: &str) -> Tyre {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../../../vehicles/f312/tyres/{side}.tir"));
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../../../vehicles/f312/tyres/{side}.tir"));
     Tyre::from_file(p).unwrap()
 }
 
 fn within(actual: f64, expected: f64, what: &str) {
     let rel = (actual - expected).abs() / expected.abs();
-    println!("{what}: {actual:.6} (thesis {expected}, {:.3} %)", rel * 100.0);
-    assert!(rel <= 0.02, "{what}: {actual} vs {expected} ({:.2} %)", rel * 100.0);
+    println!(
+        "{what}: {actual:.6} (thesis {expected}, {:.3} %)",
+        rel * 100.0
+    );
+    assert!(
+        rel <= 0.02,
+        "{what}: {actual} vs {expected} ({:.2} %)",
+        rel * 100.0
+    );
 }
 
 #[test]
@@ -39,20 +47,36 @@ fn front_peak_friction_at_static_load() {
     let t = tyre("front");
     let fz = 120.0 * G; // thesis 4.2.2: static front wheel load 120 kg
     within(peak_lateral(&t, fz, 0.0, M).1, 1.8018, "front peak Fy/Fz");
-    within(peak_longitudinal(&t, fz, 0.0, M).1, 2.1982, "front peak Fx/Fz");
+    within(
+        peak_longitudinal(&t, fz, 0.0, M).1,
+        2.1982,
+        "front peak Fx/Fz",
+    );
 }
 
 #[test]
 fn pneumatic_trail() {
     // thesis App. B.6: 9.674 mm at 980.7 N (front), 14.894 mm at 1471.0 N (rear).
-    within(trail_at_zero_slip(&tyre("front"), 980.7, M), 9.674e-3, "front trail");
-    within(trail_at_zero_slip(&tyre("rear"), 1471.0, M), 14.894e-3, "rear trail");
+    within(
+        trail_at_zero_slip(&tyre("front"), 980.7, M),
+        9.674e-3,
+        "front trail",
+    );
+    within(
+        trail_at_zero_slip(&tyre("rear"), 1471.0, M),
+        14.894e-3,
+        "rear trail",
+    );
 }
 
 #[test]
 fn lateral_load_sensitivity() {
     // thesis App. B.3: grip multiplier 0.816 at 8000 N, reference load 100 N (thesis 4.2.3).
-    within(grip_multiplier_lateral(&tyre("front"), 8000.0, 100.0, M), 0.816, "front grip multiplier 8000 N");
+    within(
+        grip_multiplier_lateral(&tyre("front"), 8000.0, 100.0, M),
+        0.816,
+        "front grip multiplier 8000 N",
+    );
 }
 
 #[test]
@@ -61,7 +85,11 @@ fn camber_gain() {
     // evaluated at the static loads (120 kg front, 165 kg rear).
     for (side, fz, deg) in [("front", 120.0 * G, 2.2), ("rear", 165.0 * G, 3.2)] {
         let (g, gain) = camber_peak(&tyre(side), fz, 6f64.to_radians(), M);
-        within(g.to_degrees(), deg, &format!("{side} peak-grip camber [deg]"));
+        within(
+            g.to_degrees(),
+            deg,
+            &format!("{side} peak-grip camber [deg]"),
+        );
         within(gain, 0.017, &format!("{side} camber grip gain"));
     }
 }
@@ -87,12 +115,19 @@ fn rear_is_physically_sane_from_250_to_5000_n() {
         let mut peak: f64 = 0.0;
         for j in 1..=70 {
             let a = 0.005 * j as f64;
-            let fy = t.evaluate(&TyreInput::new(fz, 0.0, a, 0.0, 0.0, 30.0), M).fy;
+            let fy = t
+                .evaluate(&TyreInput::new(fz, 0.0, a, 0.0, 0.0, 30.0), M)
+                .fy;
             assert!(fy < 0.0, "Fz {fz}: Fy({a}) = {fy} reverses");
             peak = peak.max(-fy);
         }
-        let end = -t.evaluate(&TyreInput::new(fz, 0.0, 0.35, 0.0, 0.0, 30.0), M).fy;
-        assert!(end >= 0.6 * peak, "Fz {fz}: Fy collapses ({end} vs peak {peak})");
+        let end = -t
+            .evaluate(&TyreInput::new(fz, 0.0, 0.35, 0.0, 0.0, 30.0), M)
+            .fy;
+        assert!(
+            end >= 0.6 * peak,
+            "Fz {fz}: Fy collapses ({end} vs peak {peak})"
+        );
         assert!(peak > last_peak, "Fz {fz}: peak Fy not increasing");
         let kya = -t.cornering_stiffness(fz, 0.0);
         assert!(kya > last_kya, "Fz {fz}: |Kya| not increasing");
@@ -106,5 +141,9 @@ fn rear_is_physically_sane_from_250_to_5000_n() {
 fn front_peak_slip_angle_minimum() {
     // thesis App. B.2: lowest peak slip angle 4.3° at 2010 N.
     let t = tyre("front");
-    within(peak_lateral(&t, 2010.0, 0.0, M).0.abs().to_degrees(), 4.3, "front peak slip angle at 2010 N");
+    within(
+        peak_lateral(&t, 2010.0, 0.0, M).0.abs().to_degrees(),
+        4.3,
+        "front peak slip angle at 2010 N",
+    );
 }

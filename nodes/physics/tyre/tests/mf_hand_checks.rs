@@ -5,7 +5,10 @@ use rigsim_tyre::{Mode, Tyre, TyreInput};
 use std::path::PathBuf;
 
 fn fsae() -> Tyre {
-    Tyre::from_file(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/reference/FSAE_Defaults.tir")).unwrap()
+    Tyre::from_file(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/reference/FSAE_Defaults.tir"),
+    )
+    .unwrap()
 }
 
 #[test]
@@ -22,7 +25,11 @@ fn pure_fx_hand_calculation_off_grid() {
         let b = p.PKX1 * fz / (c * d + 1e-6);
         let hand = d * (c * (b * kappa).atan()).sin();
         let o = t.evaluate(&TyreInput::new(fz, kappa, 0.0, 0.0, 0.0, 20.0), Mode::M111);
-        assert!((o.fx - hand).abs() < 1e-9 * hand.abs(), "kappa {kappa}: {} vs {hand}", o.fx);
+        assert!(
+            (o.fx - hand).abs() < 1e-9 * hand.abs(),
+            "kappa {kappa}: {} vs {hand}",
+            o.fx
+        );
     }
 }
 
@@ -58,7 +65,10 @@ fn evaluation_is_deterministic_and_finite_at_standstill() {
     let a = t.evaluate(&i, Mode::M121);
     let b = t.evaluate(&i, Mode::M121);
     assert_eq!(a, b);
-    assert!(a.fx.is_finite() && a.fy.is_finite() && a.mz.is_finite(), "{a:?}");
+    assert!(
+        a.fx.is_finite() && a.fy.is_finite() && a.mz.is_finite(),
+        "{a:?}"
+    );
 }
 
 #[test]
@@ -66,13 +76,44 @@ fn forces_only_path_gives_identical_numbers() {
     let t = fsae();
     for &(k, al, g) in &[(0.0, 0.0, 0.0), (0.05, -0.1, 0.03), (-0.2, 0.3, -0.06)] {
         for mode in [Mode::M121, Mode::M111, Mode::from_mfeval(222).unwrap()] {
-            let i = TyreInput { phit_per_m: 0.1, ..TyreInput::new(1500.0, k, al, g, 0.0, 15.0) };
+            let i = TyreInput {
+                phit_per_m: 0.1,
+                ..TyreInput::new(1500.0, k, al, g, 0.0, 15.0)
+            };
             let full = t.evaluate(&i, mode);
             let f = t.evaluate_forces(&i, mode);
             // Bit-identical (NaN included: turn slip with zero Kzgr0 gives MFeval's NaN Mz).
-            let a = [f.fx, f.fy, f.mx, f.my, f.mz, f.trail_m, f.mzr, f.kya_nprad, f.kxk_n, f.mux, f.muy];
-            let b = [full.fx, full.fy, full.mx, full.my, full.mz, full.trail_m, full.mzr, full.kya_nprad, full.kxk_n, full.mux, full.muy];
-            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits), "{mode:?} {k} {al} {g}");
+            let a = [
+                f.fx,
+                f.fy,
+                f.mx,
+                f.my,
+                f.mz,
+                f.trail_m,
+                f.mzr,
+                f.kya_nprad,
+                f.kxk_n,
+                f.mux,
+                f.muy,
+            ];
+            let b = [
+                full.fx,
+                full.fy,
+                full.mx,
+                full.my,
+                full.mz,
+                full.trail_m,
+                full.mzr,
+                full.kya_nprad,
+                full.kxk_n,
+                full.mux,
+                full.muy,
+            ];
+            assert_eq!(
+                a.map(f64::to_bits),
+                b.map(f64::to_bits),
+                "{mode:?} {k} {al} {g}"
+            );
         }
     }
 }

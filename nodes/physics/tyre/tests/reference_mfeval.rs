@@ -18,9 +18,18 @@ fn all_reference_columns_match_mfeval() {
     for f in &report.files {
         // Every MFeval output column is claimed (29 model outputs + iKya).
         assert_eq!(f.columns.len(), 30, "{}: columns compared", f.file);
-        assert!(f.rows == 2475 || f.rows == 945, "{}: {} rows", f.file, f.rows);
+        assert!(
+            f.rows == 2475 || f.rows == 945,
+            "{}: {} rows",
+            f.file,
+            f.rows
+        );
     }
-    assert!(report.all_pass(), "{} values outside tolerance", report.failures());
+    assert!(
+        report.all_pass(),
+        "{} values outside tolerance",
+        report.failures()
+    );
 }
 
 #[test]
@@ -30,7 +39,9 @@ fn exclusions_are_exactly_the_documented_mfeval_defects() {
         for c in &f.columns {
             let expected = match (f.file.as_str(), c.name.as_str()) {
                 // README: phit = 0 gives NaN Mz/Mzr in 315 rows of each turn-slip file.
-                (n, "Mz" | "Mzr") if n.ends_with("mode122.csv") || n.ends_with("mode222.csv") => 315,
+                (n, "Mz" | "Mzr") if n.ends_with("mode122.csv") || n.ends_with("mode222.csv") => {
+                    315
+                }
                 // README: 218 MF6.2 rows per mode converge to Rl > UNLOADED_RADIUS.
                 (n, "rho" | "Rl" | "Cz") if n.contains("MagicFormula62") => 218,
                 // README: Q_FZ2 = 0 (FSAE) gives MFeval's 0/0 deflection in every row.

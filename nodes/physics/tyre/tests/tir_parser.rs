@@ -4,7 +4,9 @@ use rigsim_tyre::{MfVersion, TirError, Tyre};
 use std::path::PathBuf;
 
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/reference").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/reference")
+        .join(name)
 }
 
 fn text(name: &str) -> String {
@@ -31,13 +33,24 @@ fn crlf_and_lf_give_identical_coefficients() {
 fn fittyp_selects_versions_and_missing_keys_take_readtir_defaults() {
     let t52 = Tyre::from_file(data("MagicFormula52_Paramerters.tir")).unwrap();
     assert_eq!(t52.version, MfVersion::Mf52);
-    assert!(t52.shape_rows() > 0, "[SHAPE] table kept, not parsed as keys");
+    assert!(
+        t52.shape_rows() > 0,
+        "[SHAPE] table kept, not parsed as keys"
+    );
     // The MF5.2 file has no pressure keys: readTIR's 220000 Pa applies (reference README).
     assert!(t52.defaulted_keys().contains(&"NOMPRES"));
     assert_eq!(t52.p.NOMPRES, 220000.0);
-    assert_eq!(Tyre::from_file(data("MagicFormula62_Paramerters.tir")).unwrap().version, MfVersion::Mf62);
+    assert_eq!(
+        Tyre::from_file(data("MagicFormula62_Paramerters.tir"))
+            .unwrap()
+            .version,
+        MfVersion::Mf62
+    );
     // FITTYP 52 is accepted as MF5.2 too.
-    let s = text("MagicFormula52_Paramerters.tir").replace("FITTYP                   = 6 ", "FITTYP                   = 52");
+    let s = text("MagicFormula52_Paramerters.tir").replace(
+        "FITTYP                   = 6 ",
+        "FITTYP                   = 52",
+    );
     assert_eq!(Tyre::parse(&s, "x").unwrap().version, MfVersion::Mf52);
 }
 
@@ -56,18 +69,27 @@ fn malformed_value_names_file_line_and_key() {
     let err = Tyre::parse(&s, "bad.tir").unwrap_err();
     let line = s.lines().position(|l| l.starts_with("PDY1")).unwrap() + 1;
     match &err {
-        TirError::Bad { file, line: l, key, .. } => {
+        TirError::Bad {
+            file, line: l, key, ..
+        } => {
             assert_eq!((file.as_str(), *l, key.as_str()), ("bad.tir", line, "PDY1"));
         }
         other => panic!("unexpected {other:?}"),
     }
     let msg = err.to_string();
-    assert!(msg.contains("bad.tir") && msg.contains("PDY1") && msg.contains("1.0x84"), "{msg}");
+    assert!(
+        msg.contains("bad.tir") && msg.contains("PDY1") && msg.contains("1.0x84"),
+        "{msg}"
+    );
 }
 
 #[test]
 fn missing_required_key_is_an_error() {
-    let s: String = text("MagicFormula61_Paramerters.tir").lines().filter(|l| !l.starts_with("FNOMIN")).map(|l| format!("{l}\n")).collect();
+    let s: String = text("MagicFormula61_Paramerters.tir")
+        .lines()
+        .filter(|l| !l.starts_with("FNOMIN"))
+        .map(|l| format!("{l}\n"))
+        .collect();
     let err = Tyre::parse(&s, "nofz.tir").unwrap_err().to_string();
     assert!(err.contains("nofz.tir") && err.contains("FNOMIN"), "{err}");
 }
@@ -79,5 +101,8 @@ fn non_si_units_and_bad_lines_are_rejected() {
     assert!(err.contains("LENGTH") && err.contains("mm"), "{err}");
     let s = text("MagicFormula61_Paramerters.tir").replace("[MODEL]", "[MODEL]\r\nJUNK LINE");
     let err = Tyre::parse(&s, "junk.tir").unwrap_err().to_string();
-    assert!(err.contains("junk.tir:") && err.contains("KEY = value"), "{err}");
+    assert!(
+        err.contains("junk.tir:") && err.contains("KEY = value"),
+        "{err}"
+    );
 }

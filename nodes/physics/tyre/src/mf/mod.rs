@@ -24,18 +24,29 @@ impl Tyre {
     /// Cornering stiffness dFy/dalpha at alpha = 0 [N/rad] (ISO-W: negative for a normal tyre),
     /// at load `fz_n`, camber `gamma_rad`, the file's pressure, mode 121 conventions.
     pub fn cornering_stiffness(&self, fz_n: f64, gamma_rad: f64) -> f64 {
-        self.evaluate(&TyreInput::new(fz_n, 0.0, 0.0, gamma_rad, 0.0, self.p.LONGVL), Mode::M121).kya_nprad
+        self.evaluate(
+            &TyreInput::new(fz_n, 0.0, 0.0, gamma_rad, 0.0, self.p.LONGVL),
+            Mode::M121,
+        )
+        .kya_nprad
     }
 
     /// Longitudinal slip stiffness dFx/dkappa at kappa = 0 [N per unit slip].
     pub fn slip_stiffness(&self, fz_n: f64) -> f64 {
-        self.evaluate(&TyreInput::new(fz_n, 0.0, 0.0, 0.0, 0.0, self.p.LONGVL), Mode::M121).kxk_n
+        self.evaluate(
+            &TyreInput::new(fz_n, 0.0, 0.0, 0.0, 0.0, self.p.LONGVL),
+            Mode::M121,
+        )
+        .kxk_n
     }
 
     /// Relaxation lengths (sigma_x, sigma_y) [m] at load `fz_n`, camber `gamma_rad`:
     /// MF 5.2 from PTX/PTY, MF 6.x from slip stiffness / carcass stiffness.
     pub fn relaxation_lengths(&self, fz_n: f64, gamma_rad: f64) -> (f64, f64) {
-        let o = self.evaluate(&TyreInput::new(fz_n, 0.0, 0.0, gamma_rad, 0.0, self.p.LONGVL), Mode::M121);
+        let o = self.evaluate(
+            &TyreInput::new(fz_n, 0.0, 0.0, gamma_rad, 0.0, self.p.LONGVL),
+            Mode::M121,
+        );
         (o.sigmax_m, o.sigmay_m)
     }
 }

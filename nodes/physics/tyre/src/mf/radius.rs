@@ -10,7 +10,14 @@ use crate::tir::MfVersion;
 /// Effective rolling radius Re, free-spinning radius R_omega and wheel speed omega [m, m, rad/s].
 /// Without a given omega it iterates omega = (1+kappa)·Vx/Re until Re changes by ≤ 1e-9 m
 /// (MFeval's loop, started from Re = 0.965·R0).
-pub fn effective_rolling_radius(p: &MfCoefficients, vcx: f64, fz: f64, kappa: f64, dpi: f64, omega_in: Option<f64>) -> (f64, f64, f64) {
+pub fn effective_rolling_radius(
+    p: &MfCoefficients,
+    vcx: f64,
+    fz: f64,
+    kappa: f64,
+    dpi: f64,
+    omega_in: Option<f64>,
+) -> (f64, f64, f64) {
     let (fz0, r0, v0) = (p.FNOMIN, p.UNLOADED_RADIUS, p.LONGVL);
     let cz = p.VERTICAL_STIFFNESS * (1.0 + p.PFZ1 * dpi);
     let deflection = (fz0 / cz) * (p.DREFF * (p.BREFF * (fz / fz0)).atan() + p.FREFF * (fz / fz0));
@@ -35,7 +42,13 @@ pub fn effective_rolling_radius(p: &MfCoefficients, vcx: f64, fz: f64, kappa: f6
 }
 
 /// Vertical deflection rho, loaded radius Rl and vertical stiffness Cz = Fz/rho [m, m, N/m].
-pub(crate) fn loaded_radius(p: &MfCoefficients, version: MfVersion, s: &State, fx: f64, fy: f64) -> (f64, f64, f64) {
+pub(crate) fn loaded_radius(
+    p: &MfCoefficients,
+    version: MfVersion,
+    s: &State,
+    fx: f64,
+    fy: f64,
+) -> (f64, f64, f64) {
     match version {
         MfVersion::Mf61 => rho_rl_61(p, s, fx, fy),
         // MFeval sends every FITTYP other than 61 (MF5.2 too) down the MF6.2 path.
@@ -59,7 +72,11 @@ fn rho_rl_61(p: &MfCoefficients, s: &State, fx: f64, fy: f64) -> (f64, f64, f64)
     let (a, b, c) = (p.Q_FZ2, q_fz1(p), -(fz / ext));
     // With Q_FZ2 = 0 the quadratic is linear: x = -c/b. (MFeval 4.0 divides 0 by 0 here and
     // reports rho = 0, Cz = Inf; we solve the linear equation instead.)
-    let x = if a == 0.0 { -c / b } else { (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a) };
+    let x = if a == 0.0 {
+        -c / b
+    } else {
+        (-b + (b * b - 4.0 * a * c).sqrt()) / (2.0 * a)
+    };
     let rho_fr = matlab_max(x * r0, 0.0);
     let rl = matlab_max(s.romega - rho_fr, 0.0);
     let rho = if fz == 0.0 { 1e-6 } else { rho_fr };
@@ -68,11 +85,27 @@ fn rho_rl_61(p: &MfCoefficients, s: &State, fx: f64, fy: f64) -> (f64, f64, f64)
 
 /// MATLAB `max(x, y)` ignores NaN.
 fn matlab_max(x: f64, y: f64) -> f64 {
-    if x.is_nan() { y } else if x > y { x } else { y }
+    if x.is_nan() {
+        y
+    } else if x > y {
+        x
+    } else {
+        y
+    }
 }
 
+#[allow(clippy::too_many_arguments)]
 /// MF6.2 vertical force for a given loaded radius (MF-Tyre/MF-Swift 6.2 manual). Returns (Fz, rho).
-pub(crate) fn fz62(p: &MfCoefficients, gamma: f64, omega: f64, romega: f64, dpi: f64, rl: f64, fx: f64, fy: f64) -> (f64, f64) {
+pub(crate) fn fz62(
+    p: &MfCoefficients,
+    gamma: f64,
+    omega: f64,
+    romega: f64,
+    dpi: f64,
+    rl: f64,
+    fx: f64,
+    fy: f64,
+) -> (f64, f64) {
     let (fz0, r0) = (p.FNOMIN, p.UNLOADED_RADIUS);
     let sfyg = (p.Q_FYS1 + p.Q_FYS2 * (rl / romega) + p.Q_FYS3 * (rl / romega).powi(2)) * gamma;
     let rho_zfr = (romega - rl).max(0.0);
@@ -80,14 +113,17 @@ pub(crate) fn fz62(p: &MfCoefficients, gamma: f64, omega: f64, romega: f64, dpi:
     let num = ((p.Q_CAM1 * rl + p.Q_CAM2 * rl * rl) * gamma).powi(2);
     let den = ((p.Q_CAM1 * romega + p.Q_CAM2 * romega * romega) * gamma).powi(2);
     let mut rho_zg = num * (rtw / 8.0) * gamma.tan().abs() / den - p.Q_CAM3 * rho_zfr * gamma.abs();
-    if rho_zg.is_nan() { rho_zg = 0.0; }
+    if rho_zg.is_nan() {
+        rho_zg = 0.0;
+    }
     let rho_z = (rho_zfr + rho_zg).max(0.0);
-    let fcorr = (1.0 + p.Q_V2 * (r0 / p.LONGVL) * omega.abs() - (p.Q_FCX * fx / fz0).powi(2)
-        - ((rho_z / r0).powf(p.Q_FCY2) * (p.Q_FCY * (fy - sfyg) / fz0)).powi(2)) * (1.0 + p.PFZ1 * dpi);
+    let fcorr = (1.0 + p.Q_V2 * (r0 / p.LONGVL) * omega.abs()
+        - (p.Q_FCX * fx / fz0).powi(2)
+        - ((rho_z / r0).powf(p.Q_FCY2) * (p.Q_FCY * (fy - sfyg) / fz0)).powi(2))
+        * (1.0 + p.PFZ1 * dpi);
     let fz = fcorr * (q_fz1(p) * (rho_z / r0) + p.Q_FZ2 * (rho_z / r0).powi(2)) * fz0;
     (fz, rho_z)
 }
-
 
 /// MF6.2: solve Fz62(Rl) = Fz for the loaded radius on the physical branch (Rl ≤ R_omega) by
 /// bracketing and bisection to machine precision. MFeval uses fminsearch from 0.3 m with
@@ -107,7 +143,9 @@ fn rho_rl_62(p: &MfCoefficients, s: &State, fx: f64, fy: f64) -> (f64, f64, f64)
             step *= 2.0;
             lo = (hi0 - step).max(0.0);
             n += 1;
-            if lo == 0.0 { break; }
+            if lo == 0.0 {
+                break;
+            }
         }
         let mut hi = hi0;
         if g(lo) < 0.0 {
@@ -115,8 +153,14 @@ fn rho_rl_62(p: &MfCoefficients, s: &State, fx: f64, fy: f64) -> (f64, f64, f64)
         } else {
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
-                if mid <= lo || mid >= hi { break; }
-                if g(mid) >= 0.0 { lo = mid } else { hi = mid }
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                if g(mid) >= 0.0 {
+                    lo = mid
+                } else {
+                    hi = mid
+                }
             }
             0.5 * (lo + hi)
         }
@@ -127,7 +171,12 @@ fn rho_rl_62(p: &MfCoefficients, s: &State, fx: f64, fy: f64) -> (f64, f64, f64)
 }
 
 /// Contact-patch half length a and half width b [m] (paper eqs. 9–10; MF5.2 manual form).
-pub(crate) fn contact_patch(p: &MfCoefficients, version: MfVersion, ufz: f64, dpi: f64) -> (f64, f64) {
+pub(crate) fn contact_patch(
+    p: &MfCoefficients,
+    version: MfVersion,
+    ufz: f64,
+    dpi: f64,
+) -> (f64, f64) {
     let (r0, w, fz0) = (p.UNLOADED_RADIUS, p.WIDTH, p.FNOMIN);
     let ncz = p.VERTICAL_STIFFNESS * (1.0 + p.PFZ1 * dpi);
     let mut fz = ufz;
@@ -145,23 +194,35 @@ pub(crate) fn contact_patch(p: &MfCoefficients, version: MfVersion, ufz: f64, dp
         (r0 * (qa2 * (fz / fz0) + qa1 * (fz / fz0).sqrt()), w / 2.0)
     } else {
         let q = fz / (ncz * r0);
-        (r0 * (p.Q_RA2 * q + p.Q_RA1 * q.sqrt()), w * (p.Q_RB2 * q + p.Q_RB1 * q.powf(1.0 / 3.0)))
+        (
+            r0 * (p.Q_RA2 * q + p.Q_RA1 * q.sqrt()),
+            w * (p.Q_RB2 * q + p.Q_RB1 * q.powf(1.0 / 3.0)),
+        )
     }
 }
 
 /// Carcass stiffnesses Cx, Cy [N/m] and relaxation lengths sigma_x, sigma_y [m]
 /// (paper eqs. 17–19 for MF6.x: sigma = K/C; MF5.2: PTX/PTY formulas).
-pub(crate) fn relaxation(p: &MfCoefficients, s: &State, kxk: f64, kya: f64) -> (f64, f64, f64, f64) {
+pub(crate) fn relaxation(
+    p: &MfCoefficients,
+    s: &State,
+    kxk: f64,
+    kya: f64,
+) -> (f64, f64, f64, f64) {
     let fz0p = p.LFZO * p.FNOMIN;
     let dfz = (s.fz - fz0p) / fz0p;
     let dpi = s.dpi;
-    let cx = p.LONGITUDINAL_STIFFNESS * (1.0 + p.PCFX1 * dfz + p.PCFX2 * dfz * dfz) * (1.0 + p.PCFX3 * dpi);
-    let cy = p.LATERAL_STIFFNESS * (1.0 + p.PCFY1 * dfz + p.PCFY2 * dfz * dfz) * (1.0 + p.PCFY3 * dpi);
+    let cx = p.LONGITUDINAL_STIFFNESS
+        * (1.0 + p.PCFX1 * dfz + p.PCFX2 * dfz * dfz)
+        * (1.0 + p.PCFX3 * dpi);
+    let cy =
+        p.LATERAL_STIFFNESS * (1.0 + p.PCFY1 * dfz + p.PCFY2 * dfz * dfz) * (1.0 + p.PCFY3 * dpi);
     if s.mf52 {
         let r0 = p.UNLOADED_RADIUS;
         let sx = (p.PTX1 + p.PTX2 * dfz) * (-p.PTX3 * dfz).exp() * p.LSGKP * r0 * s.fz / p.FNOMIN;
         let syg = 1.0 - p.PKY3 * s.gamma.abs();
-        let sy = p.PTY1 * (2.0 * (s.fz / (p.PTY2 * fz0p)).atan()).sin() * syg * r0 * p.LFZO * p.LSGAL;
+        let sy =
+            p.PTY1 * (2.0 * (s.fz / (p.PTY2 * fz0p)).atan()).sin() * syg * r0 * p.LFZO * p.LSGAL;
         (cx, cy, sx, sy)
     } else {
         (cx, cy, (kxk / cx).abs(), (kya / cy).abs())

@@ -17,7 +17,13 @@ const EPS: f64 = 1e-6;
 /// MATLAB `sign`: -1, 0 or +1.
 #[inline]
 fn sign(x: f64) -> f64 {
-    if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
 }
 
 /// cos(atan(x)) = 1/sqrt(1+x²) (exact identity, cheaper).
@@ -29,25 +35,43 @@ fn cos_atan(x: f64) -> f64 {
 /// x^e with the common exponents 0 and 1 exact and cheap.
 #[inline]
 fn pow(x: f64, e: f64) -> f64 {
-    if e == 0.0 { 1.0 } else if e == 1.0 { x } else { x.powf(e) }
+    if e == 0.0 {
+        1.0
+    } else if e == 1.0 {
+        x
+    } else {
+        x.powf(e)
+    }
 }
 
 /// sin(c·atan(u)); for the usual c = 2 the exact identity 2u/(1+u²).
 #[inline]
 fn sin_c_atan(c: f64, u: f64) -> f64 {
-    if c == 2.0 { 2.0 * u / (1.0 + u * u) } else { (c * u.atan()).sin() }
+    if c == 2.0 {
+        2.0 * u / (1.0 + u * u)
+    } else {
+        (c * u.atan()).sin()
+    }
 }
 
 /// Magic Formula weighting cos(C·atan(B·x − E·(B·x − atan(B·x)))); 1 exactly at B·x = 0.
 #[inline]
 fn mf_cos(c: f64, bx: f64, e: f64) -> f64 {
-    if bx == 0.0 { 1.0 } else { (c * (bx - e * (bx - bx.atan())).atan()).cos() }
+    if bx == 0.0 {
+        1.0
+    } else {
+        (c * (bx - e * (bx - bx.atan())).atan()).cos()
+    }
 }
 
 /// `sign` with sign(0) = 1, used by MFeval to keep `x + eps·sign(x)` away from zero.
 #[inline]
 fn sign1(x: f64) -> f64 {
-    if x < 0.0 { -1.0 } else { 1.0 }
+    if x < 0.0 {
+        -1.0
+    } else {
+        1.0
+    }
 }
 
 /// Inputs after MFeval's `parseInputs` (limits, low-speed model) plus shared basics.
@@ -104,16 +128,33 @@ struct Fy0 {
 
 impl State {
     /// MFeval `parseInputs` + `calculateBasic` for one point.
-    pub fn new(p: &MfCoefficients, version: MfVersion, input: &TyreInput, mode: Mode, need_radius: bool) -> State {
+    pub fn new(
+        p: &MfCoefficients,
+        version: MfVersion,
+        input: &TyreInput,
+        mode: Mode,
+        need_radius: bool,
+    ) -> State {
         let mut fz = input.fz_n.max(0.0);
-        if input.fz_n.is_nan() { fz = f64::NAN; }
-        let (ufz, ukappa, ualpha0, ugamma, vcx) = (fz, input.kappa, input.alpha_rad, input.gamma_rad, input.vx_mps);
+        if input.fz_n.is_nan() {
+            fz = f64::NAN;
+        }
+        let (ufz, ukappa, ualpha0, ugamma, vcx) = (
+            fz,
+            input.kappa,
+            input.alpha_rad,
+            input.gamma_rad,
+            input.vx_mps,
+        );
         let mut ukappa_low = ukappa;
         let mut kappa = input.kappa;
         let mut alpha = input.alpha_rad;
         let mut gamma = input.gamma_rad;
         let mut phit = input.phit_per_m;
-        let mut pr = match input.pressure_pa { Some(x) if x != 0.0 => x, _ => p.INFLPRES };
+        let mut pr = match input.pressure_pa {
+            Some(x) if x != 0.0 => x,
+            _ => p.INFLPRES,
+        };
         let mut fz_low = fz;
         let mut is_low_speed = false;
         let mut reduction_smooth = 1.0;
@@ -130,27 +171,53 @@ impl State {
                 phit *= reduction_linear;
             }
             let vsy = alpha.tan() * vcx;
-            if vcx < 0.0 { phit = -phit; }
+            if vcx < 0.0 {
+                phit = -phit;
+            }
             let speed_sum = vcx.abs() + vsy.abs();
-            if is_low_speed { kappa *= reduction_linear; }
-            if speed_sum < p.VXLOW { alpha *= speed_sum / p.VXLOW; }
-            if alpha < p.ALPMIN { alpha = p.ALPMIN; }
-            if alpha > p.ALPMAX { alpha = p.ALPMAX; }
-            if gamma < p.CAMMIN { gamma = p.CAMMIN; }
-            if gamma > p.CAMMAX { gamma = p.CAMMAX; }
-            if fz > p.FZMAX { fz = p.FZMAX; }
+            if is_low_speed {
+                kappa *= reduction_linear;
+            }
+            if speed_sum < p.VXLOW {
+                alpha *= speed_sum / p.VXLOW;
+            }
+            if alpha < p.ALPMIN {
+                alpha = p.ALPMIN;
+            }
+            if alpha > p.ALPMAX {
+                alpha = p.ALPMAX;
+            }
+            if gamma < p.CAMMIN {
+                gamma = p.CAMMIN;
+            }
+            if gamma > p.CAMMAX {
+                gamma = p.CAMMAX;
+            }
+            if fz > p.FZMAX {
+                fz = p.FZMAX;
+            }
             fz_low = if fz < p.FZMIN { p.FZMIN } else { fz };
-            if pr < p.PRESMIN { pr = p.PRESMIN; }
-            if pr > p.PRESMAX { pr = p.PRESMAX; }
-            if kappa < p.KPUMIN { kappa = p.KPUMIN; }
-            if kappa > p.KPUMAX { kappa = p.KPUMAX; }
+            if pr < p.PRESMIN {
+                pr = p.PRESMIN;
+            }
+            if pr > p.PRESMAX {
+                pr = p.PRESMAX;
+            }
+            if kappa < p.KPUMIN {
+                kappa = p.KPUMIN;
+            }
+            if kappa > p.KPUMAX {
+                kappa = p.KPUMAX;
+            }
         }
         let ualpha = if vcx == 0.0 { 0.0 } else { ualpha0 };
         let dpi = (pr - p.NOMPRES) / p.NOMPRES;
         // Re/omega only matter for turn slip and the extras: skipped on the forces-only path.
         let (re, romega, omega) = if need_radius || mode.turn_slip {
             radius::effective_rolling_radius(p, vcx, ufz, ukappa, dpi, input.omega_radps)
-        } else { (f64::NAN, f64::NAN, f64::NAN) };
+        } else {
+            (f64::NAN, f64::NAN, f64::NAN)
+        };
         let fz0p = p.LFZO * p.FNOMIN;
         let dfz = (fz - fz0p) / fz0p;
 
@@ -160,7 +227,11 @@ impl State {
             let v = (vcx * vcx + vsy * vsy).sqrt();
             epsilong = p.PECP1 * (1.0 + p.PECP2 * dfz);
             // Singularity-protected speed (book p. 184; MFeval uses the total speed V).
-            let vc_prime = if vcx.abs() < p.VXLOW { p.VXLOW * sign1(vcx) } else { v };
+            let vc_prime = if vcx.abs() < p.VXLOW {
+                p.VXLOW * sign1(vcx)
+            } else {
+                v
+            };
             let psi_dot = -phit * vc_prime;
             phi = (1.0 / vc_prime) * (psi_dot - (1.0 - epsilong) * omega * gamma.sin());
         }
@@ -177,10 +248,36 @@ impl State {
         let cos_alpha_prime = vcx / vc_prime;
         // LMUV = 0 (not in MF6.1 files) and Amu = 1 make the primed/starred scalings equal.
         State {
-            mode, mf52: version == MfVersion::Mf52, fz, kappa, alpha, gamma, phit, p: pr, fz_low,
-            ufz, ukappa, ukappa_low, ualpha, ugamma, vcx, is_low_speed, reduction_smooth, dpi, dfz,
-            fz0p, alpha_star, gamma_star, cos_alpha_prime, lmux_star: p.LMUX, lmuy_star: p.LMUY,
-            omega, romega, re, phi, epsilong,
+            mode,
+            mf52: version == MfVersion::Mf52,
+            fz,
+            kappa,
+            alpha,
+            gamma,
+            phit,
+            p: pr,
+            fz_low,
+            ufz,
+            ukappa,
+            ukappa_low,
+            ualpha,
+            ugamma,
+            vcx,
+            is_low_speed,
+            reduction_smooth,
+            dpi,
+            dfz,
+            fz0p,
+            alpha_star,
+            gamma_star,
+            cos_alpha_prime,
+            lmux_star: p.LMUX,
+            lmuy_star: p.LMUY,
+            omega,
+            romega,
+            re,
+            phi,
+            epsilong,
         }
     }
 }
@@ -191,13 +288,23 @@ fn fx0(p: &MfCoefficients, s: &State) -> (f64, f64, f64) {
     let zeta1 = if s.mode.turn_slip {
         let bxp = p.PDXP1 * (1.0 + p.PDXP2 * dfz) * cos_atan(p.PDXP3 * s.kappa);
         cos_atan(bxp * p.UNLOADED_RADIUS * s.phi)
-    } else { 1.0 };
+    } else {
+        1.0
+    };
     let cx = p.PCX1 * p.LCX;
-    let mut mux = (p.PDX1 + p.PDX2 * dfz) * (1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi)
-        * (1.0 - p.PDX3 * s.gamma * s.gamma) * s.lmux_star;
-    if fz == 0.0 { mux = 0.0; }
+    let mut mux = (p.PDX1 + p.PDX2 * dfz)
+        * (1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi)
+        * (1.0 - p.PDX3 * s.gamma * s.gamma)
+        * s.lmux_star;
+    if fz == 0.0 {
+        mux = 0.0;
+    }
     let dx = mux * fz * zeta1;
-    let kxk = fz * (p.PKX1 + p.PKX2 * dfz) * (p.PKX3 * dfz).exp() * (1.0 + p.PPX1 * dpi + p.PPX2 * dpi * dpi) * p.LKX;
+    let kxk = fz
+        * (p.PKX1 + p.PKX2 * dfz)
+        * (p.PKX3 * dfz).exp()
+        * (1.0 + p.PPX1 * dpi + p.PPX2 * dpi * dpi)
+        * p.LKX;
     let bx = kxk / (cx * dx + EPS * sign1(dx));
     let mut shx = (p.PHX1 + p.PHX2 * dfz) * p.LHX;
     let mut svx = fz * (p.PVX1 + p.PVX2 * dfz) * p.LVX * s.lmux_star * zeta1;
@@ -207,10 +314,14 @@ fn fx0(p: &MfCoefficients, s: &State) -> (f64, f64, f64) {
     }
     let kx = s.kappa + shx;
     let mut ex = (p.PEX1 + p.PEX2 * dfz + p.PEX3 * dfz * dfz) * (1.0 - p.PEX4 * sign(kx)) * p.LEX;
-    if s.mode.limit_checks && ex > 1.0 { ex = 1.0; }
+    if s.mode.limit_checks && ex > 1.0 {
+        ex = 1.0;
+    }
     let bk = bx * kx;
     let mut f = dx * (cx * (bk - ex * (bk - bk.atan())).atan()).sin() + svx;
-    if s.vcx < 0.0 { f = -f; }
+    if s.vcx < 0.0 {
+        f = -f;
+    }
     (f, mux, kxk)
 }
 
@@ -229,9 +340,16 @@ fn fy0(p: &MfCoefficients, s: &State, gamma_star: f64, turn_slip: bool) -> Fy0 {
         zeta2 = cos_atan(byp * (rp + p.PDYP4 * rp.sqrt()));
     }
     let gs = gamma_star;
-    let kya = p.PKY1 * fz0p * (1.0 + p.PPY1 * dpi) * (1.0 - p.PKY3 * gs.abs())
-        * sin_c_atan(p.PKY4, (fz / fz0p) / ((p.PKY2 + p.PKY5 * gs * gs) * (1.0 + p.PPY2 * dpi)))
-        * zeta3 * p.LKY;
+    let kya = p.PKY1
+        * fz0p
+        * (1.0 + p.PPY1 * dpi)
+        * (1.0 - p.PKY3 * gs.abs())
+        * sin_c_atan(
+            p.PKY4,
+            (fz / fz0p) / ((p.PKY2 + p.PKY5 * gs * gs) * (1.0 + p.PPY2 * dpi)),
+        )
+        * zeta3
+        * p.LKY;
     let svyg = fz * (p.PVY3 + p.PVY4 * dfz) * gs * p.LKYC * s.lmuy_star * zeta2;
     let kyg0 = if s.mf52 {
         let kya0 = p.PKY1 * fz0p * sin_c_atan(p.PKY4, fz / (p.PKY2 * fz0p)) * p.LKYC;
@@ -240,24 +358,35 @@ fn fy0(p: &MfCoefficients, s: &State, gamma_star: f64, turn_slip: bool) -> Fy0 {
         fz * (p.PKY6 + p.PKY7 * dfz) * (1.0 + p.PPY5 * dpi) * p.LKYC
     };
     let (zeta0, zeta4) = if turn_slip {
-        let kya0 = p.PKY1 * fz0p * (1.0 + p.PPY1 * dpi)
-            * sin_c_atan(p.PKY4, (fz / fz0p) / (p.PKY2 * (1.0 + p.PPY2 * dpi))) * zeta3 * p.LKY;
+        let kya0 = p.PKY1
+            * fz0p
+            * (1.0 + p.PPY1 * dpi)
+            * sin_c_atan(p.PKY4, (fz / fz0p) / (p.PKY2 * (1.0 + p.PPY2 * dpi)))
+            * zeta3
+            * p.LKY;
         let kya_prime = kya + EPS * sign1(kya);
         let kyao_prime = kya0 + EPS * sign1(kya0);
         let chyp = p.PHYP1;
         let dhyp = (p.PHYP2 + p.PHYP3 * dfz) * sign(s.vcx);
         let mut ehyp = p.PHYP4;
-        if s.mode.limit_checks && ehyp > 1.0 { ehyp = 1.0; }
+        if s.mode.limit_checks && ehyp > 1.0 {
+            ehyp = 1.0;
+        }
         let kyrp0 = kyg0 / (1.0 - s.epsilong);
         let bhyp = kyrp0 / (chyp * dhyp * kyao_prime);
         let x = bhyp * r0 * s.phi;
         let shyp = dhyp * (chyp * (x - ehyp * (x - x.atan())).atan()).sin() * sign(s.vcx);
         (0.0, 1.0 + shyp - svyg / kya_prime)
-    } else { (1.0, 1.0) };
+    } else {
+        (1.0, 1.0)
+    };
     let mut shy = if s.mf52 {
         (p.PHY1 + p.PHY2 * dfz) * p.LHY + p.PHY3 * gs * p.LKYC
     } else {
-        (p.PHY1 + p.PHY2 * dfz) * p.LHY + ((kyg0 * gs - svyg) / (kya + EPS * sign1(kya))) * zeta0 + zeta4 - 1.0
+        (p.PHY1 + p.PHY2 * dfz) * p.LHY
+            + ((kyg0 * gs - svyg) / (kya + EPS * sign1(kya))) * zeta0
+            + zeta4
+            - 1.0
     };
     let mut svy = fz * (p.PVY1 + p.PVY2 * dfz) * p.LVY * s.lmuy_star * zeta2 + svyg;
     if s.is_low_speed {
@@ -266,17 +395,36 @@ fn fy0(p: &MfCoefficients, s: &State, gamma_star: f64, turn_slip: bool) -> Fy0 {
     }
     let ay = s.alpha_star + shy;
     let cy = p.PCY1 * p.LCY;
-    let mut muy = (p.PDY1 + p.PDY2 * dfz) * (1.0 + p.PPY3 * dpi + p.PPY4 * dpi * dpi)
-        * (1.0 - p.PDY3 * gs * gs) * s.lmuy_star;
+    let mut muy = (p.PDY1 + p.PDY2 * dfz)
+        * (1.0 + p.PPY3 * dpi + p.PPY4 * dpi * dpi)
+        * (1.0 - p.PDY3 * gs * gs)
+        * s.lmuy_star;
     let dy = muy * fz * zeta2;
-    let mut ey = (p.PEY1 + p.PEY2 * dfz) * (1.0 + p.PEY5 * gs * gs - (p.PEY3 + p.PEY4 * gs) * sign1(ay)) * p.LEY;
-    if s.mode.limit_checks && ey > 1.0 { ey = 1.0; }
+    let mut ey = (p.PEY1 + p.PEY2 * dfz)
+        * (1.0 + p.PEY5 * gs * gs - (p.PEY3 + p.PEY4 * gs) * sign1(ay))
+        * p.LEY;
+    if s.mode.limit_checks && ey > 1.0 {
+        ey = 1.0;
+    }
     let by = kya / (cy * dy + EPS * sign1(dy));
     let ba = by * ay;
     let mut f = dy * (cy * (ba - ey * (ba - ba.atan())).atan()).sin() + svy;
-    if s.mode.alpha_star && s.vcx < 0.0 { f = -f; }
-    if fz == 0.0 { muy = 0.0; }
-    Fy0 { fy0: f, muy, kya, shy, svy, by, cy, zeta2 }
+    if s.mode.alpha_star && s.vcx < 0.0 {
+        f = -f;
+    }
+    if fz == 0.0 {
+        muy = 0.0;
+    }
+    Fy0 {
+        fy0: f,
+        muy,
+        kya,
+        shy,
+        svy,
+        by,
+        cy,
+        zeta2,
+    }
 }
 
 /// Combined-slip weighting of Fy (book 4.E58–4.E67): the slip-dependent factors, shared by
@@ -291,17 +439,26 @@ struct FyWeights {
 
 fn fy_weights(p: &MfCoefficients, s: &State) -> FyWeights {
     let (dfz, gs, as_) = (s.dfz, s.gamma_star, s.alpha_star);
-    let mut svyk = (p.RVY1 + p.RVY2 * dfz + p.RVY3 * gs) * cos_atan(p.RVY4 * as_)
-        * (p.RVY5 * (p.RVY6 * s.kappa).atan()).sin() * p.LVYKA;
+    let mut svyk = (p.RVY1 + p.RVY2 * dfz + p.RVY3 * gs)
+        * cos_atan(p.RVY4 * as_)
+        * (p.RVY5 * (p.RVY6 * s.kappa).atan()).sin()
+        * p.LVYKA;
     let shyk = p.RHY1 + p.RHY2 * dfz;
     let mut eyk = p.REY1 + p.REY2 * dfz;
-    if s.mode.limit_checks && eyk > 1.0 { eyk = 1.0; }
+    if s.mode.limit_checks && eyk > 1.0 {
+        eyk = 1.0;
+    }
     let cyk = p.RCY1;
     let byk = (p.RBY1 + p.RBY4 * gs * gs) * cos_atan(p.RBY2 * (as_ - p.RBY3)) * p.LYKA;
     let ks = s.kappa + shyk;
     let gyk = mf_cos(cyk, byk * ks, eyk) / mf_cos(cyk, byk * shyk, eyk);
-    if s.is_low_speed { svyk *= s.reduction_smooth; }
-    FyWeights { gyk, svyk_per_muy_fz: svyk }
+    if s.is_low_speed {
+        svyk *= s.reduction_smooth;
+    }
+    FyWeights {
+        gyk,
+        svyk_per_muy_fz: svyk,
+    }
 }
 
 /// Combined Fy = Gyk·Fy0 + SVyk. Returns (Fy, Gyk, SVyk).
@@ -315,7 +472,9 @@ fn fy_combined(w: &FyWeights, s: &State, zeta2: f64, fy0: f64, muy: f64) -> (f64
 fn fx_combined(p: &MfCoefficients, s: &State, fx0: f64) -> f64 {
     let cxa = p.RCX1;
     let mut exa = p.REX1 + p.REX2 * s.dfz;
-    if s.mode.limit_checks && exa > 1.0 { exa = 1.0; }
+    if s.mode.limit_checks && exa > 1.0 {
+        exa = 1.0;
+    }
     let shxa = p.RHX1;
     let bxa = (p.RBX1 + p.RBX3 * s.gamma_star * s.gamma_star) * cos_atan(p.RBX2 * s.kappa) * p.LXAL;
     let alphas = s.alpha_star + shxa;
@@ -327,13 +486,22 @@ fn fx_combined(p: &MfCoefficients, s: &State, fx0: f64) -> f64 {
 /// low-load reduction Fz·(Fz/FZMIN)² below FZMIN.
 fn mx(p: &MfCoefficients, s: &State, fy: f64) -> f64 {
     let mut fz = s.fz;
-    if fz < p.FZMIN { fz *= (fz / p.FZMIN).powi(2); }
+    if fz < p.FZMIN {
+        fz *= (fz / p.FZMIN).powi(2);
+    }
     let (fz0, r0, g) = (p.FNOMIN, p.UNLOADED_RADIUS, s.gamma);
-    r0 * fz * p.LMX * (p.QSX1 * p.LVMX - p.QSX2 * g * (1.0 + p.PPMX1 * s.dpi) - p.QSX12 * g * g.abs()
-        + p.QSX3 * fy / fz0
-        + if p.QSX4 == 0.0 { 0.0 } else { p.QSX4 * (p.QSX5 * ((p.QSX6 * fz / fz0).powi(2)).atan()).cos()
-            * (p.QSX7 * g + p.QSX8 * (p.QSX9 * fy / fz0).atan()).sin() }
-        + p.QSX10 * (p.QSX11 * fz / fz0).atan() * g)
+    r0 * fz
+        * p.LMX
+        * (p.QSX1 * p.LVMX - p.QSX2 * g * (1.0 + p.PPMX1 * s.dpi) - p.QSX12 * g * g.abs()
+            + p.QSX3 * fy / fz0
+            + if p.QSX4 == 0.0 {
+                0.0
+            } else {
+                p.QSX4
+                    * (p.QSX5 * ((p.QSX6 * fz / fz0).powi(2)).atan()).cos()
+                    * (p.QSX7 * g + p.QSX8 * (p.QSX9 * fy / fz0).atan()).sin()
+            }
+            + p.QSX10 * (p.QSX11 * fz / fz0).atan() * g)
         + r0 * fy * p.LMX * (p.QSX13 + p.QSX14 * g.abs())
 }
 
@@ -341,16 +509,23 @@ fn mx(p: &MfCoefficients, s: &State, fy: f64) -> f64 {
 /// MFeval's low-load and low-speed treatments.
 fn my(p: &MfCoefficients, s: &State, fx: f64) -> f64 {
     let mut fz = s.ufz;
-    if fz < p.FZMIN { fz *= fz / p.FZMIN; }
+    if fz < p.FZMIN {
+        fz *= fz / p.FZMIN;
+    }
     let (vcx, kappa, fz0, v0, r0) = (s.vcx, s.ukappa, p.FNOMIN, p.LONGVL, p.UNLOADED_RADIUS);
-    let base = p.QSY1 + p.QSY2 * (fx / fz0) + p.QSY3 * (vcx / v0).abs() + p.QSY4 * (vcx / v0).powi(4);
+    let base =
+        p.QSY1 + p.QSY2 * (fx / fz0) + p.QSY3 * (vcx / v0).abs() + p.QSY4 * (vcx / v0).powi(4);
     let mut m = if s.mf52 {
         -r0 * fz * p.LMY * base
     } else {
-        -r0 * fz0 * p.LMY * (base + (p.QSY5 + p.QSY6 * (fz / fz0)) * s.gamma * s.gamma)
+        -r0 * fz0
+            * p.LMY
+            * (base + (p.QSY5 + p.QSY6 * (fz / fz0)) * s.gamma * s.gamma)
             * (pow(fz / fz0, p.QSY7) * pow(s.p / p.NOMPRES, p.QSY8))
     };
-    if vcx < 0.0 { m = -m; }
+    if vcx < 0.0 {
+        m = -m;
+    }
     let high = p.VXLOW / vcx.abs() - 1.0;
     let low = -1.0 - p.VXLOW - high;
     if kappa >= low && kappa <= high {
@@ -359,8 +534,12 @@ fn my(p: &MfCoefficients, s: &State, fx: f64) -> f64 {
         let red = (y0 * (x1 - kappa) + y1 * (kappa - x0)) / (x1 - x0);
         m *= red.sin();
     }
-    if kappa < low { m = -m; }
-    if vcx == 0.0 { m = 0.0; }
+    if kappa < low {
+        m = -m;
+    }
+    if vcx == 0.0 {
+        m = 0.0;
+    }
     m
 }
 
@@ -402,11 +581,35 @@ pub fn evaluate(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreOutput {
     let (a, b) = radius::contact_patch(p, tyre.version, s.ufz, s.dpi);
     let (cx, cy, sigmax, sigmay) = radius::relaxation(p, &s, f.kxk_n, f0kya);
     TyreOutput {
-        fx: f.fx, fy: f.fy, fz: f.fz, mx: f.mx, my: f.my, mz: f.mz, kappa: s.ukappa_low, alpha_rad: s.ualpha,
-        gamma_rad: s.ugamma, phit_per_m: s.phit, vx_mps: s.vcx, pressure_pa: s.p, re_m: s.re,
-        rho_m: rho, contact_length_m: 2.0 * a, trail_m: f.trail_m, mux: f.mux, muy: f.muy, omega_radps: s.omega, rl_m: rl,
-        contact_width_m: 2.0 * b, mzr: f.mzr, cx_npm: cx, cy_npm: cy, cz_npm: cz, kya_nprad: f.kya_nprad,
-        sigmax_m: sigmax, sigmay_m: sigmay, kxk_n: f.kxk_n,
+        fx: f.fx,
+        fy: f.fy,
+        fz: f.fz,
+        mx: f.mx,
+        my: f.my,
+        mz: f.mz,
+        kappa: s.ukappa_low,
+        alpha_rad: s.ualpha,
+        gamma_rad: s.ugamma,
+        phit_per_m: s.phit,
+        vx_mps: s.vcx,
+        pressure_pa: s.p,
+        re_m: s.re,
+        rho_m: rho,
+        contact_length_m: 2.0 * a,
+        trail_m: f.trail_m,
+        mux: f.mux,
+        muy: f.muy,
+        omega_radps: s.omega,
+        rl_m: rl,
+        contact_width_m: 2.0 * b,
+        mzr: f.mzr,
+        cx_npm: cx,
+        cy_npm: cy,
+        cz_npm: cz,
+        kya_nprad: f.kya_nprad,
+        sigmax_m: sigmax,
+        sigmay_m: sigmay,
+        kxk_n: f.kxk_n,
     }
 }
 
@@ -415,29 +618,50 @@ fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
     let mode = s.mode;
     let r0 = p.UNLOADED_RADIUS;
 
-    let (fx0v, mux, kxk) = fx0(p, &s);
-    let f0 = fy0(p, &s, s.gamma_star, mode.turn_slip);
-    let wy = fy_weights(p, &s);
+    let (fx0v, mux, kxk) = fx0(p, s);
+    let f0 = fy0(p, s, s.gamma_star, mode.turn_slip);
+    let wy = fy_weights(p, s);
 
     // ---- calculateMz0: the pieces of the aligning moment (book 4.E31–4.E47, paper A58/A60).
-    let fzm = if mode.limit_checks { if s.fz <= 0.0 { 0.0 } else { s.fz_low } } else { s.fz };
+    let fzm = if mode.limit_checks {
+        if s.fz <= 0.0 {
+            0.0
+        } else {
+            s.fz_low
+        }
+    } else {
+        s.fz
+    };
     let (dfz, dpi, gs, gamma) = (s.dfz, s.dpi, s.gamma_star, s.gamma);
     let sht = p.QHZ1 + p.QHZ2 * dfz + (p.QHZ3 + p.QHZ4 * dfz) * gs;
     let kya_prime = f0.kya + EPS * sign1(f0.kya);
     let shf = f0.shy + f0.svy / kya_prime;
     let alphar = s.alpha_star + shf;
     let alphat = s.alpha_star + sht;
-    let zeta5 = if mode.turn_slip { cos_atan(p.QDTP1 * r0 * s.phi) } else { 1.0 };
+    let zeta5 = if mode.turn_slip {
+        cos_atan(p.QDTP1 * r0 * s.phi)
+    } else {
+        1.0
+    };
     // Paper (A60): QDZ3 multiplies gamma, not |gamma*| as in book 4.E43 (MFeval: matches TNO).
-    let dt = (p.QDZ1 + p.QDZ2 * dfz) * (1.0 - p.PPZ1 * dpi) * (1.0 + p.QDZ3 * gamma + p.QDZ4 * gamma * gamma)
-        * fzm * (r0 / s.fz0p) * p.LTR * zeta5;
+    let dt = (p.QDZ1 + p.QDZ2 * dfz)
+        * (1.0 - p.PPZ1 * dpi)
+        * (1.0 + p.QDZ3 * gamma + p.QDZ4 * gamma * gamma)
+        * fzm
+        * (r0 / s.fz0p)
+        * p.LTR
+        * zeta5;
     // Paper (A58) instead of book 4.E40 (no QBZ6).
-    let bt = (p.QBZ1 + p.QBZ2 * dfz + p.QBZ3 * dfz * dfz) * (1.0 + p.QBZ4 * gamma + p.QBZ5 * gamma.abs())
-        * p.LKY / s.lmuy_star;
+    let bt = (p.QBZ1 + p.QBZ2 * dfz + p.QBZ3 * dfz * dfz)
+        * (1.0 + p.QBZ4 * gamma + p.QBZ5 * gamma.abs())
+        * p.LKY
+        / s.lmuy_star;
     let ct = p.QCZ1;
     let mut et = (p.QEZ1 + p.QEZ2 * dfz + p.QEZ3 * dfz * dfz)
         * (1.0 + (p.QEZ4 + p.QEZ5 * gs) * (2.0 / PI) * (bt * ct * alphat).atan());
-    if mode.limit_checks && et > 1.0 { et = 1.0; }
+    if mode.limit_checks && et > 1.0 {
+        et = 1.0;
+    }
 
     let (zeta0, zeta2, zeta6, zeta8);
     // Cr = zeta7. When MFeval's acos argument exceeds 1 it goes complex, Cr = i·c, and
@@ -448,13 +672,16 @@ fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
         zeta2 = f0.zeta2;
         zeta6 = cos_atan(p.QBRP1 * r0 * s.phi);
         let mut mzp_inf = p.QCRP1 * f0.muy.abs() * r0 * fzm * (fzm / s.fz0p).sqrt() * p.LMP;
-        if mzp_inf < 0.0 { mzp_inf = 1e-6; }
+        if mzp_inf < 0.0 {
+            mzp_inf = 1e-6;
+        }
         let cdrp = p.QDRP1;
         let ddrp = mzp_inf / (0.5 * PI * cdrp).sin();
-        let kzgr0 = fzm * r0 * (p.QDZ8 * p.QDZ9 * dfz + (p.QDZ10 + p.QDZ11 * dfz * gamma.abs())) * p.LKZC;
+        let kzgr0 =
+            fzm * r0 * (p.QDZ8 * p.QDZ9 * dfz + (p.QDZ10 + p.QDZ11 * dfz * gamma.abs())) * p.LKZC;
         let bdrp = kzgr0 / (cdrp * ddrp * (1.0 - s.epsilong));
         let drp = ddrp * (cdrp * (bdrp * r0 * s.phit).atan()).sin();
-        let (_, gyk, _) = fy_combined(&wy, &s, f0.zeta2, f0.fy0, f0.muy);
+        let (_, gyk, _) = fy_combined(&wy, s, f0.zeta2, f0.fy0, f0.muy);
         let mzp90 = mzp_inf * (2.0 / PI) * (p.QCRP2 * r0 * s.phit.abs()).atan() * gyk;
         let x = mzp90 / drp.abs();
         if x > 1.0 {
@@ -470,16 +697,26 @@ fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
         zeta6 = 1.0;
         zeta8 = 1.0;
     }
-    let dr = fzm * r0 * ((p.QDZ6 + p.QDZ7 * dfz) * p.LRES * zeta2
-        + ((p.QDZ8 + p.QDZ9 * dfz) * (1.0 + p.PPZ2 * dpi) + (p.QDZ10 + p.QDZ11 * dfz) * gs.abs()) * gs * p.LKZC * zeta0)
-        * s.lmuy_star * sign(s.vcx) * s.alpha_star.cos() + zeta8 - 1.0;
+    let dr = fzm
+        * r0
+        * ((p.QDZ6 + p.QDZ7 * dfz) * p.LRES * zeta2
+            + ((p.QDZ8 + p.QDZ9 * dfz) * (1.0 + p.PPZ2 * dpi)
+                + (p.QDZ10 + p.QDZ11 * dfz) * gs.abs())
+                * gs
+                * p.LKZC
+                * zeta0)
+        * s.lmuy_star
+        * sign(s.vcx)
+        * s.alpha_star.cos()
+        + zeta8
+        - 1.0;
     let br = (p.QBZ9 * p.LKY / s.lmuy_star + p.QBZ10 * f0.by * f0.cy) * zeta6;
 
     // ---- combined forces and moments
-    let fx = fx_combined(p, &s, fx0v);
-    let (fy, _, _) = fy_combined(&wy, &s, f0.zeta2, f0.fy0, f0.muy);
-    let mxv = mx(p, &s, fy);
-    let myv = my(p, &s, fx);
+    let fx = fx_combined(p, s, fx0v);
+    let (fy, _, _) = fy_combined(&wy, s, f0.zeta2, f0.fy0, f0.muy);
+    let mxv = mx(p, s, fy);
+    let myv = my(p, s, fx);
 
     // ---- calculateMz (book 4.E71–4.E78 with paper A54–A56)
     let kk = (kxk / kya_prime).powi(2) * s.kappa * s.kappa;
@@ -487,10 +724,19 @@ fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
     let alphat_eq = (alphat.tan().powi(2) + kk).sqrt().atan() * sign(alphat);
     let sarm = r0 * (p.SSZ1 + p.SSZ2 * (fy / p.FNOMIN) + (p.SSZ3 + p.SSZ4 * dfz) * gamma) * p.LS;
     let arg = (br * alphar_eq).atan();
-    let mut mzr = dr * if cr_imag { (cr * arg).cosh() } else { (cr * arg).cos() };
+    let mut mzr = dr
+        * if cr_imag {
+            (cr * arg).cosh()
+        } else {
+            (cr * arg).cos()
+        };
     // Fy0 and Gyk without camber (MFeval keeps turn slip on here and uses gamma* in Gyk).
-    let f0_sub = if s.gamma_star == 0.0 { f0 } else { fy0(p, &s, 0.0, mode.turn_slip) };
-    let (_, gyk_sub, svyk_sub) = fy_combined(&wy, &s, 1.0, f0_sub.fy0, f0_sub.muy);
+    let f0_sub = if s.gamma_star == 0.0 {
+        f0
+    } else {
+        fy0(p, s, 0.0, mode.turn_slip)
+    };
+    let (_, gyk_sub, svyk_sub) = fy_combined(&wy, s, 1.0, f0_sub.fy0, f0_sub.muy);
     let fy_prime = gyk_sub * f0_sub.fy0;
     let ba = bt * alphat_eq;
     // MFeval: t multiplied by LFZO, as TNO's dteval does.
@@ -499,9 +745,31 @@ fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
         t *= s.reduction_smooth;
         mzr *= s.reduction_smooth;
     }
-    let mz = if s.mf52 { -t * (fy - svyk_sub) + mzr + sarm * fx } else { -t * fy_prime + mzr + sarm * fx };
+    let mz = if s.mf52 {
+        -t * (fy - svyk_sub) + mzr + sarm * fx
+    } else {
+        -t * fy_prime + mzr + sarm * fx
+    };
 
     let mut muy = f0.muy;
-    if mode.limit_checks && muy < 0.0 { muy = muy.abs(); }
-    (TyreForces { fx, fy, fz: s.ufz, mx: mxv, my: myv, mz, trail_m: t, mzr, mux, muy, kya_nprad: f0.kya, kxk_n: kxk }, f0.kya)
+    if mode.limit_checks && muy < 0.0 {
+        muy = muy.abs();
+    }
+    (
+        TyreForces {
+            fx,
+            fy,
+            fz: s.ufz,
+            mx: mxv,
+            my: myv,
+            mz,
+            trail_m: t,
+            mzr,
+            mux,
+            muy,
+            kya_nprad: f0.kya,
+            kxk_n: kxk,
+        },
+        f0.kya,
+    )
 }

@@ -16,22 +16,41 @@ pub struct Mode {
 
 impl Mode {
     /// MFeval's most common mode: limit checks, alpha*, no turn slip.
-    pub const M121: Mode = Mode { limit_checks: true, alpha_star: true, turn_slip: false };
+    pub const M121: Mode = Mode {
+        limit_checks: true,
+        alpha_star: true,
+        turn_slip: false,
+    };
     /// Limit checks, alpha* off, no turn slip (TNO MF-Tyre convention).
-    pub const M111: Mode = Mode { limit_checks: true, alpha_star: false, turn_slip: false };
+    pub const M111: Mode = Mode {
+        limit_checks: true,
+        alpha_star: false,
+        turn_slip: false,
+    };
 
     /// Decode an MFeval mode number (111, 112, 121, 122, 211, 212, 221, 222).
     pub fn from_mfeval(number: u32) -> Result<Mode, String> {
         let (h, t, u) = (number / 100, (number / 10) % 10, number % 10);
-        if !(100..1000).contains(&number) || !(1..=2).contains(&h) || !(1..=2).contains(&t) || !(1..=2).contains(&u) {
-            return Err(format!("mode {number} not valid: expected three digits, each 1 or 2 (e.g. 121)"));
+        if !(100..1000).contains(&number)
+            || !(1..=2).contains(&h)
+            || !(1..=2).contains(&t)
+            || !(1..=2).contains(&u)
+        {
+            return Err(format!(
+                "mode {number} not valid: expected three digits, each 1 or 2 (e.g. 121)"
+            ));
         }
-        Ok(Mode { limit_checks: h == 1, alpha_star: t == 2, turn_slip: u == 2 })
+        Ok(Mode {
+            limit_checks: h == 1,
+            alpha_star: t == 2,
+            turn_slip: u == 2,
+        })
     }
 
     /// The MFeval mode number of this mode.
     pub fn number(&self) -> u32 {
-        (if self.limit_checks { 100 } else { 200 }) + (if self.alpha_star { 20 } else { 10 })
+        (if self.limit_checks { 100 } else { 200 })
+            + (if self.alpha_star { 20 } else { 10 })
             + (if self.turn_slip { 2 } else { 1 })
     }
 }
@@ -59,8 +78,24 @@ pub struct TyreInput {
 
 impl TyreInput {
     /// An operating point with the file's pressure and estimated wheel speed.
-    pub fn new(fz_n: f64, kappa: f64, alpha_rad: f64, gamma_rad: f64, phit_per_m: f64, vx_mps: f64) -> Self {
-        TyreInput { fz_n, kappa, alpha_rad, gamma_rad, phit_per_m, vx_mps, pressure_pa: None, omega_radps: None }
+    pub fn new(
+        fz_n: f64,
+        kappa: f64,
+        alpha_rad: f64,
+        gamma_rad: f64,
+        phit_per_m: f64,
+        vx_mps: f64,
+    ) -> Self {
+        TyreInput {
+            fz_n,
+            kappa,
+            alpha_rad,
+            gamma_rad,
+            phit_per_m,
+            vx_mps,
+            pressure_pa: None,
+            omega_radps: None,
+        }
     }
 }
 
@@ -121,18 +156,70 @@ pub struct TyreOutput {
 
 /// Names of the [`TyreOutput`] fields as MFeval's CSV column names, in MFeval's order.
 pub const OUTPUT_COLUMNS: &[&str] = &[
-    "Fx", "Fy", "Fz_out", "Mx", "My", "Mz", "kappa_out", "alpha_out", "gamma_out", "phit_out",
-    "Vx_out", "P", "Re", "rho", "2a", "t", "mux", "muy", "omega", "Rl", "2b", "Mzr", "Cx", "Cy",
-    "Cz", "Kya", "sigmax", "sigmay", "Kxk",
+    "Fx",
+    "Fy",
+    "Fz_out",
+    "Mx",
+    "My",
+    "Mz",
+    "kappa_out",
+    "alpha_out",
+    "gamma_out",
+    "phit_out",
+    "Vx_out",
+    "P",
+    "Re",
+    "rho",
+    "2a",
+    "t",
+    "mux",
+    "muy",
+    "omega",
+    "Rl",
+    "2b",
+    "Mzr",
+    "Cx",
+    "Cy",
+    "Cz",
+    "Kya",
+    "sigmax",
+    "sigmay",
+    "Kxk",
 ];
 
 impl TyreOutput {
     /// The output values in [`OUTPUT_COLUMNS`] order.
     pub fn values(&self) -> [f64; 29] {
-        [self.fx, self.fy, self.fz, self.mx, self.my, self.mz, self.kappa, self.alpha_rad,
-            self.gamma_rad, self.phit_per_m, self.vx_mps, self.pressure_pa, self.re_m, self.rho_m,
-            self.contact_length_m, self.trail_m, self.mux, self.muy, self.omega_radps, self.rl_m,
-            self.contact_width_m, self.mzr, self.cx_npm, self.cy_npm, self.cz_npm, self.kya_nprad,
-            self.sigmax_m, self.sigmay_m, self.kxk_n]
+        [
+            self.fx,
+            self.fy,
+            self.fz,
+            self.mx,
+            self.my,
+            self.mz,
+            self.kappa,
+            self.alpha_rad,
+            self.gamma_rad,
+            self.phit_per_m,
+            self.vx_mps,
+            self.pressure_pa,
+            self.re_m,
+            self.rho_m,
+            self.contact_length_m,
+            self.trail_m,
+            self.mux,
+            self.muy,
+            self.omega_radps,
+            self.rl_m,
+            self.contact_width_m,
+            self.mzr,
+            self.cx_npm,
+            self.cy_npm,
+            self.cz_npm,
+            self.kya_nprad,
+            self.sigmax_m,
+            self.sigmay_m,
+            self.kxk_n,
+        ]
     }
 }

@@ -44,10 +44,19 @@ impl ConversionSettings {
     /// `trail_load_n`.
     pub fn thesis(static_load_n: f64, trail_load_n: f64) -> Self {
         ConversionSettings {
-            reference_load_n: 100.0, load_sens_final_n: 8000.0, static_load_n, trail_load_n,
-            long_peak_load_n: 6000.0, lat_peak_max_load_n: 20000.0, step: 0.009,
+            reference_load_n: 100.0,
+            load_sens_final_n: 8000.0,
+            static_load_n,
+            trail_load_n,
+            long_peak_load_n: 6000.0,
+            lat_peak_max_load_n: 20000.0,
+            step: 0.009,
             // No limit checks: the conversion extrapolates the MF over the whole load range.
-            mode: Mode { limit_checks: false, alpha_star: true, turn_slip: false },
+            mode: Mode {
+                limit_checks: false,
+                alpha_star: true,
+                turn_slip: false,
+            },
         }
     }
 }
@@ -56,7 +65,11 @@ fn curve(name: &str, step: f64, peak: f64, f: impl Fn(f64) -> f64) -> Result<Sli
     let n = ((4.0 * peak / step).ceil() as usize).clamp(20, 200);
     let raw: Vec<f64> = (0..=n).map(|i| f(i as f64 * step)).collect();
     let max = raw.iter().cloned().fold(f64::MIN, f64::max);
-    if !(max > 0.0) { return Err(format!("slip curve {name}: no positive force")); }
+    #[allow(clippy::neg_cmp_op_on_partial_ord)] // also rejects NaN
+    let none = !(max > 0.0);
+    if none {
+        return Err(format!("slip curve {name}: no positive force"));
+    }
     SlipCurve::new(name, step, 1.0, raw.iter().map(|v| v / max).collect())
 }
 
@@ -73,7 +86,9 @@ pub fn mf_to_tbc(tyre: &Tyre, s: &ConversionSettings, name: &str) -> Result<TbcC
         let a = sy.min(1.0).asin();
         0.5 * (eval(fz0, 0.0, a).fy.abs() + eval(fz0, 0.0, -a).fy.abs()) / fz0
     })?;
-    let long_curve = curve("Longitudinal", s.step, k_pk.abs(), |k| 0.5 * (eval(fz0, k, 0.0).fx.abs() + eval(fz0, -k, 0.0).fx.abs()) / fz0)?;
+    let long_curve = curve("Longitudinal", s.step, k_pk.abs(), |k| {
+        0.5 * (eval(fz0, k, 0.0).fx.abs() + eval(fz0, -k, 0.0).fx.abs()) / fz0
+    })?;
     // B.3 load sensitivity.
     let mu_y = |fz: f64| peak_lateral(tyre, fz, 0.0, m).1;
     let mu_x = |fz: f64| peak_longitudinal(tyre, fz, 0.0, m).1;
@@ -83,27 +98,52 @@ pub fn mf_to_tbc(tyre: &Tyre, s: &ConversionSettings, name: &str) -> Result<TbcC
     let load_sens_lat = ((fm_y - 1.0) / fl, fm_y, fl);
     let load_sens_long = ((fm_x - 1.0) / fl, fm_x, fl);
     // B.1 friction at zero load as the TBC model defines it.
-    let dry = (mu_y(fz0) / load_sens_multiplier(load_sens_lat, fz0), mu_x(fz0) / load_sens_multiplier(load_sens_long, fz0));
+    let dry = (
+        mu_y(fz0) / load_sens_multiplier(load_sens_lat, fz0),
+        mu_x(fz0) / load_sens_multiplier(load_sens_long, fz0),
+    );
     // B.4 peak slips.
     let n = (s.lat_peak_max_load_n / 100.0).round() as usize;
-    let peaks: Vec<(f64, f64)> = (1..=n).map(|i| {
-        let fz = 100.0 * i as f64;
-        (fz, peak_lateral(tyre, fz, 0.0, m).0.abs().sin())
-    }).collect();
+    let peaks: Vec<(f64, f64)> = (1..=n)
+        .map(|i| {
+            let fz = 100.0 * i as f64;
+            (fz, peak_lateral(tyre, fz, 0.0, m).0.abs().sin())
+        })
+        .collect();
     let p0 = peaks.iter().map(|p| p.1).fold(f64::MAX, f64::min);
-    let (fl_lat, p1) = peaks.iter().cloned().fold((0.0, f64::MIN), |b, p| if p.1 > b.1 { p } else { b });
+    let (fl_lat, p1) = peaks
+        .iter()
+        .cloned()
+        .fold((0.0, f64::MIN), |b, p| if p.1 > b.1 { p } else { b });
     let lat_peak = (p0, p1, fl_lat);
-    let long_peak = (peak_longitudinal(tyre, s.reference_load_n, 0.0, m).0.abs(),
-        peak_longitudinal(tyre, s.long_peak_load_n, 0.0, m).0.abs(), s.long_peak_load_n);
+    let long_peak = (
+        peak_longitudinal(tyre, s.reference_load_n, 0.0, m).0.abs(),
+        peak_longitudinal(tyre, s.long_peak_load_n, 0.0, m).0.abs(),
+        s.long_peak_load_n,
+    );
     // B.5 camber.
     let (g_pk, gain) = camber_peak(tyre, s.static_load_n, 8f64.to_radians(), m);
-    let loss = 1.0 - peak_longitudinal(tyre, s.static_load_n, g_pk, m).1 / peak_longitudinal(tyre, s.static_load_n, 0.0, m).1;
-    let l90 = if g_pk > 0.0 { loss / g_pk.to_degrees() * 90.0 } else { 0.0 };
+    let loss = 1.0
+        - peak_longitudinal(tyre, s.static_load_n, g_pk, m).1
+            / peak_longitudinal(tyre, s.static_load_n, 0.0, m).1;
+    let l90 = if g_pk > 0.0 {
+        loss / g_pk.to_degrees() * 90.0
+    } else {
+        0.0
+    };
     let camber_lat_long = (g_pk.to_degrees(), gain, l90);
     // B.6 trail.
     let pt = trail_at_zero_slip(tyre, s.trail_load_n, m) / s.trail_load_n;
     Ok(TbcCompound {
-        name: name.to_string(), dry_lat_long: dry, load_sens_lat, load_sens_long, lat_peak, long_peak,
-        camber_lat_long, pneumatic_trail_m_per_n: pt, lat_curve, long_curve,
+        name: name.to_string(),
+        dry_lat_long: dry,
+        load_sens_lat,
+        load_sens_long,
+        lat_peak,
+        long_peak,
+        camber_lat_long,
+        pneumatic_trail_m_per_n: pt,
+        lat_curve,
+        long_curve,
     })
 }

@@ -42,17 +42,34 @@ pub struct SlipCurve {
 
 impl SlipCurve {
     /// Build a curve (computes the spline).
-    pub fn new(name: &str, step: f64, dropoff_function: f64, data: Vec<f64>) -> Result<Self, String> {
-        if !(step > 0.0) || data.len() < 3 || data.iter().any(|v| !v.is_finite()) {
+    pub fn new(
+        name: &str,
+        step: f64,
+        dropoff_function: f64,
+        data: Vec<f64>,
+    ) -> Result<Self, String> {
+        #[allow(clippy::neg_cmp_op_on_partial_ord)] // also rejects NaN
+        let bad_step = !(step > 0.0);
+        if bad_step || data.len() < 3 || data.iter().any(|v| !v.is_finite()) {
             return Err(format!("slip curve {name}: need Step > 0 and ≥ 3 finite data points (Step {step}, {} points)", data.len()));
         }
         let m = natural_spline(&data, step);
-        Ok(SlipCurve { name: name.to_string(), step, dropoff_function, data, m })
+        Ok(SlipCurve {
+            name: name.to_string(),
+            step,
+            dropoff_function,
+            data,
+            m,
+        })
     }
 
     /// Slip at the curve's peak [-].
     pub fn peak_slip(&self) -> f64 {
-        let (i, _) = self.data.iter().enumerate().fold((0, f64::MIN), |b, (i, &v)| if v > b.1 { (i, v) } else { b });
+        let (i, _) = self
+            .data
+            .iter()
+            .enumerate()
+            .fold((0, f64::MIN), |b, (i, &v)| if v > b.1 { (i, v) } else { b });
         i as f64 * self.step
     }
 
@@ -68,7 +85,8 @@ impl SlipCurve {
         let h = self.step;
         let (a, b) = (i as f64 * h, (i + 1) as f64 * h);
         let (ta, tb) = ((b - x) / h, (x - a) / h);
-        ta * self.data[i] + tb * self.data[i + 1]
+        ta * self.data[i]
+            + tb * self.data[i + 1]
             + ((ta.powi(3) - ta) * self.m[i] + (tb.powi(3) - tb) * self.m[i + 1]) * h * h / 6.0
     }
 }
@@ -124,14 +142,23 @@ pub struct TbcCompound {
 pub fn load_sens_multiplier(ls: Triple, fz: f64) -> f64 {
     let (is, fm, fl) = ls;
     let f = fz.clamp(0.0, fl);
-    let tls = (2.0 + fl * is - 2.0 * fm) / fl.powi(3) * f.powi(3) + (3.0 * fm - 3.0 - 2.0 * fl * is) / (fl * fl) * f * f + is * f + 1.0;
-    if fz > fl { fm } else { tls }
+    let tls = (2.0 + fl * is - 2.0 * fm) / fl.powi(3) * f.powi(3)
+        + (3.0 * fm - 3.0 - 2.0 * fl * is) / (fl * fl) * f * f
+        + is * f
+        + 1.0;
+    if fz > fl {
+        fm
+    } else {
+        tls
+    }
 }
 
 /// Peak slip at load `fz` from a LatPeak/LongPeak triple: half sine, level at both ends.
 pub fn peak_slip_at(peak: Triple, fz: f64) -> f64 {
     let (p0, p1, fl) = peak;
-    if fz >= fl { return p1; }
+    if fz >= fl {
+        return p1;
+    }
     let f = fz.max(0.0) / fl;
     p0 + (p1 - p0) * 0.5 * (1.0 - (std::f64::consts::PI * f).cos())
 }
@@ -149,8 +176,14 @@ impl TbcCompound {
     pub fn camber_lat_factor(&self, gamma_rad: f64) -> f64 {
         let (gp_deg, gain, _) = self.camber_lat_long;
         let g = gamma_rad.abs().to_degrees();
-        if gp_deg <= 0.0 { return 1.0; }
-        let inc = if g <= gp_deg { gain * (std::f64::consts::FRAC_PI_2 * g / gp_deg).sin() } else { gain * (2.0 - g / gp_deg) };
+        if gp_deg <= 0.0 {
+            return 1.0;
+        }
+        let inc = if g <= gp_deg {
+            gain * (std::f64::consts::FRAC_PI_2 * g / gp_deg).sin()
+        } else {
+            gain * (2.0 - g / gp_deg)
+        };
         1.0 + inc
     }
 
@@ -162,7 +195,11 @@ impl TbcCompound {
     /// Evaluate at load `fz` [N], slip ratio `kappa`, slip angle `alpha_rad`, camber `gamma_rad`.
     pub fn evaluate(&self, fz: f64, kappa: f64, alpha_rad: f64, gamma_rad: f64) -> TbcForces {
         if fz <= 0.0 {
-            return TbcForces { fx: 0.0, fy: 0.0, mz: 0.0 };
+            return TbcForces {
+                fx: 0.0,
+                fy: 0.0,
+                mz: 0.0,
+            };
         }
         let sy = alpha_rad.sin();
         let sx = kappa;
@@ -170,8 +207,12 @@ impl TbcCompound {
         let px = peak_slip_at(self.long_peak, fz);
         let (ny, nx) = (sy / py, sx / px);
         let n = (nx * nx + ny * ny).sqrt();
-        let muy = self.dry_lat_long.0 * load_sens_multiplier(self.load_sens_lat, fz) * self.camber_lat_factor(gamma_rad);
-        let mux = self.dry_lat_long.1 * load_sens_multiplier(self.load_sens_long, fz) * self.camber_long_factor(gamma_rad);
+        let muy = self.dry_lat_long.0
+            * load_sens_multiplier(self.load_sens_lat, fz)
+            * self.camber_lat_factor(gamma_rad);
+        let mux = self.dry_lat_long.1
+            * load_sens_multiplier(self.load_sens_long, fz)
+            * self.camber_long_factor(gamma_rad);
         let (fx, fy) = if n == 0.0 {
             (0.0, 0.0)
         } else {
@@ -180,7 +221,15 @@ impl TbcCompound {
             (mux * fz * cx * nx / n, -muy * fz * cy * ny / n)
         };
         let t0 = self.pneumatic_trail_m_per_n * fz;
-        let t = if sy.abs() < py { t0 * (1.0 - sy.abs() / py) } else { 0.0 };
-        TbcForces { fx, fy, mz: -t * fy }
+        let t = if sy.abs() < py {
+            t0 * (1.0 - sy.abs() / py)
+        } else {
+            0.0
+        };
+        TbcForces {
+            fx,
+            fy,
+            mz: -t * fy,
+        }
     }
 }
