@@ -9,6 +9,7 @@
 //! - [`calibration`]: the calibration file (TOML, units in key names), load/validate/save.
 //! - [`processing`]: counts → volts → bar / travel, dead zones, curves, low-pass, fault
 //!   detection, the disconnect policy.
+pub mod calibrate;
 pub mod calibration;
 pub mod device;
 pub mod hid;

@@ -24,15 +24,18 @@ pub enum LinkStatus {
 struct Open {
     dev: Box<dyn PedalDevice>,
     map: FieldMap,
-    binding: Binding,
+    /// `None` in raw mode (calibration: the pedal axes are not known yet).
+    binding: Option<Binding>,
     raw: RawInputs,
     reading: Option<PedalReading>,
+    seen_report: bool,
 }
 
 /// The pedal device, kept open.
 pub struct PedalLink<O: DeviceOpener> {
     opener: O,
     cal: Calibration,
+    raw_mode: bool,
     retry_ns: i64,
     open: Option<Open>,
     next_retry_ns: i64,
@@ -51,6 +54,7 @@ impl<O: DeviceOpener> PedalLink<O> {
         PedalLink {
             opener,
             cal: cal.clone(),
+            raw_mode: false,
             retry_ns: (cal.fallback.retry_ms * 1e6) as i64,
             open: None,
             next_retry_ns: i64::MIN,
@@ -62,14 +66,21 @@ impl<O: DeviceOpener> PedalLink<O> {
         }
     }
 
+    /// A link that only decodes raw axes (no pedal binding needed): for `calibrate` and
+    /// `monitor` before the axes are known. [`poll`](Self::poll) then returns `None`; use
+    /// [`raw`](Self::raw).
+    pub fn new_raw(opener: O, cal: &Calibration) -> Self {
+        PedalLink { raw_mode: true, ..Self::new(opener, cal) }
+    }
+
     fn try_open(&mut self) -> Result<Open, DeviceError> {
         let mut dev = self.opener.open()?;
         let bytes = dev.report_descriptor()?;
         let desc = ReportDescriptor::parse(&bytes).map_err(|e| DeviceError::Descriptor(e.to_string()))?;
         let map = FieldMap::from_descriptor(&desc);
-        let binding = Binding::new(&self.cal, &map).map_err(DeviceError::Descriptor)?;
+        let binding = if self.raw_mode { None } else { Some(Binding::new(&self.cal, &map).map_err(DeviceError::Descriptor)?) };
         self.events.push(format!("pedals opened: {}; {}", dev.describe(), map.summary()));
-        Ok(Open { dev, map, binding, raw: RawInputs::default(), reading: None })
+        Ok(Open { dev, map, binding, raw: RawInputs::default(), reading: None, seen_report: false })
     }
 
     /// Reopens if due, drains the reports available now (never waits) and returns the newest
@@ -97,7 +108,8 @@ impl<O: DeviceOpener> PedalLink<O> {
                 Ok(0) => break,
                 Ok(n) => match open.map.decode_into(&self.buf[..n], &mut open.raw) {
                     Ok(_) => {
-                        if let Some(r) = open.binding.reading(&open.raw) {
+                        open.seen_report = true;
+                        if let Some(r) = open.binding.as_ref().and_then(|b| b.reading(&open.raw)) {
                             open.reading = Some(r);
                         }
                     }
@@ -117,15 +129,15 @@ impl<O: DeviceOpener> PedalLink<O> {
 
     pub fn status(&self) -> LinkStatus {
         match &self.open {
-            Some(o) if o.reading.is_some() => LinkStatus::Connected,
+            Some(o) if o.seen_report => LinkStatus::Connected,
             Some(_) => LinkStatus::Opened,
             None => LinkStatus::Disconnected { error: self.last_error.clone() },
         }
     }
 
-    /// The decoded raw state of the open device (all axes), for `monitor`.
+    /// The decoded raw state of the open device (all axes), once it has sent a report.
     pub fn raw(&self) -> Option<&RawInputs> {
-        self.open.as_ref().map(|o| &o.raw)
+        self.open.as_ref().filter(|o| o.seen_report).map(|o| &o.raw)
     }
 
     /// The open device's field map.

@@ -279,6 +279,12 @@ impl FieldMap {
         Ok(rid)
     }
 
+    /// Axis values as ADC counts: raw − logical minimum (so a signed −2048..2047 field reads
+    /// 0..4095 like an unsigned one).
+    pub fn counts(&self, raw: &RawInputs) -> BTreeMap<AxisId, i32> {
+        self.axes.iter().filter_map(|a| Some((a.id, raw.axis(a.id)? - a.field.logical_min))).collect()
+    }
+
     /// Decodes one report into a fresh state.
     pub fn decode(&self, report: &[u8]) -> Result<RawInputs, ReportError> {
         let mut s = RawInputs::default();
