@@ -11,8 +11,10 @@
 //!   detection, the disconnect policy.
 pub mod calibrate;
 pub mod calibration;
+pub mod cli;
 pub mod device;
 pub mod hid;
+pub mod monitor;
 pub mod processing;
 pub mod source;
 
