@@ -1,0 +1,294 @@
+//! The recorder: a bounded queue in front of a writer thread that owns the current
+//! [`LogFile`], flushes it periodically and rotates it by size or age.
+//!
+//! [`Recorder::push`] never blocks: when the queue is full the record is dropped and counted
+//! against its topic. The default queue holds [`DEFAULT_QUEUE_CAPACITY`] records, about 8 s of
+//! the rig's ~4 000 messages/s, so a writer paused by the virtual machine or a slow disk for a
+//! few seconds loses nothing.
+
+use crate::log_file::{FileOptions, FileSummary, LogFile, LogFileError};
+use crate::naming::{file_name, unused_path};
+use crate::session::{load_attachments, AttachError, LoadedAttachment, SessionInfo};
+use crate::LogRecord;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::mpsc::{sync_channel, Receiver, RecvTimeoutError, SyncSender, TrySendError};
+use std::sync::{Arc, Mutex};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant, SystemTime};
+
+/// Default queue length [records]: 8 s at 4 000 messages/s.
+pub const DEFAULT_QUEUE_CAPACITY: usize = 32_768;
+
+/// How the recorder writes.
+#[derive(Debug, Clone)]
+pub struct RecorderConfig {
+    /// Directory the files go into (created if missing).
+    pub out_dir: PathBuf,
+    /// Queue length [records].
+    pub queue_capacity: usize,
+    /// End the current chunk and flush at least this often. 500 ms bounds the data a crash
+    /// loses to well under 1 s.
+    pub flush_interval: Duration,
+    /// Write a [`crate::LoggerStats`] record at least this often.
+    pub stats_interval: Duration,
+    /// Start a new file once the current one holds this many bytes.
+    pub rotate_bytes: Option<u64>,
+    /// Start a new file once the current one is this old.
+    pub rotate_after: Option<Duration>,
+    pub file: FileOptions,
+}
+
+impl RecorderConfig {
+    pub fn new(out_dir: impl Into<PathBuf>) -> Self {
+        Self {
+            out_dir: out_dir.into(),
+            queue_capacity: DEFAULT_QUEUE_CAPACITY,
+            flush_interval: Duration::from_millis(500),
+            stats_interval: Duration::from_secs(1),
+            rotate_bytes: None,
+            rotate_after: None,
+            file: FileOptions::default(),
+        }
+    }
+}
+
+/// Why the recorder failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RecorderError {
+    #[error("cannot create the log directory {path}: {source}")]
+    Dir { path: PathBuf, source: std::io::Error },
+    #[error(transparent)]
+    Attach(#[from] AttachError),
+    #[error(transparent)]
+    File(#[from] LogFileError),
+    #[error("the writer thread panicked")]
+    Panicked,
+}
+
+/// State shared by the pushing side and the writer thread.
+#[derive(Default)]
+struct Shared {
+    /// Records dropped because the queue was full, per topic, since start.
+    dropped: Mutex<BTreeMap<String, u64>>,
+    dropped_total: AtomicU64,
+    pushed: AtomicU64,
+    written: AtomicU64,
+    current_file: Mutex<PathBuf>,
+    failure: Mutex<Option<String>>,
+}
+
+impl Shared {
+    fn count_drop(&self, key: &str) {
+        self.dropped_total.fetch_add(1, Ordering::Relaxed);
+        let mut d = self.dropped.lock().unwrap_or_else(|p| p.into_inner());
+        match d.get_mut(key) {
+            Some(n) => *n += 1,
+            None => {
+                d.insert(key.to_string(), 1);
+            }
+        }
+    }
+    fn dropped_snapshot(&self) -> BTreeMap<String, u64> {
+        self.dropped.lock().unwrap_or_else(|p| p.into_inner()).clone()
+    }
+}
+
+/// Counters of a running recorder.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct RecorderCounters {
+    /// Records accepted into the queue.
+    pub pushed: u64,
+    /// Records written to a file (decoded or as undecodable).
+    pub written: u64,
+    /// Records dropped, queue full, total.
+    pub dropped: u64,
+}
+
+/// Everything a finished recorder wrote.
+#[derive(Debug, Clone, Default)]
+pub struct RecorderSummary {
+    /// One entry per file, in order.
+    pub files: Vec<FileSummary>,
+    /// Records dropped (queue full) per topic over the whole session.
+    pub dropped: BTreeMap<String, u64>,
+}
+
+/// Records to MCAP on a thread of its own.
+pub struct Recorder {
+    tx: Option<SyncSender<LogRecord>>,
+    shared: Arc<Shared>,
+    thread: Option<JoinHandle<Result<RecorderSummary, RecorderError>>>,
+}
+
+/// Per-topic difference `now − base`, leaving out zeros.
+fn diff(now: &BTreeMap<String, u64>, base: &BTreeMap<String, u64>) -> BTreeMap<String, u64> {
+    now.iter()
+        .filter_map(|(k, &n)| {
+            let d = n - base.get(k).copied().unwrap_or(0);
+            (d > 0).then(|| (k.clone(), d))
+        })
+        .collect()
+}
+
+struct Opener {
+    config: RecorderConfig,
+    session: SessionInfo,
+    attachments: Vec<LoadedAttachment>,
+    next_index: u32,
+}
+
+impl Opener {
+    fn open(&mut self) -> Result<LogFile, LogFileError> {
+        let now = SystemTime::now();
+        let name = file_name(&self.session.rig, now, &self.session.setup_for_name());
+        let path = unused_path(&self.config.out_dir, &name);
+        let f = LogFile::create(&path, &self.config.file, &self.session, &self.attachments, self.next_index, now)?;
+        self.next_index += 1;
+        Ok(f)
+    }
+}
+
+impl Recorder {
+    /// Reads the attachments, opens the first file (so a bad directory or a missing setup file
+    /// is an error here, not later on the thread) and starts the writer thread.
+    pub fn start(config: RecorderConfig, session: SessionInfo) -> Result<Recorder, RecorderError> {
+        std::fs::create_dir_all(&config.out_dir)
+            .map_err(|source| RecorderError::Dir { path: config.out_dir.clone(), source })?;
+        let attachments = load_attachments(&session)?;
+        let (tx, rx) = sync_channel(config.queue_capacity.max(1));
+        let shared = Arc::new(Shared::default());
+        let mut opener = Opener { config, session, attachments, next_index: 0 };
+        let first = opener.open()?;
+        *shared.current_file.lock().unwrap() = first.path().to_path_buf();
+        let thread_shared = shared.clone();
+        let thread = std::thread::Builder::new()
+            .name("rigsim-logger-writer".into())
+            .spawn(move || {
+                let r = writer_loop(rx, first, opener, &thread_shared);
+                if let Err(e) = &r {
+                    tracing::error!("logger writer stopped: {e}");
+                    *thread_shared.failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.to_string());
+                }
+                r
+            })
+            .expect("spawning a thread");
+        Ok(Recorder { tx: Some(tx), shared, thread: Some(thread) })
+    }
+
+    /// Queues a record; never blocks. Returns false when it was dropped (queue full, or the
+    /// writer has failed), in which case it is counted against its topic.
+    pub fn push(&self, rec: LogRecord) -> bool {
+        let Some(tx) = &self.tx else { return false };
+        match tx.try_send(rec) {
+            Ok(()) => {
+                self.shared.pushed.fetch_add(1, Ordering::Relaxed);
+                true
+            }
+            Err(TrySendError::Full(rec)) | Err(TrySendError::Disconnected(rec)) => {
+                self.shared.count_drop(&rec.key);
+                false
+            }
+        }
+    }
+
+    pub fn counters(&self) -> RecorderCounters {
+        RecorderCounters {
+            pushed: self.shared.pushed.load(Ordering::Relaxed),
+            written: self.shared.written.load(Ordering::Relaxed),
+            dropped: self.shared.dropped_total.load(Ordering::Relaxed),
+        }
+    }
+
+    /// Records dropped (queue full) per topic since start.
+    pub fn dropped_by_topic(&self) -> BTreeMap<String, u64> {
+        self.shared.dropped_snapshot()
+    }
+
+    /// File being written now.
+    pub fn current_file(&self) -> PathBuf {
+        self.shared.current_file.lock().unwrap_or_else(|p| p.into_inner()).clone()
+    }
+
+    /// The writer thread's error, once it has stopped on one.
+    pub fn failure(&self) -> Option<String> {
+        self.shared.failure.lock().unwrap_or_else(|p| p.into_inner()).clone()
+    }
+
+    /// Writes everything still queued, closes the file (summary, footer) and returns totals.
+    pub fn finish(mut self) -> Result<RecorderSummary, RecorderError> {
+        self.tx = None;
+        let thread = self.thread.take().expect("finish runs once");
+        thread.join().map_err(|_| RecorderError::Panicked)?
+    }
+}
+
+impl Drop for Recorder {
+    fn drop(&mut self) {
+        self.tx = None;
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+fn writer_loop(
+    rx: Receiver<LogRecord>,
+    first: LogFile,
+    mut opener: Opener,
+    shared: &Shared,
+) -> Result<RecorderSummary, RecorderError> {
+    let cfg = opener.config.clone();
+    let mut file = first;
+    let mut opened_at = Instant::now();
+    let mut dropped_at_open = BTreeMap::new();
+    let mut next_flush = Instant::now() + cfg.flush_interval;
+    let mut next_stats = Instant::now() + cfg.stats_interval;
+    let mut summary = RecorderSummary::default();
+    loop {
+        let timeout = next_flush.saturating_duration_since(Instant::now());
+        let disconnected = match rx.recv_timeout(timeout) {
+            Ok(rec) => {
+                file.write(&rec)?;
+                shared.written.fetch_add(1, Ordering::Relaxed);
+                // Drain what is queued without a clock read per record, bounded so that the
+                // flush deadline is still checked during a long burst.
+                for rec in rx.try_iter().take(1024) {
+                    file.write(&rec)?;
+                    shared.written.fetch_add(1, Ordering::Relaxed);
+                }
+                false
+            }
+            Err(RecvTimeoutError::Timeout) => false,
+            Err(RecvTimeoutError::Disconnected) => true,
+        };
+        if disconnected {
+            break;
+        }
+        let now = Instant::now();
+        if now >= next_stats {
+            file.write_stats(&diff(&shared.dropped_snapshot(), &dropped_at_open))?;
+            next_stats = now + cfg.stats_interval;
+        }
+        if now >= next_flush {
+            file.flush()?;
+            next_flush = now + cfg.flush_interval;
+            let too_big = cfg.rotate_bytes.is_some_and(|b| file.bytes_written() >= b);
+            let too_old = cfg.rotate_after.is_some_and(|d| now.duration_since(opened_at) >= d);
+            if too_big || too_old {
+                let dropped_now = shared.dropped_snapshot();
+                let next = opener.open()?;
+                *shared.current_file.lock().unwrap_or_else(|p| p.into_inner()) = next.path().to_path_buf();
+                let old = std::mem::replace(&mut file, next);
+                summary.files.push(old.finish(&diff(&dropped_now, &dropped_at_open))?);
+                dropped_at_open = dropped_now;
+                opened_at = now;
+            }
+        }
+    }
+    let dropped_now = shared.dropped_snapshot();
+    summary.files.push(file.finish(&diff(&dropped_now, &dropped_at_open))?);
+    summary.dropped = dropped_now;
+    Ok(summary)
+}
