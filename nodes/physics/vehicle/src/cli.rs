@@ -47,7 +47,10 @@ pub fn run(cmd: VehicleCommand) -> anyhow::Result<()> {
                 println!("{}", serde_json::to_string_pretty(&value)?);
             } else {
                 print!("{}", render_text(&summary));
-                println!("K&C tables: {nodes} grid nodes over 4 corners solved in {:.1} ms", secs * 1e3);
+                println!(
+                    "K&C tables: {nodes} grid nodes over 4 corners solved in {:.1} ms",
+                    secs * 1e3
+                );
             }
             Ok(())
         }
@@ -75,13 +78,25 @@ pub fn render_text(s: &Summary) -> String {
     let _ = writeln!(o, "{}", s.name);
     let _ = writeln!(o, "mass {:.1} kg (sprung {:.1} kg), front weight {:.1} %, CG height {:.0} mm, CG at x = {:.3} m from the front axle",
         s.total_mass_kg, s.sprung_mass_kg, s.front_weight_fraction * 100.0, s.cg_height_m * 1e3, s.cg_m[0]);
-    let _ = writeln!(o, "wheelbase {:.0} mm, track (contact points) front {:.1} mm / rear {:.1} mm", s.wheelbase_m * 1e3, s.front_track_m * 1e3, s.rear_track_m * 1e3);
+    let _ = writeln!(
+        o,
+        "wheelbase {:.0} mm, track (contact points) front {:.1} mm / rear {:.1} mm",
+        s.wheelbase_m * 1e3,
+        s.front_track_m * 1e3,
+        s.rear_track_m * 1e3
+    );
     let _ = writeln!(o, "roll stiffness front {:.0} / rear {:.0} N*m/deg: {:.1} % front (setup-sheet target {:.1} %)",
         s.roll_stiffness_front_n_m_per_deg, s.roll_stiffness_rear_n_m_per_deg, s.front_roll_stiffness_fraction * 100.0, s.front_roll_stiffness_fraction_target * 100.0);
     let _ = writeln!(o, "steering ratio {:.2}:1 (steering-arm lever {:.1} mm / pinion radius), Ackermann at 10 mm rack: {}",
         s.steering_ratio, s.steering_arm_lever_mm, s.ackermann_percent_at_10mm_rack.map_or("-".to_string(), |a| format!("{a:.0} %")));
-    let _ = writeln!(o, "roll centre height front {:.1} mm / rear {:.1} mm; anti-dive {:.1} %, anti-squat {:.1} %",
-        s.front_roll_centre_height_mm, s.rear_roll_centre_height_mm, s.anti_dive_percent, s.anti_squat_percent);
+    let _ = writeln!(
+        o,
+        "roll centre height front {:.1} mm / rear {:.1} mm; anti-dive {:.1} %, anti-squat {:.1} %",
+        s.front_roll_centre_height_mm,
+        s.rear_roll_centre_height_mm,
+        s.anti_dive_percent,
+        s.anti_squat_percent
+    );
     let _ = writeln!(o, "\ncorner  load_N  camber  toe    caster  KPI    trail_mm scrub_mm kp_off_mm  spring_MR  damper_MR  wheel_rate_N/mm  camber_gain  bump_toe_in");
     for (name, c) in [("fl", &s.fl), ("fr", &s.fr), ("rl", &s.rl), ("rr", &s.rr)] {
         let _ = writeln!(o, "{name:<6} {:7.1} {:6.2} {:6.3} {:6.2} {:6.2} {:8.1} {:8.1} {:9.1} {:10.3} {:10.3} {:12.1} {:12.3} {:12.4}",
@@ -91,7 +106,11 @@ pub fn render_text(s: &Summary) -> String {
     }
     let _ = writeln!(o, "(angles in deg, toe positive in; camber gain and bump toe-in in deg per 10 mm of bump; spring MR front in rad of rocker per m of wheel travel, rear m/m)");
     for a in &s.aero {
-        let _ = writeln!(o, "aero at {:.0} km/h: downforce front {:.0} N, rear {:.0} N, drag {:.0} N", a.speed_kmh, a.front_downforce_n, a.rear_downforce_n, a.drag_n);
+        let _ = writeln!(
+            o,
+            "aero at {:.0} km/h: downforce front {:.0} N, rear {:.0} N, drag {:.0} N",
+            a.speed_kmh, a.front_downforce_n, a.rear_downforce_n, a.drag_n
+        );
     }
     o
 }

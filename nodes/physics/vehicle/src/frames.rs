@@ -135,7 +135,11 @@ impl FrameRefs {
             Side::Right => p_mm[1],
             Side::Left => -p_mm[1],
         };
-        Vector3::new(p_mm[0] * 1e-3 + self.axle_x_m(axle), y * 1e-3, (p_mm[2] - self.ground_z_mm[i]) * 1e-3)
+        Vector3::new(
+            p_mm[0] * 1e-3 + self.axle_x_m(axle),
+            y * 1e-3,
+            (p_mm[2] - self.ground_z_mm[i]) * 1e-3,
+        )
     }
 
     /// Vehicle frame (m) -> table point (mm, as the right-hand-corner table lists it) and the side the
@@ -144,17 +148,32 @@ impl FrameRefs {
         let i = axle_index(axle);
         let side = if p.y >= 0.0 { Side::Left } else { Side::Right };
         let y_right = -p.y.abs();
-        ([(p.x - self.axle_x_m(axle)) * 1e3, y_right * 1e3, p.z * 1e3 + self.ground_z_mm[i]], side)
+        (
+            [
+                (p.x - self.axle_x_m(axle)) * 1e3,
+                y_right * 1e3,
+                p.z * 1e3 + self.ground_z_mm[i],
+            ],
+            side,
+        )
     }
 
     /// Vehicle frame point (m) -> rFactor PM frame (m), for a point of `axle`.
     pub fn vehicle_to_rfactor(&self, axle: Axle, p: &Vector3<f64>) -> [f64; 3] {
-        [p.y, p.z - self.wheel_centre_height_m(axle), -(p.x + self.cg_behind_front_axle_m)]
+        [
+            p.y,
+            p.z - self.wheel_centre_height_m(axle),
+            -(p.x + self.cg_behind_front_axle_m),
+        ]
     }
 
     /// rFactor PM frame (m) -> vehicle frame (m), for a point of `axle`.
     pub fn rfactor_to_vehicle(&self, axle: Axle, r: [f64; 3]) -> Vector3<f64> {
-        Vector3::new(-r[2] - self.cg_behind_front_axle_m, r[0], r[1] + self.wheel_centre_height_m(axle))
+        Vector3::new(
+            -r[2] - self.cg_behind_front_axle_m,
+            r[0],
+            r[1] + self.wheel_centre_height_m(axle),
+        )
     }
 
     /// A direction (no origin) in the vehicle frame -> rFactor axes.
@@ -179,7 +198,12 @@ mod tests {
 
     fn refs() -> FrameRefs {
         // F312 numbers: App. C P9/P10 heights, 2800 mm wheelbase, 57.8 % of it to the CG.
-        FrameRefs { wheelbase_m: 2.8, ground_z_mm: [-26.5, -39.5], wheel_centre_z_mm: [242.0, 238.7], cg_behind_front_axle_m: 0.578 * 2.8 }
+        FrameRefs {
+            wheelbase_m: 2.8,
+            ground_z_mm: [-26.5, -39.5],
+            wheel_centre_z_mm: [242.0, 238.7],
+            cg_behind_front_axle_m: 0.578 * 2.8,
+        }
     }
 
     #[test]
@@ -217,17 +241,27 @@ mod tests {
         // App. D: fl_spindle pos=(0.781,0.0,-1.618); rl_spindle pos=(0.757,0.0,1.182).
         let fl = r.table_to_vehicle(Axle::Front, Side::Left, [0.0, -781.1, 242.0]);
         let rf = r.vehicle_to_rfactor(Axle::Front, &fl);
-        assert!((rf[0] - 0.781).abs() < 1e-3 && rf[1].abs() < 1e-12 && (rf[2] + 1.618).abs() < 1e-3);
+        assert!(
+            (rf[0] - 0.781).abs() < 1e-3 && rf[1].abs() < 1e-12 && (rf[2] + 1.618).abs() < 1e-3
+        );
         let rl = r.table_to_vehicle(Axle::Rear, Side::Left, [0.0, -757.1, 238.7]);
         let rr = r.vehicle_to_rfactor(Axle::Rear, &rl);
-        assert!((rr[0] - 0.757).abs() < 1e-3 && rr[1].abs() < 1e-12 && (rr[2] - 1.182).abs() < 1e-3);
+        assert!(
+            (rr[0] - 0.757).abs() < 1e-3 && rr[1].abs() < 1e-12 && (rr[2] - 1.182).abs() < 1e-3
+        );
         for axle in [Axle::Front, Axle::Rear] {
             let p = Vector3::new(0.3, -0.2, 0.5);
             let back = r.rfactor_to_vehicle(axle, r.vehicle_to_rfactor(axle, &p));
             assert!((back - p).norm() < 1e-12);
         }
         // Directions: forward (+x ISO) is -z in rFactor, left is +x, up is +y.
-        assert_eq!(FrameRefs::vehicle_dir_to_rfactor(&Vector3::new(1.0, 0.0, 0.0)), [0.0, 0.0, -1.0]);
-        assert_eq!(FrameRefs::vehicle_dir_to_rfactor(&Vector3::new(0.0, 1.0, 0.0)), [1.0, 0.0, 0.0]);
+        assert_eq!(
+            FrameRefs::vehicle_dir_to_rfactor(&Vector3::new(1.0, 0.0, 0.0)),
+            [0.0, 0.0, -1.0]
+        );
+        assert_eq!(
+            FrameRefs::vehicle_dir_to_rfactor(&Vector3::new(0.0, 1.0, 0.0)),
+            [1.0, 0.0, 0.0]
+        );
     }
 }

@@ -86,7 +86,10 @@ pub fn spring_roll_stiffness_n_m_per_rad(wheel_rate_n_per_m: f64, track_m: f64) 
 impl Summary {
     /// Computes the summary by solving each corner at static.
     pub fn compute(v: &Vehicle) -> Result<Summary, SolveError> {
-        let s: Vec<KcSample> = Corner::ALL.iter().map(|&c| v.corner_sample(c, 0.0, 0.0)).collect::<Result<_, _>>()?;
+        let s: Vec<KcSample> = Corner::ALL
+            .iter()
+            .map(|&c| v.corner_sample(c, 0.0, 0.0))
+            .collect::<Result<_, _>>()?;
         let (fl, fr, rl, rr) = (&s[0], &s[1], &s[2], &s[3]);
         let track = |a: &KcSample, b: &KcSample| (a.contact_point_m.y - b.contact_point_m.y).abs();
         let (tf, tr) = (track(fl, fr), track(rl, rr));
@@ -94,7 +97,8 @@ impl Summary {
         let wb = m.wheelbase_m;
         let h = m.cg_height_m;
         let roll = |axle: Axle, c: Corner, sm: &KcSample, t: f64| {
-            spring_roll_stiffness_n_m_per_rad(wheel_rate_n_per_m(v, c, sm), t) + v.arb_roll_stiffness_n_m_per_rad(axle)
+            spring_roll_stiffness_n_m_per_rad(wheel_rate_n_per_m(v, c, sm), t)
+                + v.arb_roll_stiffness_n_m_per_rad(axle)
         };
         let kf = roll(Axle::Front, Corner::FL, fl, tf);
         let kr = roll(Axle::Rear, Corner::RL, rl, tr);
@@ -130,7 +134,12 @@ impl Summary {
             .iter()
             .map(|&kmh| {
                 let l = v.aero.loads(kmh / 3.6, rh[0], rh[1]);
-                AeroSummary { speed_kmh: kmh, front_downforce_n: l.front_downforce_n, rear_downforce_n: l.rear_downforce_n, drag_n: l.drag_n }
+                AeroSummary {
+                    speed_kmh: kmh,
+                    front_downforce_n: l.front_downforce_n,
+                    rear_downforce_n: l.rear_downforce_n,
+                    drag_n: l.drag_n,
+                }
             })
             .collect();
         let deg = std::f64::consts::PI / 180.0;
@@ -149,7 +158,12 @@ impl Summary {
             ackermann_percent_at_10mm_rack: ack,
             front_roll_centre_height_mm: axle::roll_centre_height_m(fl, fr) * 1e3,
             rear_roll_centre_height_mm: axle::roll_centre_height_m(rl, rr) * 1e3,
-            anti_dive_percent: axle::anti_dive_percent(fl, wb, h, v.setup.static_setup.brake_front_fraction),
+            anti_dive_percent: axle::anti_dive_percent(
+                fl,
+                wb,
+                h,
+                v.setup.static_setup.brake_front_fraction,
+            ),
             anti_squat_percent: axle::anti_squat_percent(rl, wb, h),
             roll_stiffness_front_n_m_per_deg: kf * deg,
             roll_stiffness_rear_n_m_per_deg: kr * deg,

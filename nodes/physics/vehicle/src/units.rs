@@ -91,17 +91,29 @@ impl SourceFile {
             line: None,
             message: format!("cannot read: {e}"),
         })?;
-        Ok(Self { path: path.to_path_buf(), text })
+        Ok(Self {
+            path: path.to_path_buf(),
+            text,
+        })
     }
 
     /// 1-based line of a byte offset.
     pub fn line_of(&self, offset: usize) -> usize {
         let end = offset.min(self.text.len());
-        self.text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+        self.text.as_bytes()[..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1
     }
 
     /// An error about this file at an optional span.
-    pub fn error(&self, key: &str, span: Option<Range<usize>>, message: impl Into<String>) -> LoadError {
+    pub fn error(
+        &self,
+        key: &str,
+        span: Option<Range<usize>>,
+        message: impl Into<String>,
+    ) -> LoadError {
         LoadError {
             file: self.path.clone(),
             key: (!key.is_empty()).then(|| key.to_string()),
@@ -115,14 +127,28 @@ impl SourceFile {
     pub fn error_at_key(&self, key: &str, message: impl Into<String>) -> LoadError {
         let (table, name) = key.rsplit_once('.').unwrap_or(("", key));
         let header = format!("[{table}]");
-        let start = if table.is_empty() { Some(0) } else { self.text.lines().position(|l| l.trim() == header) };
+        let start = if table.is_empty() {
+            Some(0)
+        } else {
+            self.text.lines().position(|l| l.trim() == header)
+        };
         let line = start.and_then(|s0| {
-            self.text.lines().skip(s0).position(|l| {
-                let t = l.trim_start();
-                t.strip_prefix(name).is_some_and(|rest| rest.trim_start().starts_with('='))
-            }).map(|p| s0 + p + 1)
+            self.text
+                .lines()
+                .skip(s0)
+                .position(|l| {
+                    let t = l.trim_start();
+                    t.strip_prefix(name)
+                        .is_some_and(|rest| rest.trim_start().starts_with('='))
+                })
+                .map(|p| s0 + p + 1)
         });
-        LoadError { file: self.path.clone(), key: Some(key.to_string()), line, message: message.into() }
+        LoadError {
+            file: self.path.clone(),
+            key: Some(key.to_string()),
+            line,
+            message: message.into(),
+        }
     }
 
     /// Parses the whole file into `T`; unknown keys, missing keys and wrong types are errors with a line.
@@ -137,7 +163,13 @@ impl SourceFile {
 
     /// Converts a quantity to SI, checking its unit, its source and that it lies in `range_si`
     /// (inclusive, SI units).
-    pub fn si(&self, key: &str, q: &RawQuantity, dim: Dim, range_si: (f64, f64)) -> Result<f64, LoadError> {
+    pub fn si(
+        &self,
+        key: &str,
+        q: &RawQuantity,
+        dim: Dim,
+        range_si: (f64, f64),
+    ) -> Result<f64, LoadError> {
         let unit = q.unit.get_ref().as_str();
         let Some(&(_, factor)) = dim.units().iter().find(|(u, _)| *u == unit) else {
             let accepted: Vec<&str> = dim.units().iter().map(|(u, _)| *u).collect();

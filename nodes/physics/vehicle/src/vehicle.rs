@@ -48,18 +48,46 @@ impl Vehicle {
         let anti_roll_bars = AntiRollBars::load(&SourceFile::read(&f.anti_roll_bars)?)?;
         let aero = Aero::load(&SourceFile::read(&f.aero)?)?;
         let steering = Steering::load(&SourceFile::read(&f.steering)?)?;
-        let v = Vehicle { dir: dir.to_path_buf(), setup, hardpoints, masses, springs, dampers, anti_roll_bars, aero, steering };
+        let v = Vehicle {
+            dir: dir.to_path_buf(),
+            setup,
+            hardpoints,
+            masses,
+            springs,
+            dampers,
+            anti_roll_bars,
+            aero,
+            steering,
+        };
         v.check_consistency(&setup_file, &springs_file)?;
         Ok(v)
     }
 
     /// Checks that need more than one file.
-    fn check_consistency(&self, setup_file: &SourceFile, springs_file: &SourceFile) -> Result<(), LoadError> {
+    fn check_consistency(
+        &self,
+        setup_file: &SourceFile,
+        springs_file: &SourceFile,
+    ) -> Result<(), LoadError> {
         for (axle, name, spring, strut) in [
-            ("front", "front.kind", self.springs.front, self.hardpoints.front.strut),
-            ("rear", "rear.kind", self.springs.rear, self.hardpoints.rear.strut),
+            (
+                "front",
+                "front.kind",
+                self.springs.front,
+                self.hardpoints.front.strut,
+            ),
+            (
+                "rear",
+                "rear.kind",
+                self.springs.rear,
+                self.hardpoints.rear.strut,
+            ),
         ] {
-            let ok = matches!((spring, strut), (Spring::Rotational { .. }, StrutKind::Damper) | (Spring::Linear { .. }, StrutKind::Coilover));
+            let ok = matches!(
+                (spring, strut),
+                (Spring::Rotational { .. }, StrutKind::Damper)
+                    | (Spring::Linear { .. }, StrutKind::Coilover)
+            );
             if !ok {
                 return Err(springs_file.error_at_key(
                     name,
@@ -67,7 +95,10 @@ impl Vehicle {
                 ));
             }
         }
-        for (i, c, key) in [(0, Corner::FR, "static.camber_front"), (1, Corner::RR, "static.camber_rear")] {
+        for (i, c, key) in [
+            (0, Corner::FR, "static.camber_front"),
+            (1, Corner::RR, "static.camber_rear"),
+        ] {
             let geom = self.corner_geometry(c);
             let s = geom.pose_metrics(&CornerPose::design());
             let want = self.setup.static_setup.camber_rad[i];
@@ -100,7 +131,10 @@ impl Vehicle {
     /// One corner's linkage in vehicle axes at the design position (static toe applied).
     pub fn corner_geometry(&self, corner: Corner) -> CornerGeometry {
         let (table, toe) = match corner.axle() {
-            Axle::Front => (&self.hardpoints.front, self.setup.static_setup.toe_in_rad[0]),
+            Axle::Front => (
+                &self.hardpoints.front,
+                self.setup.static_setup.toe_in_rad[0],
+            ),
             Axle::Rear => (&self.hardpoints.rear, self.setup.static_setup.toe_in_rad[1]),
         };
         CornerGeometry::new(corner, table, &self.frame_refs(), toe)
@@ -112,12 +146,27 @@ impl Vehicle {
         let range = self.setup.wheel_travel_range_m;
         let rack = self.steering.rack_travel_max_m;
         let build = |c: Corner| KcTable::build(&self.corner_geometry(c), range, rack);
-        Ok(KcTables { corners: [build(Corner::FL)?, build(Corner::FR)?, build(Corner::RL)?, build(Corner::RR)?] })
+        Ok(KcTables {
+            corners: [
+                build(Corner::FL)?,
+                build(Corner::FR)?,
+                build(Corner::RL)?,
+                build(Corner::RR)?,
+            ],
+        })
     }
 
     /// A corner solved directly (no table) at (wheel travel m, rack travel m).
-    pub fn corner_sample(&self, corner: Corner, wheel_travel_m: f64, rack_travel_m: f64) -> Result<KcSample, SolveError> {
-        Ok(self.corner_geometry(corner).sample(wheel_travel_m, rack_travel_m, &CornerPose::design())?.0)
+    pub fn corner_sample(
+        &self,
+        corner: Corner,
+        wheel_travel_m: f64,
+        rack_travel_m: f64,
+    ) -> Result<KcSample, SolveError> {
+        Ok(self
+            .corner_geometry(corner)
+            .sample(wheel_travel_m, rack_travel_m, &CornerPose::design())?
+            .0)
     }
 
     /// Spring rate of a corner in SI: N*m/rad for a rotational spring (pair with

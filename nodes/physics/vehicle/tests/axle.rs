@@ -6,10 +6,22 @@ use rigsim_vehicle::Vehicle;
 use std::path::Path;
 
 type V = [f64; 3];
-fn sub(a: V, b: V) -> V { [a[0] - b[0], a[1] - b[1], a[2] - b[2]] }
-fn dot(a: V, b: V) -> f64 { a[0] * b[0] + a[1] * b[1] + a[2] * b[2] }
-fn cross(a: V, b: V) -> V { [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]] }
-fn det(m: [V; 3]) -> f64 { dot(m[0], cross(m[1], m[2])) }
+fn sub(a: V, b: V) -> V {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn dot(a: V, b: V) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross(a: V, b: V) -> V {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+fn det(m: [V; 3]) -> f64 {
+    dot(m[0], cross(m[1], m[2]))
+}
 
 /// Point on the intersection line of the wishbone planes (a, b, c each) that lies in the plane
 /// n3 . p = d3 (Cramer's rule).
@@ -31,14 +43,35 @@ fn instant_centre(upper: [V; 3], lower: [V; 3], n3: V, d3: f64) -> V {
 
 #[test]
 fn roll_centres_and_anti_geometry_agree_with_the_wishbone_plane_construction() {
-    let v = Vehicle::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../vehicles/f312")).unwrap();
+    let v = Vehicle::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../vehicles/f312"))
+        .unwrap();
     let s = Summary::compute(&v).unwrap();
     // App. C, table frame (mm), right-hand corner. Upper plane: two inner points + outer; lower alike.
-    let fu = [[17.0, -162.4, 452.0], [-380.0, -168.8, 418.5], [-65.9, -663.7, 347.3]];
-    let fl = [[190.5, -50.0, 282.0], [-380.0, -153.0, 263.0], [-23.9, -697.2, 201.8]];
-    let ru = [[309.0, -135.0, 308.1], [-156.0, -90.0, 279.0], [25.0, -623.5, 364.5]];
-    let rl = [[415.0, -150.0, 167.0], [121.9, -134.0, 155.5], [85.0, -680.0, 170.0]];
-    let (fcp, rcp, rwc) = ([0.0, -797.5, -26.5], [0.0, -770.0, -39.5], [0.0, -757.1, 238.7]);
+    let fu = [
+        [17.0, -162.4, 452.0],
+        [-380.0, -168.8, 418.5],
+        [-65.9, -663.7, 347.3],
+    ];
+    let fl = [
+        [190.5, -50.0, 282.0],
+        [-380.0, -153.0, 263.0],
+        [-23.9, -697.2, 201.8],
+    ];
+    let ru = [
+        [309.0, -135.0, 308.1],
+        [-156.0, -90.0, 279.0],
+        [25.0, -623.5, 364.5],
+    ];
+    let rl = [
+        [415.0, -150.0, 167.0],
+        [121.9, -134.0, 155.5],
+        [85.0, -680.0, 170.0],
+    ];
+    let (fcp, rcp, rwc) = (
+        [0.0, -797.5, -26.5],
+        [0.0, -770.0, -39.5],
+        [0.0, -757.1, 238.7],
+    );
     // Front view: instant centre in the plane x = 0 (through the contact point); the line from the
     // contact point through it crosses the centre line at the roll centre.
     let rc = |u, l, cp: V| {
@@ -51,7 +84,9 @@ fn roll_centres_and_anti_geometry_agree_with_the_wishbone_plane_construction() {
     let svf = instant_centre(fu, fl, [0.0, 1.0, 0.0], fcp[1]);
     let svr = instant_centre(ru, rl, [0.0, 1.0, 0.0], rcp[1]);
     let (wb, h) = (2800.0, 270.0);
-    let anti_dive = (svf[2] - fcp[2]) / (fcp[0] - svf[0]) * wb / h * v.setup.static_setup.brake_front_fraction * 100.0;
+    let anti_dive = (svf[2] - fcp[2]) / (fcp[0] - svf[0]) * wb / h
+        * v.setup.static_setup.brake_front_fraction
+        * 100.0;
     let anti_squat = (svr[2] - rwc[2]) / (svr[0] - rwc[0]) * wb / h * 100.0;
     println!("roll centre front {:.2} / rear {:.2} mm (planes {rc_f:.2} / {rc_r:.2}); anti-dive {:.1} % ({anti_dive:.1}); anti-squat {:.1} % ({anti_squat:.1})",
         s.front_roll_centre_height_mm, s.rear_roll_centre_height_mm, s.anti_dive_percent, s.anti_squat_percent);

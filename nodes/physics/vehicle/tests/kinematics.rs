@@ -21,10 +21,16 @@ fn solved_linkage_keeps_every_link_length_to_1e_9_m() {
                 let (z, s) = (i as f64 * 0.005, j as f64 * 0.005);
                 let p = g.solve(z, s, &guess).unwrap();
                 for k in 0..5 {
-                    let len = (p.upright_point(&g.outer_m[k]) - g.inner_at(k, p.rack_travel_m)).norm();
-                    assert!((len - g.link_lengths_m[k]).abs() < 1e-9, "{c:?} link {k} at z={z} s={s}");
+                    let len =
+                        (p.upright_point(&g.outer_m[k]) - g.inner_at(k, p.rack_travel_m)).norm();
+                    assert!(
+                        (len - g.link_lengths_m[k]).abs() < 1e-9,
+                        "{c:?} link {k} at z={z} s={s}"
+                    );
                 }
-                let push = (p.upright_point(&g.pushrod_outer_m) - g.rocker_point(&g.rocker_pushrod_m, p.rocker_rad)).norm();
+                let push = (p.upright_point(&g.pushrod_outer_m)
+                    - g.rocker_point(&g.rocker_pushrod_m, p.rocker_rad))
+                .norm();
                 assert!((push - g.pushrod_length_m).abs() < 1e-9, "{c:?} pushrod");
                 // The upright is rigid (R is a rotation) and the wheel centre is at the asked travel.
                 let wc = p.upright_point(&g.wheel_centre_m);
@@ -44,7 +50,12 @@ fn left_and_right_are_mirror_images() {
             // The left corner at rack +s is the mirror of the right corner at rack -s.
             let a = v.corner_sample(l, z, s).unwrap();
             let b = v.corner_sample(r, z, -s).unwrap();
-            let close = |x: f64, y: f64, what: &str| assert!((x - y).abs() < 1e-9, "{l:?}/{r:?} z={z} s={s} {what}: {x} vs {y}");
+            let close = |x: f64, y: f64, what: &str| {
+                assert!(
+                    (x - y).abs() < 1e-9,
+                    "{l:?}/{r:?} z={z} s={s} {what}: {x} vs {y}"
+                )
+            };
             close(a.camber_rad, b.camber_rad, "camber");
             close(a.toe_in_rad, b.toe_in_rad, "toe");
             close(a.steer_rad, -b.steer_rad, "steer");
@@ -73,7 +84,12 @@ struct Hand {
 
 fn hand(p6: [f64; 3], p7: [f64; 3], p9: [f64; 3], p10: [f64; 3]) -> Hand {
     let (dx, din, dz) = (p6[0] - p7[0], p7[1].abs() - p6[1].abs(), p6[2] - p7[2]);
-    let at = |z: f64| (p7[0] + dx * (z - p7[2]) / dz, p7[1].abs() - din * (z - p7[2]) / dz);
+    let at = |z: f64| {
+        (
+            p7[0] + dx * (z - p7[2]) / dz,
+            p7[1].abs() - din * (z - p7[2]) / dz,
+        )
+    };
     let (gx, gy) = at(p9[2]);
     let (_, wy) = at(p10[2]);
     Hand {
@@ -90,19 +106,43 @@ fn hand(p6: [f64; 3], p7: [f64; 3], p9: [f64; 3], p10: [f64; 3]) -> Hand {
 fn static_values_equal_a_direct_computation_from_the_hardpoints() {
     let v = vehicle();
     // App. C front P6, P7, P9, P10 and rear P6, P7, P9, P10.
-    let front = hand([-65.9, -663.7, 347.3], [-23.9, -697.2, 201.8], [0.0, -797.5, -26.5], [0.0, -781.1, 242.0]);
-    let rear = hand([25.0, -623.5, 364.5], [85.0, -680.0, 170.0], [0.0, -770.0, -39.5], [0.0, -757.1, 238.7]);
+    let front = hand(
+        [-65.9, -663.7, 347.3],
+        [-23.9, -697.2, 201.8],
+        [0.0, -797.5, -26.5],
+        [0.0, -781.1, 242.0],
+    );
+    let rear = hand(
+        [25.0, -623.5, 364.5],
+        [85.0, -680.0, 170.0],
+        [0.0, -770.0, -39.5],
+        [0.0, -757.1, 238.7],
+    );
     // shared/data/f312-hardpoints.md: caster ~16.1 deg, KPI ~13.0 deg, axis meets the ground ~42 mm ahead.
-    assert!((front.caster_deg - 16.1).abs() < 0.05 && (front.kpi_deg - 13.0).abs() < 0.05 && (front.trail_mm - 42.0).abs() < 0.1);
-    for (corners, h) in [([Corner::FL, Corner::FR], &front), ([Corner::RL, Corner::RR], &rear)] {
+    assert!(
+        (front.caster_deg - 16.1).abs() < 0.05
+            && (front.kpi_deg - 13.0).abs() < 0.05
+            && (front.trail_mm - 42.0).abs() < 0.1
+    );
+    for (corners, h) in [
+        ([Corner::FL, Corner::FR], &front),
+        ([Corner::RL, Corner::RR], &rear),
+    ] {
         for c in corners {
             let s = v.corner_sample(c, 0.0, 0.0).unwrap();
-            let ok = |x: f64, y: f64, tol: f64, what: &str| assert!((x - y).abs() < tol, "{c:?} {what}: solver {x} vs hand {y}");
+            let ok = |x: f64, y: f64, tol: f64, what: &str| {
+                assert!((x - y).abs() < tol, "{c:?} {what}: solver {x} vs hand {y}")
+            };
             ok(s.caster_rad / DEG, h.caster_deg, 1e-9, "caster deg");
             ok(s.kpi_rad / DEG, h.kpi_deg, 1e-9, "kpi deg");
             ok(s.mechanical_trail_m * 1e3, h.trail_mm, 1e-6, "trail mm");
             ok(s.scrub_radius_m * 1e3, h.scrub_mm, 1e-6, "scrub mm");
-            ok(s.kingpin_offset_at_wheel_centre_m * 1e3, h.kp_offset_wc_mm, 1e-6, "kingpin offset at wc mm");
+            ok(
+                s.kingpin_offset_at_wheel_centre_m * 1e3,
+                h.kp_offset_wc_mm,
+                1e-6,
+                "kingpin offset at wc mm",
+            );
             ok(s.camber_rad / DEG, h.camber_deg, 1e-9, "camber deg");
             ok(s.toe_in_rad, 0.0, 1e-12, "toe (0 in setup.toml)");
         }
@@ -126,10 +166,24 @@ fn steering_ratio_is_the_steering_arm_lever_over_the_pinion_radius() {
     // w (k_z - k_y s_z / s_y). Lever = ds / d(steer).
     let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
     let norm = |a: [f64; 3]| (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-    let unit = |a: [f64; 3]| { let n = norm(a); [a[0] / n, a[1] / n, a[2] / n] };
-    let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+    let unit = |a: [f64; 3]| {
+        let n = norm(a);
+        [a[0] / n, a[1] / n, a[2] / n]
+    };
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
     let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    let (p5, p6, p7, p8) = ([127.0, -170.0, 427.5], [-65.9, -663.7, 347.3], [-23.9, -697.2, 201.8], [31.5, -723.0, 322.3]);
+    let (p5, p6, p7, p8) = (
+        [127.0, -170.0, 427.5],
+        [-65.9, -663.7, 347.3],
+        [-23.9, -697.2, 201.8],
+        [31.5, -723.0, 322.3],
+    );
     let (p9, p10) = ([0.0, -797.5, -26.5], [0.0, -781.1, 242.0]);
     let k = unit(sub(p6, p7));
     let u = unit(sub(p8, p5));
@@ -142,12 +196,29 @@ fn steering_ratio_is_the_steering_arm_lever_over_the_pinion_radius() {
         // about the fixed kingpin axis; the difference is the bump-steer coupling (0.03 % for the F312), so 0.1 % is asserted.
         let ratio = smp.steering_arm_lever_m / pinion;
         println!("{c:?}: steering ratio solver {ratio:.4}, hardpoint formula {ratio_geom:.4}");
-        assert!((ratio / ratio_geom - 1.0).abs() < 1e-3, "{c:?}: solver ratio {ratio} vs geometry {ratio_geom}");
-        assert!(smp.steer_per_rack_rad_per_m > 0.0, "rack to the left steers left");
+        assert!(
+            (ratio / ratio_geom - 1.0).abs() < 1e-3,
+            "{c:?}: solver ratio {ratio} vs geometry {ratio_geom}"
+        );
+        assert!(
+            smp.steer_per_rack_rad_per_m > 0.0,
+            "rack to the left steers left"
+        );
     }
     let summary = rigsim_vehicle::summary::Summary::compute(&v).unwrap();
-    assert!((summary.steering_ratio - 0.5 * (v.corner_sample(Corner::FL, 0.0, 0.0).unwrap().steering_arm_lever_m
-        + v.corner_sample(Corner::FR, 0.0, 0.0).unwrap().steering_arm_lever_m) / pinion).abs() < 1e-12);
+    assert!(
+        (summary.steering_ratio
+            - 0.5
+                * (v.corner_sample(Corner::FL, 0.0, 0.0)
+                    .unwrap()
+                    .steering_arm_lever_m
+                    + v.corner_sample(Corner::FR, 0.0, 0.0)
+                        .unwrap()
+                        .steering_arm_lever_m)
+                / pinion)
+            .abs()
+            < 1e-12
+    );
 }
 
 #[test]
@@ -160,9 +231,16 @@ fn damper_ratio_is_rocker_rate_times_the_damper_lever() {
         for z in [-0.02, 0.0, 0.015] {
             let (s, p) = g.sample(z, 0.0, &CornerPose::design()).unwrap();
             let p14 = g.rocker_point(&g.rocker_strut_m, p.rocker_rad);
-            let lever = g.rocker_axis.cross(&(p14 - g.rocker_pivot_m)).dot(&(p14 - g.strut_chassis_m).normalize());
+            let lever = g
+                .rocker_axis
+                .cross(&(p14 - g.rocker_pivot_m))
+                .dot(&(p14 - g.strut_chassis_m).normalize());
             let want = -s.arb_ratio_rad_per_m * lever; // compression = length decrease
-            assert!((s.damper_ratio - want).abs() < 1e-6 * want.abs().max(1.0), "{c:?} z={z}: {} vs {want}", s.damper_ratio);
+            assert!(
+                (s.damper_ratio - want).abs() < 1e-6 * want.abs().max(1.0),
+                "{c:?} z={z}: {} vs {want}",
+                s.damper_ratio
+            );
         }
     }
 }
@@ -173,7 +251,11 @@ fn roll_stiffness_distribution_matches_the_thesis_63_percent() {
     // 184.6 / 74 kg*m/deg give 63 % front roll stiffness. Our wheel rates come from the solved motion
     // ratios, so this checks the rocker and pushrod geometry end to end.
     let s = rigsim_vehicle::summary::Summary::compute(&vehicle()).unwrap();
-    assert!((s.front_roll_stiffness_fraction - 0.63).abs() < 0.01, "{}", s.front_roll_stiffness_fraction);
+    assert!(
+        (s.front_roll_stiffness_fraction - 0.63).abs() < 0.01,
+        "{}",
+        s.front_roll_stiffness_fraction
+    );
 }
 
 #[test]
@@ -189,19 +271,31 @@ fn kc_table_interpolates_camber_and_toe_within_0_01_deg() {
         let mut guess = CornerPose::design();
         // Cell centres (worst case of bilinear interpolation) of every other cell.
         for i in (0..nz - 1).step_by(2) {
-            let cols: Vec<usize> = if ns > 1 { (0..ns - 1).step_by(2).collect() } else { vec![0] };
+            let cols: Vec<usize> = if ns > 1 {
+                (0..ns - 1).step_by(2).collect()
+            } else {
+                vec![0]
+            };
             for j in cols {
                 let z = zmin + (i as f64 + 0.5) * dz;
-                let s = if ns > 1 { smin + (j as f64 + 0.5) * ds } else { 0.0 };
+                let s = if ns > 1 {
+                    smin + (j as f64 + 0.5) * ds
+                } else {
+                    0.0
+                };
                 let (direct, p) = g.sample(z, s, &guess).unwrap();
                 guess = p;
                 let look = tables.corner_kc(c, z, s);
-                let e = ((look.camber_rad - direct.camber_rad).abs()).max((look.toe_in_rad - direct.toe_in_rad).abs()) / DEG;
+                let e = ((look.camber_rad - direct.camber_rad).abs())
+                    .max((look.toe_in_rad - direct.toe_in_rad).abs())
+                    / DEG;
                 worst = worst.max(e);
                 assert!(e < 0.01, "{c:?} z={z} s={s}: interpolation error {e} deg");
                 // Exact at the nodes.
                 let node = tables.corner_kc(c, zmin + i as f64 * dz, smin + j as f64 * ds);
-                let (direct_node, _) = g.sample(zmin + i as f64 * dz, smin + j as f64 * ds, &guess).unwrap();
+                let (direct_node, _) = g
+                    .sample(zmin + i as f64 * dz, smin + j as f64 * ds, &guess)
+                    .unwrap();
                 assert!((node.camber_rad - direct_node.camber_rad).abs() < 1e-10);
             }
         }
@@ -219,7 +313,10 @@ fn kc_tables_are_deterministic_and_clamp_outside_the_grid() {
     let beyond = a.corner_kc(Corner::FL, 0.10, 0.08);
     assert_eq!(edge, beyond);
     // Rear corners ignore the rack.
-    assert_eq!(a.corner_kc(Corner::RL, 0.01, 0.0), a.corner_kc(Corner::RL, 0.01, 0.02));
+    assert_eq!(
+        a.corner_kc(Corner::RL, 0.01, 0.0),
+        a.corner_kc(Corner::RL, 0.01, 0.02)
+    );
 }
 
 #[test]
@@ -234,7 +331,10 @@ fn bump_and_rack_move_the_wheel_the_expected_way() {
     let l = v.corner_sample(Corner::FL, 0.0, 0.01).unwrap();
     let r = v.corner_sample(Corner::FR, 0.0, 0.01).unwrap();
     assert!(l.steer_rad > 0.0 && r.steer_rad > 0.0);
-    assert!(l.steer_rad > r.steer_rad, "inner wheel steers more (positive Ackermann)");
+    assert!(
+        l.steer_rad > r.steer_rad,
+        "inner wheel steers more (positive Ackermann)"
+    );
     // Static contact point and wheel centre are P9 and P10 (vehicle frame, front left).
     assert!((s0.contact_point_m - nalgebra::Vector3::new(0.0, 0.7975, 0.0)).norm() < 1e-12);
     assert!((s0.wheel_centre_m - nalgebra::Vector3::new(0.0, 0.7811, 0.2685)).norm() < 1e-12);

@@ -25,26 +25,44 @@ fn edited(file: &str, from: &str, to: &str) -> (tempfile::TempDir, Result<Vehicl
 }
 
 fn line_of(file: &Path, needle: &str) -> usize {
-    std::fs::read_to_string(file).unwrap().lines().position(|l| l.contains(needle)).unwrap() + 1
+    std::fs::read_to_string(file)
+        .unwrap()
+        .lines()
+        .position(|l| l.contains(needle))
+        .unwrap()
+        + 1
 }
 
 #[test]
 fn f312_loads_with_the_thesis_values_in_si() {
     let v = Vehicle::load(&f312()).unwrap();
     // 17.0 N*m/deg = 974.03 N*m/rad; 800 lbf/in = 140 101 N/m (exact lbf and inch).
-    assert!(matches!(v.springs.front, Spring::Rotational { rate_n_m_per_rad } if (rate_n_m_per_rad - 17.0 * 180.0 / std::f64::consts::PI).abs() < 1e-9));
-    assert!(matches!(v.springs.rear, Spring::Linear { rate_n_per_m } if (rate_n_per_m - 800.0 * 4.448_221_615_260_5 / 0.0254).abs() < 1e-6));
+    assert!(
+        matches!(v.springs.front, Spring::Rotational { rate_n_m_per_rad } if (rate_n_m_per_rad - 17.0 * 180.0 / std::f64::consts::PI).abs() < 1e-9)
+    );
+    assert!(
+        matches!(v.springs.rear, Spring::Linear { rate_n_per_m } if (rate_n_per_m - 800.0 * 4.448_221_615_260_5 / 0.0254).abs() < 1e-6)
+    );
     // 184.6 kgf*m/deg = 184.6 x 9.80665 x 180/pi N*m/rad.
-    assert!((v.anti_roll_bars.front_n_m_per_rad - 184.6 * 9.80665 * 180.0 / std::f64::consts::PI).abs() < 1e-6);
+    assert!(
+        (v.anti_roll_bars.front_n_m_per_rad - 184.6 * 9.80665 * 180.0 / std::f64::consts::PI).abs()
+            < 1e-6
+    );
     assert!((v.steering.pinion_radius_m() - 0.0078).abs() < 1e-12);
-    assert!((v.masses.cg_height_m - 0.27).abs() < 1e-12 && (v.masses.front_weight_fraction - 0.422).abs() < 1e-12);
+    assert!(
+        (v.masses.cg_height_m - 0.27).abs() < 1e-12
+            && (v.masses.front_weight_fraction - 0.422).abs() < 1e-12
+    );
     // Table 5.1 parts add up to the 565 kg total within 0.1 % (the chassis mass was derived that way).
     assert!((v.masses.parts_sum_kg() - 565.0).abs() < 0.6);
     assert!(v.setup.files.tyre_front.ends_with("tyres/front.tir"));
     // Aero: Cz*A 0.8384 / 1.3657 m^2 at 10 / 20 mm; q at 230 km/h = 0.5 x 1.225 x (230/3.6)^2.
     let l = v.aero.loads(230.0 / 3.6, 0.010, 0.020);
     let q = 0.5 * 1.225 * (230.0f64 / 3.6).powi(2);
-    assert!((l.front_downforce_n - 0.8384 * q).abs() < 1e-9 && (l.rear_downforce_n - 1.3657 * q).abs() < 1e-9);
+    assert!(
+        (l.front_downforce_n - 0.8384 * q).abs() < 1e-9
+            && (l.rear_downforce_n - 1.3657 * q).abs() < 1e-9
+    );
 }
 
 #[test]
@@ -53,16 +71,32 @@ fn wrong_unit_names_file_key_line_and_accepted_units() {
     let e = r.unwrap_err();
     assert!(e.file.ends_with("springs.toml"));
     assert_eq!(e.key.as_deref(), Some("rear.rate"));
-    assert_eq!(e.line, Some(line_of(&dir.path().join("springs.toml"), "lb/in")));
-    assert!(e.message.contains("lbf/in") && e.message.contains("N/mm"), "{e}");
+    assert_eq!(
+        e.line,
+        Some(line_of(&dir.path().join("springs.toml"), "lb/in"))
+    );
+    assert!(
+        e.message.contains("lbf/in") && e.message.contains("N/mm"),
+        "{e}"
+    );
 }
 
 #[test]
 fn out_of_range_value_is_refused_with_its_range() {
-    let (dir, r) = edited("setup.toml", "ride_height_front = { value = 10.0", "ride_height_front = { value = 500.0");
+    let (dir, r) = edited(
+        "setup.toml",
+        "ride_height_front = { value = 10.0",
+        "ride_height_front = { value = 500.0",
+    );
     let e = r.unwrap_err();
     assert_eq!(e.key.as_deref(), Some("static.ride_height_front"));
-    assert_eq!(e.line, Some(line_of(&dir.path().join("setup.toml"), "ride_height_front = { value = 500.0")));
+    assert_eq!(
+        e.line,
+        Some(line_of(
+            &dir.path().join("setup.toml"),
+            "ride_height_front = { value = 500.0"
+        ))
+    );
     assert!(e.message.contains("500") && e.message.contains("mm"), "{e}");
     assert!(e.to_string().contains("setup.toml:"), "{e}");
 }
@@ -77,18 +111,38 @@ fn spring_that_does_not_exist_is_refused() {
 
 #[test]
 fn missing_role_missing_file_and_unknown_key_are_errors() {
-    let (_d, r) = edited("hardpoints.toml", "role = \"rocker_pivot\", source = \"thesis App. C; role: fig. 5.2", "role = \"unassigned\", source = \"thesis App. C; role: fig. 5.2");
+    let (_d, r) = edited(
+        "hardpoints.toml",
+        "role = \"rocker_pivot\", source = \"thesis App. C; role: fig. 5.2",
+        "role = \"unassigned\", source = \"thesis App. C; role: fig. 5.2",
+    );
     let e = r.unwrap_err();
-    assert!(e.file.ends_with("hardpoints.toml") && e.message.contains("RockerPivot"), "{e}");
+    assert!(
+        e.file.ends_with("hardpoints.toml") && e.message.contains("RockerPivot"),
+        "{e}"
+    );
 
-    let (_d, r) = edited("setup.toml", "aero = \"aero.toml\"", "aero = \"no-such-aero.toml\"");
+    let (_d, r) = edited(
+        "setup.toml",
+        "aero = \"aero.toml\"",
+        "aero = \"no-such-aero.toml\"",
+    );
     let e = r.unwrap_err();
-    assert!(e.file.ends_with("no-such-aero.toml") && e.message.contains("cannot read"), "{e}");
+    assert!(
+        e.file.ends_with("no-such-aero.toml") && e.message.contains("cannot read"),
+        "{e}"
+    );
 
     let (dir, r) = edited("dampers.toml", "[rear]", "[rear]\nstiffness = 3.0");
     let e = r.unwrap_err();
-    assert!(e.file.ends_with("dampers.toml") && e.message.contains("stiffness"), "{e}");
-    assert_eq!(e.line, Some(line_of(&dir.path().join("dampers.toml"), "stiffness")));
+    assert!(
+        e.file.ends_with("dampers.toml") && e.message.contains("stiffness"),
+        "{e}"
+    );
+    assert_eq!(
+        e.line,
+        Some(line_of(&dir.path().join("dampers.toml"), "stiffness"))
+    );
 
     let (_d, r) = edited("setup.toml", "value = -3.50", "value = -2.00");
     let e = r.unwrap_err();

@@ -11,7 +11,10 @@ fn vehicle() -> Vehicle {
 
 fn parse_vec(s: &str) -> [f64; 3] {
     let inner = s.trim_start_matches('(').trim_end_matches(')');
-    let v: Vec<f64> = inner.split(',').map(|x| x.trim().parse().unwrap()).collect();
+    let v: Vec<f64> = inner
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect();
     [v[0], v[1], v[2]]
 }
 
@@ -20,10 +23,20 @@ fn parse_pm(text: &str) -> HashMap<String, ([f64; 3], [f64; 3])> {
     let mut out = HashMap::new();
     let mut body_name: Option<String> = None;
     for line in text.lines() {
-        let field = |key: &str| line.split_whitespace().find_map(|w| w.strip_prefix(key)).map(str::to_string);
+        let field = |key: &str| {
+            line.split_whitespace()
+                .find_map(|w| w.strip_prefix(key))
+                .map(str::to_string)
+        };
         if line.starts_with("name=") && line.contains("negbody=") {
             let name = field("name=").unwrap();
-            out.insert(name, (parse_vec(&field("pos=").unwrap()), parse_vec(&field("neg=").unwrap())));
+            out.insert(
+                name,
+                (
+                    parse_vec(&field("pos=").unwrap()),
+                    parse_vec(&field("neg=").unwrap()),
+                ),
+            );
         } else if line.starts_with("name=") {
             body_name = field("name=");
         } else if line.starts_with("pos=(") {
@@ -42,13 +55,29 @@ fn bars_and_bodies_match_appendix_d_within_1_mm() {
     let pm = parse_pm(&text);
     let csv = include_str!("data/app_d_bars.csv");
     let mut checked = 0;
-    for line in csv.lines().filter(|l| !l.starts_with('#') && !l.starts_with("bar,")) {
+    for line in csv
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("bar,"))
+    {
         let f: Vec<&str> = line.split(',').collect();
-        let want = [f[2].parse::<f64>().unwrap(), f[3].parse().unwrap(), f[4].parse().unwrap()];
-        let (pos, neg) = pm.get(f[0]).unwrap_or_else(|| panic!("{} not in the exported file", f[0]));
+        let want = [
+            f[2].parse::<f64>().unwrap(),
+            f[3].parse().unwrap(),
+            f[4].parse().unwrap(),
+        ];
+        let (pos, neg) = pm
+            .get(f[0])
+            .unwrap_or_else(|| panic!("{} not in the exported file", f[0]));
         let got = if f[1] == "neg" { neg } else { pos };
         for k in 0..3 {
-            assert!((got[k] - want[k]).abs() <= 1e-3 + 1e-9, "{} {} axis {k}: exported {} vs App. D {}", f[0], f[1], got[k], want[k]);
+            assert!(
+                (got[k] - want[k]).abs() <= 1e-3 + 1e-9,
+                "{} {} axis {k}: exported {} vs App. D {}",
+                f[0],
+                f[1],
+                got[k],
+                want[k]
+            );
         }
         checked += 1;
     }

@@ -67,7 +67,11 @@ fn interp_axis(axis: &[f64], x: f64) -> (usize, usize, f64) {
     (i, i + 1, (x - axis[i]) / (axis[i + 1] - axis[i]))
 }
 
-fn bilinear(grid: &[Vec<f64>], (i0, i1, u): (usize, usize, f64), (j0, j1, v): (usize, usize, f64)) -> f64 {
+fn bilinear(
+    grid: &[Vec<f64>],
+    (i0, i1, u): (usize, usize, f64),
+    (j0, j1, v): (usize, usize, f64),
+) -> f64 {
     let a = grid[i0][j0] * (1.0 - v) + grid[i0][j1] * v;
     let b = grid[i1][j0] * (1.0 - v) + grid[i1][j1] * v;
     a * (1.0 - u) + b * u
@@ -78,14 +82,26 @@ impl Aero {
     pub fn cz_area_m2(&self, ride_height_front_m: f64, ride_height_rear_m: f64) -> (f64, f64) {
         let i = interp_axis(&self.ride_height_front_m, ride_height_front_m);
         let j = interp_axis(&self.ride_height_rear_m, ride_height_rear_m);
-        (bilinear(&self.cz_area_front_m2, i, j), bilinear(&self.cz_area_rear_m2, i, j))
+        (
+            bilinear(&self.cz_area_front_m2, i, j),
+            bilinear(&self.cz_area_rear_m2, i, j),
+        )
     }
 
     /// Loads at airspeed `speed_m_per_s` and ride heights in m.
-    pub fn loads(&self, speed_m_per_s: f64, ride_height_front_m: f64, ride_height_rear_m: f64) -> AeroLoads {
+    pub fn loads(
+        &self,
+        speed_m_per_s: f64,
+        ride_height_front_m: f64,
+        ride_height_rear_m: f64,
+    ) -> AeroLoads {
         let q = 0.5 * self.air_density_kg_per_m3 * speed_m_per_s * speed_m_per_s;
         let (f, r) = self.cz_area_m2(ride_height_front_m, ride_height_rear_m);
-        AeroLoads { front_downforce_n: q * f, rear_downforce_n: q * r, drag_n: q * self.drag_area_m2 }
+        AeroLoads {
+            front_downforce_n: q * f,
+            rear_downforce_n: q * r,
+            drag_n: q * self.drag_area_m2,
+        }
     }
 
     pub(crate) fn load(file: &SourceFile) -> Result<Self, LoadError> {
@@ -97,7 +113,8 @@ impl Aero {
         let axis = |name: &str, a: &Spanned<Vec<f64>>| -> Result<Vec<f64>, LoadError> {
             let v = a.get_ref();
             let ok = !v.is_empty()
-                && v.iter().all(|x| x.is_finite() && (-20.0..=150.0).contains(x))
+                && v.iter()
+                    .all(|x| x.is_finite() && (-20.0..=150.0).contains(x))
                 && v.windows(2).all(|w| w[1] > w[0]);
             if !ok {
                 return Err(file.error(&format!("map.{name}"), Some(a.span()), "expected a non-empty, strictly increasing list of ride heights in mm within [-20, 150]"));
@@ -109,7 +126,12 @@ impl Aero {
         let grid = |name: &str, g: &Spanned<Vec<Vec<f64>>>| -> Result<Vec<Vec<f64>>, LoadError> {
             let v = g.get_ref();
             let ok = v.len() == rf.len()
-                && v.iter().all(|row| row.len() == rr.len() && row.iter().all(|x| x.is_finite() && (-1.0..=10.0).contains(x)));
+                && v.iter().all(|row| {
+                    row.len() == rr.len()
+                        && row
+                            .iter()
+                            .all(|x| x.is_finite() && (-1.0..=10.0).contains(x))
+                });
             if !ok {
                 return Err(file.error(
                     &format!("map.{name}"),
@@ -120,7 +142,14 @@ impl Aero {
             Ok(v.clone())
         };
         Ok(Self {
-            air_density_kg_per_m3: q(file, "", "air_density", &raw.air_density, Dim::Density, (0.5, 1.5))?,
+            air_density_kg_per_m3: q(
+                file,
+                "",
+                "air_density",
+                &raw.air_density,
+                Dim::Density,
+                (0.5, 1.5),
+            )?,
             drag_area_m2: q(file, "", "drag_area", &raw.drag_area, Dim::Area, (0.0, 5.0))?,
             cz_area_front_m2: grid("cz_area_front_m2", &m.cz_area_front_m2)?,
             cz_area_rear_m2: grid("cz_area_rear_m2", &m.cz_area_rear_m2)?,

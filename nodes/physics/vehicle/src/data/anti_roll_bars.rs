@@ -41,8 +41,22 @@ impl AntiRollBars {
         let raw: Raw = file.parse()?;
         let range = (0.0, 1.0e7);
         Ok(Self {
-            front_n_m_per_rad: q(file, "front", "roll_stiffness", &raw.front.roll_stiffness, Dim::RotStiffness, range)?,
-            rear_n_m_per_rad: q(file, "rear", "roll_stiffness", &raw.rear.roll_stiffness, Dim::RotStiffness, range)?,
+            front_n_m_per_rad: q(
+                file,
+                "front",
+                "roll_stiffness",
+                &raw.front.roll_stiffness,
+                Dim::RotStiffness,
+                range,
+            )?,
+            rear_n_m_per_rad: q(
+                file,
+                "rear",
+                "roll_stiffness",
+                &raw.rear.roll_stiffness,
+                Dim::RotStiffness,
+                range,
+            )?,
             target_front_fraction: q(
                 file,
                 "target",

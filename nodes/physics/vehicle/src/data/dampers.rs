@@ -32,8 +32,22 @@ impl Dampers {
         let raw: Raw = file.parse()?;
         let range = (100.0, 100_000.0);
         Ok(Self {
-            front_n_s_per_m: q(file, "front", "coefficient", &raw.front.coefficient, Dim::Damping, range)?,
-            rear_n_s_per_m: q(file, "rear", "coefficient", &raw.rear.coefficient, Dim::Damping, range)?,
+            front_n_s_per_m: q(
+                file,
+                "front",
+                "coefficient",
+                &raw.front.coefficient,
+                Dim::Damping,
+                range,
+            )?,
+            rear_n_s_per_m: q(
+                file,
+                "rear",
+                "coefficient",
+                &raw.rear.coefficient,
+                Dim::Damping,
+                range,
+            )?,
         })
     }
 }

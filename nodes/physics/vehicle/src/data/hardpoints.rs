@@ -130,7 +130,10 @@ impl AxleHardpoints {
             (StrutKind::Coilover, PointRole::DamperChassis) => PointRole::CoiloverChassis,
             _ => role,
         };
-        self.points.iter().find(|p| p.role == role).expect("linkage roles validated at load")
+        self.points
+            .iter()
+            .find(|p| p.role == role)
+            .expect("linkage roles validated at load")
     }
 
     /// The point with a table name, e.g. `P9`.
@@ -146,14 +149,25 @@ pub struct Hardpoints {
     pub rear: AxleHardpoints,
 }
 
-fn load_axle(file: &SourceFile, axle: &str, raw: &BTreeMap<String, Spanned<RawPoint>>) -> Result<AxleHardpoints, LoadError> {
+fn load_axle(
+    file: &SourceFile,
+    axle: &str,
+    raw: &BTreeMap<String, Spanned<RawPoint>>,
+) -> Result<AxleHardpoints, LoadError> {
     let mut points = Vec::with_capacity(raw.len());
     for (name, sp) in raw {
         let p = sp.get_ref();
         let key = format!("{axle}.{name}");
         let span = Some(sp.span());
-        if ![p.x, p.y, p.z].iter().all(|v| v.is_finite() && v.abs() <= 3000.0) {
-            return Err(file.error(&key, span, "coordinates must be finite and within +-3000 mm"));
+        if ![p.x, p.y, p.z]
+            .iter()
+            .all(|v| v.is_finite() && v.abs() <= 3000.0)
+        {
+            return Err(file.error(
+                &key,
+                span,
+                "coordinates must be finite and within +-3000 mm",
+            ));
         }
         if p.y > 0.0 {
             return Err(file.error(&key, span, format!("y = {} mm > 0: the table gives the right-hand corner (y <= 0 mm); the left side is mirrored", p.y)));
@@ -163,10 +177,21 @@ fn load_axle(file: &SourceFile, axle: &str, raw: &BTreeMap<String, Spanned<RawPo
         }
         if p.role != PointRole::Unassigned {
             if let Some(other) = points.iter().find(|q: &&TablePoint| q.role == p.role) {
-                return Err(file.error(&key, span, format!("role {:?} already given to {}", p.role, other.name)));
+                return Err(file.error(
+                    &key,
+                    span,
+                    format!("role {:?} already given to {}", p.role, other.name),
+                ));
             }
         }
-        points.push(TablePoint { name: name.clone(), x_mm: p.x, y_mm: p.y, z_mm: p.z, role: p.role, source: p.source.clone() });
+        points.push(TablePoint {
+            name: name.clone(),
+            x_mm: p.x,
+            y_mm: p.y,
+            z_mm: p.z,
+            role: p.role,
+            source: p.source.clone(),
+        });
     }
     let has = |r: PointRole| points.iter().any(|p| p.role == r);
     let strut = if has(PointRole::RockerCoilover) || has(PointRole::CoiloverChassis) {
@@ -181,16 +206,31 @@ fn load_axle(file: &SourceFile, axle: &str, raw: &BTreeMap<String, Spanned<RawPo
             _ => role,
         };
         if !has(role) {
-            return Err(file.error(axle, None, format!("no point has role {role:?}; the kinematics needs it")));
+            return Err(file.error(
+                axle,
+                None,
+                format!("no point has role {role:?}; the kinematics needs it"),
+            ));
         }
     }
     let a = AxleHardpoints { points, strut };
-    let (cp, wc) = (a.get(PointRole::ContactPoint), a.get(PointRole::WheelCentre));
+    let (cp, wc) = (
+        a.get(PointRole::ContactPoint),
+        a.get(PointRole::WheelCentre),
+    );
     if cp.z_mm >= wc.z_mm - 100.0 {
-        return Err(file.error(&format!("{axle}.{}", cp.name), None, "contact point must lie at least 100 mm below the wheel centre"));
+        return Err(file.error(
+            &format!("{axle}.{}", cp.name),
+            None,
+            "contact point must lie at least 100 mm below the wheel centre",
+        ));
     }
     if wc.x_mm != 0.0 {
-        return Err(file.error(&format!("{axle}.{}", wc.name), None, "the table's X is measured from the wheel centre, so the wheel centre must have x = 0"));
+        return Err(file.error(
+            &format!("{axle}.{}", wc.name),
+            None,
+            "the table's X is measured from the wheel centre, so the wheel centre must have x = 0",
+        ));
     }
     Ok(a)
 }
@@ -199,8 +239,15 @@ impl Hardpoints {
     pub(crate) fn load(file: &SourceFile) -> Result<Self, LoadError> {
         let raw: Raw = file.parse()?;
         if raw.frame.unit.get_ref() != "mm" {
-            return Err(file.error("frame.unit", Some(raw.frame.unit.span()), "the table frame unit must be \"mm\""));
+            return Err(file.error(
+                "frame.unit",
+                Some(raw.frame.unit.span()),
+                "the table frame unit must be \"mm\"",
+            ));
         }
-        Ok(Self { front: load_axle(file, "front", &raw.front)?, rear: load_axle(file, "rear", &raw.rear)? })
+        Ok(Self {
+            front: load_axle(file, "front", &raw.front)?,
+            rear: load_axle(file, "rear", &raw.rear)?,
+        })
     }
 }

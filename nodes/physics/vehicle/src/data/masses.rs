@@ -130,13 +130,26 @@ impl Masses {
     /// Unsprung mass of one corner, kg: wheel + upright + the unsprung share of 2 wishbones, the pushrod
     /// and the tie/track rod. The rocker is on the body.
     pub fn unsprung_kg(&self, front: bool) -> f64 {
-        let c = if front { &self.front_corner } else { &self.rear_corner };
-        c.wheel_kg + c.upright_kg + self.link_unsprung_fraction * (2.0 * c.wishbone_kg + c.pushrod_kg + c.tie_rod_kg)
+        let c = if front {
+            &self.front_corner
+        } else {
+            &self.rear_corner
+        };
+        c.wheel_kg
+            + c.upright_kg
+            + self.link_unsprung_fraction * (2.0 * c.wishbone_kg + c.pushrod_kg + c.tie_rod_kg)
     }
 
     /// Sum of all Table 5.1 parts (chassis + 4 corners), kg: a check against `total_kg`.
     pub fn parts_sum_kg(&self) -> f64 {
-        let corner = |c: &CornerMasses| c.wheel_kg + c.upright_kg + 2.0 * c.wishbone_kg + c.pushrod_kg + c.tie_rod_kg + c.rocker_kg;
+        let corner = |c: &CornerMasses| {
+            c.wheel_kg
+                + c.upright_kg
+                + 2.0 * c.wishbone_kg
+                + c.pushrod_kg
+                + c.tie_rod_kg
+                + c.rocker_kg
+        };
         self.chassis_kg + 2.0 * corner(&self.front_corner) + 2.0 * corner(&self.rear_corner)
     }
 
@@ -153,38 +166,131 @@ impl Masses {
     pub(crate) fn load(file: &SourceFile) -> Result<Self, LoadError> {
         let raw: Raw = file.parse()?;
         let v = &raw.vehicle;
-        let total_kg = q(file, "vehicle", "total_mass", &v.total_mass, Dim::Mass, (200.0, 2000.0))?;
+        let total_kg = q(
+            file,
+            "vehicle",
+            "total_mass",
+            &v.total_mass,
+            Dim::Mass,
+            (200.0, 2000.0),
+        )?;
         let inertia = (0.0, 5000.0);
         let part = (0.0, 100.0);
         let corner = |name: &str, c: &RawCorner| -> Result<CornerMasses, LoadError> {
             Ok(CornerMasses {
-                wheel_kg: q(file, name, "wheel_mass", &c.wheel_mass, Dim::Mass, (1.0, 60.0))?,
-                wheel_spin_inertia_kg_m2: q(file, name, "wheel_spin_inertia", &c.wheel_spin_inertia, Dim::Inertia, (0.01, 10.0))?,
-                wheel_tilt_inertia_kg_m2: q(file, name, "wheel_tilt_inertia", &c.wheel_tilt_inertia, Dim::Inertia, (0.01, 10.0))?,
+                wheel_kg: q(
+                    file,
+                    name,
+                    "wheel_mass",
+                    &c.wheel_mass,
+                    Dim::Mass,
+                    (1.0, 60.0),
+                )?,
+                wheel_spin_inertia_kg_m2: q(
+                    file,
+                    name,
+                    "wheel_spin_inertia",
+                    &c.wheel_spin_inertia,
+                    Dim::Inertia,
+                    (0.01, 10.0),
+                )?,
+                wheel_tilt_inertia_kg_m2: q(
+                    file,
+                    name,
+                    "wheel_tilt_inertia",
+                    &c.wheel_tilt_inertia,
+                    Dim::Inertia,
+                    (0.01, 10.0),
+                )?,
                 upright_kg: q(file, name, "upright_mass", &c.upright_mass, Dim::Mass, part)?,
-                wishbone_kg: q(file, name, "wishbone_mass", &c.wishbone_mass, Dim::Mass, part)?,
+                wishbone_kg: q(
+                    file,
+                    name,
+                    "wishbone_mass",
+                    &c.wishbone_mass,
+                    Dim::Mass,
+                    part,
+                )?,
                 pushrod_kg: q(file, name, "pushrod_mass", &c.pushrod_mass, Dim::Mass, part)?,
                 tie_rod_kg: q(file, name, "tie_rod_mass", &c.tie_rod_mass, Dim::Mass, part)?,
                 rocker_kg: q(file, name, "rocker_mass", &c.rocker_mass, Dim::Mass, part)?,
             })
         };
         let r = &raw.rfactor;
-        let rq = |name: &str, x: &RawQuantity, dim: Dim, range: (f64, f64)| q(file, "rfactor", name, x, dim, range);
+        let rq = |name: &str, x: &RawQuantity, dim: Dim, range: (f64, f64)| {
+            q(file, "rfactor", name, x, dim, range)
+        };
         let pos = (-5.0, 5.0);
         let m = Self {
             total_kg,
-            front_weight_fraction: q(file, "vehicle", "front_weight_fraction", &v.front_weight_fraction, Dim::Fraction, (0.2, 0.8))?,
-            cg_height_m: q(file, "vehicle", "cg_height", &v.cg_height, Dim::Length, (0.1, 1.0))?,
-            wheelbase_m: q(file, "vehicle", "wheelbase", &v.wheelbase, Dim::Length, (1.5, 4.0))?,
-            chassis_kg: q(file, "chassis", "mass", &raw.chassis.mass, Dim::Mass, (100.0, 2000.0))?,
+            front_weight_fraction: q(
+                file,
+                "vehicle",
+                "front_weight_fraction",
+                &v.front_weight_fraction,
+                Dim::Fraction,
+                (0.2, 0.8),
+            )?,
+            cg_height_m: q(
+                file,
+                "vehicle",
+                "cg_height",
+                &v.cg_height,
+                Dim::Length,
+                (0.1, 1.0),
+            )?,
+            wheelbase_m: q(
+                file,
+                "vehicle",
+                "wheelbase",
+                &v.wheelbase,
+                Dim::Length,
+                (1.5, 4.0),
+            )?,
+            chassis_kg: q(
+                file,
+                "chassis",
+                "mass",
+                &raw.chassis.mass,
+                Dim::Mass,
+                (100.0, 2000.0),
+            )?,
             chassis_inertia_kg_m2: [
-                q(file, "chassis", "ixx", &raw.chassis.ixx, Dim::Inertia, inertia)?,
-                q(file, "chassis", "iyy", &raw.chassis.iyy, Dim::Inertia, inertia)?,
-                q(file, "chassis", "izz", &raw.chassis.izz, Dim::Inertia, inertia)?,
+                q(
+                    file,
+                    "chassis",
+                    "ixx",
+                    &raw.chassis.ixx,
+                    Dim::Inertia,
+                    inertia,
+                )?,
+                q(
+                    file,
+                    "chassis",
+                    "iyy",
+                    &raw.chassis.iyy,
+                    Dim::Inertia,
+                    inertia,
+                )?,
+                q(
+                    file,
+                    "chassis",
+                    "izz",
+                    &raw.chassis.izz,
+                    Dim::Inertia,
+                    inertia,
+                )?,
             ],
             front_corner: corner("front_corner", &raw.front_corner)?,
             rear_corner: corner("rear_corner", &raw.rear_corner)?,
-            link_unsprung_fraction: q(file, "split", "link_unsprung_fraction", &raw.split.link_unsprung_fraction, Dim::Fraction, (0.0, 1.0))?,
+            link_unsprung_fraction: q(
+                file,
+                "split",
+                "link_unsprung_fraction",
+                &raw.split.link_unsprung_fraction,
+                Dim::Fraction,
+                (0.0, 1.0),
+            )?,
             rf_spindle: RfBody {
                 mass_kg: rq("spindle_mass", &r.spindle_mass, Dim::Mass, part)?,
                 inertia_kg_m2: [
@@ -196,7 +302,12 @@ impl Masses {
             },
             rf_fuel_tank: RfBody {
                 mass_kg: rq("fuel_tank_mass", &r.fuel_tank_mass, Dim::Mass, part)?,
-                inertia_kg_m2: [rq("fuel_tank_inertia", &r.fuel_tank_inertia, Dim::Inertia, inertia)?; 3],
+                inertia_kg_m2: [rq(
+                    "fuel_tank_inertia",
+                    &r.fuel_tank_inertia,
+                    Dim::Inertia,
+                    inertia,
+                )?; 3],
                 pos_m: [
                     rq("fuel_tank_x", &r.fuel_tank_x, Dim::Length, pos)?,
                     rq("fuel_tank_y", &r.fuel_tank_y, Dim::Length, pos)?,
@@ -205,7 +316,12 @@ impl Masses {
             },
             rf_driver_head: RfBody {
                 mass_kg: rq("driver_head_mass", &r.driver_head_mass, Dim::Mass, part)?,
-                inertia_kg_m2: [rq("driver_head_inertia", &r.driver_head_inertia, Dim::Inertia, inertia)?; 3],
+                inertia_kg_m2: [rq(
+                    "driver_head_inertia",
+                    &r.driver_head_inertia,
+                    Dim::Inertia,
+                    inertia,
+                )?; 3],
                 pos_m: [
                     rq("driver_head_x", &r.driver_head_x, Dim::Length, pos)?,
                     rq("driver_head_y", &r.driver_head_y, Dim::Length, pos)?,

@@ -22,6 +22,10 @@ pub(crate) fn q(
     dim: Dim,
     range: (f64, f64),
 ) -> Result<f64, LoadError> {
-    let key = if prefix.is_empty() { name.to_string() } else { format!("{prefix}.{name}") };
+    let key = if prefix.is_empty() {
+        name.to_string()
+    } else {
+        format!("{prefix}.{name}")
+    };
     file.si(&key, raw, dim, range)
 }

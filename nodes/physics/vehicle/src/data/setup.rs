@@ -97,9 +97,14 @@ impl Setup {
         let raw: Raw = file.parse()?;
         let path = |key: &str, s: &Spanned<String>| -> Result<PathBuf, LoadError> {
             let p = Path::new(s.get_ref());
-            let inside = !p.as_os_str().is_empty() && p.components().all(|c| matches!(c, Component::Normal(_)));
+            let inside = !p.as_os_str().is_empty()
+                && p.components().all(|c| matches!(c, Component::Normal(_)));
             if !inside {
-                return Err(file.error(&format!("files.{key}"), Some(s.span()), "expected a relative path inside the vehicle directory"));
+                return Err(file.error(
+                    &format!("files.{key}"),
+                    Some(s.span()),
+                    "expected a relative path inside the vehicle directory",
+                ));
             }
             Ok(dir.join(p))
         };
@@ -121,25 +126,74 @@ impl Setup {
         let toe = (-0.05, 0.05);
         let rh = (0.0, 0.15);
         let k = &raw.kinematics;
-        let travel_min = q(file, "kinematics", "wheel_travel_min", &k.wheel_travel_min, Dim::Length, (-0.15, -0.005))?;
-        let travel_max = q(file, "kinematics", "wheel_travel_max", &k.wheel_travel_max, Dim::Length, (0.005, 0.15))?;
+        let travel_min = q(
+            file,
+            "kinematics",
+            "wheel_travel_min",
+            &k.wheel_travel_min,
+            Dim::Length,
+            (-0.15, -0.005),
+        )?;
+        let travel_max = q(
+            file,
+            "kinematics",
+            "wheel_travel_max",
+            &k.wheel_travel_max,
+            Dim::Length,
+            (0.005, 0.15),
+        )?;
         Ok(Self {
             name: raw.name,
             files,
             static_setup: StaticSetup {
                 camber_rad: [
-                    q(file, "static", "camber_front", &s.camber_front, Dim::Angle, camber)?,
-                    q(file, "static", "camber_rear", &s.camber_rear, Dim::Angle, camber)?,
+                    q(
+                        file,
+                        "static",
+                        "camber_front",
+                        &s.camber_front,
+                        Dim::Angle,
+                        camber,
+                    )?,
+                    q(
+                        file,
+                        "static",
+                        "camber_rear",
+                        &s.camber_rear,
+                        Dim::Angle,
+                        camber,
+                    )?,
                 ],
                 toe_in_rad: [
                     q(file, "static", "toe_front", &s.toe_front, Dim::Angle, toe)?,
                     q(file, "static", "toe_rear", &s.toe_rear, Dim::Angle, toe)?,
                 ],
                 ride_height_m: [
-                    q(file, "static", "ride_height_front", &s.ride_height_front, Dim::Length, rh)?,
-                    q(file, "static", "ride_height_rear", &s.ride_height_rear, Dim::Length, rh)?,
+                    q(
+                        file,
+                        "static",
+                        "ride_height_front",
+                        &s.ride_height_front,
+                        Dim::Length,
+                        rh,
+                    )?,
+                    q(
+                        file,
+                        "static",
+                        "ride_height_rear",
+                        &s.ride_height_rear,
+                        Dim::Length,
+                        rh,
+                    )?,
                 ],
-                brake_front_fraction: q(file, "static", "brake_front_fraction", &s.brake_front_fraction, Dim::Fraction, (0.0, 1.0))?,
+                brake_front_fraction: q(
+                    file,
+                    "static",
+                    "brake_front_fraction",
+                    &s.brake_front_fraction,
+                    Dim::Fraction,
+                    (0.0, 1.0),
+                )?,
             },
             wheel_travel_range_m: (travel_min, travel_max),
         })

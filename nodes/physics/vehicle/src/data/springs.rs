@@ -52,23 +52,45 @@ fn load_one(file: &SourceFile, axle: &str, raw: &RawSpring) -> Result<Spring, Lo
         }
     };
     let rate = q(file, axle, "rate", &raw.rate, dim, range)?;
-    let min = raw.rate_min.as_ref().map(|r| q(file, axle, "rate_min", r, dim, range)).transpose()?;
-    let max = raw.rate_max.as_ref().map(|r| q(file, axle, "rate_max", r, dim, range)).transpose()?;
-    let step = raw.rate_step.as_ref().map(|r| q(file, axle, "rate_step", r, dim, range)).transpose()?;
+    let min = raw
+        .rate_min
+        .as_ref()
+        .map(|r| q(file, axle, "rate_min", r, dim, range))
+        .transpose()?;
+    let max = raw
+        .rate_max
+        .as_ref()
+        .map(|r| q(file, axle, "rate_max", r, dim, range))
+        .transpose()?;
+    let step = raw
+        .rate_step
+        .as_ref()
+        .map(|r| q(file, axle, "rate_step", r, dim, range))
+        .transpose()?;
     let key = format!("{axle}.rate");
     if let (Some(lo), Some(hi)) = (min, max) {
         if rate < lo * (1.0 - 1e-9) || rate > hi * (1.0 + 1e-9) {
-            return Err(file.error(&key, Some(raw.rate.value.span()), "rate outside the [rate_min, rate_max] range of available springs"));
+            return Err(file.error(
+                &key,
+                Some(raw.rate.value.span()),
+                "rate outside the [rate_min, rate_max] range of available springs",
+            ));
         }
         if let Some(st) = step {
             let n = (rate - lo) / st;
             if (n - n.round()).abs() > 1e-6 {
-                return Err(file.error(&key, Some(raw.rate.value.span()), "rate is not rate_min + a whole number of rate_step (no such spring)"));
+                return Err(file.error(
+                    &key,
+                    Some(raw.rate.value.span()),
+                    "rate is not rate_min + a whole number of rate_step (no such spring)",
+                ));
             }
         }
     }
     Ok(match dim {
-        Dim::RotStiffness => Spring::Rotational { rate_n_m_per_rad: rate },
+        Dim::RotStiffness => Spring::Rotational {
+            rate_n_m_per_rad: rate,
+        },
         _ => Spring::Linear { rate_n_per_m: rate },
     })
 }
@@ -76,6 +98,9 @@ fn load_one(file: &SourceFile, axle: &str, raw: &RawSpring) -> Result<Spring, Lo
 impl Springs {
     pub(crate) fn load(file: &SourceFile) -> Result<Self, LoadError> {
         let raw: Raw = file.parse()?;
-        Ok(Self { front: load_one(file, "front", &raw.front)?, rear: load_one(file, "rear", &raw.rear)? })
+        Ok(Self {
+            front: load_one(file, "front", &raw.front)?,
+            rear: load_one(file, "rear", &raw.rear)?,
+        })
     }
 }

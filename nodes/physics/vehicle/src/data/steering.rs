@@ -31,8 +31,22 @@ impl Steering {
     pub(crate) fn load(file: &SourceFile) -> Result<Self, LoadError> {
         let raw: Raw = file.parse()?;
         Ok(Self {
-            pinion_pitch_diameter_m: q(file, "", "pinion_pitch_diameter", &raw.pinion_pitch_diameter, Dim::Length, (0.005, 0.05))?,
-            rack_travel_max_m: q(file, "", "rack_travel_max", &raw.rack_travel_max, Dim::Length, (0.005, 0.08))?,
+            pinion_pitch_diameter_m: q(
+                file,
+                "",
+                "pinion_pitch_diameter",
+                &raw.pinion_pitch_diameter,
+                Dim::Length,
+                (0.005, 0.05),
+            )?,
+            rack_travel_max_m: q(
+                file,
+                "",
+                "rack_travel_max",
+                &raw.rack_travel_max,
+                Dim::Length,
+                (0.005, 0.08),
+            )?,
         })
     }
 }

@@ -9,7 +9,10 @@ pub fn roll_centre_height_m(left: &KcSample, right: &KcSample) -> f64 {
     let (cl, cr) = (&left.contact_point_m, &right.contact_point_m);
     // Left line: z = cl.z - (y - cl.y) kL ; right line: z = cr.z + (y - cr.y) kR,
     // k = outboard / vertical velocity of the upright point at the contact patch.
-    let (kl, kr) = (left.contact_lateral_per_travel, right.contact_lateral_per_travel);
+    let (kl, kr) = (
+        left.contact_lateral_per_travel,
+        right.contact_lateral_per_travel,
+    );
     let denom = kl + kr;
     let ground = 0.5 * (cl.z + cr.z);
     if denom.abs() < 1e-12 {
@@ -22,7 +25,12 @@ pub fn roll_centre_height_m(left: &KcSample, right: &KcSample) -> f64 {
 
 /// Anti-dive of a front axle with outboard brakes, percent: tan(side-view swing-arm angle at the
 /// contact patch) x wheelbase / CG height x front brake share x 100.
-pub fn anti_dive_percent(front: &KcSample, wheelbase_m: f64, cg_height_m: f64, brake_front_fraction: f64) -> f64 {
+pub fn anti_dive_percent(
+    front: &KcSample,
+    wheelbase_m: f64,
+    cg_height_m: f64,
+    brake_front_fraction: f64,
+) -> f64 {
     front.contact_forward_per_travel * wheelbase_m / cg_height_m * brake_front_fraction * 100.0
 }
 
@@ -44,7 +52,11 @@ pub fn ackermann_percent(left: &KcSample, right: &KcSample, wheelbase_m: f64) ->
     // Steering angles measured from each wheel's own static heading (static toe removed by the caller
     // choosing samples; here we use the absolute values of the turn direction).
     let sign = mean.signum();
-    let (inner, outer) = if sign > 0.0 { (left.steer_rad, right.steer_rad) } else { (-right.steer_rad, -left.steer_rad) };
+    let (inner, outer) = if sign > 0.0 {
+        (left.steer_rad, right.steer_rad)
+    } else {
+        (-right.steer_rad, -left.steer_rad)
+    };
     let track = (left.contact_point_m.y - right.contact_point_m.y).abs();
     let inner_ideal = (1.0 / (1.0 / outer.tan() - track / wheelbase_m)).atan();
     Some((inner - outer) / (inner_ideal - outer) * 100.0)

@@ -6,7 +6,13 @@ use crate::frames::{Corner, FrameRefs};
 use nalgebra::{Rotation3, Unit, Vector3};
 
 /// Which body-to-upright link a length belongs to (index into `CornerGeometry::link_lengths_m`).
-pub const LINK_NAMES: [&str; 5] = ["upper_front", "upper_rear", "lower_front", "lower_rear", "tie_rod"];
+pub const LINK_NAMES: [&str; 5] = [
+    "upper_front",
+    "upper_rear",
+    "lower_front",
+    "lower_rear",
+    "tie_rod",
+];
 
 /// The linkage of one corner at the design position (zero wheel travel, zero rack travel).
 #[derive(Debug, Clone, PartialEq)]

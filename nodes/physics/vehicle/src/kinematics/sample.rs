@@ -113,7 +113,12 @@ impl KcSample {
             self.centre_forward_per_travel,
         ];
         out[..23].copy_from_slice(&scalars);
-        let vecs = [v(&self.wheel_centre_m), v(&self.contact_point_m), v(&self.spin_axis), v(&self.kingpin_axis)];
+        let vecs = [
+            v(&self.wheel_centre_m),
+            v(&self.contact_point_m),
+            v(&self.spin_axis),
+            v(&self.kingpin_axis),
+        ];
         for (i, a) in vecs.iter().enumerate() {
             out[23 + 3 * i..26 + 3 * i].copy_from_slice(a);
         }
@@ -224,7 +229,12 @@ impl CornerGeometry {
 
     /// Full sample at (wheel travel, rack travel), with gradients by central differences of the
     /// solver. `guess` is a nearby solved pose (e.g. the previous grid node) or the design pose.
-    pub fn sample(&self, wheel_travel_m: f64, rack_travel_m: f64, guess: &CornerPose) -> Result<(KcSample, CornerPose), SolveError> {
+    pub fn sample(
+        &self,
+        wheel_travel_m: f64,
+        rack_travel_m: f64,
+        guess: &CornerPose,
+    ) -> Result<(KcSample, CornerPose), SolveError> {
         let h = DIFF_STEP_M;
         let rack = if self.steerable { rack_travel_m } else { 0.0 };
         let pose = self.solve(wheel_travel_m, rack, guess)?;

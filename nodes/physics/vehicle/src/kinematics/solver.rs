@@ -31,7 +31,13 @@ pub struct CornerPose {
 impl CornerPose {
     /// The design position.
     pub fn design() -> Self {
-        Self { rotation: Rotation3::identity(), translation: Vector3::zeros(), rocker_rad: 0.0, wheel_travel_m: 0.0, rack_travel_m: 0.0 }
+        Self {
+            rotation: Rotation3::identity(),
+            translation: Vector3::zeros(),
+            rocker_rad: 0.0,
+            wheel_travel_m: 0.0,
+            rack_travel_m: 0.0,
+        }
     }
 
     /// Where an upright point (given at its design position) is in this pose.
@@ -65,7 +71,13 @@ impl CornerGeometry {
         }
     }
 
-    fn residuals(&self, rot: &Rotation3<f64>, t: &Vector3<f64>, travel: f64, rack: f64) -> Vector6<f64> {
+    fn residuals(
+        &self,
+        rot: &Rotation3<f64>,
+        t: &Vector3<f64>,
+        travel: f64,
+        rack: f64,
+    ) -> Vector6<f64> {
         let mut f = Vector6::zeros();
         for k in 0..5 {
             let d = rot * self.outer_m[k] + t - self.inner_at(k, rack);
@@ -79,7 +91,12 @@ impl CornerGeometry {
     /// Solves the corner at `wheel_travel_m` (wheel-centre rise relative to the body, m, + = bump) and
     /// `rack_travel_m` (m, + = rack to the left; ignored on a non-steering corner), starting from
     /// `guess` (a nearby solved pose, or `CornerPose::design()`).
-    pub fn solve(&self, wheel_travel_m: f64, rack_travel_m: f64, guess: &CornerPose) -> Result<CornerPose, SolveError> {
+    pub fn solve(
+        &self,
+        wheel_travel_m: f64,
+        rack_travel_m: f64,
+        guess: &CornerPose,
+    ) -> Result<CornerPose, SolveError> {
         let rack = if self.steerable { rack_travel_m } else { 0.0 };
         let mut rot = guess.rotation;
         let mut t = guess.translation;
@@ -115,7 +132,13 @@ impl CornerGeometry {
             rot = Rotation3::new(Vector3::new(step[3], step[4], step[5])) * rot;
             f = self.residuals(&rot, &t, wheel_travel_m, rack);
         }
-        let pose = CornerPose { rotation: rot, translation: t, rocker_rad: guess.rocker_rad, wheel_travel_m, rack_travel_m };
+        let pose = CornerPose {
+            rotation: rot,
+            translation: t,
+            rocker_rad: guess.rocker_rad,
+            wheel_travel_m,
+            rack_travel_m,
+        };
         let rocker_rad = self.solve_rocker(&pose)?;
         Ok(CornerPose { rocker_rad, ..pose })
     }
@@ -142,6 +165,11 @@ impl CornerGeometry {
     }
 
     fn error(&self, travel: f64, rack: f64, residual_m: f64) -> SolveError {
-        SolveError { corner: self.corner.name(), wheel_travel_mm: travel * 1e3, rack_travel_mm: rack * 1e3, residual_m }
+        SolveError {
+            corner: self.corner.name(),
+            wheel_travel_mm: travel * 1e3,
+            rack_travel_mm: rack * 1e3,
+            residual_m,
+        }
     }
 }

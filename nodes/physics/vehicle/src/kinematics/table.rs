@@ -23,10 +23,18 @@ struct Axis {
 impl Axis {
     fn new(min: f64, max: f64, step: f64) -> Self {
         if max <= min {
-            return Self { min, step: 1.0, n: 1 };
+            return Self {
+                min,
+                step: 1.0,
+                n: 1,
+            };
         }
         let n = ((max - min) / step).ceil() as usize + 1;
-        Self { min, step: (max - min) / (n - 1) as f64, n }
+        Self {
+            min,
+            step: (max - min) / (n - 1) as f64,
+            n,
+        }
     }
 
     fn value(&self, i: usize) -> f64 {
@@ -62,14 +70,31 @@ impl KcTable {
     /// Solves the corner on the grid `wheel_travel_range_m` x [-rack_max, rack_max] (rack ignored on a
     /// non-steering corner). Each node starts Newton from its solved neighbour, walking outward from
     /// static, so the build is deterministic.
-    pub fn build(geom: &CornerGeometry, wheel_travel_range_m: (f64, f64), rack_travel_max_m: f64) -> Result<Self, SolveError> {
-        let travel = Axis::new(wheel_travel_range_m.0, wheel_travel_range_m.1, TRAVEL_STEP_M);
-        let rack = if geom.steerable { Axis::new(-rack_travel_max_m, rack_travel_max_m, RACK_STEP_M) } else { Axis::new(0.0, 0.0, 1.0) };
+    pub fn build(
+        geom: &CornerGeometry,
+        wheel_travel_range_m: (f64, f64),
+        rack_travel_max_m: f64,
+    ) -> Result<Self, SolveError> {
+        let travel = Axis::new(
+            wheel_travel_range_m.0,
+            wheel_travel_range_m.1,
+            TRAVEL_STEP_M,
+        );
+        let rack = if geom.steerable {
+            Axis::new(-rack_travel_max_m, rack_travel_max_m, RACK_STEP_M)
+        } else {
+            Axis::new(0.0, 0.0, 1.0)
+        };
         let (i0, j0) = (travel.nearest(0.0), rack.nearest(0.0));
         let idx = |i: usize, j: usize| i * rack.n + j;
         let mut data = vec![[0.0; PACKED_LEN]; travel.n * rack.n];
         let mut poses = vec![CornerPose::design(); travel.n * rack.n];
-        let solve = |i: usize, j: usize, guess: CornerPose, data: &mut Vec<[f64; PACKED_LEN]>, poses: &mut Vec<CornerPose>| -> Result<(), SolveError> {
+        let solve = |i: usize,
+                     j: usize,
+                     guess: CornerPose,
+                     data: &mut Vec<[f64; PACKED_LEN]>,
+                     poses: &mut Vec<CornerPose>|
+         -> Result<(), SolveError> {
             let (s, p) = geom.sample(travel.value(i), rack.value(j), &guess)?;
             data[idx(i, j)] = s.pack();
             poses[idx(i, j)] = p;
@@ -96,7 +121,12 @@ impl KcTable {
                 solve(i, j, g, &mut data, &mut poses)?;
             }
         }
-        Ok(Self { corner: geom.corner, travel, rack, data })
+        Ok(Self {
+            corner: geom.corner,
+            travel,
+            rack,
+            data,
+        })
     }
 
     /// Interpolated sample at (wheel travel m, rack travel m), inputs clamped to the grid.
@@ -106,7 +136,12 @@ impl KcTable {
         let i1 = if self.travel.n > 1 { i + 1 } else { i };
         let j1 = if self.rack.n > 1 { j + 1 } else { j };
         let n = self.rack.n;
-        let (a, b, c, d) = (&self.data[i * n + j], &self.data[i * n + j1], &self.data[i1 * n + j], &self.data[i1 * n + j1]);
+        let (a, b, c, d) = (
+            &self.data[i * n + j],
+            &self.data[i * n + j1],
+            &self.data[i1 * n + j],
+            &self.data[i1 * n + j1],
+        );
         let (wa, wb, wc, wd) = ((1.0 - u) * (1.0 - v), (1.0 - u) * v, u * (1.0 - v), u * v);
         let mut out = [0.0; PACKED_LEN];
         for k in 0..PACKED_LEN {
