@@ -23,6 +23,22 @@ fn bench(c: &mut Criterion) {
             black_box(track.road_at_hinted(x, y, Some(s - 0.05)))
         })
     });
+    c.bench_function("project (tracking)", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            let (s, x, y) = pts[k % pts.len()];
+            k += 1;
+            black_box(track.project(x, y, Some(s - 0.05)))
+        })
+    });
+    let positions: Vec<_> = pts.iter().map(|&(s, x, y)| track.project(x, y, Some(s))).collect();
+    c.bench_function("road_at_position (height, normal, kerbs, roughness)", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k += 1;
+            black_box(track.road_at_position(&positions[k % positions.len()]))
+        })
+    });
     c.bench_function("road_at (cold, grid)", |b| {
         let mut k = 0;
         b.iter(|| {

@@ -15,8 +15,10 @@ pub struct Centreline {
     pub(crate) s: Vec<f64>,
     pub(crate) x: Vec<f64>,
     pub(crate) y: Vec<f64>,
-    /// Unwrapped heading, rad.
+    /// Unwrapped heading, rad, and its cosine and sine (filled by `build_index`).
     pub(crate) heading: Vec<f64>,
+    cos_h: Vec<f64>,
+    sin_h: Vec<f64>,
     /// Curvature at the start and end of each interval, 1/m.
     pub(crate) k_a: Vec<f64>,
     pub(crate) k_b: Vec<f64>,
@@ -45,6 +47,8 @@ impl Centreline {
             x: vec![start.x_m],
             y: vec![start.y_m],
             heading: vec![start.heading_rad],
+            cos_h: Vec::new(),
+            sin_h: Vec::new(),
             k_a: Vec::new(),
             k_b: Vec::new(),
             closed,
@@ -74,8 +78,10 @@ impl Centreline {
         c
     }
 
-    /// Builds the spatial index; call once after the samples are final.
+    /// Builds the tangent tables and the spatial index; call once after the samples are final.
     pub(crate) fn build_index(&mut self) {
+        self.cos_h = self.heading.iter().map(|h| h.cos()).collect();
+        self.sin_h = self.heading.iter().map(|h| h.sin()).collect();
         self.grid = Some(Grid::build(self));
     }
 
@@ -98,8 +104,8 @@ impl Centreline {
     pub(crate) fn eval(&self, i: usize, t: f64) -> (f64, f64, f64, f64, f64, f64) {
         let h = self.s[i + 1] - self.s[i];
         let (x0, y0, x1, y1) = (self.x[i], self.y[i], self.x[i + 1], self.y[i + 1]);
-        let (tx0, ty0) = (h * self.heading[i].cos(), h * self.heading[i].sin());
-        let (tx1, ty1) = (h * self.heading[i + 1].cos(), h * self.heading[i + 1].sin());
+        let (tx0, ty0) = (h * self.cos_h[i], h * self.sin_h[i]);
+        let (tx1, ty1) = (h * self.cos_h[i + 1], h * self.sin_h[i + 1]);
         let (t2, t3) = (t * t, t * t * t);
         let (h00, h10, h01, h11) = (
             2.0 * t3 - 3.0 * t2 + 1.0,
@@ -238,7 +244,7 @@ impl Centreline {
                     f / (dx * dx + dy * dy)
                 };
                 t -= step;
-                if !(-0.5..=1.5).contains(&t) || step.abs() < 1e-13 {
+                if !(-0.5..=1.5).contains(&t) || step.abs() < 1e-12 {
                     break;
                 }
             }
