@@ -26,10 +26,11 @@ impl Default for SignCheckConfig {
     fn default() -> Self {
         Self {
             enabled: true,
-            // 1 Nm: felt, not dangerous; moves a free wheel (J ~ 0.05 kg m^2) 0.02 rad in ~45 ms.
+            // 1 Nm: felt, not dangerous; moves a free wheel (J ~ 0.05 kg m²) 0.01 rad in ~32 ms.
             torque_nm: 1.0,
-            // 0.02 rad = 1.1 deg = 32 counts of a 10,000 pulse/rev encoder (thesis §2.2.3).
-            min_angle_rad: 0.02,
+            // 0.01 rad = 0.57 deg = 16 counts of a 10,000 pulse/rev encoder (thesis §2.2.3): well
+            // above encoder noise, and reached by 1 Nm against a firm grip (40 Nm/rad → 0.025 rad).
+            min_angle_rad: 0.01,
             timeout_ms: 1000.0,
         }
     }

@@ -12,8 +12,11 @@
 //! Edges: [`device`] (the wheel: mock and USB HID PID), [`cli`] (`rigsim ffb ...`).
 
 pub mod calibrate;
+pub mod cli;
 pub mod clip_report;
 pub mod config;
+pub mod config_file;
+pub mod device;
 pub mod effects;
 pub mod knee;
 pub mod pipeline;

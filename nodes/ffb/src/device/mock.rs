@@ -1,0 +1,186 @@
+//! A simulated steering wheel: rotor + rim inertia, bearing damping, and the driver's hands as a
+//! spring-damper pulling towards a target angle (from the autonomous driver's
+//! `DriverInputs.steer_target_rad`). It integrates the commanded motor torque with semi-implicit
+//! Euler at a fixed sub-step, so a given sequence of commands and targets gives bit-identical
+//! angles on every run — no clock inside.
+//!
+//! Equation of motion (positive = anticlockwise):
+//! J·α = T_motor − c_b·ω + k_h·(θ_target − θ) − c_h·ω   (hands terms only while hands are on).
+
+use super::{WheelDevice, WheelSample};
+use rigsim_schemas::DeviceStatus;
+
+/// Mock wheel parameters. All "assumed": typical direct-drive wheel and a relaxed-but-firm grip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MockWheelParams {
+    /// Rotor + rim inertia [kg m²]. Assumed: a Kollmorgen-class servo rotor plus a 270 mm F3 rim.
+    pub inertia_kg_m2: f64,
+    /// Bearing/motor damping [Nm s/rad]. Assumed.
+    pub damping_nm_s_per_rad: f64,
+    /// Hands stiffness to the target angle [Nm/rad]. Assumed: arms braced on the wheel.
+    pub hands_stiffness_nm_per_rad: f64,
+    /// Hands damping [Nm s/rad]. Assumed: ~0.7 of critical with the values above.
+    pub hands_damping_nm_s_per_rad: f64,
+    /// Largest torque the simulated motor gives [Nm] (the thesis rig: 16 Nm, §2.2.3).
+    pub max_torque_nm: f64,
+    /// Integration sub-step [s].
+    pub substep_s: f64,
+}
+
+impl Default for MockWheelParams {
+    fn default() -> Self {
+        Self {
+            inertia_kg_m2: 0.05,
+            damping_nm_s_per_rad: 0.05,
+            hands_stiffness_nm_per_rad: 40.0,
+            // 0.7 × 2·sqrt(40 × 0.05) = 1.98.
+            hands_damping_nm_s_per_rad: 2.0,
+            max_torque_nm: 16.0,
+            substep_s: 2.5e-4,
+        }
+    }
+}
+
+/// The simulated wheel.
+#[derive(Debug, Clone)]
+pub struct MockWheel {
+    p: MockWheelParams,
+    angle_rad: f64,
+    rate_rad_s: f64,
+    torque_nm: f64,
+    enabled: bool,
+    hands_target_rad: Option<f64>,
+    buttons: u32,
+}
+
+impl MockWheel {
+    pub fn new(p: MockWheelParams) -> Self {
+        Self { p, angle_rad: 0.0, rate_rad_s: 0.0, torque_nm: 0.0, enabled: false, hands_target_rad: None, buttons: 0 }
+    }
+
+    /// Where the driver's hands pull the wheel [rad]; `None` = hands off.
+    pub fn set_hands_target(&mut self, target_rad: Option<f64>) {
+        self.hands_target_rad = target_rad.filter(|t| t.is_finite());
+    }
+
+    /// Simulated rim buttons (tests of the e-stop button).
+    pub fn set_buttons(&mut self, buttons: u32) {
+        self.buttons = buttons;
+    }
+
+    /// Net torque on the wheel at the current state [Nm].
+    fn net_torque(&self) -> f64 {
+        let motor = if self.enabled { self.torque_nm } else { 0.0 };
+        let mut t = motor - self.p.damping_nm_s_per_rad * self.rate_rad_s;
+        if let Some(target) = self.hands_target_rad {
+            t += self.p.hands_stiffness_nm_per_rad * (target - self.angle_rad) - self.p.hands_damping_nm_s_per_rad * self.rate_rad_s;
+        }
+        t
+    }
+
+    /// Integrates `dt_s` [s] in whole sub-steps (rounded to the nearest count).
+    pub fn step(&mut self, dt_s: f64) {
+        let n = (dt_s / self.p.substep_s).round().max(0.0) as u64;
+        for _ in 0..n {
+            let alpha = self.net_torque() / self.p.inertia_kg_m2;
+            self.rate_rad_s += alpha * self.p.substep_s;
+            self.angle_rad += self.rate_rad_s * self.p.substep_s;
+        }
+    }
+}
+
+impl WheelDevice for MockWheel {
+    fn read(&mut self) -> anyhow::Result<WheelSample> {
+        Ok(WheelSample {
+            angle_rad: self.angle_rad,
+            rate_rad_s: self.rate_rad_s,
+            buttons: self.buttons,
+            motor_torque_nm: if self.enabled { self.torque_nm } else { 0.0 },
+            status: DeviceStatus::Mock,
+        })
+    }
+
+    fn write_torque(&mut self, torque_nm: f64) -> anyhow::Result<()> {
+        let m = self.p.max_torque_nm;
+        self.torque_nm = if torque_nm.is_finite() { torque_nm.clamp(-m, m) } else { 0.0 };
+        Ok(())
+    }
+
+    fn set_enabled(&mut self, enabled: bool) -> anyhow::Result<()> {
+        self.enabled = enabled;
+        Ok(())
+    }
+
+    fn status(&self) -> DeviceStatus {
+        DeviceStatus::Mock
+    }
+
+    fn advance(&mut self, dt_s: f64) {
+        self.step(dt_s);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wheel() -> MockWheel {
+        let mut w = MockWheel::new(MockWheelParams::default());
+        w.set_enabled(true).unwrap();
+        w
+    }
+
+    #[test]
+    fn free_wheel_accelerates_at_t_over_j() {
+        let mut w = MockWheel::new(MockWheelParams { damping_nm_s_per_rad: 0.0, ..Default::default() });
+        w.set_enabled(true).unwrap();
+        w.write_torque(1.0).unwrap();
+        w.step(0.1);
+        // α = T/J = 1/0.05 = 20 rad/s²: after 0.1 s, ω = 2 rad/s, θ = ½·20·0.01 = 0.1 rad
+        // (semi-implicit Euler adds ½·α·h·t = 0.00025 rad with h = 0.25 ms).
+        let s = w.read().unwrap();
+        assert!((s.rate_rad_s - 2.0).abs() < 1e-9);
+        assert!((s.angle_rad - 0.10025).abs() < 1e-9, "{}", s.angle_rad);
+    }
+
+    #[test]
+    fn hands_hold_against_motor_torque() {
+        let mut w = wheel();
+        w.set_hands_target(Some(0.2));
+        w.write_torque(4.0).unwrap();
+        w.step(2.0);
+        // Static balance: 4 Nm = 40 Nm/rad × (θ − 0.2) → θ = 0.3 rad.
+        let s = w.read().unwrap();
+        assert!((s.angle_rad - 0.3).abs() < 1e-6, "{}", s.angle_rad);
+        assert!(s.rate_rad_s.abs() < 1e-6);
+    }
+
+    #[test]
+    fn disabled_motor_gives_no_torque_and_commands_are_clamped() {
+        let mut w = MockWheel::new(MockWheelParams::default());
+        w.write_torque(5.0).unwrap();
+        w.step(0.5);
+        assert_eq!(w.read().unwrap().angle_rad, 0.0);
+        w.set_enabled(true).unwrap();
+        w.write_torque(1e9).unwrap();
+        assert_eq!(w.read().unwrap().motor_torque_nm, 16.0);
+        w.write_torque(f64::NAN).unwrap();
+        assert_eq!(w.read().unwrap().motor_torque_nm, 0.0);
+    }
+
+    #[test]
+    fn deterministic() {
+        let run = || {
+            let mut w = wheel();
+            w.set_hands_target(Some(0.1));
+            let mut out = Vec::new();
+            for i in 0..500 {
+                w.write_torque((i as f64 * 0.01).sin() * 8.0).unwrap();
+                w.step(1e-3);
+                out.push(w.read().unwrap().angle_rad.to_bits());
+            }
+            out
+        };
+        assert_eq!(run(), run());
+    }
+}
