@@ -40,18 +40,25 @@ struct LapRun {
     sim_s: f64,
 }
 
-fn run_laps(track: &Track, laps_wanted: u32, max_time_s: f64) -> LapRun {
+/// Laps from 60 m before the line, on the centreline, at `u0` m/s in `gear`.
+fn run_laps(
+    track: &Track,
+    params: DriverParams,
+    u0: f64,
+    gear: i32,
+    laps_wanted: u32,
+    max_time_s: f64,
+) -> LapRun {
     let car = Car::default();
-    let mut driver = Driver::new(params_for(&car), DriverMode::Lap, track).unwrap();
-    // Rolling start 60 m before the line at 20 m/s in 2nd gear, on the centreline.
+    let mut driver = Driver::new(params, DriverMode::Lap, track).unwrap();
     let s0 = track.length_m() - 60.0;
     let (x, y, h) = track.point_at(s0, 0.0);
     let mut st = State {
         x_m: x,
         y_m: y,
         yaw_rad: h,
-        u_mps: 20.0,
-        gear: 2,
+        u_mps: u0,
+        gear,
         ..State::default()
     };
     let mut timer = LapTimer::new(track.length_m());
@@ -74,7 +81,6 @@ fn run_laps(track: &Track, laps_wanted: u32, max_time_s: f64) -> LapRun {
             out.laps.push(lap);
         }
         assert!(st.x_m.is_finite() && st.u_mps.is_finite());
-        // Edge check only once the car is on its way (after the line).
         out.max_offset_m = out.max_offset_m.max(pos.lateral_offset_m.abs());
         out.max_lat_g = out.max_lat_g.max(st.lat_accel_mps2.abs() / common::G);
         out.max_speed_mps = out.max_speed_mps.max(st.u_mps);
@@ -86,7 +92,8 @@ fn run_laps(track: &Track, laps_wanted: u32, max_time_s: f64) -> LapRun {
 #[test]
 fn laps_the_default_circuit_without_leaving_it() {
     let t = track("default.toml");
-    let r = run_laps(&t, 2, 400.0);
+    // Rolling start at 20 m/s in 2nd gear, driver parameters matched to the car.
+    let r = run_laps(&t, params_for(&Car::default()), 20.0, 2, 2, 400.0);
     println!(
         "default circuit: laps {:?} s, max |offset| {:.2} m (half width ≥ 6 m), max lateral {:.2} g, top speed {:.1} km/h",
         r.laps, r.max_offset_m, r.max_lat_g, r.max_speed_mps * 3.6
@@ -114,5 +121,23 @@ fn laps_the_default_circuit_without_leaving_it() {
         r.laps[1] < 1.5 * ideal && r.laps[1] > 0.9 * ideal,
         "lap {} s vs profile {ideal} s",
         r.laps[1]
+    );
+}
+
+#[test]
+fn default_parameters_and_a_standing_start_also_lap() {
+    // The driver's own defaults (2 g flat, no downforce or understeer knowledge) from rest in
+    // neutral: it must still find first gear, get going and stay on the track.
+    let t = track("default.toml");
+    let r = run_laps(&t, DriverParams::default(), 0.0, 0, 2, 400.0);
+    println!(
+        "defaults, standing start: laps {:?} s, max |offset| {:.2} m",
+        r.laps, r.max_offset_m
+    );
+    assert_eq!(r.laps.len(), 2);
+    assert!(
+        r.max_offset_m < 6.0,
+        "left the track: max |offset| {} m",
+        r.max_offset_m
     );
 }
