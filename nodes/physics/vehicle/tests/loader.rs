@@ -56,6 +56,8 @@ fn f312_loads_with_the_thesis_values_in_si() {
     // Table 5.1 parts add up to the 565 kg total within 0.1 % (the chassis mass was derived that way).
     assert!((v.masses.parts_sum_kg() - 565.0).abs() < 0.6);
     assert!(v.setup.files.tyre_front.ends_with("tyres/front.tir"));
+    // Other crates' files named in setup.toml [files] are resolved, not read.
+    assert!(v.setup.files.other["brakes"].ends_with("brakes.toml"));
     // Aero: Cz*A 0.8384 / 1.3657 m^2 at 10 / 20 mm; q at 230 km/h = 0.5 x 1.225 x (230/3.6)^2.
     let l = v.aero.loads(230.0 / 3.6, 0.010, 0.020);
     let q = 0.5 * 1.225 * (230.0f64 / 3.6).powi(2);

@@ -5,11 +5,11 @@ use super::q;
 use crate::units::{Dim, RawQuantity, SourceFile};
 use crate::LoadError;
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::path::{Component, Path, PathBuf};
 use toml::Spanned;
 
 #[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
 struct RawFiles {
     hardpoints: Spanned<String>,
     masses: Spanned<String>,
@@ -20,6 +20,10 @@ struct RawFiles {
     steering: Spanned<String>,
     tyre_front: Spanned<String>,
     tyre_rear: Spanned<String>,
+    /// Files of other crates (brakes, powertrain, model options, ...), by name.
+    #[serde(flatten)]
+    /// (Plain strings: serde cannot carry spans through `flatten`.)
+    other: BTreeMap<String, String>,
 }
 
 #[derive(Deserialize)]
@@ -66,6 +70,9 @@ pub struct VehicleFiles {
     pub tyre_front: PathBuf,
     /// TNO .tir file of the rear tyre.
     pub tyre_rear: PathBuf,
+    /// Further files named in `[files]` for other crates (e.g. `brakes`, `powertrain`), resolved
+    /// against the directory; not read here.
+    pub other: BTreeMap<String, PathBuf>,
 }
 
 /// Static setup in SI.
@@ -120,6 +127,17 @@ impl Setup {
             steering: path("steering", &f.steering)?,
             tyre_front: path("tyre_front", &f.tyre_front)?,
             tyre_rear: path("tyre_rear", &f.tyre_rear)?,
+            other: f
+                .other
+                .iter()
+                .map(|(k, v)| {
+                    let p = Path::new(v);
+                    if p.as_os_str().is_empty() || !p.components().all(|c| matches!(c, Component::Normal(_))) {
+                        return Err(file.error_at_key(&format!("files.{k}"), "expected a relative path inside the vehicle directory"));
+                    }
+                    Ok((k.clone(), dir.join(p)))
+                })
+                .collect::<Result<_, LoadError>>()?,
         };
         let s = &raw.static_;
         let camber = (-0.15, 0.05);

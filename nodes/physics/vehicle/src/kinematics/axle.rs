@@ -49,8 +49,8 @@ pub fn ackermann_percent(left: &KcSample, right: &KcSample, wheelbase_m: f64) ->
     if mean.abs() < 0.1f64.to_radians() {
         return None;
     }
-    // Steering angles measured from each wheel's own static heading (static toe removed by the caller
-    // choosing samples; here we use the absolute values of the turn direction).
+    // Angles are the wheels' headings (static toe included; it is zero for the F312). For a right
+    // turn the roles swap and the signs flip so that both angles are positive.
     let sign = mean.signum();
     let (inner, outer) = if sign > 0.0 {
         (left.steer_rad, right.steer_rad)
