@@ -24,7 +24,7 @@ pub struct Centreline {
     pub(crate) k_b: Vec<f64>,
     pub(crate) closed: bool,
     pub(crate) length_m: f64,
-    grid: Option<Grid>,
+    pub(crate) grid: Option<Grid>,
     /// A local (hinted) projection further than this from the line, m, is re-checked globally.
     pub(crate) accept_radius_m: f64,
 }

@@ -161,3 +161,24 @@ impl Grid {
         best.1
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::Track;
+
+    #[test]
+    fn default_circuit_cells_hold_few_candidates() {
+        // Cost of a cold query is (candidate chunks) × 16 chord distances. Near the track a
+        // cell holds a handful of chunks; deep in the infield, where many parts of the lap are
+        // about equally far, up to ~75 (≈ 1 200 chord distances, a few µs): bounded, and cold
+        // queries are rare (first tick, resets) — the per-tick path uses the hint.
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../tracks/default.toml");
+        let t = Track::load(path).unwrap();
+        let g = t.line.grid.as_ref().unwrap();
+        let counts: Vec<usize> = g.cell_start.windows(2).map(|w| (w[1] - w[0]) as usize).collect();
+        let max = *counts.iter().max().unwrap();
+        let mean = counts.iter().sum::<usize>() as f64 / counts.len() as f64;
+        println!("grid {}x{} cells of {:.1} m: candidates per cell mean {mean:.1}, max {max}", g.nx, g.ny, g.cell_m);
+        assert!(max <= 100 && mean < 20.0, "max {max}, mean {mean} candidate chunks per cell");
+    }
+}
