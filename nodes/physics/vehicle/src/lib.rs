@@ -33,7 +33,30 @@
 //!
 //! # Export and commands
 //! [`rfactor_pm::export_pm`] writes the rFactor suspension (.pm) file; [`cli`] holds the
-//! `rigsim vehicle info|export-pm` commands.
+//! `rigsim vehicle info|export-pm` commands ([`cli::VehicleCommand`], [`cli::run`]).
+//!
+//! # Public API at a glance (all SI, vehicle axes)
+//! * [`Vehicle::load`]`(dir) -> Result<Vehicle, LoadError>`; fields `setup` (files, static setup:
+//!   camber/toe/ride heights/brake split, K&C travel range), `hardpoints` (App. C, table frame, mm),
+//!   `masses` ([`data::masses::Masses`]: total, front fraction, CG height, wheelbase, chassis inertia,
+//!   corner parts, `unsprung_kg(front)`, `sprung_kg()`), `springs` ([`Spring`] per axle), `dampers`,
+//!   `anti_roll_bars` (N*m/rad per axle), `aero` ([`data::aero::Aero::loads`]`(speed, rh_f, rh_r)`),
+//!   `steering` (`pinion_radius_m()`, `rack_travel_max_m`).
+//! * Per corner: [`Vehicle::corner_geometry`], [`Vehicle::corner_sample`],
+//!   [`Vehicle::spring_rate_si`] (N*m/rad front torsion spring, N/m rear coil),
+//!   [`Vehicle::damper_coefficient_n_s_per_m`], [`Vehicle::arb_roll_stiffness_n_m_per_rad`],
+//!   [`Vehicle::static_wheel_load_n`], [`Vehicle::frame_refs`].
+//! * Tables: [`Vehicle::build_kc_tables`]` -> KcTables` (about 1 800 grid nodes, 2 mm x 2.5 mm, some
+//!   30 ms), [`KcTables::corner_kc`]`(Corner, wheel_travel_m, rack_travel_m) -> KcSample`.
+//! * [`KcSample`] fields: `camber_rad`, `toe_in_rad`, `steer_rad`, `caster_rad`, `kpi_rad`,
+//!   `wheel_centre_m`, `contact_point_m`, `spin_axis`, `kingpin_axis`, `kingpin_ground_point_m`,
+//!   `mechanical_trail_m`, `scrub_radius_m`, `kingpin_offset_at_wheel_centre_m`,
+//!   `kingpin_lead_at_wheel_centre_m`, `rocker_rad`, `strut_compression_m`, `spring_ratio`,
+//!   `damper_ratio`, `arb_ratio_rad_per_m`, `steer_per_rack_rad_per_m`, `steering_arm_lever_m`,
+//!   `bump_steer_rad_per_m`, `camber_gain_rad_per_m`, `contact_lateral_per_travel`,
+//!   `contact_forward_per_travel`, `centre_forward_per_travel`, `wheel_travel_m`, `rack_travel_m`.
+//! * Axle figures: [`kinematics::axle`] (`roll_centre_height_m`, `anti_dive_percent`,
+//!   `anti_squat_percent`, `ackermann_percent`); vehicle summary: [`summary::Summary::compute`].
 
 pub mod cli;
 pub mod data;

@@ -140,7 +140,7 @@ impl Vehicle {
         CornerGeometry::new(corner, table, &self.frame_refs(), toe)
     }
 
-    /// Solves the four corners on the K&C grid (`setup.toml` [kinematics] travel range x the rack
+    /// Solves the four corners on the K&C grid (the `[kinematics]` travel range of `setup.toml` x the rack
     /// travel limit of `steering.toml`).
     pub fn build_kc_tables(&self) -> Result<KcTables, SolveError> {
         let range = self.setup.wheel_travel_range_m;

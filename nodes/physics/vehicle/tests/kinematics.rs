@@ -297,6 +297,52 @@ fn kc_table_interpolates_camber_and_toe_within_0_01_deg() {
                     .sample(zmin + i as f64 * dz, smin + j as f64 * ds, &guess)
                     .unwrap();
                 assert!((node.camber_rad - direct_node.camber_rad).abs() < 1e-10);
+                // Every field survives the table's packing (checks the pack/unpack field order).
+                let (a, b) = (node, direct_node);
+                for (x, y) in [
+                    (a.toe_in_rad, b.toe_in_rad),
+                    (a.steer_rad, b.steer_rad),
+                    (a.caster_rad, b.caster_rad),
+                    (a.kpi_rad, b.kpi_rad),
+                    (a.mechanical_trail_m, b.mechanical_trail_m),
+                    (a.scrub_radius_m, b.scrub_radius_m),
+                    (
+                        a.kingpin_offset_at_wheel_centre_m,
+                        b.kingpin_offset_at_wheel_centre_m,
+                    ),
+                    (
+                        a.kingpin_lead_at_wheel_centre_m,
+                        b.kingpin_lead_at_wheel_centre_m,
+                    ),
+                    (a.rocker_rad, b.rocker_rad),
+                    (a.strut_compression_m, b.strut_compression_m),
+                    (a.spring_ratio, b.spring_ratio),
+                    (a.damper_ratio, b.damper_ratio),
+                    (a.arb_ratio_rad_per_m, b.arb_ratio_rad_per_m),
+                    (a.steer_per_rack_rad_per_m, b.steer_per_rack_rad_per_m),
+                    (a.steering_arm_lever_m, b.steering_arm_lever_m),
+                    (a.bump_steer_rad_per_m, b.bump_steer_rad_per_m),
+                    (a.camber_gain_rad_per_m, b.camber_gain_rad_per_m),
+                    (a.contact_lateral_per_travel, b.contact_lateral_per_travel),
+                    (a.contact_forward_per_travel, b.contact_forward_per_travel),
+                    (a.centre_forward_per_travel, b.centre_forward_per_travel),
+                    (a.wheel_travel_m, b.wheel_travel_m),
+                    (a.rack_travel_m, b.rack_travel_m),
+                ] {
+                    assert!(
+                        (x - y).abs() < 1e-6 * y.abs().max(1.0),
+                        "{c:?} node field {x} vs {y}"
+                    );
+                }
+                for (x, y) in [
+                    (a.wheel_centre_m, b.wheel_centre_m),
+                    (a.contact_point_m, b.contact_point_m),
+                    (a.spin_axis, b.spin_axis),
+                    (a.kingpin_axis, b.kingpin_axis),
+                    (a.kingpin_ground_point_m, b.kingpin_ground_point_m),
+                ] {
+                    assert!((x - y).norm() < 1e-9, "{c:?} node vector {x} vs {y}");
+                }
             }
         }
     }

@@ -132,8 +132,13 @@ impl Setup {
                 .iter()
                 .map(|(k, v)| {
                     let p = Path::new(v);
-                    if p.as_os_str().is_empty() || !p.components().all(|c| matches!(c, Component::Normal(_))) {
-                        return Err(file.error_at_key(&format!("files.{k}"), "expected a relative path inside the vehicle directory"));
+                    if p.as_os_str().is_empty()
+                        || !p.components().all(|c| matches!(c, Component::Normal(_)))
+                    {
+                        return Err(file.error_at_key(
+                            &format!("files.{k}"),
+                            "expected a relative path inside the vehicle directory",
+                        ));
                     }
                     Ok((k.clone(), dir.join(p)))
                 })

@@ -80,7 +80,7 @@ pub struct KcSample {
 }
 
 /// Number of f64 in a packed `KcSample` (the K&C table stores samples packed).
-pub const PACKED_LEN: usize = 39;
+pub const PACKED_LEN: usize = 38;
 
 impl KcSample {
     /// Flattens to an array (the table's storage), in a fixed field order.
@@ -123,7 +123,6 @@ impl KcSample {
             out[23 + 3 * i..26 + 3 * i].copy_from_slice(a);
         }
         out[35..38].copy_from_slice(&v(&self.kingpin_ground_point_m));
-        out[38] = 0.0;
         out
     }
 
