@@ -32,10 +32,10 @@ pub struct DriverCommand {
     pub throttle: f64,
     /// Brake line pressure, bar, 0..`DriverParams::brake_bar_max` (110 by default).
     pub brake_bar: f64,
-    /// Request one gear up this tick (a single-tick pulse; the driver then waits
-    /// `DriverParams::shift_holdoff_s` before the next request).
+    /// Upshift paddle held. One request = held for `DriverParams::shift_pulse_s` (shift on
+    /// the press), then released for at least the rest of `shift_holdoff_s`.
     pub shift_up: bool,
-    /// Request one gear down this tick (same pulse rule).
+    /// Downshift paddle held (same rule).
     pub shift_down: bool,
 }
 

@@ -48,7 +48,9 @@ pub struct DriverParams {
     pub upshift_rpm: f64,
     pub downshift_rpm: f64,
     pub gears: i32,
-    /// Minimum time between two shift requests, s.
+    /// How long a shift paddle is held per request, s, and the minimum time between two
+    /// requests, s (must be longer than the press).
+    pub shift_pulse_s: f64,
     pub shift_holdoff_s: f64,
     /// Spacing of the pre-computed speed profile, m.
     pub profile_spacing_m: f64,
@@ -80,6 +82,7 @@ impl Default for DriverParams {
             upshift_rpm: 7300.0,
             downshift_rpm: 4200.0,
             gears: 6,
+            shift_pulse_s: 0.05,
             shift_holdoff_s: 0.3,
             profile_spacing_m: 1.0,
         }
@@ -158,6 +161,13 @@ impl DriverParams {
                 name: "downshift_rpm",
                 value: self.downshift_rpm,
                 expected: "0 < downshift_rpm < upshift_rpm",
+            });
+        }
+        if !(self.shift_pulse_s > 0.0 && self.shift_pulse_s < self.shift_holdoff_s) {
+            return Err(ParamError {
+                name: "shift_pulse_s",
+                value: self.shift_pulse_s,
+                expected: "0 < shift_pulse_s < shift_holdoff_s",
             });
         }
         if self.gears < 1 {

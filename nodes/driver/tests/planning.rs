@@ -79,13 +79,17 @@ fn default_circuit_profile_brakes_into_the_hairpin() {
 
 #[test]
 fn gear_shifter_uses_rpm_thresholds_with_a_holdoff() {
-    let p = DriverParams::default(); // up 7300 rpm, down 4200 rpm, hold-off 0.3 s
+    // Defaults: up above 7300 rpm, down below 4200 rpm, paddle held 0.05 s, hold-off 0.3 s.
+    let p = DriverParams::default();
     let mut g = GearShifter::default();
-    assert_eq!(g.step(&p, 0, 1000.0, 0.0, true), (true, false)); // neutral → first
-    assert_eq!(g.step(&p, 1, 7500.0, 0.1, true), (false, false)); // hold-off
-    assert_eq!(g.step(&p, 1, 7500.0, 0.31, true), (true, false));
+    assert_eq!(g.step(&p, 0, 1000.0, 0.0, true), (true, false)); // neutral → first: press
+    assert_eq!(g.step(&p, 1, 1000.0, 0.049, true), (true, false)); // still held
+    assert_eq!(g.step(&p, 1, 7500.0, 0.05, true), (false, false)); // released, hold-off
+    assert_eq!(g.step(&p, 1, 7500.0, 0.29, true), (false, false));
+    assert_eq!(g.step(&p, 1, 7500.0, 0.31, true), (true, false)); // over the threshold
     assert_eq!(g.step(&p, 3, 5000.0, 1.0, true), (false, false)); // in the band
     assert_eq!(g.step(&p, 3, 4000.0, 1.5, true), (false, true));
+    assert_eq!(g.step(&p, 2, 4000.0, 1.52, true), (false, true)); // press held whatever the gear
     assert_eq!(g.step(&p, 1, 3000.0, 2.0, true), (false, false)); // never below first
     assert_eq!(g.step(&p, 6, 7600.0, 3.0, true), (false, false)); // no seventh
 }

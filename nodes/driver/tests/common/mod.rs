@@ -8,7 +8,7 @@
 //! rear tyres; understeer gradient (W_f/C_f − W_r/C_r) = +0.7 mrad per m/s², so the car is
 //! stable at all speeds), μ = 1.8, ClA 2.4 m² with 40 % on the front, CdA 0.9 m²,
 //! 175 kW, brake force 130 N per bar (110 bar ≈ 2.6 g before grip limits, 60 % front),
-//! 6 gears topping out at 7 500 rpm at 22/32/41/49/57/70 m/s (fuel cut above 7 600 rpm),
+//! 6 gears (shift on the paddle press) topping out at 7 500 rpm at 22/32/41/49/57/70 m/s (fuel cut above 7 600 rpm),
 //! steering actuator = first-order lag of 20 ms on the steering-wheel angle, ratio 1/12.
 //!
 //! Tyre lateral force per axle: Fy = −Fmax·tanh(C·α/Fmax), Fmax = sqrt((μFz)² − Fx²): linear
@@ -79,6 +79,8 @@ pub struct State {
     pub gear: i32,
     pub lat_accel_mps2: f64,
     pub time_s: f64,
+    /// Paddles on the previous tick (the gearbox shifts on the press).
+    pub paddles: (bool, bool),
 }
 
 impl Car {
@@ -106,12 +108,13 @@ impl Car {
 
     /// Advances the state by `dt` under command `c`.
     pub fn step(&self, s: &mut State, c: &DriverCommand, dt: f64) {
-        if c.shift_up && s.gear < 6 {
+        if c.shift_up && !s.paddles.0 && s.gear < 6 {
             s.gear += 1;
         }
-        if c.shift_down && s.gear > 1 {
+        if c.shift_down && !s.paddles.1 && s.gear > 1 {
             s.gear -= 1;
         }
+        s.paddles = (c.shift_up, c.shift_down);
         s.steering_wheel_rad +=
             (c.steering_wheel_angle_rad - s.steering_wheel_rad) * (dt / self.steer_lag_s).min(1.0);
         let delta = s.steering_wheel_rad * self.steering_ratio;
