@@ -385,3 +385,20 @@ fn bump_and_rack_move_the_wheel_the_expected_way() {
     assert!((s0.contact_point_m - nalgebra::Vector3::new(0.0, 0.7975, 0.0)).norm() < 1e-12);
     assert!((s0.wheel_centre_m - nalgebra::Vector3::new(0.0, 0.7811, 0.2685)).norm() < 1e-12);
 }
+
+#[test]
+fn rocker_arms_match_the_thesis_damper_and_spring_arms() {
+    // Thesis §5.1.5: front rocker pivot to damper connection 67 mm, rear rocker pivot to spring
+    // connection 76 mm. This confirms the P13/P14 roles taken from fig. 5.2.
+    let v = vehicle();
+    for (c, want_mm) in [(Corner::FL, 67.0), (Corner::RL, 76.0)] {
+        let g = v.corner_geometry(c);
+        let arm_mm = (g.rocker_strut_m - g.rocker_pivot_m).norm() * 1e3;
+        assert!((arm_mm - want_mm).abs() < 0.5, "{c:?}: {arm_mm} mm");
+        // The rocker axis (P13 -> P16) is perpendicular to both rocker arms (within 0.5 deg).
+        for p in [g.rocker_strut_m, g.rocker_pushrod_m] {
+            let cos = g.rocker_axis.dot(&(p - g.rocker_pivot_m).normalize());
+            assert!(cos.abs() < 0.5f64.to_radians().sin(), "{c:?}: cos {cos}");
+        }
+    }
+}

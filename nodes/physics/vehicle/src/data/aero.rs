@@ -158,3 +158,42 @@ impl Aero {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn map() -> Aero {
+        // A 2 x 3 map with values chosen so bilinear results are easy to compute by hand.
+        Aero {
+            air_density_kg_per_m3: 1.2,
+            drag_area_m2: 0.5,
+            ride_height_front_m: vec![0.010, 0.030],
+            ride_height_rear_m: vec![0.010, 0.020, 0.040],
+            cz_area_front_m2: vec![vec![1.0, 2.0, 4.0], vec![3.0, 4.0, 6.0]],
+            cz_area_rear_m2: vec![vec![0.0; 3], vec![1.0; 3]],
+        }
+    }
+
+    #[test]
+    fn bilinear_inside_and_held_outside() {
+        let a = map();
+        // Nodes exactly.
+        assert_eq!(a.cz_area_m2(0.010, 0.020).0, 2.0);
+        // Midway in front (0.020) and between rear 0.020 and 0.040 (0.030): mean of 2, 4, 4, 6 = 4.
+        assert!((a.cz_area_m2(0.020, 0.030).0 - 4.0).abs() < 1e-12);
+        assert!((a.cz_area_m2(0.020, 0.030).1 - 0.5).abs() < 1e-12);
+        // Outside: held at the edge.
+        assert_eq!(a.cz_area_m2(-1.0, -1.0).0, 1.0);
+        assert_eq!(a.cz_area_m2(1.0, 1.0).0, 6.0);
+    }
+
+    #[test]
+    fn loads_scale_with_dynamic_pressure() {
+        // q = rho v^2 / 2 = 0.6 x 400 = 240 Pa at 20 m/s.
+        let l = map().loads(20.0, 0.010, 0.010);
+        assert!((l.front_downforce_n - 240.0).abs() < 1e-9);
+        assert!((l.drag_n - 120.0).abs() < 1e-9);
+        assert_eq!(l.rear_downforce_n, 0.0);
+    }
+}
