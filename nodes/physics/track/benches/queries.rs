@@ -31,7 +31,10 @@ fn bench(c: &mut Criterion) {
             black_box(track.project(x, y, Some(s - 0.05)))
         })
     });
-    let positions: Vec<_> = pts.iter().map(|&(s, x, y)| track.project(x, y, Some(s))).collect();
+    let positions: Vec<_> = pts
+        .iter()
+        .map(|&(s, x, y)| track.project(x, y, Some(s)))
+        .collect();
     c.bench_function("road_at_position (height, normal, kerbs, roughness)", |b| {
         let mut k = 0;
         b.iter(|| {

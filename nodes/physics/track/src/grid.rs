@@ -175,10 +175,20 @@ mod tests {
         let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../tracks/default.toml");
         let t = Track::load(path).unwrap();
         let g = t.line.grid.as_ref().unwrap();
-        let counts: Vec<usize> = g.cell_start.windows(2).map(|w| (w[1] - w[0]) as usize).collect();
+        let counts: Vec<usize> = g
+            .cell_start
+            .windows(2)
+            .map(|w| (w[1] - w[0]) as usize)
+            .collect();
         let max = *counts.iter().max().unwrap();
         let mean = counts.iter().sum::<usize>() as f64 / counts.len() as f64;
-        println!("grid {}x{} cells of {:.1} m: candidates per cell mean {mean:.1}, max {max}", g.nx, g.ny, g.cell_m);
-        assert!(max <= 100 && mean < 20.0, "max {max}, mean {mean} candidate chunks per cell");
+        println!(
+            "grid {}x{} cells of {:.1} m: candidates per cell mean {mean:.1}, max {max}",
+            g.nx, g.ny, g.cell_m
+        );
+        assert!(
+            max <= 100 && mean < 20.0,
+            "max {max}, mean {mean} candidate chunks per cell"
+        );
     }
 }

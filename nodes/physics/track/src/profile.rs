@@ -1,6 +1,8 @@
 //! A scalar quantity along the lap distance s (elevation, banking, width), given at key points
-//! and interpolated by a C¹ cubic (Catmull-Rom tangents on non-uniform keys), so the road
-//! normal has no steps. Linear data is reproduced exactly. Periodic on closed circuits.
+//! and interpolated by a C¹ monotone cubic (Fritsch–Butland tangents: the weighted harmonic
+//! mean of the neighbouring slopes, zero at a local extremum), so the road normal has no steps
+//! and the curve never overshoots the keys (a 12 m track does not narrow to 11 m between two
+//! 12 m keys). Linear data is reproduced exactly. Periodic on closed circuits.
 
 /// Key points (s in m, value in the quantity's unit), sorted by s.
 #[derive(Debug, Clone)]
@@ -49,12 +51,23 @@ impl Profile {
                         (sp, vp, sn, vn)
                     }
                     None => {
-                        let a = i.saturating_sub(1);
-                        let b = (i + 1).min(n - 1);
-                        (s[a], v[a], s[b], v[b])
+                        // Open ends: the one-sided slope (a straight run-out beyond the keys
+                        // is flat anyway; `eval` clamps outside).
+                        if i == 0 || i == n - 1 {
+                            let (a, b) = if i == 0 { (0, 1) } else { (n - 2, n - 1) };
+                            m[i] = (v[b] - v[a]) / (s[b] - s[a]);
+                            continue;
+                        }
+                        (s[i - 1], v[i - 1], s[i + 1], v[i + 1])
                     }
                 };
-                m[i] = (vn - vp) / (sn - sp);
+                let (h0, h1) = (s[i] - sp, sn - s[i]);
+                let (d0, d1) = ((v[i] - vp) / h0, (vn - v[i]) / h1);
+                m[i] = if d0 * d1 <= 0.0 {
+                    0.0
+                } else {
+                    3.0 * (h0 + h1) / ((2.0 * h1 + h0) / d0 + (h1 + 2.0 * h0) / d1)
+                };
             }
         }
         Profile { s, v, m, period }
@@ -134,10 +147,23 @@ mod tests {
         let (a, _) = p.eval(999.999_999);
         let (b, _) = p.eval(0.0);
         assert!((a - b).abs() < 1e-6);
-        // Hand value at s = 900 (between keys 700 → 2 and 1100 → 1): tangents
-        // m0 = (1 − 4)/700, m1 = (4 − 2)/700 per m, h = 400 m, t = ½:
-        // v = ½·2 + ⅛·m0·h + ½·1 − ⅛·m1·h = 1.5 − 0.2142857 − 0.1428571 = 1.1428571.
+        // Hand value at s = 900 (between keys 700 → 2 and 1100 → 1, the wrap of 100 → 1):
+        // at 700 the slopes are δ0 = (2 − 4)/300, δ1 = (1 − 2)/400, same sign, so
+        // m0 = 3·700 / ((2·400 + 300)/δ0 + (400 + 2·300)/δ1) = 2100 / (−165 000 − 400 000)
+        //    = −0.003 716 814 per m; at 1100 the slopes −1/400 and (4 − 1)/300 change sign → m1 = 0.
+        // h = 400 m, t = ½: v = ½·2 + ⅛·m0·h + ½·1 − ⅛·m1·h = 1.5 − 0.185 840 7 = 1.314 159 3.
         let (mid, _) = p.eval(900.0);
-        assert!((mid - 1.142_857_142_857).abs() < 1e-9, "mid {mid}");
+        assert!(
+            (mid - (1.5 + 0.125 * 400.0 * (-2100.0 / 565_000.0))).abs() < 1e-12,
+            "mid {mid}"
+        );
+        assert!((mid - 1.314_159_3).abs() < 1e-7);
+        // No overshoot: between 100 → 1 and 400 → 4 (monotone) values stay within the keys, and
+        // at the extremum key 400 the slope is zero.
+        for k in 0..=300 {
+            let v = p.eval(100.0 + k as f64).0;
+            assert!((1.0..=4.0).contains(&v), "{v} at {}", 100 + k);
+        }
+        assert_eq!(p.eval(400.0).1, 0.0);
     }
 }
