@@ -56,6 +56,23 @@ fn default_circuit_closes_and_has_the_required_corners() {
             > 5.0
     );
     assert!((0..1000).any(|k| t.bank_at(l * k as f64 / 1000.0).abs() > 2f64.to_radians()));
+    // Profiles stay within their keys (monotone interpolation, no overshoot): width 12..15 m,
+    // bank −4..0 deg, elevation 0..14 m as written in the file.
+    for k in 0..(l as usize) {
+        let s = k as f64;
+        assert!(
+            (12.0 - 1e-9..=15.0 + 1e-9).contains(&t.width_at(s)),
+            "width at {s}"
+        );
+        assert!(
+            (-4.0 - 1e-9..=1e-9).contains(&t.bank_at(s).to_degrees()),
+            "bank at {s}"
+        );
+        assert!(
+            (-1e-9..=14.0 + 1e-9).contains(&t.elevation_at(s)),
+            "elevation at {s}"
+        );
+    }
     let hairpin = t
         .segments()
         .iter()
