@@ -1,0 +1,727 @@
+//! The 14-DOF F312 model (issue 5 §1).
+//!
+//! Degrees of freedom: the sprung body's 6 (position in the world, roll/pitch/yaw, body-axis
+//! velocities and rates), the vertical position of each of the four unsprung masses, and the four
+//! wheel spins; plus the tyres' contact-point deflections (relaxation, optional) and the pinion
+//! angle when the column is compliant.
+//!
+//! Forces:
+//! * Suspension per corner from the K&C tables at (wheel travel, rack travel): spring through its
+//!   motion ratio (front torsion spring: rocker angle × rate × rocker-per-travel; rear coil-over:
+//!   compression × rate × ratio), preloaded so the design position carries the static weight;
+//!   damper through the damper ratio; anti-roll bar per axle (`k_axle / track²` on the travel
+//!   difference); progressive bump stop and droop strap.
+//! * Tyres: Magic Formula (rigsim-tyre) with the load from the tyre's vertical stiffness and
+//!   damping at the wheel centre's height over the road, slips from the contact-point velocity in
+//!   the steered wheel frame (optionally relaxed), camber = K&C camber + body roll.
+//! * Linkage reactions: a tyre force F at the contact point drives the wheel travel with the
+//!   generalised force `Q = F · d(contact)/d(travel)` (front-view swing-arm slope: roll centre;
+//!   side view: anti-dive / anti-squat), applied as an internal pair wheel (+Q) / body (−Q); the
+//!   horizontal tyre forces act on the body at the contact points.
+//! * Aero: downforce front/rear from the ride-height map × dynamic pressure at each axle's centre
+//!   line, drag at the CG height (assumed) against the forward speed.
+//!
+//! Simplifications (stated): the unsprung masses move with the body horizontally and vertically in
+//! the world (small roll/pitch); horizontal dynamics use the total mass, the body's vertical,
+//! roll and pitch the sprung mass; wheel gyroscopic moments are not modelled; the road normal is
+//! taken as vertical. Integration: semi-implicit Euler at 1 ms / `substeps`.
+
+use crate::brakes::BrakeParams;
+use crate::inputs::{Drive, Inputs};
+use crate::powertrain::{driveline, Gearbox};
+use crate::road::Road;
+use crate::setup::Setup;
+use crate::steering::{kingpin_moment, KingpinParts, WheelLoads};
+use rigsim_tyre::relax::{RelaxationParams, SlipKinematics, SlipRelaxation};
+use rigsim_tyre::{Mode, TyreInput};
+use rigsim_vehicle::{Axle, Corner, Spring, Vehicle};
+
+/// Model tick [s].
+pub const DT: f64 = 0.001;
+/// Standard gravity [m/s²].
+pub const G: f64 = 9.80665;
+
+/// Quantities of one corner after a step (vehicle / ISO-W axes, SI).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CornerOut {
+    pub fz: f64,
+    pub fx: f64,
+    pub fy: f64,
+    pub mz: f64,
+    /// Slip angle fed to the tyre [rad] (ISO: + gives −Fy).
+    pub alpha: f64,
+    pub kappa: f64,
+    /// Inclination to the road, ISO-W sign (+ = top leaning to −y) [rad].
+    pub gamma: f64,
+    /// Road-wheel steer [rad], + = left.
+    pub steer: f64,
+    /// Wheel travel from design [m], + = bump.
+    pub travel: f64,
+    /// Wheel spin [rad/s].
+    pub spin: f64,
+}
+
+/// Steering-torque breakdown (column torque at the hands, + = towards the left) [N·m].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct SteeringOut {
+    pub column_torque_nm: f64,
+    pub rack_force_n: f64,
+    /// Tyre contributions at the column [N·m] (aligning, trail, jacking, scrub).
+    pub parts_nm: KingpinParts,
+    /// Column friction, damping, inertia (or compliance) part [N·m].
+    pub column_part_nm: f64,
+    pub rack_travel_m: f64,
+    /// Pinion angle [rad] (= steering wheel with a rigid column).
+    pub pinion_rad: f64,
+}
+
+/// Everything the model state exposes after a step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ModelState {
+    /// Simulated time [s].
+    pub t: f64,
+    /// CG position in the world [m].
+    pub position: [f64; 3],
+    /// Roll, pitch, yaw [rad] (ISO, intrinsic z-y-x).
+    pub orientation: [f64; 3],
+    /// CG velocity in body axes [m/s].
+    pub velocity: [f64; 3],
+    /// Body rates p, q, r [rad/s].
+    pub angular_velocity: [f64; 3],
+    /// Specific force at the CG in body axes (what an accelerometer reads, without gravity) [m/s²].
+    pub acceleration: [f64; 3],
+    pub speed: f64,
+    pub steering_wheel_rad: f64,
+    pub corners: [CornerOut; 4],
+    pub steering: SteeringOut,
+    pub engine_rpm: f64,
+    pub gear: i8,
+    pub throttle: f64,
+    pub brake_bar: f64,
+    /// Measured steering-wheel angle (sensor gain/offset/delay applied) [rad].
+    pub measured_steer_rad: f64,
+    /// Measured column torque as a torque sensor reports the driver's torque (+ = driver turning
+    /// left; = −column_torque_nm in steady state), sensor options applied [N·m].
+    pub measured_steer_torque_nm: f64,
+    /// Aero downforce front, rear and drag [N].
+    pub aero_n: [f64; 3],
+}
+
+/// Derived constants of a setup (SI, vehicle frame: origin on the ground at the front axle).
+#[derive(Debug, Clone)]
+struct Params {
+    h: f64,
+    substeps: usize,
+    m_total: f64,
+    m_sprung: f64,
+    m_unsprung: [f64; 4],
+    inertia: [f64; 3],
+    cg: [f64; 3],
+    design_wc: [[f64; 3]; 4],
+    spring_rate: [f64; 4],
+    rotational: [bool; 4],
+    damper: [f64; 4],
+    /// ARB per axle [N/m of travel difference].
+    arb: [f64; 2],
+    preload: [f64; 4],
+    fz_static: [f64; 4],
+    r0: [f64; 2],
+    kz: [f64; 2],
+    cz: [f64; 2],
+    cx_carcass: [f64; 2],
+    cy_carcass: [f64; 2],
+    j_wheel: [f64; 4],
+    pinion_r: f64,
+    rack_max: f64,
+    axle_x: [f64; 2],
+    ride_height0: [f64; 2],
+    relax: [RelaxationParams; 2],
+}
+
+fn side(i: usize) -> f64 {
+    if i % 2 == 0 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+fn axle_of(i: usize) -> usize {
+    i / 2
+}
+
+/// Rotation body → world for roll φ, pitch θ, yaw ψ (R = Rz Ry Rx).
+fn rotation(e: [f64; 3]) -> [[f64; 3]; 3] {
+    let (sf, cf) = e[0].sin_cos();
+    let (st, ct) = e[1].sin_cos();
+    let (sp, cp) = e[2].sin_cos();
+    [
+        [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
+        [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
+        [-st, ct * sf, ct * cf],
+    ]
+}
+fn mul(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [dot3(r[0], v), dot3(r[1], v), dot3(r[2], v)]
+}
+fn mul_t(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    [r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2], r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2], r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2]]
+}
+fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    crate::steering::cross(a, b)
+}
+fn sub3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+fn v3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// Fixed-length delay line (allocated once).
+#[derive(Debug, Clone)]
+struct Delay {
+    buf: Vec<f64>,
+    pos: usize,
+}
+impl Delay {
+    fn new(ticks: usize) -> Delay {
+        Delay { buf: vec![0.0; ticks + 1], pos: 0 }
+    }
+    fn push(&mut self, v: f64) -> f64 {
+        self.buf[self.pos] = v;
+        self.pos = (self.pos + 1) % self.buf.len();
+        self.buf[self.pos]
+    }
+    fn fill(&mut self, v: f64) {
+        self.buf.iter_mut().for_each(|b| *b = v);
+    }
+}
+
+/// Integrated state.
+#[derive(Debug, Clone)]
+struct State {
+    t: f64,
+    pos: [f64; 3],
+    euler: [f64; 3],
+    vel: [f64; 3],
+    omega: [f64; 3],
+    zu: [f64; 4],
+    zu_dot: [f64; 4],
+    spin: [f64; 4],
+    relax: [SlipRelaxation; 4],
+    gearbox: Gearbox,
+    pinion: f64,
+    pinion_rate: f64,
+    sw_prev: f64,
+    sw_rate_prev: f64,
+    /// Last cornering / slip stiffness per tyre (for the relaxation lengths) [N/rad], [N].
+    kya: [f64; 4],
+    kxk: [f64; 4],
+    road_prev: [f64; 4],
+}
+
+/// Errors building a model.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ModelError {
+    #[error("setup: {0}")]
+    Invalid(String),
+}
+
+/// The vehicle model. Build with [`Model::new`], advance with [`Model::step`] (1 ms).
+#[derive(Debug, Clone)]
+pub struct Model {
+    setup: Setup,
+    p: Params,
+    s: State,
+    out: ModelState,
+    delay_steer: Delay,
+    delay_torque: Delay,
+}
+
+impl Model {
+    /// Build a model at standstill at the world origin, heading +x.
+    pub fn new(setup: Setup) -> Result<Model, ModelError> {
+        let p = params(&setup)?;
+        let o = &setup.options;
+        let ticks = |d: f64| (d / DT).round() as usize;
+        let relax = |i: usize| SlipRelaxation::new(p.relax[axle_of(i)], o.tyre.relaxation);
+        let s = State {
+            t: 0.0,
+            pos: [0.0; 3],
+            euler: [0.0; 3],
+            vel: [0.0; 3],
+            omega: [0.0; 3],
+            zu: [0.0; 4],
+            zu_dot: [0.0; 4],
+            spin: [0.0; 4],
+            relax: [relax(0), relax(1), relax(2), relax(3)],
+            gearbox: Gearbox::new(1),
+            pinion: 0.0,
+            pinion_rate: 0.0,
+            sw_prev: 0.0,
+            sw_rate_prev: 0.0,
+            kya: [0.0; 4],
+            kxk: [0.0; 4],
+            road_prev: [0.0; 4],
+        };
+        let mut m = Model {
+            delay_steer: Delay::new(ticks(o.steer_angle_sensor.delay_s)),
+            delay_torque: Delay::new(ticks(o.steer_torque_sensor.delay_s)),
+            setup,
+            p,
+            s,
+            out: ModelState::default(),
+        };
+        m.reset_at(0.0, 1);
+        Ok(m)
+    }
+
+    /// The setup the model runs.
+    pub fn setup(&self) -> &Setup {
+        &self.setup
+    }
+
+    /// Back to standstill at the origin in 1st gear.
+    pub fn reset(&mut self) {
+        self.reset_at(0.0, 1);
+    }
+
+    /// Reset to straight-line running at `speed_mps` in `gear` at the origin heading +x, with the
+    /// wheels at their static deflection and free rolling.
+    pub fn reset_at(&mut self, speed_mps: f64, gear: i8) {
+        let p = &self.p;
+        let s = &mut self.s;
+        s.t = 0.0;
+        s.euler = [0.0; 3];
+        s.vel = [speed_mps, 0.0, 0.0];
+        s.omega = [0.0; 3];
+        let mut off = 0.0;
+        for i in 0..4 {
+            let a = axle_of(i);
+            let defl = p.fz_static[i] / p.kz[a];
+            s.zu[i] = p.r0[a] - defl;
+            s.zu_dot[i] = 0.0;
+            off += (s.zu[i] - p.design_wc[i][2]) / 4.0;
+            s.spin[i] = speed_mps / (p.r0[a] - defl / 3.0);
+            s.relax[i].reset();
+            let tyre = &self.setup.tyres[a];
+            s.kya[i] = tyre.cornering_stiffness(p.fz_static[i], 0.0);
+            s.kxk[i] = tyre.slip_stiffness(p.fz_static[i]);
+            s.road_prev[i] = 0.0;
+        }
+        s.pos = [0.0, 0.0, p.cg[2] + off];
+        s.gearbox = Gearbox::new(gear);
+        s.pinion = 0.0;
+        s.pinion_rate = 0.0;
+        s.sw_prev = 0.0;
+        s.sw_rate_prev = 0.0;
+        self.delay_steer.fill(0.0);
+        self.delay_torque.fill(0.0);
+        self.out = ModelState { t: 0.0, speed: speed_mps, gear, ..ModelState::default() };
+    }
+
+    /// The state after the last step.
+    pub fn state(&self) -> &ModelState {
+        &self.out
+    }
+
+    /// Advance one 1 ms tick on a flat road.
+    pub fn step(&mut self, inputs: &Inputs) {
+        self.step_on(inputs, &crate::road::FlatRoad);
+    }
+
+    /// Advance one 1 ms tick on `road`.
+    pub fn step_on(&mut self, inputs: &Inputs, road: &dyn Road) {
+        let sw = if inputs.steering_wheel_rad.is_finite() { inputs.steering_wheel_rad } else { self.s.sw_prev };
+        let sw_rate = (sw - self.s.sw_prev) / DT;
+        let sw_acc = (sw_rate - self.s.sw_rate_prev) / DT;
+        let (throttle, brake_bar) = match inputs.drive {
+            Drive::ClosedLoop(c) => {
+                let n = self.setup.powertrain.ratios.len();
+                self.s.gearbox.update(c.gear_up, c.gear_down, n, self.setup.powertrain.shift_time_s, DT);
+                (finite_or(c.throttle, 0.0).clamp(0.0, 1.0), finite_or(c.brake_bar, 0.0).clamp(0.0, self.setup.brakes.max_pressure_pa / 1e5))
+            }
+            Drive::Prescribed(_) => (0.0, 0.0),
+        };
+        for k in 0..self.p.substeps {
+            // Steering-wheel angle interpolated across substeps.
+            let frac = (k + 1) as f64 / self.p.substeps as f64;
+            let sw_k = self.s.sw_prev + (sw - self.s.sw_prev) * frac;
+            self.substep(sw_k, sw_rate, sw_acc, throttle, brake_bar, inputs, road);
+        }
+        self.s.sw_prev = sw;
+        self.s.sw_rate_prev = sw_rate;
+        self.s.t += DT;
+        let o = &self.setup.options;
+        self.out.t = self.s.t;
+        self.out.steering_wheel_rad = sw;
+        self.out.throttle = throttle;
+        self.out.brake_bar = brake_bar;
+        let ms = self.delay_steer.push(sw);
+        self.out.measured_steer_rad = o.steer_angle_sensor.gain * ms + o.steer_angle_sensor.offset;
+        let mt = self.delay_torque.push(-self.out.steering.column_torque_nm);
+        self.out.measured_steer_torque_nm = o.steer_torque_sensor.gain * mt + o.steer_torque_sensor.offset;
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn substep(&mut self, sw: f64, sw_rate: f64, sw_acc: f64, throttle: f64, brake_bar: f64, inputs: &Inputs, road: &dyn Road) {
+        let p = &self.p;
+        let opt = &self.setup.options;
+        let st = &opt.steering;
+        let h = p.h;
+        let s = &mut self.s;
+        let rot = rotation(s.euler);
+
+        // --- steering: pinion and rack
+        let rack_per_rad = p.pinion_r * st.steering_ratio_scale;
+        let pinion_limit = p.rack_max / rack_per_rad;
+        if !st.column_compliance {
+            s.pinion = sw.clamp(-pinion_limit, pinion_limit);
+            s.pinion_rate = sw_rate;
+        }
+        let rack = (s.pinion * rack_per_rad).clamp(-p.rack_max, p.rack_max);
+
+        // --- corners
+        let mut travel = [0.0; 4];
+        let mut travel_rate = [0.0; 4];
+        let mut f_body = [0.0; 3]; // non-gravity forces on the car, body axes
+        let mut fz_body_sprung = 0.0; // vertical forces on the sprung mass
+        let mut m_body = [0.0; 3];
+        let mut wheel_force = [0.0; 4]; // net vertical force on each unsprung mass (no gravity)
+        let mut kp_total = KingpinParts::default();
+        let mut rack_force = 0.0;
+        let mut fx_w = [0.0; 4];
+        let mut my_w = [0.0; 4];
+        let mut rl = [0.0; 4];
+        let mut vx_wheel = [0.0; 4];
+        let mut re_w = [0.0; 4];
+        let mut samples = [None; 4];
+        for i in 0..4 {
+            let r_wc = sub3(p.design_wc[i], p.cg);
+            let wc_world = mul(&rot, r_wc);
+            let zb = s.pos[2] + wc_world[2];
+            // vertical velocity of the body point: world z of R (v + ω × r)
+            let vb = mul(&rot, add3(s.vel, cross3(s.omega, r_wc)));
+            travel[i] = s.zu[i] - zb;
+            travel_rate[i] = s.zu_dot[i] - vb[2];
+            let corner = Corner::ALL[i];
+            let kc = self.setup.kc.corner_kc(corner, travel[i], if i < 2 { rack } else { 0.0 });
+            samples[i] = Some(kc);
+        }
+        let mut corner_out = [CornerOut::default(); 4];
+        let drive = match inputs.drive {
+            Drive::ClosedLoop(_) => driveline(&self.setup.powertrain, &s.gearbox, throttle, s.spin[2], s.spin[3]),
+            Drive::Prescribed(_) => crate::powertrain::Drive::default(),
+        };
+        let brake_cap = self.setup.brakes.wheel_torques(brake_bar);
+        for i in 0..4 {
+            let a = axle_of(i);
+            let kc = samples[i].unwrap();
+            let contact = v3(&kc.contact_point_m);
+            let r_c = sub3(contact, p.cg);
+            let v_c = add3(s.vel, cross3(s.omega, r_c));
+            let delta = kc.steer_rad;
+            let (sd, cd) = delta.sin_cos();
+            let vx = cd * v_c[0] + sd * v_c[1];
+            let vy = -sd * v_c[0] + cd * v_c[1];
+            vx_wheel[i] = vx;
+            // tyre vertical: wheel centre height over the road under the contact point
+            let cw = add3(s.pos, mul(&rot, r_c));
+            let road_h = road.height(cw[0], cw[1]);
+            let road_rate = (road_h - s.road_prev[i]) / h;
+            s.road_prev[i] = road_h;
+            let centre_h = s.zu[i] - road_h;
+            let defl = p.r0[a] - centre_h;
+            let fz = if defl > 0.0 { (p.kz[a] * defl - p.cz[a] * (s.zu_dot[i] - road_rate)).max(0.0) } else { 0.0 };
+            rl[i] = centre_h.min(p.r0[a]);
+            let tyre = &self.setup.tyres[a];
+            let re = rigsim_tyre::mf::effective_rolling_radius(&tyre.p, vx, fz.max(1.0), 0.0, 0.0, Some(s.spin[i])).0;
+            re_w[i] = re;
+            let sig_x = (s.kxk[i].abs() / p.cx_carcass[a]).clamp(0.01, 2.0);
+            let sig_y = (s.kya[i].abs() / p.cy_carcass[a]).clamp(0.01, 2.0);
+            let slip = s.relax[i].step(&SlipKinematics { vx_mps: vx, vsx_mps: vx - re * s.spin[i], vsy_mps: vy, sigma_x_m: sig_x, sigma_y_m: sig_y }, h);
+            let gamma = (s.euler[0] - side(i) * kc.camber_rad) * opt.tyre.camber_sensitivity;
+            let f = tyre.evaluate_forces(&TyreInput { fz_n: fz, kappa: slip.kappa, alpha_rad: slip.alpha_rad, gamma_rad: gamma, phit_per_m: 0.0, vx_mps: vx, pressure_pa: None, omega_radps: Some(s.spin[i]) }, Mode::M121);
+            let (fx, fy) = if fz > 0.0 { (f.fx, f.fy) } else { (0.0, 0.0) };
+            let (mx, my, mz) = if fz > 0.0 { (f.mx, f.my, f.mz) } else { (0.0, 0.0, 0.0) };
+            if f.kya_nprad.is_finite() && f.kya_nprad != 0.0 {
+                s.kya[i] = f.kya_nprad;
+            }
+            if f.kxk_n.is_finite() && f.kxk_n != 0.0 {
+                s.kxk[i] = f.kxk_n;
+            }
+            fx_w[i] = fx;
+            my_w[i] = my;
+            let fxb = cd * fx - sd * fy;
+            let fyb = sd * fx + cd * fy;
+            // suspension force at the wheel (+ pushes the body up)
+            let spring = p.spring_rate[i] * if p.rotational[i] { kc.rocker_rad } else { kc.strut_compression_m } * kc.spring_ratio;
+            let damper = p.damper[i] * kc.damper_ratio * kc.damper_ratio * travel_rate[i];
+            let other = i ^ 1;
+            let arb = p.arb[a] * (travel[i] - travel[other]);
+            let mut stop = 0.0;
+            if travel[i] > opt.bump_stop_gap {
+                let d = travel[i] - opt.bump_stop_gap;
+                stop = opt.bump_stop_rate * d * (1.0 + d / 0.005);
+            } else if travel[i] < -opt.droop_limit {
+                stop = opt.bump_stop_rate * (travel[i] + opt.droop_limit);
+            }
+            let f_susp = p.preload[i] + spring + damper + arb + stop;
+            // linkage reaction of the horizontal tyre force on the wheel-travel coordinate
+            let drive_here = i >= 2 && fx > 0.0 && matches!(inputs.drive, Drive::ClosedLoop(_));
+            let fwd = if drive_here { kc.centre_forward_per_travel } else { kc.contact_forward_per_travel };
+            let q = side(i) * kc.contact_lateral_per_travel * fyb + fwd * fxb;
+            wheel_force[i] = fz - f_susp + q;
+            fz_body_sprung += f_susp - q;
+            f_body[0] += fxb;
+            f_body[1] += fyb;
+            // moments on the body: horizontal tyre force at the contact point, vertical at the wheel
+            let r_ground = [r_c[0], r_c[1], -s.pos[2] + road_h.min(s.pos[2])];
+            let mh = cross3(r_ground, [fxb, fyb, 0.0]);
+            let mv = cross3(r_wc_xy(p.design_wc[i], p.cg), [0.0, 0.0, f_susp - q]);
+            for k in 0..3 {
+                m_body[k] += mh[k] + mv[k];
+            }
+            m_body[2] += mz;
+            // steering: kingpin moment of the front tyres
+            if i < 2 {
+                let e = v3(&kc.kingpin_axis);
+                let mut ap = v3(&kc.kingpin_ground_point_m);
+                ap[0] += cd * st.caster_trail_offset;
+                ap[1] += sd * st.caster_trail_offset;
+                let parts = kingpin_moment(&WheelLoads { fx, fy, fz, mx, my, mz }, delta, contact, ap, e);
+                let per_rack = kc.steer_per_rack_rad_per_m / e[2].max(0.1);
+                kp_total = kp_total.add(&parts.scaled(per_rack));
+                rack_force += parts.total() * per_rack;
+            }
+            corner_out[i] = CornerOut { fz, fx, fy, mz, alpha: slip.alpha_rad, kappa: slip.kappa, gamma, steer: delta, travel: travel[i], spin: s.spin[i] };
+            // wheel spin
+            let j = p.j_wheel[i] + if i >= 2 { drive.reflected_inertia_each } else { 0.0 };
+            let t_drive = match i {
+                2 => drive.torque_rl,
+                3 => drive.torque_rr,
+                _ => 0.0,
+            };
+            let mut torque = t_drive - fx * rl[i] + my;
+            if !opt.tyre.relaxation {
+                // implicit in the slip stiffness: stable at low speed
+                let v = vx.abs().max(s.relax[i].params.vx_low_mps);
+                torque /= 1.0 + h * s.kxk[i].abs() * re * rl[i] / (j * v);
+            }
+            let w_free = s.spin[i] + h * torque / j;
+            let brake_dw = h * brake_cap[i] / j;
+            s.spin[i] = if w_free.abs() <= brake_dw { 0.0 } else { w_free - brake_dw * w_free.signum() };
+        }
+
+        // --- aero
+        let vfwd = s.vel[0];
+        let rh = [ride_height(p, &rot, s.pos[2], 0), ride_height(p, &rot, s.pos[2], 1)];
+        let loads = self.setup.vehicle.aero.loads(vfwd.abs(), rh[0], rh[1]);
+        let df = [loads.front_downforce_n * opt.front_downforce_scale, loads.rear_downforce_n * opt.rear_downforce_scale];
+        let drag = loads.drag_n * opt.drag_scale * vfwd.signum();
+        f_body[0] -= drag;
+        fz_body_sprung -= df[0] + df[1];
+        for a in 0..2 {
+            let r = [p.axle_x[a] - p.cg[0], 0.0, 0.0];
+            let m = cross3(r, [0.0, 0.0, -df[a]]);
+            for k in 0..3 {
+                m_body[k] += m[k];
+            }
+        }
+
+        // --- body dynamics (semi-implicit Euler)
+        let g_b = mul_t(&rot, [0.0, 0.0, -G]);
+        let acc_spec = [f_body[0] / p.m_total, f_body[1] / p.m_total, fz_body_sprung / p.m_sprung];
+        let wxv = cross3(s.omega, s.vel);
+        let vdot = [acc_spec[0] + g_b[0] - wxv[0], acc_spec[1] + g_b[1] - wxv[1], acc_spec[2] + g_b[2] - wxv[2]];
+        let i3 = p.inertia;
+        let iw = [i3[0] * s.omega[0], i3[1] * s.omega[1], i3[2] * s.omega[2]];
+        let gyro = cross3(s.omega, iw);
+        for k in 0..3 {
+            s.vel[k] += h * vdot[k];
+            s.omega[k] += h * (m_body[k] - gyro[k]) / i3[k];
+        }
+        for i in 0..4 {
+            s.zu_dot[i] += h * (wheel_force[i] / p.m_unsprung[i] - G);
+            s.zu[i] += h * s.zu_dot[i];
+        }
+        let (sf, cf) = s.euler[0].sin_cos();
+        let ct = s.euler[1].cos().max(0.05);
+        let tt = s.euler[1].tan();
+        let (pp, q, r) = (s.omega[0], s.omega[1], s.omega[2]);
+        s.euler[0] += h * (pp + (q * sf + r * cf) * tt);
+        s.euler[1] += h * (q * cf - r * sf);
+        s.euler[2] += h * (q * sf + r * cf) / ct;
+        let rot2 = rotation(s.euler);
+        let vw = mul(&rot2, s.vel);
+        for k in 0..3 {
+            s.pos[k] += h * vw[k];
+        }
+
+        // --- prescribed motion: impose forward speed and wheel speeds
+        if let Drive::Prescribed(pm) = inputs.drive {
+            s.vel[0] = pm.speed_mps;
+            for i in 0..4 {
+                let a = axle_of(i);
+                let _ = a;
+                let free = vx_wheel[i] / re_w[i];
+                s.spin[i] = match (i, pm.front_wheel_speeds_rad_s) {
+                    (0, Some(w)) => w[0],
+                    (1, Some(w)) => w[1],
+                    _ => free,
+                };
+            }
+        }
+
+        // --- steering column
+        let t_rack = rack_force * rack_per_rad;
+        let parts_nm = kp_total.scaled(rack_per_rad);
+        let fric = |w: f64| st.column_friction * (w / st.friction_velocity).tanh();
+        let column_torque = if st.column_compliance {
+            let twist = sw - s.pinion;
+            let t_spring = st.column_stiffness * twist;
+            let jp = st.column_inertia.max(1e-4);
+            let acc = (t_rack + t_spring - st.column_damping * s.pinion_rate - fric(s.pinion_rate)) / jp;
+            s.pinion_rate += h * acc;
+            s.pinion = (s.pinion + h * s.pinion_rate).clamp(-pinion_limit, pinion_limit);
+            -t_spring
+        } else {
+            t_rack - st.column_inertia * sw_acc - st.column_damping * sw_rate - fric(sw_rate)
+        };
+        let rack_now = (s.pinion * rack_per_rad).clamp(-p.rack_max, p.rack_max);
+        self.out.steering = SteeringOut {
+            column_torque_nm: column_torque,
+            rack_force_n: rack_force,
+            parts_nm,
+            column_part_nm: column_torque - parts_nm.total(),
+            rack_travel_m: rack_now,
+            pinion_rad: s.pinion,
+        };
+
+        // --- outputs
+        self.out.position = s.pos;
+        self.out.orientation = s.euler;
+        self.out.velocity = s.vel;
+        self.out.angular_velocity = s.omega;
+        self.out.acceleration = acc_spec;
+        self.out.speed = (s.vel[0] * s.vel[0] + s.vel[1] * s.vel[1]).sqrt();
+        self.out.corners = corner_out;
+        self.out.gear = s.gearbox.gear;
+        self.out.engine_rpm = match inputs.drive {
+            Drive::ClosedLoop(_) => drive.engine_w * 30.0 / std::f64::consts::PI,
+            Drive::Prescribed(_) => 0.0,
+        };
+        self.out.aero_n = [df[0], df[1], drag];
+        let _ = fx_w;
+        let _ = my_w;
+    }
+}
+
+fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+fn r_wc_xy(wc: [f64; 3], cg: [f64; 3]) -> [f64; 3] {
+    [wc[0] - cg[0], wc[1] - cg[1], 0.0]
+}
+fn finite_or(v: f64, d: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        d
+    }
+}
+
+/// Ride height of axle `a` [m]: the design ride height plus the body's rise at that axle.
+fn ride_height(p: &Params, rot: &[[f64; 3]; 3], z_cg: f64, a: usize) -> f64 {
+    let r = [p.axle_x[a] - p.cg[0], 0.0, -p.cg[2]];
+    let z = z_cg + mul(rot, r)[2];
+    p.ride_height0[a] + z
+}
+
+fn params(setup: &Setup) -> Result<Params, ModelError> {
+    let v: &Vehicle = &setup.vehicle;
+    let bad = |m: String| ModelError::Invalid(m);
+    let m = &v.masses;
+    let refs = v.frame_refs();
+    let cg = refs.cg_vehicle(m.cg_height_m);
+    let cg = [cg.x, cg.y, cg.z];
+    let mut design_wc = [[0.0; 3]; 4];
+    let mut contact = [[0.0; 3]; 4];
+    let mut spring_rate = [0.0; 4];
+    let mut rotational = [false; 4];
+    let mut damper = [0.0; 4];
+    let mut fz_static = [0.0; 4];
+    let mut m_unsprung = [0.0; 4];
+    let mut j_wheel = [0.0; 4];
+    for (i, c) in Corner::ALL.iter().enumerate() {
+        let kc = setup.kc.corner_kc(*c, 0.0, 0.0);
+        design_wc[i] = v3(&kc.wheel_centre_m);
+        contact[i] = v3(&kc.contact_point_m);
+        spring_rate[i] = v.spring_rate_si(*c);
+        rotational[i] = matches!(v.spring(*c), Spring::Rotational { .. });
+        damper[i] = v.damper_coefficient_n_s_per_m(*c);
+        fz_static[i] = v.static_wheel_load_n(*c);
+        let front = c.axle() == Axle::Front;
+        m_unsprung[i] = m.unsprung_kg(front);
+        j_wheel[i] = if front { m.front_corner.wheel_spin_inertia_kg_m2 } else { m.rear_corner.wheel_spin_inertia_kg_m2 };
+    }
+    let track = [contact[0][1] - contact[1][1], contact[2][1] - contact[3][1]];
+    let o = &setup.options;
+    let arb = [
+        v.arb_roll_stiffness_n_m_per_rad(Axle::Front) * o.arb_front_scale / (track[0] * track[0]),
+        v.arb_roll_stiffness_n_m_per_rad(Axle::Rear) * o.arb_rear_scale / (track[1] * track[1]),
+    ];
+    let preload: Vec<f64> = (0..4).map(|i| fz_static[i] - m_unsprung[i] * G).collect();
+    let m_total = m.total_kg;
+    let m_sprung = m_total - m_unsprung.iter().sum::<f64>();
+    if !(m_sprung > 0.0) {
+        return Err(bad(format!("unsprung masses {:?} kg exceed the total {m_total} kg", m_unsprung)));
+    }
+    let mut izz = m.chassis_inertia_kg_m2[2];
+    for i in 0..4 {
+        let r = sub3(design_wc[i], cg);
+        izz += m_unsprung[i] * (r[0] * r[0] + r[1] * r[1]);
+    }
+    let t = &setup.tyres;
+    let r0 = [t[0].p.UNLOADED_RADIUS, t[1].p.UNLOADED_RADIUS];
+    let kz = [t[0].p.VERTICAL_STIFFNESS, t[1].p.VERTICAL_STIFFNESS];
+    for a in 0..2 {
+        if !(r0[a] > 0.1 && kz[a] > 1e4) {
+            return Err(bad(format!("tyre {a}: UNLOADED_RADIUS {} m / VERTICAL_STIFFNESS {} N/m not usable", r0[a], kz[a])));
+        }
+    }
+    Ok(Params {
+        h: DT / o.substeps as f64,
+        substeps: o.substeps,
+        m_total,
+        m_sprung,
+        m_unsprung,
+        inertia: [m.chassis_inertia_kg_m2[0], m.chassis_inertia_kg_m2[1], izz],
+        cg,
+        design_wc,
+        spring_rate,
+        rotational,
+        damper,
+        arb,
+        preload: [preload[0], preload[1], preload[2], preload[3]],
+        fz_static,
+        r0,
+        kz,
+        cz: [t[0].p.VERTICAL_DAMPING, t[1].p.VERTICAL_DAMPING],
+        cx_carcass: [t[0].p.LONGITUDINAL_STIFFNESS.max(1e3), t[1].p.LONGITUDINAL_STIFFNESS.max(1e3)],
+        cy_carcass: [t[0].p.LATERAL_STIFFNESS.max(1e3), t[1].p.LATERAL_STIFFNESS.max(1e3)],
+        j_wheel,
+        pinion_r: v.steering.pinion_radius_m(),
+        rack_max: v.steering.rack_travel_max_m,
+        axle_x: [refs.axle_x_m(Axle::Front), refs.axle_x_m(Axle::Rear)],
+        ride_height0: v.setup.static_setup.ride_height_m,
+        relax: [RelaxationParams::from_tyre(&t[0]), RelaxationParams::from_tyre(&t[1])],
+    })
+}
+
+/// Brake parameters are used through `Setup`; re-exported for callers that size inputs.
+pub fn brake_params(setup: &Setup) -> &BrakeParams {
+    &setup.brakes
+}

@@ -1,0 +1,159 @@
+//! A complete, validated model setup: the vehicle (rigsim-vehicle), its K&C tables, the tyres
+//! (rigsim-tyre), powertrain, brakes and the model options. [`Setup::load`] reads and checks
+//! everything before anything is built, so a bad setup is refused without touching a running model.
+
+use crate::brakes::BrakeParams;
+use crate::datafile::{DataError, DataFile};
+use crate::powertrain::PowertrainParams;
+use rigsim_tyre::Tyre;
+use rigsim_vehicle::{KcTables, Vehicle};
+use std::path::{Path, PathBuf};
+
+/// Errors loading a setup; each names the file (and key where there is one).
+#[derive(Debug, thiserror::Error)]
+pub enum SetupError {
+    #[error("vehicle: {0}")]
+    Vehicle(#[from] rigsim_vehicle::LoadError),
+    #[error("kinematics of {dir}: {message}")]
+    Kinematics { dir: PathBuf, message: String },
+    #[error("tyre {file}: {message}")]
+    Tyre { file: PathBuf, message: String },
+    #[error(transparent)]
+    Data(#[from] DataError),
+}
+
+/// Tyre options (`[tyre]` of options.toml).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TyreOptions {
+    pub relaxation: bool,
+    pub load_sensitivity_scale: f64,
+    pub grip_scale: f64,
+    pub camber_sensitivity: f64,
+}
+
+/// Steering-column options (`[steering]`), SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SteeringOptions {
+    pub column_inertia: f64,
+    pub column_damping: f64,
+    pub column_friction: f64,
+    pub friction_velocity: f64,
+    pub column_compliance: bool,
+    pub column_stiffness: f64,
+    pub steering_ratio_scale: f64,
+    /// Extra mechanical trail [m] (kingpin ground point moved forward).
+    pub caster_trail_offset: f64,
+}
+
+/// Gain, offset and delay of one measured channel (`[sensors]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorOptions {
+    pub gain: f64,
+    /// In the channel's SI unit (rad or N·m).
+    pub offset: f64,
+    /// [s], rounded to whole ticks.
+    pub delay_s: f64,
+}
+
+/// Every switch and tunable of the model (options.toml), SI.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    pub substeps: usize,
+    pub tyre: TyreOptions,
+    pub front_downforce_scale: f64,
+    pub rear_downforce_scale: f64,
+    pub drag_scale: f64,
+    pub arb_front_scale: f64,
+    pub arb_rear_scale: f64,
+    pub bump_stop_gap: f64,
+    pub bump_stop_rate: f64,
+    pub droop_limit: f64,
+    pub steering: SteeringOptions,
+    pub steer_angle_sensor: SensorOptions,
+    pub steer_torque_sensor: SensorOptions,
+}
+
+impl Options {
+    pub fn load(path: &Path) -> Result<Options, DataError> {
+        let f = DataFile::read(path)?;
+        let model = f.string("tyre.model")?;
+        if model != "mf" {
+            return Err(DataError::Key { file: path.into(), key: "tyre.model".into(), message: format!("'{model}': only \"mf\" (Magic Formula from the .tir files) is available") });
+        }
+        let scale = |k: &str| f.scalar(k, &["1"], 0.0, 10.0);
+        let sensor = |p: &str, units: &[&str]| -> Result<SensorOptions, DataError> {
+            Ok(SensorOptions {
+                gain: f.scalar(&format!("sensors.{p}_gain"), &["1"], -10.0, 10.0)?,
+                offset: f.scalar(&format!("sensors.{p}_offset"), units, -1e3, 1e3)?,
+                delay_s: f.scalar(&format!("sensors.{p}_delay"), &["ms", "s"], 0.0, 1.0)?,
+            })
+        };
+        Ok(Options {
+            substeps: f.scalar("integration.substeps", &["1"], 1.0, 20.0)?.round() as usize,
+            tyre: TyreOptions {
+                relaxation: f.boolean("tyre.relaxation")?,
+                load_sensitivity_scale: f.scalar("tyre.load_sensitivity_scale", &["1"], 0.1, 10.0)?,
+                grip_scale: f.scalar("tyre.grip_scale", &["1"], 0.1, 3.0)?,
+                camber_sensitivity: scale("tyre.camber_sensitivity")?,
+            },
+            front_downforce_scale: scale("aero.front_downforce_scale")?,
+            rear_downforce_scale: scale("aero.rear_downforce_scale")?,
+            drag_scale: scale("aero.drag_scale")?,
+            arb_front_scale: scale("suspension.arb_front_scale")?,
+            arb_rear_scale: scale("suspension.arb_rear_scale")?,
+            bump_stop_gap: f.scalar("suspension.bump_stop_gap", &["mm", "m"], 0.001, 0.2)?,
+            bump_stop_rate: f.scalar("suspension.bump_stop_rate", &["N/mm", "N/m"], 0.0, 1e8)?,
+            droop_limit: f.scalar("suspension.droop_limit", &["mm", "m"], 0.001, 0.2)?,
+            steering: SteeringOptions {
+                column_inertia: f.scalar("steering.column_inertia", &["kg*m^2"], 0.0, 1.0)?,
+                column_damping: f.scalar("steering.column_damping", &["N*m*s/rad"], 0.0, 100.0)?,
+                column_friction: f.scalar("steering.column_friction", &["N*m"], 0.0, 50.0)?,
+                friction_velocity: f.scalar("steering.friction_velocity", &["rad/s"], 1e-4, 10.0)?,
+                column_compliance: f.boolean("steering.column_compliance")?,
+                column_stiffness: f.scalar("steering.column_stiffness", &["N*m/rad", "N*m/deg"], 10.0, 1e6)?,
+                steering_ratio_scale: f.scalar("steering.steering_ratio_scale", &["1"], 0.2, 5.0)?,
+                caster_trail_offset: f.scalar("steering.caster_trail_offset", &["mm", "m"], -0.1, 0.1)?,
+            },
+            steer_angle_sensor: sensor("steer_angle", &["deg", "rad"])?,
+            steer_torque_sensor: sensor("steer_torque", &["N*m"])?,
+        })
+    }
+}
+
+/// Everything the model needs, loaded and validated.
+#[derive(Debug, Clone)]
+pub struct Setup {
+    pub vehicle: Vehicle,
+    pub kc: KcTables,
+    /// Front and rear tyre with the option scalings applied.
+    pub tyres: [Tyre; 2],
+    pub powertrain: PowertrainParams,
+    pub brakes: BrakeParams,
+    pub options: Options,
+}
+
+impl Setup {
+    /// Load `dir` (a vehicle directory such as `vehicles/f312`): the rigsim-vehicle files, the
+    /// tyres it names, `powertrain.toml`, `brakes.toml` and `options.toml`.
+    pub fn load(dir: &Path) -> Result<Setup, SetupError> {
+        Setup::load_with_options(dir, &dir.join("options.toml"))
+    }
+
+    /// As [`Setup::load`] with another options file.
+    pub fn load_with_options(dir: &Path, options: &Path) -> Result<Setup, SetupError> {
+        let vehicle = Vehicle::load(dir)?;
+        let options = Options::load(options)?;
+        let powertrain = PowertrainParams::load(&dir.join("powertrain.toml"))?;
+        let brakes = BrakeParams::load(&dir.join("brakes.toml"))?;
+        let kc = vehicle.build_kc_tables().map_err(|e| SetupError::Kinematics { dir: dir.into(), message: e.to_string() })?;
+        let load_tyre = |p: &Path| -> Result<Tyre, SetupError> {
+            let mut t = Tyre::from_file(p).map_err(|e| SetupError::Tyre { file: p.into(), message: e.to_string() })?;
+            t.p.LFZO *= options.tyre.load_sensitivity_scale;
+            t.p.LMUX *= options.tyre.grip_scale;
+            t.p.LMUY *= options.tyre.grip_scale;
+            Ok(t)
+        };
+        let tyres = [load_tyre(&vehicle.setup.files.tyre_front)?, load_tyre(&vehicle.setup.files.tyre_rear)?];
+        Ok(Setup { vehicle, kc, tyres, powertrain, brakes, options })
+    }
+}

@@ -1,0 +1,132 @@
+//! Model-level tests: determinism, robustness, steering torque (issue 5 §1, §2).
+use rigsim_physics::*;
+use std::path::Path;
+
+fn setup() -> Setup {
+    Setup::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312")).unwrap()
+}
+
+/// Same inputs → bit-identical state over 60 s (closed loop, throttle, brake, gears, steering).
+#[test]
+fn deterministic_over_60_s() {
+    let s = setup();
+    let run = || {
+        let mut m = Model::new(s.clone()).unwrap();
+        m.reset_at(30.0, 3);
+        let mut trace = Vec::new();
+        for k in 0..60_000 {
+            let t = k as f64 * 1e-3;
+            let mut i = Inputs::closed(0.1 * (t * 1.3).sin(), 0.6 + 0.4 * (t * 0.2).sin(), if (t % 10.0) > 8.0 { 30.0 } else { 0.0 });
+            if let Drive::ClosedLoop(c) = &mut i.drive {
+                c.gear_up = (t % 7.0) < 0.1 && t > 1.0;
+                c.gear_down = (t % 11.0) < 0.1 && t > 1.0;
+            }
+            m.step(&i);
+            if k % 1000 == 0 {
+                let st = m.state();
+                trace.push((st.position, st.velocity, st.steering.column_torque_nm.to_bits(), st.corners.map(|c| c.fz.to_bits())));
+            }
+        }
+        (trace, m.state().clone())
+    };
+    let (a, sa) = run();
+    let (b, sb) = run();
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.0.map(f64::to_bits), y.0.map(f64::to_bits));
+        assert_eq!(x.1.map(f64::to_bits), y.1.map(f64::to_bits));
+        assert_eq!(x.2, y.2);
+        assert_eq!(x.3, y.3);
+    }
+    assert_eq!(format!("{sa:?}"), format!("{sb:?}"));
+}
+
+/// Seeded random bounded inputs for 10 minutes of simulated time: no NaN, no runaway.
+#[test]
+fn ten_minutes_of_random_inputs_stay_finite_and_bounded() {
+    let mut m = Model::new(setup()).unwrap();
+    let mut seed: u64 = 0x5eed_1234;
+    let mut rnd = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut sw, mut th, mut br) = (0.0, 0.0, 0.0);
+    let (mut up, mut down) = (false, false);
+    for k in 0..600_000 {
+        if k % 200 == 0 {
+            sw = (rnd() - 0.5) * 2.0 * 3.0; // ±3 rad at the wheel, beyond the rack limit
+            th = rnd();
+            br = if rnd() < 0.2 { rnd() * 110.0 } else { 0.0 };
+            up = rnd() < 0.1;
+            down = rnd() < 0.1;
+        }
+        let mut i = Inputs::closed(sw, th, br);
+        if let Drive::ClosedLoop(c) = &mut i.drive {
+            c.gear_up = up;
+            c.gear_down = down;
+        }
+        m.step(&i);
+        let s = m.state();
+        let finite = s.position.iter().chain(&s.velocity).chain(&s.angular_velocity).all(|v| v.is_finite())
+            && s.steering.column_torque_nm.is_finite()
+            && s.corners.iter().all(|c| c.fz.is_finite() && c.fx.is_finite() && c.fy.is_finite() && c.spin.is_finite());
+        assert!(finite, "non-finite state at tick {k}: {s:?}");
+        // Runaway bounds (physical: a car on tyres): speed < 120 m/s, body rates < 20 rad/s,
+        // roll and pitch < 30°, tyre loads < 30 kN.
+        assert!(s.speed < 120.0, "speed {} at tick {k}", s.speed);
+        assert!(s.angular_velocity.iter().all(|w| w.abs() < 20.0), "rates {:?} at tick {k}", s.angular_velocity);
+        assert!(s.orientation[0].abs() < 0.5 && s.orientation[1].abs() < 0.5, "attitude {:?} at tick {k}", s.orientation);
+        assert!(s.corners.iter().all(|c| c.fz < 30_000.0), "loads at tick {k}");
+    }
+}
+
+/// Standstill on centre at low speed: the column torque is (almost) zero — the symmetric car
+/// has no net kingpin moment with the wheels straight.
+#[test]
+fn low_speed_on_centre_torque_is_about_zero() {
+    let mut m = Model::new(setup()).unwrap();
+    m.reset_at(2.0, 1);
+    for _ in 0..3000 {
+        m.step(&Inputs::prescribed(0.0, 2.0));
+    }
+    let t = m.state().steering.column_torque_nm;
+    assert!(t.abs() < 0.01, "column torque {t} N·m on centre");
+}
+
+/// Steady left cornering: the column pushes the driver's hands back to the right (restoring,
+/// negative), and right cornering the other way. The parts (aligning, trail, jacking, scrub,
+/// column) sum to the total exactly.
+#[test]
+fn steady_cornering_torque_is_restoring_and_decomposes() {
+    for sign in [1.0, -1.0] {
+        let mut m = Model::new(setup()).unwrap();
+        m.reset_at(30.0, 3);
+        for _ in 0..4000 {
+            m.step(&Inputs::prescribed(sign * 10f64.to_radians(), 30.0));
+        }
+        let s = m.state();
+        let st = &s.steering;
+        assert!(sign * s.acceleration[1] > 3.0, "ay {}", s.acceleration[1]);
+        assert!(sign * st.column_torque_nm < -1.0, "column torque {} for steer sign {sign}", st.column_torque_nm);
+        let sum = st.parts_nm.aligning + st.parts_nm.trail + st.parts_nm.jacking + st.parts_nm.scrub + st.column_part_nm;
+        assert!((sum - st.column_torque_nm).abs() < 1e-9 * st.column_torque_nm.abs().max(1.0));
+        // In steady state the driver's measured torque equals −column torque (no sensor options).
+        assert!((s.measured_steer_torque_nm + st.column_torque_nm).abs() < 1e-3);
+        let vs = m.state();
+        let _ = vs;
+    }
+}
+
+/// A bad options file is refused by Setup::load with the file and key named.
+#[test]
+fn bad_options_are_refused_with_file_and_key() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312");
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(dir.join("options.toml")).unwrap().replace("column_inertia = { value = 0.02, unit = \"kg*m^2\"", "column_inertia = { value = 0.02, unit = \"kg\"");
+    let p = tmp.path().join("options.toml");
+    std::fs::write(&p, text).unwrap();
+    let e = Setup::load_with_options(&dir, &p).unwrap_err().to_string();
+    assert!(e.contains("options.toml: key 'steering.column_inertia': unit 'kg'"), "{e}");
+}
