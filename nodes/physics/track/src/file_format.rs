@@ -33,7 +33,8 @@ pub struct TrackFile {
     pub sample_spacing_m: f64,
     /// Track width, m, used where no `[[width]]` profile is given.
     pub width_m: f64,
-    /// Start pose: position of s = 0 and the heading there.
+    /// Start pose: position of s = 0 and the heading there (segments only; with
+    /// `points_xy_m` the first point and its tangent are the start).
     #[serde(default)]
     pub start_x_m: f64,
     #[serde(default)]
@@ -43,11 +44,12 @@ pub struct TrackFile {
     /// Centreline as segments, in driving order from s = 0.
     #[serde(default)]
     pub segment: Vec<RawSegment>,
-    /// Centreline as points (x, y in m), in driving order; a smooth curve (Catmull-Rom) passes
+    /// Centreline as points (x, y in m), in driving order; a tangent-continuous curve of
+    /// biarcs (tangents from the neighbouring points) passes
     /// through them. Use either `segment` or `points_xy_m`, not both.
     #[serde(default)]
     pub points_xy_m: Vec<[f64; 2]>,
-    /// Elevation of the centreline, m (key points, smooth interpolation).
+    /// Elevation of the centreline, m (key points, monotone C¹ interpolation).
     #[serde(default)]
     pub elevation: Vec<RawKey>,
     /// Banking (road roll about the centreline tangent), deg; positive raises the LEFT edge
