@@ -220,3 +220,13 @@ mod tests {
         assert!(e.contains("knee_fraction"), "{e}");
     }
 }
+
+#[cfg(test)]
+mod example_file {
+    /// The documented example config in the crate root is the defaults, key for key.
+    #[test]
+    fn example_config_is_the_defaults() {
+        let text = include_str!("../ffb.toml");
+        assert_eq!(super::FfbConfig::from_toml_str(text).unwrap(), super::FfbConfig::default());
+    }
+}
