@@ -23,5 +23,5 @@ pub mod steering;
 pub use driver::{Driver, DriverError};
 pub use io::{DriverCommand, DriverObservation, DriverStatus};
 pub use modes::{DriverMode, ModeError};
-pub use params::{DriverParams, ParamError};
+pub use params::{DriverParams, ParamError, VehicleKnowledge};
 pub use speed_profile::SpeedProfile;

@@ -89,6 +89,55 @@ impl Default for DriverParams {
     }
 }
 
+/// What the driver needs to know about the car, in SI units; the caller fills it from the
+/// vehicle data (see [`DriverParams::for_vehicle`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VehicleKnowledge {
+    /// Mass with driver, kg.
+    pub mass_kg: f64,
+    /// Wheelbase, m.
+    pub wheelbase_m: f64,
+    /// Share of the static weight on the front axle, 0..1.
+    pub front_weight_share: f64,
+    /// Cornering stiffness of the front and rear axle, N/rad (linear range).
+    pub front_cornering_stiffness_npr: f64,
+    pub rear_cornering_stiffness_npr: f64,
+    /// Peak tyre friction coefficient, -.
+    pub mu: f64,
+    /// Lift (downforce) coefficient × reference area, m².
+    pub cla_m2: f64,
+    /// Peak engine power at the wheels, W.
+    pub power_w: f64,
+    /// Total brake force per bar of line pressure, N/bar.
+    pub brake_n_per_bar: f64,
+    /// Road-wheel angle per steering-wheel angle, rad/rad.
+    pub steering_ratio: f64,
+}
+
+impl DriverParams {
+    /// Parameters matched to a car: steering ratio and wheelbase as given; understeer
+    /// feed-forward from the linear bicycle gradient K = m_f/C_f − m_r/C_r (rad per m/s²);
+    /// the speed profile plans for `grip_share` (e.g. 0.8) of the peak grip, μ·g plus the
+    /// downforce term μ·½ρ·ClA/m per (m/s)² (ρ = 1.225 kg/m³); braking by pressure per
+    /// deceleration m / (N/bar); power-to-mass P/m. The rest keeps the defaults.
+    pub fn for_vehicle(v: &VehicleKnowledge, grip_share: f64) -> DriverParams {
+        const G: f64 = 9.81;
+        const RHO: f64 = 1.225;
+        DriverParams {
+            steering_ratio: v.steering_ratio,
+            wheelbase_m: v.wheelbase_m,
+            understeer_gradient_rad_per_mps2: v.mass_kg
+                * (v.front_weight_share / v.front_cornering_stiffness_npr
+                    - (1.0 - v.front_weight_share) / v.rear_cornering_stiffness_npr),
+            a_lat_max_mps2: grip_share * v.mu * G,
+            a_lat_per_v2_1pm: grip_share * v.mu * 0.5 * RHO * v.cla_m2 / v.mass_kg,
+            power_to_mass_wpkg: v.power_w / v.mass_kg,
+            brake_bar_per_mps2: v.mass_kg / v.brake_n_per_bar,
+            ..DriverParams::default()
+        }
+    }
+}
+
 /// A parameter that is out of range.
 #[derive(Debug, thiserror::Error)]
 #[error("driver parameter `{name}` = {value}: expected {expected}")]

@@ -16,20 +16,9 @@ fn track(name: &str) -> Track {
 }
 
 /// Driver parameters matched to the test car (what the lead will do from the vehicle file).
-pub fn params_for(car: &Car) -> DriverParams {
-    DriverParams {
-        steering_ratio: car.steering_ratio,
-        wheelbase_m: car.wheelbase_m,
-        brake_bar_per_mps2: car.mass_kg / car.brake_n_per_bar,
-        power_to_mass_wpkg: car.power_w / car.mass_kg,
-        // Plan for 80 % of the peak grip (tanh tyres give the last 20 % only at huge slip): μ·g plus the downforce term μ·½ρ·ClA/m per (m/s)².
-        // Linear-range understeer gradient m_f/C_f − m_r/C_r, rad/(m/s²) (textbook bicycle).
-        understeer_gradient_rad_per_mps2: car.mass_kg
-            * (car.front_share / car.cf_npr - (1.0 - car.front_share) / car.cr_npr),
-        a_lat_max_mps2: 0.8 * car.mu * common::G,
-        a_lat_per_v2_1pm: 0.8 * car.mu * 0.5 * common::RHO * car.cla_m2 / car.mass_kg,
-        ..DriverParams::default()
-    }
+fn params_for(car: &Car) -> DriverParams {
+    // Plan for 80 % of the peak grip: the tanh tyres give the last 20 % only at huge slip.
+    DriverParams::for_vehicle(&car.knowledge(), 0.8)
 }
 
 struct LapRun {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{Car, State, G, RHO};
+use common::{Car, State};
 use rigsim_driver::{Driver, DriverCommand, DriverMode, DriverParams};
 use rigsim_track::Track;
 
@@ -16,17 +16,8 @@ fn track(name: &str) -> Track {
 }
 
 fn params_for(car: &Car) -> DriverParams {
-    DriverParams {
-        steering_ratio: car.steering_ratio,
-        wheelbase_m: car.wheelbase_m,
-        brake_bar_per_mps2: car.mass_kg / car.brake_n_per_bar,
-        power_to_mass_wpkg: car.power_w / car.mass_kg,
-        understeer_gradient_rad_per_mps2: car.mass_kg
-            * (car.front_share / car.cf_npr - (1.0 - car.front_share) / car.cr_npr),
-        a_lat_max_mps2: 0.8 * car.mu * G,
-        a_lat_per_v2_1pm: 0.8 * car.mu * 0.5 * RHO * car.cla_m2 / car.mass_kg,
-        ..DriverParams::default()
-    }
+    // Plan for 80 % of the peak grip: the tanh tyres give the last 20 % only at huge slip.
+    DriverParams::for_vehicle(&car.knowledge(), 0.8)
 }
 
 /// Runs `seconds` at 1 kHz from `start`, returning (time, state, command) per tick.

@@ -137,3 +137,32 @@ fn bad_parameters_and_modes_are_refused_with_the_field_named() {
         .to_string()
         .contains("frequency_hz"));
 }
+
+#[test]
+fn parameters_for_a_vehicle_follow_the_hand_formulas() {
+    use rigsim_driver::VehicleKnowledge;
+    let v = VehicleKnowledge {
+        mass_kg: 500.0,
+        wheelbase_m: 3.0,
+        front_weight_share: 0.4,
+        front_cornering_stiffness_npr: 50_000.0,
+        rear_cornering_stiffness_npr: 100_000.0,
+        mu: 2.0,
+        cla_m2: 2.0,
+        power_w: 150_000.0,
+        brake_n_per_bar: 100.0,
+        steering_ratio: 0.1,
+    };
+    let p = DriverParams::for_vehicle(&v, 0.5);
+    // K = 500·(0.4/50 000 − 0.6/100 000) = 500·(8e-6 − 6e-6) = 1e-3 rad/(m/s²).
+    assert!((p.understeer_gradient_rad_per_mps2 - 1e-3).abs() < 1e-15);
+    // a_lat0 = 0.5·2·9.81 = 9.81 m/s²; k = 0.5·2·½·1.225·2/500 = 2.45e-3 1/m.
+    assert!((p.a_lat_max_mps2 - 9.81).abs() < 1e-12);
+    assert!((p.a_lat_per_v2_1pm - 2.45e-3).abs() < 1e-15);
+    // 300 W/kg; 500 kg / 100 N/bar = 5 bar per m/s².
+    assert!(
+        (p.power_to_mass_wpkg - 300.0).abs() < 1e-12 && (p.brake_bar_per_mps2 - 5.0).abs() < 1e-12
+    );
+    assert_eq!((p.steering_ratio, p.wheelbase_m), (0.1, 3.0));
+    p.validate().unwrap();
+}

@@ -84,6 +84,22 @@ pub struct State {
 }
 
 impl Car {
+    /// What the driver is told about this car (as the lead would fill it from the vehicle).
+    pub fn knowledge(&self) -> rigsim_driver::VehicleKnowledge {
+        rigsim_driver::VehicleKnowledge {
+            mass_kg: self.mass_kg,
+            wheelbase_m: self.wheelbase_m,
+            front_weight_share: self.front_share,
+            front_cornering_stiffness_npr: self.cf_npr,
+            rear_cornering_stiffness_npr: self.cr_npr,
+            mu: self.mu,
+            cla_m2: self.cla_m2,
+            power_w: self.power_w,
+            brake_n_per_bar: self.brake_n_per_bar,
+            steering_ratio: self.steering_ratio,
+        }
+    }
+
     pub fn rpm(&self, s: &State) -> f64 {
         if s.gear < 1 {
             return 1000.0;
