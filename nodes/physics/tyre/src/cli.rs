@@ -85,7 +85,7 @@ pub fn run(cmd: TyreCommand) -> Result<()> {
             vx,
             png,
         } => {
-            let tyre = Tyre::from_file(&file)?;
+            let tyre = load(&file)?;
             let mode = parse_mode(mode)?;
             let vx = vx.unwrap_or(tyre.p.LONGVL);
             let csv = curves_csv(&tyre, &fz, mode, gamma, vx)?;
@@ -121,7 +121,7 @@ pub fn run(cmd: TyreCommand) -> Result<()> {
             out,
             name,
         } => {
-            let tyre = Tyre::from_file(&file)?;
+            let tyre = load(&file)?;
             let settings = crate::tbc::convert::ConversionSettings::thesis(static_load, trail_load);
             let c = crate::tbc::convert::mf_to_tbc(&tyre, &settings, &name)
                 .map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
@@ -154,7 +154,7 @@ pub fn run(cmd: TyreCommand) -> Result<()> {
             mode,
             out,
         } => {
-            let tyre = Tyre::from_file(&file)?;
+            let tyre = load(&file)?;
             let mode = parse_mode(mode)?;
             let rows = read_operating_points(&input)?;
             let csv = eval_csv(&tyre, &rows, mode)?;
@@ -168,6 +168,29 @@ pub fn run(cmd: TyreCommand) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Load a .tir file and say which keys took MFeval's readTIR defaults and which were unknown.
+fn load(file: &Path) -> Result<Tyre> {
+    let t = Tyre::from_file(file)?;
+    if !t.defaulted_keys().is_empty() {
+        println!(
+            "{}: {} keys absent, readTIR defaults used: {}",
+            file.display(),
+            t.defaulted_keys().len(),
+            t.defaulted_keys().join(" ")
+        );
+    }
+    if !t.unknown_keys().is_empty() {
+        let k: Vec<&str> = t.unknown_keys().iter().map(|u| u.key.as_str()).collect();
+        println!(
+            "{}: {} keys not used: {}",
+            file.display(),
+            k.len(),
+            k.join(" ")
+        );
+    }
+    Ok(t)
 }
 
 fn parse_mode(n: u32) -> Result<Mode> {
