@@ -90,7 +90,6 @@ pub struct LoggerStats {
 
 #[derive(Debug, Clone, Copy)]
 struct ChannelIds {
-    schema_id: u16,
     json: u16,
     raw: Option<u16>,
 }
@@ -252,9 +251,11 @@ impl LogFile {
         self.writer.add_channel(sid, topic, MESSAGE_ENCODING_JSON, &BTreeMap::new())
     }
 
+    /// Channel ids of `key` for `schema_id`, creating them on first use; counts the message.
     fn channel_for(&mut self, key: &str, schema_id: u16) -> Result<ChannelIds, mcap::McapError> {
-        if let Some(entry) = self.topics.get(key) {
+        if let Some(entry) = self.topics.get_mut(key) {
             if let Some((_, ids)) = entry.channels.iter().find(|(id, _)| *id == schema_id) {
+                entry.written += 1;
                 return Ok(*ids);
             }
         }
@@ -286,8 +287,10 @@ impl LogFile {
         } else {
             None
         };
-        let ids = ChannelIds { schema_id: mcap_schema, json, raw };
-        self.topics.entry(key.to_string()).or_default().channels.push((schema_id, ids));
+        let ids = ChannelIds { json, raw };
+        let entry = self.topics.entry(key.to_string()).or_default();
+        entry.channels.push((schema_id, ids));
+        entry.written += 1;
         Ok(ids)
     }
 
@@ -313,7 +316,6 @@ impl LogFile {
         json: &[u8],
     ) -> Result<(), mcap::McapError> {
         let ids = self.channel_for(&rec.key, info.schema_id)?;
-        let _ = ids.schema_id;
         let header = mcap::records::MessageHeader {
             channel_id: ids.json,
             // The sender's per-topic sequence number (low 32 bits), so gaps show in any reader.
@@ -324,9 +326,6 @@ impl LogFile {
         self.writer.write_to_known_channel(&header, json)?;
         if let Some(raw) = ids.raw {
             self.writer.write_to_known_channel(&mcap::records::MessageHeader { channel_id: raw, ..header }, &rec.payload)?;
-        }
-        if let Some(e) = self.topics.get_mut(rec.key.as_str()) {
-            e.written += 1;
         }
         Ok(())
     }

@@ -13,7 +13,7 @@ use crate::LogRecord;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::mpsc::{sync_channel, Receiver, RecvTimeoutError, SyncSender, TrySendError};
+use std::sync::mpsc::{sync_channel, Receiver, SyncSender, TryRecvError, TrySendError};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant, SystemTime};
@@ -31,6 +31,9 @@ pub struct RecorderConfig {
     /// End the current chunk and flush at least this often. 500 ms bounds the data a crash
     /// loses to well under 1 s.
     pub flush_interval: Duration,
+    /// Sleep between queue polls when the queue was empty. At 4 000 messages/s, 10 ms means
+    /// about 40 records per wake-up, and a queue of [`DEFAULT_QUEUE_CAPACITY`] covers 800 polls.
+    pub poll_interval: Duration,
     /// Write a [`crate::LoggerStats`] record at least this often.
     pub stats_interval: Duration,
     /// Start a new file once the current one holds this many bytes.
@@ -46,6 +49,7 @@ impl RecorderConfig {
             out_dir: out_dir.into(),
             queue_capacity: DEFAULT_QUEUE_CAPACITY,
             flush_interval: Duration::from_millis(500),
+            poll_interval: Duration::from_millis(10),
             stats_interval: Duration::from_secs(1),
             rotate_bytes: None,
             rotate_after: None,
@@ -247,22 +251,32 @@ fn writer_loop(
     let mut next_stats = Instant::now() + cfg.stats_interval;
     let mut summary = RecorderSummary::default();
     loop {
-        let timeout = next_flush.saturating_duration_since(Instant::now());
-        let disconnected = match rx.recv_timeout(timeout) {
-            Ok(rec) => {
-                file.write(&rec)?;
-                shared.written.fetch_add(1, Ordering::Relaxed);
-                // Drain what is queued without a clock read per record, bounded so that the
-                // flush deadline is still checked during a long burst.
-                for rec in rx.try_iter().take(1024) {
+        // Poll rather than wake per record: at the rig's 4 000 messages/s a wake-up per message
+        // costs more CPU than writing it. Everything queued is written, then the thread sleeps
+        // for `poll_interval` (or until the next flush); a full queue is emptied without sleeping.
+        let mut disconnected = false;
+        let mut n = 0usize;
+        loop {
+            match rx.try_recv() {
+                Ok(rec) => {
                     file.write(&rec)?;
-                    shared.written.fetch_add(1, Ordering::Relaxed);
+                    n += 1;
+                    // Count in batches: one atomic add per 64 records.
+                    if n % 64 == 0 {
+                        shared.written.fetch_add(64, Ordering::Relaxed);
+                        if Instant::now() >= next_flush {
+                            break;
+                        }
+                    }
                 }
-                false
+                Err(TryRecvError::Empty) => break,
+                Err(TryRecvError::Disconnected) => {
+                    disconnected = true;
+                    break;
+                }
             }
-            Err(RecvTimeoutError::Timeout) => false,
-            Err(RecvTimeoutError::Disconnected) => true,
-        };
+        }
+        shared.written.fetch_add((n % 64) as u64, Ordering::Relaxed);
         if disconnected {
             break;
         }
@@ -285,6 +299,10 @@ fn writer_loop(
                 dropped_at_open = dropped_now;
                 opened_at = now;
             }
+        }
+        if n < 64 {
+            let wait = cfg.poll_interval.min(next_flush.saturating_duration_since(Instant::now()));
+            std::thread::sleep(wait);
         }
     }
     let dropped_now = shared.dropped_snapshot();
