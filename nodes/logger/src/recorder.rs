@@ -197,6 +197,17 @@ impl Recorder {
         }
     }
 
+    /// Counts `n` records of `key` lost before they reached [`Recorder::push`] (e.g. a full bus
+    /// subscription queue), so that they appear in the file's drop counts too.
+    pub fn note_dropped(&self, key: &str, n: u64) {
+        if n == 0 {
+            return;
+        }
+        self.shared.dropped_total.fetch_add(n, Ordering::Relaxed);
+        let mut d = self.shared.dropped.lock().unwrap_or_else(|p| p.into_inner());
+        *d.entry(key.to_string()).or_default() += n;
+    }
+
     pub fn counters(&self) -> RecorderCounters {
         RecorderCounters {
             pushed: self.shared.pushed.load(Ordering::Relaxed),
