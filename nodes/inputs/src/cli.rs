@@ -45,7 +45,8 @@ pub struct SourceArgs {
     /// or `braking-zone:peak_bar=100,period_s=10`.
     #[arg(long, conflicts_with = "replay")]
     pub mock: Option<String>,
-    /// Replay a standard-channels CSV (columns t [s], throttle [%], brake_pressure [bar], gear).
+    /// Replay a recording: a standard-channels CSV (columns t [s], throttle [%],
+    /// brake_pressure [bar], gear) or an `.mcap` log (JSON `.../driver/inputs` channel).
     #[arg(long)]
     pub replay: Option<PathBuf>,
     #[command(flatten)]
@@ -123,7 +124,7 @@ impl SourceArgs {
             return Ok(Pedals::Mock(MockProfile::parse(m).map_err(anyhow::Error::msg)?));
         }
         if let Some(p) = &self.replay {
-            return Ok(Pedals::Replay(Replay::load_csv(p)?));
+            return Ok(Pedals::Replay(Replay::load(p)?));
         }
         let cal = self.calibration()?;
         Ok(Pedals::device(HidOpener::new(cal.device.clone()), &cal))

@@ -2,6 +2,10 @@
 //! row of units, then one row per sample). Used columns: `t` [s], `throttle` [%],
 //! `brake_pressure` [bar] and, if present, `gear` [-]; other columns are ignored.
 //!
+//! MCAP recordings made by the logger are read too ([`Replay::load_mcap`]): the JSON-encoded
+//! `DriverInputs` on the channel whose topic ends in `/driver/inputs`, timed by the log time;
+//! a paddle's rising edge becomes a press.
+//!
 //! Sampling at any time is a pure function (linear interpolation between rows, the first/last
 //! row held outside the recording), so a replay is deterministic whether it runs at real time or
 //! in lockstep with the simulation. Gear changes become paddle presses: one pulse of
@@ -114,6 +118,63 @@ impl Replay {
         Ok(r)
     }
 
+    /// Reads the `DriverInputs` of an MCAP file (JSON channel ending in `/driver/inputs`).
+    pub fn load_mcap(path: &Path) -> Result<Replay, ReplayError> {
+        let bytes = std::fs::read(path).map_err(|e| ReplayError::Read { file: path.into(), message: e.to_string() })?;
+        Self::from_mcap(&bytes, path)
+    }
+
+    /// Parses MCAP bytes; `file` is used in errors only (line = message number, 1-based).
+    pub fn from_mcap(bytes: &[u8], file: &Path) -> Result<Replay, ReplayError> {
+        let fmt = |line: u64, message: String| ReplayError::Format { file: file.into(), line, message };
+        let stream = mcap::MessageStream::new(bytes).map_err(|e| fmt(0, format!("not an MCAP file: {e}")))?;
+        let mut r = Replay { t_s: vec![], throttle: vec![], brake_bar: vec![], up_at_s: vec![], down_at_s: vec![] };
+        let (mut up, mut down) = (false, false);
+        let mut n = 0u64;
+        let mut topics = std::collections::BTreeSet::new();
+        for m in stream {
+            let m = m.map_err(|e| fmt(n + 1, format!("corrupt MCAP record: {e}")))?;
+            topics.insert(m.channel.topic.clone());
+            if !(m.channel.topic.ends_with("/driver/inputs") || m.channel.topic == "driver/inputs") {
+                continue;
+            }
+            n += 1;
+            if m.channel.message_encoding != "json" {
+                return Err(fmt(n, format!("channel `{}` has message encoding `{}`, expected `json`", m.channel.topic, m.channel.message_encoding)));
+            }
+            let d: DriverInputs = serde_json::from_slice(&m.data).map_err(|e| fmt(n, format!("not a DriverInputs JSON message: {e}")))?;
+            let t = m.log_time as f64 * 1e-9;
+            if let Some(&prev) = r.t_s.last() {
+                if t <= prev {
+                    continue; // Same or older log time (a duplicate): keep the first.
+                }
+            }
+            if d.gear_up && !up {
+                r.up_at_s.push(t);
+            }
+            if d.gear_down && !down {
+                r.down_at_s.push(t);
+            }
+            (up, down) = (d.gear_up, d.gear_down);
+            r.t_s.push(t);
+            r.throttle.push(d.throttle);
+            r.brake_bar.push(d.brake_bar);
+        }
+        if r.t_s.is_empty() {
+            return Err(fmt(0, format!("no `.../driver/inputs` messages (topics: {})", topics.into_iter().collect::<Vec<_>>().join(", "))));
+        }
+        Ok(r)
+    }
+
+    /// Loads `.mcap` files as MCAP, anything else as standard-channels CSV.
+    pub fn load(path: &Path) -> Result<Replay, ReplayError> {
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("mcap")) {
+            Self::load_mcap(path)
+        } else {
+            Self::load_csv(path)
+        }
+    }
+
     /// Time of the first row [s].
     pub fn start_s(&self) -> f64 {
         self.t_s[0]
@@ -179,6 +240,39 @@ mod tests {
         assert!(r.sample(0.21).gear_down);
         assert!(!r.sample(0.2 + PADDLE_PULSE_S + 0.001).gear_down);
         assert_eq!(r.sample(5.0).brake_bar, 80.0);
+    }
+
+    #[test]
+    fn mcap_driver_inputs_round_trip() {
+        use std::collections::BTreeMap;
+        let mut buf = std::io::Cursor::new(Vec::new());
+        {
+            let mut w = mcap::Writer::new(&mut buf).unwrap();
+            let schema = w.add_schema("rigsim.DriverInputs", "jsonschema", b"{}").unwrap();
+            let ch = w.add_channel(schema, "rigsim/desk/driver/inputs", "json", &BTreeMap::new()).unwrap();
+            let other = w.add_channel(0, "rigsim/desk/vehicle/state", "json", &BTreeMap::new()).unwrap();
+            for k in 0..5u64 {
+                let d = DriverInputs { throttle: 0.1 * k as f64, brake_bar: 10.0 * k as f64, gear_up: k == 2 || k == 3, ..Default::default() };
+                let t = 1_000_000_000 + k * 1_000_000; // 1 ms apart
+                let h = mcap::records::MessageHeader { channel_id: ch, sequence: k as u32, log_time: t, publish_time: t };
+                w.write_to_known_channel(&h, &serde_json::to_vec(&d).unwrap()).unwrap();
+                let h = mcap::records::MessageHeader { channel_id: other, sequence: k as u32, log_time: t, publish_time: t };
+                w.write_to_known_channel(&h, b"{}").unwrap();
+            }
+            w.finish().unwrap();
+        }
+        let r = Replay::from_mcap(buf.get_ref(), Path::new("run.mcap")).unwrap();
+        assert_eq!(r.rows(), 5);
+        assert!((r.duration_s() - 0.004).abs() < 1e-12);
+        // Halfway between messages 1 and 2 (1.5 ms): throttle 0.15, brake 15 bar.
+        let s = r.sample(0.0015);
+        assert!((s.throttle - 0.15).abs() < 1e-9 && (s.brake_bar - 15.0).abs() < 1e-9);
+        assert_eq!(s.device, DeviceStatus::Replay);
+        // One upshift press from the rising edge at 2 ms (held in the recording for 2 ms).
+        assert!(r.sample(0.002).gear_up && !r.sample(0.001).gear_up);
+        assert!(!r.sample(0.002 + PADDLE_PULSE_S + 1e-4).gear_up);
+        let e = Replay::from_mcap(b"not mcap", Path::new("x.mcap")).unwrap_err().to_string();
+        assert!(e.starts_with("x.mcap: "), "{e}");
     }
 
     #[test]
