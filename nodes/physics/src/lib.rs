@@ -10,8 +10,11 @@
 
 pub mod brakes;
 pub mod channels;
+pub mod cli;
 mod datafile;
 pub mod inputs;
+pub mod manoeuvre;
+pub mod messages;
 pub mod metrics;
 pub mod model;
 pub mod powertrain;

@@ -59,6 +59,8 @@ pub struct CornerOut {
     pub travel: f64,
     /// Wheel spin [rad/s].
     pub spin: f64,
+    /// Effective rolling radius [m] (wheel speed = spin × this).
+    pub rolling_radius: f64,
 }
 
 /// Steering-torque breakdown (column torque at the hands, + = towards the left) [N·m].
@@ -496,7 +498,7 @@ impl Model {
                 kp_total = kp_total.add(&parts.scaled(per_rack));
                 rack_force += parts.total() * per_rack;
             }
-            corner_out[i] = CornerOut { fz, fx, fy, mz, alpha: slip.alpha_rad, kappa: slip.kappa, gamma, steer: delta, travel: travel[i], spin: s.spin[i] };
+            corner_out[i] = CornerOut { fz, fx, fy, mz, alpha: slip.alpha_rad, kappa: slip.kappa, gamma, steer: delta, travel: travel[i], spin: s.spin[i], rolling_radius: re };
             // wheel spin
             let j = p.j_wheel[i] + if i >= 2 { drive.reflected_inertia_each } else { 0.0 };
             let t_drive = match i {
