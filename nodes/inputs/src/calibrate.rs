@@ -79,7 +79,15 @@ impl Calibrator {
     /// Starts from `base` (ADC, sensor datasheet values, dead zones, curves are kept).
     pub fn new(base: Calibration) -> Self {
         let full_scale = base.adc.full_scale_counts as f64;
-        Calibrator { cal: base, step: Step::Rest, full_scale, rest_window: Window::default(), rest: BTreeMap::new(), press: Press::default(), throttle: None }
+        Calibrator {
+            cal: base,
+            step: Step::Rest,
+            full_scale,
+            rest_window: Window::default(),
+            rest: BTreeMap::new(),
+            press: Press::default(),
+            throttle: None,
+        }
     }
 
     pub fn step(&self) -> &Step {
@@ -90,8 +98,12 @@ impl Calibrator {
     pub fn prompt(&self) -> String {
         match &self.step {
             Step::Rest => "Take your feet off both pedals and keep still...".into(),
-            Step::Throttle => "Press the THROTTLE fully to its stop, hold a moment, then release it.".into(),
-            Step::Brake => "Press the BRAKE as hard as in the hardest braking zone, then release it.".into(),
+            Step::Throttle => {
+                "Press the THROTTLE fully to its stop, hold a moment, then release it.".into()
+            }
+            Step::Brake => {
+                "Press the BRAKE as hard as in the hardest braking zone, then release it.".into()
+            }
             Step::Done => "Calibration complete.".into(),
             Step::Failed(why) => format!("Calibration failed: {why}"),
         }
@@ -109,7 +121,9 @@ impl Calibrator {
         match self.step {
             Step::Rest => self.feed_rest(now_ns, counts),
             Step::Throttle => {
-                if let Some((axis, extreme)) = self.feed_press(now_ns, counts, THROTTLE_MOVE_FRAC, None) {
+                if let Some((axis, extreme)) =
+                    self.feed_press(now_ns, counts, THROTTLE_MOVE_FRAC, None)
+                {
                     self.throttle = Some((axis, extreme));
                     self.press = Press::default();
                     self.step = Step::Brake;
@@ -117,7 +131,9 @@ impl Calibrator {
             }
             Step::Brake => {
                 let exclude = self.throttle.map(|t| t.0);
-                if let Some((axis, extreme)) = self.feed_press(now_ns, counts, BRAKE_MOVE_FRAC, exclude) {
+                if let Some((axis, extreme)) =
+                    self.feed_press(now_ns, counts, BRAKE_MOVE_FRAC, exclude)
+                {
                     self.finish(axis, extreme);
                 }
             }
@@ -137,7 +153,10 @@ impl Calibrator {
             *w.sum.entry(a).or_insert(0.0) += c as f64;
         }
         w.n += 1;
-        let noisy = w.min.iter().any(|(a, &mn)| (w.max[a] - mn) as f64 > REST_NOISE_FRAC * self.full_scale);
+        let noisy = w
+            .min
+            .iter()
+            .any(|(a, &mn)| (w.max[a] - mn) as f64 > REST_NOISE_FRAC * self.full_scale);
         if noisy {
             self.rest_window = Window::default(); // Someone is moving: start the window again.
             return;
@@ -152,8 +171,15 @@ impl Calibrator {
         }
     }
 
-    fn feed_press(&mut self, now_ns: i64, counts: &BTreeMap<AxisId, i32>, move_frac: f64, exclude: Option<AxisId>) -> Option<(AxisId, i32)> {
-        let dev = |a: &AxisId, c: i32| (c as f64 - self.rest.get(a).copied().unwrap_or(c as f64)).abs();
+    fn feed_press(
+        &mut self,
+        now_ns: i64,
+        counts: &BTreeMap<AxisId, i32>,
+        move_frac: f64,
+        exclude: Option<AxisId>,
+    ) -> Option<(AxisId, i32)> {
+        let dev =
+            |a: &AxisId, c: i32| (c as f64 - self.rest.get(a).copied().unwrap_or(c as f64)).abs();
         for (&a, &c) in counts {
             if Some(a) == exclude || !self.rest.contains_key(&a) {
                 continue;
@@ -235,7 +261,9 @@ mod tests {
 
     /// Sample with throttle on Rz, brake on Slider (not the defaults X/Y), X idle.
     fn sample(throttle: i32, brake: i32) -> BTreeMap<AxisId, i32> {
-        [(ax("X"), 2000), (ax("Rz"), throttle), (ax("Slider"), brake)].into_iter().collect()
+        [(ax("X"), 2000), (ax("Rz"), throttle), (ax("Slider"), brake)]
+            .into_iter()
+            .collect()
     }
 
     /// Runs a scripted session: (duration ms, throttle counts, brake counts) segments at 1 kHz.
@@ -257,17 +285,32 @@ mod tests {
         // Brake sensor at rest: 0.52 V = 426 counts (0.52 × 4096 / 5 = 425.98).
         run(&mut c, &mut t, &[(1100, 3600, 426)]); // rest; throttle sensor inverted (3600 at rest)
         assert_eq!(c.step(), &Step::Throttle);
-        run(&mut c, &mut t, &[(300, 2000, 426), (300, 500, 426), (600, 3600, 426)]);
+        run(
+            &mut c,
+            &mut t,
+            &[(300, 2000, 426), (300, 500, 426), (600, 3600, 426)],
+        );
         assert_eq!(c.step(), &Step::Brake);
         // 3.0 V = 2457.6 counts → use 2458 = 3.0005 V; pressure (3.0005 − 0.52)/4 × 160 = 99.2 bar.
-        run(&mut c, &mut t, &[(200, 3600, 1500), (200, 3600, 2458), (600, 3600, 426)]);
+        run(
+            &mut c,
+            &mut t,
+            &[(200, 3600, 1500), (200, 3600, 2458), (600, 3600, 426)],
+        );
         assert_eq!(c.step(), &Step::Done, "{}", c.prompt());
         let r = c.result().unwrap();
         assert_eq!(r.throttle.axis, "Rz");
         assert_eq!(r.brake.axis, "Slider");
         assert!((r.throttle.released_counts - 3600.0).abs() <= 1.0);
-        assert!((497..=503).contains(&(r.throttle.pressed_counts as i32)), "extreme incl. noise");
-        assert!((r.brake.sensor_zero_v - 0.52).abs() < 0.002, "{}", r.brake.sensor_zero_v);
+        assert!(
+            (497..=503).contains(&(r.throttle.pressed_counts as i32)),
+            "extreme incl. noise"
+        );
+        assert!(
+            (r.brake.sensor_zero_v - 0.52).abs() < 0.002,
+            "{}",
+            r.brake.sensor_zero_v
+        );
         // Peak 2458 + up to 3 noise counts: (2461 × 5/4096 − 0.52)/4 × 160 ≈ 99.36 → ceil 100 bar.
         assert_eq!(r.brake.max_bar, 100.0);
     }
@@ -276,8 +319,16 @@ mod tests {
     fn movement_at_rest_restarts_the_window() {
         let mut c = Calibrator::new(Calibration::default());
         let mut t = 0;
-        run(&mut c, &mut t, &[(600, 3600, 426), (10, 2000, 426), (600, 3600, 426)]);
-        assert_eq!(c.step(), &Step::Rest, "restarted at the jump, 600 ms < 1 s since");
+        run(
+            &mut c,
+            &mut t,
+            &[(600, 3600, 426), (10, 2000, 426), (600, 3600, 426)],
+        );
+        assert_eq!(
+            c.step(),
+            &Step::Rest,
+            "restarted at the jump, 600 ms < 1 s since"
+        );
         run(&mut c, &mut t, &[(500, 3600, 426)]);
         assert_eq!(c.step(), &Step::Throttle);
     }
@@ -286,7 +337,11 @@ mod tests {
     fn weak_brake_push_fails_with_a_reason() {
         let mut c = Calibrator::new(Calibration::default());
         let mut t = 0;
-        run(&mut c, &mut t, &[(1100, 400, 410), (300, 3600, 410), (600, 400, 410)]);
+        run(
+            &mut c,
+            &mut t,
+            &[(1100, 400, 410), (300, 3600, 410), (600, 400, 410)],
+        );
         // 0.25 V of move passes the threshold, but (0.8 − 0.5)/4 × 160 = 12 bar is too weak.
         run(&mut c, &mut t, &[(200, 400, 655), (600, 400, 410)]);
         match c.step() {

@@ -59,7 +59,10 @@ pub struct AdcConfig {
 
 impl Default for AdcConfig {
     fn default() -> Self {
-        AdcConfig { reference_v: 5.0, full_scale_counts: 4096 }
+        AdcConfig {
+            reference_v: 5.0,
+            full_scale_counts: 4096,
+        }
     }
 }
 
@@ -163,7 +166,10 @@ pub struct ButtonConfig {
 
 impl Default for ButtonConfig {
     fn default() -> Self {
-        ButtonConfig { gear_up: 1, gear_down: 2 }
+        ButtonConfig {
+            gear_up: 1,
+            gear_down: 2,
+        }
     }
 }
 
@@ -186,7 +192,13 @@ pub struct FallbackConfig {
 
 impl Default for FallbackConfig {
     fn default() -> Self {
-        FallbackConfig { hold_ms: 200.0, ramp_bar_per_s: 50.0, safe_hold_bar: 20.0, fault_clear_ms: 100.0, retry_ms: 500.0 }
+        FallbackConfig {
+            hold_ms: 200.0,
+            ramp_bar_per_s: 50.0,
+            safe_hold_bar: 20.0,
+            fault_clear_ms: 100.0,
+            retry_ms: 500.0,
+        }
     }
 }
 
@@ -194,118 +206,268 @@ impl Default for FallbackConfig {
 #[derive(Debug, Error)]
 pub enum CalibrationError {
     #[error("{file}: cannot read: {source}")]
-    Read { file: PathBuf, source: std::io::Error },
+    Read {
+        file: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{file}: {message}")]
     Parse { file: PathBuf, message: String },
     #[error("{file}: key `{key}` = {value} [{unit}]: expected {expected}")]
-    Invalid { file: PathBuf, key: String, value: String, unit: String, expected: String },
+    Invalid {
+        file: PathBuf,
+        key: String,
+        value: String,
+        unit: String,
+        expected: String,
+    },
     #[error("{file}: cannot write: {source}")]
-    Write { file: PathBuf, source: std::io::Error },
+    Write {
+        file: PathBuf,
+        source: std::io::Error,
+    },
 }
 
 impl Calibration {
     /// Reads and validates a calibration file.
     pub fn load(path: &Path) -> Result<Calibration, CalibrationError> {
-        let text = std::fs::read_to_string(path).map_err(|source| CalibrationError::Read { file: path.into(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| CalibrationError::Read {
+            file: path.into(),
+            source,
+        })?;
         Self::from_toml(&text, path)
     }
 
     /// Parses and validates calibration text; `file` is only used in errors.
     pub fn from_toml(text: &str, file: &Path) -> Result<Calibration, CalibrationError> {
-        let cal: Calibration =
-            toml::from_str(text).map_err(|e| CalibrationError::Parse { file: file.into(), message: e.to_string() })?;
+        let cal: Calibration = toml::from_str(text).map_err(|e| CalibrationError::Parse {
+            file: file.into(),
+            message: e.to_string(),
+        })?;
         cal.validate(file)?;
         Ok(cal)
     }
 
     /// Checks every value; the first problem found is returned.
     pub fn validate(&self, file: &Path) -> Result<(), CalibrationError> {
-        let bad = |key: &str, value: String, unit: &str, expected: &str| CalibrationError::Invalid {
-            file: file.into(),
-            key: key.into(),
-            value,
-            unit: unit.into(),
-            expected: expected.into(),
-        };
+        let bad =
+            |key: &str, value: String, unit: &str, expected: &str| CalibrationError::Invalid {
+                file: file.into(),
+                key: key.into(),
+                value,
+                unit: unit.into(),
+                expected: expected.into(),
+            };
         let a = &self.adc;
         if !(a.reference_v.is_finite() && a.reference_v > 0.0) {
-            return Err(bad("adc.reference_v", a.reference_v.to_string(), "V", "a voltage > 0"));
+            return Err(bad(
+                "adc.reference_v",
+                a.reference_v.to_string(),
+                "V",
+                "a voltage > 0",
+            ));
         }
         if !(2..=1 << 24).contains(&a.full_scale_counts) {
-            return Err(bad("adc.full_scale_counts", a.full_scale_counts.to_string(), "counts", "2..=16777216 (4096 for 12 bit)"));
+            return Err(bad(
+                "adc.full_scale_counts",
+                a.full_scale_counts.to_string(),
+                "counts",
+                "2..=16777216 (4096 for 12 bit)",
+            ));
         }
         let t = &self.throttle;
         let b = &self.brake;
         for (key, name) in [("throttle.axis", &t.axis), ("brake.axis", &b.axis)] {
             if AxisId::parse(name).is_none() {
-                return Err(bad(key, format!("{name:?}"), "axis name", &format!("one of {} (or `Name#2`, or a hex usage)", AxisId::known_names())));
+                return Err(bad(
+                    key,
+                    format!("{name:?}"),
+                    "axis name",
+                    &format!(
+                        "one of {} (or `Name#2`, or a hex usage)",
+                        AxisId::known_names()
+                    ),
+                ));
             }
         }
         if AxisId::parse(&t.axis) == AxisId::parse(&b.axis) {
-            return Err(bad("brake.axis", format!("{:?}", b.axis), "axis name", "a different axis from throttle.axis"));
+            return Err(bad(
+                "brake.axis",
+                format!("{:?}", b.axis),
+                "axis name",
+                "a different axis from throttle.axis",
+            ));
         }
         let fs = a.full_scale_counts as f64;
-        for (key, v) in [("throttle.released_counts", t.released_counts), ("throttle.pressed_counts", t.pressed_counts)] {
+        for (key, v) in [
+            ("throttle.released_counts", t.released_counts),
+            ("throttle.pressed_counts", t.pressed_counts),
+        ] {
             if !(v.is_finite() && (0.0..fs).contains(&v)) {
-                return Err(bad(key, v.to_string(), "counts", &format!("0..{fs} (adc.full_scale_counts)")));
+                return Err(bad(
+                    key,
+                    v.to_string(),
+                    "counts",
+                    &format!("0..{fs} (adc.full_scale_counts)"),
+                ));
             }
         }
         if (t.pressed_counts - t.released_counts).abs() < 0.05 * fs {
             return Err(bad("throttle.pressed_counts", t.pressed_counts.to_string(), "counts", &format!("at least {:.0} counts (5 % of full scale) away from throttle.released_counts = {}", 0.05 * fs, t.released_counts)));
         }
         for (prefix, lo, hi, tau, curve) in [
-            ("throttle", t.dead_zone_low_frac, t.dead_zone_high_frac, t.filter_tau_ms, &t.curve),
-            ("brake", b.dead_zone_low_frac, b.dead_zone_high_frac, b.filter_tau_ms, &b.curve),
+            (
+                "throttle",
+                t.dead_zone_low_frac,
+                t.dead_zone_high_frac,
+                t.filter_tau_ms,
+                &t.curve,
+            ),
+            (
+                "brake",
+                b.dead_zone_low_frac,
+                b.dead_zone_high_frac,
+                b.filter_tau_ms,
+                &b.curve,
+            ),
         ] {
             for (k, v) in [("dead_zone_low_frac", lo), ("dead_zone_high_frac", hi)] {
                 if !(v.is_finite() && (0.0..0.5).contains(&v)) {
-                    return Err(bad(&format!("{prefix}.{k}"), v.to_string(), "fraction", "0 <= value < 0.5"));
+                    return Err(bad(
+                        &format!("{prefix}.{k}"),
+                        v.to_string(),
+                        "fraction",
+                        "0 <= value < 0.5",
+                    ));
                 }
             }
             if !(tau.is_finite() && (0.0..=MAX_FILTER_TAU_MS).contains(&tau)) {
-                return Err(bad(&format!("{prefix}.filter_tau_ms"), tau.to_string(), "ms", "0..=2 (the filter's added lag equals tau)"));
+                return Err(bad(
+                    &format!("{prefix}.filter_tau_ms"),
+                    tau.to_string(),
+                    "ms",
+                    "0..=2 (the filter's added lag equals tau)",
+                ));
             }
             if let Err(e) = curve.validate() {
-                return Err(bad(&format!("{prefix}.curve"), format!("{curve:?}"), "-", &e));
+                return Err(bad(
+                    &format!("{prefix}.curve"),
+                    format!("{curve:?}"),
+                    "-",
+                    &e,
+                ));
             }
         }
-        for (prefix, lo, hi) in [("throttle", t.fault_below_v, t.fault_above_v), ("brake", b.fault_below_v, b.fault_above_v)] {
+        for (prefix, lo, hi) in [
+            ("throttle", t.fault_below_v, t.fault_above_v),
+            ("brake", b.fault_below_v, b.fault_above_v),
+        ] {
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                return Err(bad(&format!("{prefix}.fault_above_v"), hi.to_string(), "V", &format!("above {prefix}.fault_below_v = {lo}")));
+                return Err(bad(
+                    &format!("{prefix}.fault_above_v"),
+                    hi.to_string(),
+                    "V",
+                    &format!("above {prefix}.fault_below_v = {lo}"),
+                ));
             }
         }
-        for (key, counts) in [("throttle.released_counts", t.released_counts), ("throttle.pressed_counts", t.pressed_counts)] {
+        for (key, counts) in [
+            ("throttle.released_counts", t.released_counts),
+            ("throttle.pressed_counts", t.pressed_counts),
+        ] {
             let v = self.adc().volts(counts);
             if v <= t.fault_below_v || v >= t.fault_above_v {
-                return Err(bad(key, counts.to_string(), "counts", &format!("a reading inside the fault window {}..{} V (it is {v:.3} V)", t.fault_below_v, t.fault_above_v)));
+                return Err(bad(
+                    key,
+                    counts.to_string(),
+                    "counts",
+                    &format!(
+                        "a reading inside the fault window {}..{} V (it is {v:.3} V)",
+                        t.fault_below_v, t.fault_above_v
+                    ),
+                ));
             }
         }
         if !(b.sensor_span_v.is_finite() && b.sensor_span_v > 0.0) {
-            return Err(bad("brake.sensor_span_v", b.sensor_span_v.to_string(), "V", "a voltage > 0"));
+            return Err(bad(
+                "brake.sensor_span_v",
+                b.sensor_span_v.to_string(),
+                "V",
+                "a voltage > 0",
+            ));
         }
-        if !(b.sensor_zero_v.is_finite() && b.sensor_zero_v > b.fault_below_v && b.sensor_zero_v < b.fault_above_v) {
-            return Err(bad("brake.sensor_zero_v", b.sensor_zero_v.to_string(), "V", &format!("inside the fault window {}..{} V (0 bar must not read as a fault)", b.fault_below_v, b.fault_above_v)));
+        if !(b.sensor_zero_v.is_finite()
+            && b.sensor_zero_v > b.fault_below_v
+            && b.sensor_zero_v < b.fault_above_v)
+        {
+            return Err(bad(
+                "brake.sensor_zero_v",
+                b.sensor_zero_v.to_string(),
+                "V",
+                &format!(
+                    "inside the fault window {}..{} V (0 bar must not read as a fault)",
+                    b.fault_below_v, b.fault_above_v
+                ),
+            ));
         }
         if !(b.sensor_full_scale_bar.is_finite() && b.sensor_full_scale_bar > 0.0) {
-            return Err(bad("brake.sensor_full_scale_bar", b.sensor_full_scale_bar.to_string(), "bar", "a pressure > 0"));
+            return Err(bad(
+                "brake.sensor_full_scale_bar",
+                b.sensor_full_scale_bar.to_string(),
+                "bar",
+                "a pressure > 0",
+            ));
         }
         if !(b.max_bar.is_finite() && b.max_bar > 0.0 && b.max_bar <= b.sensor_full_scale_bar) {
-            return Err(bad("brake.max_bar", b.max_bar.to_string(), "bar", &format!("0 < max_bar <= brake.sensor_full_scale_bar = {}", b.sensor_full_scale_bar)));
+            return Err(bad(
+                "brake.max_bar",
+                b.max_bar.to_string(),
+                "bar",
+                &format!(
+                    "0 < max_bar <= brake.sensor_full_scale_bar = {}",
+                    b.sensor_full_scale_bar
+                ),
+            ));
         }
         if self.buttons.gear_up > 32 || self.buttons.gear_down > 32 {
-            return Err(bad("buttons", format!("gear_up = {}, gear_down = {}", self.buttons.gear_up, self.buttons.gear_down), "button number", "0 (none) or 1..=32"));
+            return Err(bad(
+                "buttons",
+                format!(
+                    "gear_up = {}, gear_down = {}",
+                    self.buttons.gear_up, self.buttons.gear_down
+                ),
+                "button number",
+                "0 (none) or 1..=32",
+            ));
         }
         let f = &self.fallback;
         if !(f.hold_ms.is_finite() && (0.0..=200.0).contains(&f.hold_ms)) {
-            return Err(bad("fallback.hold_ms", f.hold_ms.to_string(), "ms", "0..=200 (a held brake must not look live for long)"));
+            return Err(bad(
+                "fallback.hold_ms",
+                f.hold_ms.to_string(),
+                "ms",
+                "0..=200 (a held brake must not look live for long)",
+            ));
         }
         if !(f.ramp_bar_per_s.is_finite() && f.ramp_bar_per_s > 0.0) {
-            return Err(bad("fallback.ramp_bar_per_s", f.ramp_bar_per_s.to_string(), "bar/s", "a rate > 0"));
+            return Err(bad(
+                "fallback.ramp_bar_per_s",
+                f.ramp_bar_per_s.to_string(),
+                "bar/s",
+                "a rate > 0",
+            ));
         }
         if !(f.safe_hold_bar.is_finite() && (0.0..=b.max_bar).contains(&f.safe_hold_bar)) {
-            return Err(bad("fallback.safe_hold_bar", f.safe_hold_bar.to_string(), "bar", &format!("0..=brake.max_bar ({})", b.max_bar)));
+            return Err(bad(
+                "fallback.safe_hold_bar",
+                f.safe_hold_bar.to_string(),
+                "bar",
+                &format!("0..=brake.max_bar ({})", b.max_bar),
+            ));
         }
-        for (k, v) in [("fallback.fault_clear_ms", f.fault_clear_ms), ("fallback.retry_ms", f.retry_ms)] {
+        for (k, v) in [
+            ("fallback.fault_clear_ms", f.fault_clear_ms),
+            ("fallback.retry_ms", f.retry_ms),
+        ] {
             if !(v.is_finite() && (0.0..=60_000.0).contains(&v)) {
                 return Err(bad(k, v.to_string(), "ms", "0..=60000"));
             }
@@ -315,7 +477,8 @@ impl Calibration {
 
     /// The calibration as TOML text, with a header comment naming the units.
     pub fn to_toml(&self) -> String {
-        let body = toml::to_string_pretty(self).expect("calibration serialises (plain numbers and strings)");
+        let body = toml::to_string_pretty(self)
+            .expect("calibration serialises (plain numbers and strings)");
         format!(
             "# rigsim pedal calibration (rigsim-inputs). Units are in the key names:\n\
              # _counts ADC codes, _v volts, _bar bar, _frac fraction 0..1, _ms milliseconds.\n\n{body}"
@@ -324,8 +487,14 @@ impl Calibration {
 
     /// Writes the calibration atomically: temp file in the same directory, then rename.
     pub fn save(&self, path: &Path) -> Result<(), CalibrationError> {
-        let werr = |source| CalibrationError::Write { file: path.into(), source };
-        let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        let werr = |source| CalibrationError::Write {
+            file: path.into(),
+            source,
+        };
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
         let mut tmp = tempfile::NamedTempFile::new_in(dir).map_err(werr)?;
         tmp.write_all(self.to_toml().as_bytes()).map_err(werr)?;
         tmp.as_file().sync_all().map_err(werr)?;
@@ -334,11 +503,18 @@ impl Calibration {
     }
 
     pub fn adc(&self) -> Adc {
-        Adc { reference_v: self.adc.reference_v, full_scale_counts: self.adc.full_scale_counts }
+        Adc {
+            reference_v: self.adc.reference_v,
+            full_scale_counts: self.adc.full_scale_counts,
+        }
     }
 
     pub fn pressure_sensor(&self) -> PressureSensor {
-        PressureSensor { zero_v: self.brake.sensor_zero_v, span_v: self.brake.sensor_span_v, full_scale_bar: self.brake.sensor_full_scale_bar }
+        PressureSensor {
+            zero_v: self.brake.sensor_zero_v,
+            span_v: self.brake.sensor_span_v,
+            full_scale_bar: self.brake.sensor_full_scale_bar,
+        }
     }
 
     pub fn throttle_axis(&self) -> AxisId {
@@ -350,11 +526,19 @@ impl Calibration {
     }
 
     pub fn throttle_shaping(&self) -> Shaping {
-        Shaping { dead_zone_low_frac: self.throttle.dead_zone_low_frac, dead_zone_high_frac: self.throttle.dead_zone_high_frac, curve: self.throttle.curve.clone() }
+        Shaping {
+            dead_zone_low_frac: self.throttle.dead_zone_low_frac,
+            dead_zone_high_frac: self.throttle.dead_zone_high_frac,
+            curve: self.throttle.curve.clone(),
+        }
     }
 
     pub fn brake_shaping(&self) -> Shaping {
-        Shaping { dead_zone_low_frac: self.brake.dead_zone_low_frac, dead_zone_high_frac: self.brake.dead_zone_high_frac, curve: self.brake.curve.clone() }
+        Shaping {
+            dead_zone_low_frac: self.brake.dead_zone_low_frac,
+            dead_zone_high_frac: self.brake.dead_zone_high_frac,
+            curve: self.brake.curve.clone(),
+        }
     }
 }
 
@@ -390,20 +574,43 @@ mod tests {
 
     #[test]
     fn errors_name_file_key_unit_and_expectation() {
-        let e = Calibration::from_toml("[throttle]\nfilter_tau_ms = 5.0\n", p()).unwrap_err().to_string();
+        let e = Calibration::from_toml("[throttle]\nfilter_tau_ms = 5.0\n", p())
+            .unwrap_err()
+            .to_string();
         assert_eq!(e, "pedals.toml: key `throttle.filter_tau_ms` = 5 [ms]: expected 0..=2 (the filter's added lag equals tau)");
-        let e = Calibration::from_toml("[brake]\nmax_bar = 300\n", p()).unwrap_err().to_string();
-        assert!(e.contains("`brake.max_bar` = 300 [bar]") && e.contains("160"), "{e}");
-        let e = Calibration::from_toml("[brake]\naxis = \"Pedal\"\n", p()).unwrap_err().to_string();
+        let e = Calibration::from_toml("[brake]\nmax_bar = 300\n", p())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`brake.max_bar` = 300 [bar]") && e.contains("160"),
+            "{e}"
+        );
+        let e = Calibration::from_toml("[brake]\naxis = \"Pedal\"\n", p())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`brake.axis`") && e.contains("Slider"), "{e}");
-        let e = Calibration::from_toml("[brake]\naxis = \"X\"\n", p()).unwrap_err().to_string();
+        let e = Calibration::from_toml("[brake]\naxis = \"X\"\n", p())
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("different axis"), "{e}");
         // Unknown keys (a typo such as a missing unit suffix) are refused, with the line.
-        let e = Calibration::from_toml("[brake]\nmax = 100\n", p()).unwrap_err().to_string();
-        assert!(e.starts_with("pedals.toml: ") && e.contains("unknown field `max`") && e.contains("line 2"), "{e}");
+        let e = Calibration::from_toml("[brake]\nmax = 100\n", p())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("pedals.toml: ")
+                && e.contains("unknown field `max`")
+                && e.contains("line 2"),
+            "{e}"
+        );
         // A released reading inside a fault window is refused (it would be a fault at rest).
-        let e = Calibration::from_toml("[throttle]\nreleased_counts = 20\n", p()).unwrap_err().to_string();
-        assert!(e.contains("`throttle.released_counts`") && e.contains("fault window"), "{e}");
+        let e = Calibration::from_toml("[throttle]\nreleased_counts = 20\n", p())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("`throttle.released_counts`") && e.contains("fault window"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -417,7 +624,9 @@ mod tests {
         assert_eq!(Calibration::load(&path).unwrap(), c);
         // Only the target remains: the temp file was renamed, not left behind.
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
-        let e = Calibration::load(&dir.path().join("missing.toml")).unwrap_err().to_string();
+        let e = Calibration::load(&dir.path().join("missing.toml"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("missing.toml: cannot read"), "{e}");
     }
 }

@@ -121,7 +121,9 @@ impl SourceArgs {
     /// Builds the pedal source.
     pub fn build(&self) -> Result<Pedals<HidOpener>> {
         if let Some(m) = &self.mock {
-            return Ok(Pedals::Mock(MockProfile::parse(m).map_err(anyhow::Error::msg)?));
+            return Ok(Pedals::Mock(
+                MockProfile::parse(m).map_err(anyhow::Error::msg)?,
+            ));
         }
         if let Some(p) = &self.replay {
             return Ok(Pedals::Replay(Replay::load(p)?));
@@ -161,7 +163,10 @@ fn monitor(a: MonitorArgs) -> Result<()> {
         return Ok(());
     }
     if !(a.rate_hz > 0.0 && a.rate_hz <= 100.0) {
-        bail!("--rate-hz {}: expected 0 < rate <= 100 refreshes per second", a.rate_hz);
+        bail!(
+            "--rate-hz {}: expected 0 < rate <= 100 refreshes per second",
+            a.rate_hz
+        );
     }
     let max_bar = a.source.calibration()?.brake.max_bar;
     let mut pedals = a.source.build()?;
@@ -181,8 +186,14 @@ fn monitor(a: MonitorArgs) -> Result<()> {
         for e in pedals.take_events() {
             tracing::info!("{e}");
         }
-        if k % refresh_every == 0 {
-            let frame = Frame { title: format!("rigsim inputs monitor  t = {:.2} s", t_ns as f64 * 1e-9), raw: pedals.raw_view(), output: o, max_bar, note: pedals.describe() };
+        if k.is_multiple_of(refresh_every) {
+            let frame = Frame {
+                title: format!("rigsim inputs monitor  t = {:.2} s", t_ns as f64 * 1e-9),
+                raw: pedals.raw_view(),
+                output: o,
+                max_bar,
+                note: pedals.describe(),
+            };
             let text = render(&frame);
             if tty {
                 write!(out, "{CLEAR}{text}")?;

@@ -32,7 +32,11 @@ pub struct Frame {
 
 /// `[#####.....]` with `width` cells for `frac` in 0..1 (clamped).
 pub fn bar(frac: f64, width: usize) -> String {
-    let f = if frac.is_finite() { frac.clamp(0.0, 1.0) } else { 0.0 };
+    let f = if frac.is_finite() {
+        frac.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let full = (f * width as f64).round() as usize;
     format!("[{}{}]", "#".repeat(full), ".".repeat(width - full))
 }
@@ -70,8 +74,18 @@ pub fn render(f: &Frame) -> String {
     }
     let o = &f.output;
     let flag = |fault: bool| if fault { "  FAULT" } else { "" };
-    s.push_str(&format!("  throttle {} {:>6.1} %{}\n", bar(o.throttle, W), o.throttle * 100.0, flag(o.throttle_fault)));
-    s.push_str(&format!("  brake    {} {:>6.1} bar{}\n", bar(o.brake_bar / f.max_bar, W), o.brake_bar, flag(o.brake_fault)));
+    s.push_str(&format!(
+        "  throttle {} {:>6.1} %{}\n",
+        bar(o.throttle, W),
+        o.throttle * 100.0,
+        flag(o.throttle_fault)
+    ));
+    s.push_str(&format!(
+        "  brake    {} {:>6.1} bar{}\n",
+        bar(o.brake_bar / f.max_bar, W),
+        o.brake_bar,
+        flag(o.brake_fault)
+    ));
     s.push_str(&format!(
         "  paddles  up {}  down {}   buttons {:#010x}\n",
         if o.gear_up { "[X]" } else { "[ ]" },
@@ -100,16 +114,39 @@ mod tests {
     fn frame_shows_raw_and_calibrated_values() {
         let f = Frame {
             title: "pedals".into(),
-            raw: vec![RawAxisView { name: "Y".into(), counts: 2048, volts: 2.5, full_scale_counts: 4096, role: Some("brake") }],
-            output: PedalOutput { throttle: 0.25, brake_bar: 55.0, status: DeviceStatus::Live, gear_up: true, ..Default::default() },
+            raw: vec![RawAxisView {
+                name: "Y".into(),
+                counts: 2048,
+                volts: 2.5,
+                full_scale_counts: 4096,
+                role: Some("brake"),
+            }],
+            output: PedalOutput {
+                throttle: 0.25,
+                brake_bar: 55.0,
+                status: DeviceStatus::Live,
+                gear_up: true,
+                ..Default::default()
+            },
             max_bar: 110.0,
             note: String::new(),
         };
         let s = render(&f);
         assert!(s.contains("status: LIVE"));
-        assert!(s.contains("  Y        [####################....................]   2048   2.500 V <- brake"), "{s}");
-        assert!(s.contains("throttle [##########..............................]   25.0 %"), "{s}");
-        assert!(s.contains("brake    [####################....................]   55.0 bar"), "{s}");
+        assert!(
+            s.contains(
+                "  Y        [####################....................]   2048   2.500 V <- brake"
+            ),
+            "{s}"
+        );
+        assert!(
+            s.contains("throttle [##########..............................]   25.0 %"),
+            "{s}"
+        );
+        assert!(
+            s.contains("brake    [####################....................]   55.0 bar"),
+            "{s}"
+        );
         assert!(s.contains("up [X]  down [ ]"));
     }
 }

@@ -16,7 +16,11 @@ fn map_of(desc: &str) -> FieldMap {
 }
 
 fn reports(name: &str) -> Vec<Vec<u8>> {
-    data(name).lines().map(|l| parse_hex(l).unwrap()).filter(|r| !r.is_empty()).collect()
+    data(name)
+        .lines()
+        .map(|l| parse_hex(l).unwrap())
+        .filter(|r| !r.is_empty())
+        .collect()
 }
 
 fn ax(name: &str) -> AxisId {
@@ -28,7 +32,11 @@ fn bu0836_descriptor_has_eight_12_bit_axes_and_32_buttons() {
     let bytes = parse_hex(&data("bu0836-joystick.desc.hex")).unwrap();
     let d = ReportDescriptor::parse(&bytes).unwrap();
     assert!(!d.uses_report_ids);
-    assert_eq!(d.applications, vec![usage(PAGE_GENERIC_DESKTOP, 0x04)], "a Joystick application collection");
+    assert_eq!(
+        d.applications,
+        vec![usage(PAGE_GENERIC_DESKTOP, 0x04)],
+        "a Joystick application collection"
+    );
     // 8 axes × 16 bits + 32 × 1 bit = 160 bits = 20 bytes.
     assert_eq!(d.inputs[&0].byte_len(), 20);
     let m = FieldMap::from_descriptor(&d);
@@ -36,7 +44,10 @@ fn bu0836_descriptor_has_eight_12_bit_axes_and_32_buttons() {
     assert_eq!(names, ["X", "Y", "Z", "Rx", "Ry", "Rz", "Slider", "Dial"]);
     for (k, a) in m.axes.iter().enumerate() {
         assert_eq!((a.field.bit_offset, a.field.bit_size), (16 * k as u32, 16));
-        assert_eq!((a.field.logical_min, a.field.logical_max, a.field.signed), (0, 4095, false));
+        assert_eq!(
+            (a.field.logical_min, a.field.logical_max, a.field.signed),
+            (0, 4095, false)
+        );
     }
     assert_eq!(m.button_count(), 32);
 }
@@ -46,11 +57,24 @@ fn bu0836_reports_decode_to_the_encoded_values() {
     let m = map_of("bu0836-joystick.desc.hex");
     let r = reports("bu0836-reports.hex");
     let s = m.decode(&r[0]).unwrap();
-    let expect = [("X", 400), ("Y", 3600), ("Z", 0), ("Rx", 4095), ("Ry", 2048), ("Rz", 1), ("Slider", 2748), ("Dial", 291)];
+    let expect = [
+        ("X", 400),
+        ("Y", 3600),
+        ("Z", 0),
+        ("Rx", 4095),
+        ("Ry", 2048),
+        ("Rz", 1),
+        ("Slider", 2748),
+        ("Dial", 291),
+    ];
     for (n, v) in expect {
         assert_eq!(s.axis(ax(n)), Some(v), "axis {n}");
     }
-    assert_eq!(s.buttons, (1 << 0) | (1 << 1) | (1 << 31), "buttons 1, 2, 32");
+    assert_eq!(
+        s.buttons,
+        (1 << 0) | (1 << 1) | (1 << 31),
+        "buttons 1, 2, 32"
+    );
     let s = m.decode(&r[1]).unwrap();
     assert!(s.axes.values().all(|&v| v == 0));
     assert_eq!(s.buttons, 0);
@@ -61,7 +85,11 @@ fn variant_with_report_ids_and_packed_signed_axes() {
     let m = map_of("variant-report-ids.desc.hex");
     assert!(m.uses_report_ids);
     let names: Vec<String> = m.axes.iter().map(|a| a.id.to_string()).collect();
-    assert_eq!(names, ["Rz", "Y", "X", "Slider", "Brake", "Accelerator"], "descriptor order, not an assumed one");
+    assert_eq!(
+        names,
+        ["Rz", "Y", "X", "Slider", "Brake", "Accelerator"],
+        "descriptor order, not an assumed one"
+    );
     // Slider comes after 3 × 12 bits and 4 padding bits; Pop restored size/count, not the offset.
     assert_eq!(m.axis(ax("Slider")).unwrap().field.bit_offset, 40);
     assert!(m.axis(ax("Rz")).unwrap().field.signed);
@@ -75,7 +103,11 @@ fn variant_with_report_ids_and_packed_signed_axes() {
     assert_eq!(s.axis(ax("Y")), Some(-1));
     assert_eq!(s.axis(ax("X")), Some(1000));
     assert_eq!(s.axis(ax("Slider")), Some(4000));
-    assert_eq!(s.buttons, (1 << 1) | (1 << 4), "array slots 2 and 5, third slot empty");
+    assert_eq!(
+        s.buttons,
+        (1 << 1) | (1 << 4),
+        "array slots 2 and 5, third slot empty"
+    );
     assert_eq!(s.axis(ax("Brake")), None, "report 2 not seen yet");
     // Report 2 adds its axes and leaves report 1's values alone.
     assert_eq!(m.decode_into(&r[1], &mut s), Ok(2));
@@ -89,10 +121,24 @@ fn variant_with_report_ids_and_packed_signed_axes() {
 fn bad_reports_are_refused_not_half_read() {
     let m = map_of("variant-report-ids.desc.hex");
     assert_eq!(m.decode(&[3, 0, 0]), Err(ReportError::UnknownReportId(3)));
-    assert_eq!(m.decode(&[1, 0, 0]), Err(ReportError::TooShort { report_id: 1, got: 2, expected: 8 }));
+    assert_eq!(
+        m.decode(&[1, 0, 0]),
+        Err(ReportError::TooShort {
+            report_id: 1,
+            got: 2,
+            expected: 8
+        })
+    );
     assert_eq!(m.decode(&[]), Err(ReportError::Empty));
     let m = map_of("bu0836-joystick.desc.hex");
-    assert_eq!(m.decode(&[0; 19]), Err(ReportError::TooShort { report_id: 0, got: 19, expected: 20 }));
+    assert_eq!(
+        m.decode(&[0; 19]),
+        Err(ReportError::TooShort {
+            report_id: 0,
+            got: 19,
+            expected: 20
+        })
+    );
 }
 
 #[test]
@@ -117,5 +163,8 @@ fn raw_report_through_calibration_to_bar() {
     let mut cal2 = Calibration::default();
     cal2.brake.axis = "Brake".into();
     let e = Binding::new(&cal2, &m).unwrap_err();
-    assert!(e.contains("brake.axis = Brake") && e.contains("X, Y, Z, Rx, Ry, Rz, Slider, Dial"), "{e}");
+    assert!(
+        e.contains("brake.axis = Brake") && e.contains("X, Y, Z, Rx, Ry, Rz, Slider, Dial"),
+        "{e}"
+    );
 }

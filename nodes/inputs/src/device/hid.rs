@@ -70,7 +70,10 @@ impl DeviceOpener for HidOpener {
         };
         let devices = list(api);
         let chosen = if let Some(p) = &self.cfg.path {
-            devices.iter().find(|d| &d.path == p).ok_or_else(|| DeviceError::NotFound(format!("path {p}")))?
+            devices
+                .iter()
+                .find(|d| &d.path == p)
+                .ok_or_else(|| DeviceError::NotFound(format!("path {p}")))?
         } else if let (Some(v), Some(p)) = (self.cfg.vendor_id, self.cfg.product_id) {
             // A composite device lists one entry per interface: prefer its joystick interface.
             devices
@@ -80,14 +83,21 @@ impl DeviceOpener for HidOpener {
                 .ok_or_else(|| DeviceError::NotFound(format!("vendor {v:#06x} product {p:#06x}")))?
         } else {
             devices.iter().find(|d| d.is_joystick()).ok_or_else(|| {
-                DeviceError::NotFound(format!("no joystick among {} HID device(s); set [device] path or vendor_id/product_id", devices.len()))
+                DeviceError::NotFound(format!(
+                    "no joystick among {} HID device(s); set [device] path or vendor_id/product_id",
+                    devices.len()
+                ))
             })?
         };
-        let cpath = CString::new(chosen.path.clone()).map_err(|e| DeviceError::Io(e.to_string()))?;
+        let cpath =
+            CString::new(chosen.path.clone()).map_err(|e| DeviceError::Io(e.to_string()))?;
         let dev = api.open_path(&cpath).map_err(io)?;
         Ok(Box::new(HidPedals {
             dev,
-            name: format!("{} ({:04x}:{:04x} {})", chosen.path, chosen.vendor_id, chosen.product_id, chosen.product),
+            name: format!(
+                "{} ({:04x}:{:04x} {})",
+                chosen.path, chosen.vendor_id, chosen.product_id, chosen.product
+            ),
         }))
     }
 }

@@ -70,17 +70,36 @@ impl<O: DeviceOpener> PedalLink<O> {
     /// `monitor` before the axes are known. [`poll`](Self::poll) then returns `None`; use
     /// [`raw`](Self::raw).
     pub fn new_raw(opener: O, cal: &Calibration) -> Self {
-        PedalLink { raw_mode: true, ..Self::new(opener, cal) }
+        PedalLink {
+            raw_mode: true,
+            ..Self::new(opener, cal)
+        }
     }
 
     fn try_open(&mut self) -> Result<Open, DeviceError> {
         let mut dev = self.opener.open()?;
         let bytes = dev.report_descriptor()?;
-        let desc = ReportDescriptor::parse(&bytes).map_err(|e| DeviceError::Descriptor(e.to_string()))?;
+        let desc =
+            ReportDescriptor::parse(&bytes).map_err(|e| DeviceError::Descriptor(e.to_string()))?;
         let map = FieldMap::from_descriptor(&desc);
-        let binding = if self.raw_mode { None } else { Some(Binding::new(&self.cal, &map).map_err(DeviceError::Descriptor)?) };
-        self.events.push(format!("pedals opened: {}; {}", dev.describe(), map.summary()));
-        Ok(Open { dev, map, binding, raw: RawInputs::default(), reading: None, seen_report: false })
+        let binding = if self.raw_mode {
+            None
+        } else {
+            Some(Binding::new(&self.cal, &map).map_err(DeviceError::Descriptor)?)
+        };
+        self.events.push(format!(
+            "pedals opened: {}; {}",
+            dev.describe(),
+            map.summary()
+        ));
+        Ok(Open {
+            dev,
+            map,
+            binding,
+            raw: RawInputs::default(),
+            reading: None,
+            seen_report: false,
+        })
     }
 
     /// Reopens if due, drains the reports available now (never waits) and returns the newest
@@ -95,7 +114,10 @@ impl<O: DeviceOpener> PedalLink<O> {
                 Err(e) => {
                     let msg = e.to_string();
                     if msg != self.last_error {
-                        self.events.push(format!("pedals unavailable: {msg} (retrying every {} ms)", self.retry_ns / 1_000_000));
+                        self.events.push(format!(
+                            "pedals unavailable: {msg} (retrying every {} ms)",
+                            self.retry_ns / 1_000_000
+                        ));
                     }
                     self.last_error = msg;
                     self.next_retry_ns = now_ns.saturating_add(self.retry_ns);
@@ -131,7 +153,9 @@ impl<O: DeviceOpener> PedalLink<O> {
         match &self.open {
             Some(o) if o.seen_report => LinkStatus::Connected,
             Some(_) => LinkStatus::Opened,
-            None => LinkStatus::Disconnected { error: self.last_error.clone() },
+            None => LinkStatus::Disconnected {
+                error: self.last_error.clone(),
+            },
         }
     }
 
@@ -213,7 +237,9 @@ mod tests {
         fn open(&mut self) -> Result<Box<dyn PedalDevice>, DeviceError> {
             *self.attempts.lock().unwrap() += 1;
             if *self.plugged.lock().unwrap() {
-                Ok(Box::new(Scripted { steps: self.steps.clone() }))
+                Ok(Box::new(Scripted {
+                    steps: self.steps.clone(),
+                }))
             } else {
                 Err(DeviceError::NotFound("vendor 0x1dd2".into()))
             }
@@ -225,14 +251,21 @@ mod tests {
         let plugged = Arc::new(Mutex::new(true));
         let steps = Arc::new(Mutex::new(VecDeque::new()));
         let attempts = Arc::new(Mutex::new(0));
-        let opener = Opener { plugged: plugged.clone(), steps: steps.clone(), attempts: attempts.clone() };
+        let opener = Opener {
+            plugged: plugged.clone(),
+            steps: steps.clone(),
+            attempts: attempts.clone(),
+        };
         let mut link = PedalLink::new(opener, &Calibration::default()); // retry every 500 ms
 
         // Opened, but no report yet: no reading.
         assert_eq!(link.poll(0), None);
         assert_eq!(link.status(), LinkStatus::Opened);
         // Two reports queued: the newest wins.
-        steps.lock().unwrap().extend([Step::Report(report(1000, 500)), Step::Report(report(2000, 600))]);
+        steps.lock().unwrap().extend([
+            Step::Report(report(1000, 500)),
+            Step::Report(report(2000, 600)),
+        ]);
         let r = link.poll(MS).unwrap();
         assert_eq!((r.throttle_counts, r.brake_counts), (2000, 600));
         // Nothing new: the last report still describes the pedals (HID semantics).
@@ -256,12 +289,18 @@ mod tests {
 
         // Replugged: reopened at the next retry, a fresh report makes it live again.
         *plugged.lock().unwrap() = true;
-        steps.lock().unwrap().push_back(Step::Report(report(3000, 700)));
+        steps
+            .lock()
+            .unwrap()
+            .push_back(Step::Report(report(3000, 700)));
         assert_eq!(link.poll(900 * MS), None, "retry not due until 1010 ms");
         let r = link.poll(1010 * MS).unwrap();
         assert_eq!(r.throttle_counts, 3000);
         assert_eq!(link.opens, 2);
         let events = link.take_events().join("\n");
-        assert!(events.contains("pedals lost") && events.contains("pedals opened"), "{events}");
+        assert!(
+            events.contains("pedals lost") && events.contains("pedals opened"),
+            "{events}"
+        );
     }
 }

@@ -39,7 +39,11 @@ pub const fn usage_id(u: Usage) -> u16 {
 #[derive(Debug, Error, PartialEq, Eq)]
 pub enum DescriptorError {
     #[error("report descriptor truncated at byte {offset}: item needs {needed} data byte(s), {left} left")]
-    Truncated { offset: usize, needed: usize, left: usize },
+    Truncated {
+        offset: usize,
+        needed: usize,
+        left: usize,
+    },
     #[error("report descriptor byte {offset}: Pop without a matching Push")]
     PopWithoutPush { offset: usize },
     #[error("report descriptor byte {offset}: End Collection without an open Collection")]
@@ -48,7 +52,9 @@ pub enum DescriptorError {
     BadReportSize { offset: usize, size: u32 },
     #[error("report descriptor byte {offset}: Report ID 0 is reserved (expected 1..=255)")]
     ReportIdZero { offset: usize },
-    #[error("report descriptor byte {offset}: Usage Minimum {min:#x} above Usage Maximum {max:#x}")]
+    #[error(
+        "report descriptor byte {offset}: Usage Minimum {min:#x} above Usage Maximum {max:#x}"
+    )]
     UsageRange { offset: usize, min: u32, max: u32 },
     #[error("report descriptor byte {offset}: Usage Minimum/Maximum range of {len} usages is too large (max 1024)")]
     UsageRangeTooLarge { offset: usize, len: u32 },
@@ -156,7 +162,9 @@ struct Locals {
 }
 
 fn unsigned(data: &[u8]) -> u32 {
-    data.iter().rev().fold(0u32, |acc, &b| (acc << 8) | b as u32)
+    data.iter()
+        .rev()
+        .fold(0u32, |acc, &b| (acc << 8) | b as u32)
 }
 
 fn signed(data: &[u8]) -> i32 {
@@ -185,12 +193,20 @@ impl ReportDescriptor {
             if prefix == 0xFE {
                 // Long item: bDataSize, bLongItemTag, data. None are defined; skip.
                 if i + 2 > bytes.len() {
-                    return Err(DescriptorError::Truncated { offset, needed: 2, left: bytes.len() - i });
+                    return Err(DescriptorError::Truncated {
+                        offset,
+                        needed: 2,
+                        left: bytes.len() - i,
+                    });
                 }
                 let size = bytes[i] as usize;
                 i += 2;
                 if i + size > bytes.len() {
-                    return Err(DescriptorError::Truncated { offset, needed: size, left: bytes.len() - i });
+                    return Err(DescriptorError::Truncated {
+                        offset,
+                        needed: size,
+                        left: bytes.len() - i,
+                    });
                 }
                 i += size;
                 continue;
@@ -200,7 +216,11 @@ impl ReportDescriptor {
                 n => n as usize,
             };
             if i + size > bytes.len() {
-                return Err(DescriptorError::Truncated { offset, needed: size, left: bytes.len() - i });
+                return Err(DescriptorError::Truncated {
+                    offset,
+                    needed: size,
+                    left: bytes.len() - i,
+                });
             }
             let data = &bytes[i..i + size];
             i += size;
@@ -233,7 +253,11 @@ impl ReportDescriptor {
                     0x2 => {
                         // A maximum such as 0xFF in one byte means 255 when the minimum is not
                         // negative (same reading as the Linux HID core).
-                        g.logical_max = if g.logical_min < 0 { signed(data) } else { unsigned(data) as i32 };
+                        g.logical_max = if g.logical_min < 0 {
+                            signed(data)
+                        } else {
+                            unsigned(data) as i32
+                        };
                     }
                     0x7 => g.report_size = unsigned(data),
                     0x8 => {
@@ -246,7 +270,11 @@ impl ReportDescriptor {
                     }
                     0x9 => g.report_count = unsigned(data),
                     0xA => stack.push(g),
-                    0xB => g = stack.pop().ok_or(DescriptorError::PopWithoutPush { offset })?,
+                    0xB => {
+                        g = stack
+                            .pop()
+                            .ok_or(DescriptorError::PopWithoutPush { offset })?
+                    }
                     _ => {} // Physical min/max, unit, unit exponent: not needed for counts.
                 },
                 // Local items.
@@ -264,7 +292,11 @@ impl ReportDescriptor {
                                 (min & 0xFFFF, max & 0xFFFF)
                             };
                             if min_full > max_full {
-                                return Err(DescriptorError::UsageRange { offset, min: min_full, max: max_full });
+                                return Err(DescriptorError::UsageRange {
+                                    offset,
+                                    min: min_full,
+                                    max: max_full,
+                                });
                             }
                             let len = max_full - min_full + 1;
                             if len > 1024 {
@@ -286,17 +318,29 @@ impl ReportDescriptor {
         Ok(out)
     }
 
-    fn add_input(&mut self, offset: usize, g: &Globals, l: &Locals, bits: u32) -> Result<(), DescriptorError> {
+    fn add_input(
+        &mut self,
+        offset: usize,
+        g: &Globals,
+        l: &Locals,
+        bits: u32,
+    ) -> Result<(), DescriptorError> {
         let flags = InputFlags::from_bits(bits);
         let id = g.report_id;
-        let report = self.inputs.entry(id).or_insert_with(|| InputReportLayout { report_id: id, ..Default::default() });
+        let report = self.inputs.entry(id).or_insert_with(|| InputReportLayout {
+            report_id: id,
+            ..Default::default()
+        });
         let total = g.report_size.saturating_mul(g.report_count);
         if flags.constant || total == 0 {
             report.bit_len += total; // Padding.
             return Ok(());
         }
         if g.report_size == 0 || g.report_size > 32 {
-            return Err(DescriptorError::BadReportSize { offset, size: g.report_size });
+            return Err(DescriptorError::BadReportSize {
+                offset,
+                size: g.report_size,
+            });
         }
         let usages = resolve(l, g.usage_page);
         let signed = g.logical_min < 0;
@@ -335,7 +379,13 @@ impl ReportDescriptor {
 fn resolve(l: &Locals, page: u16) -> Vec<Usage> {
     l.usages
         .iter()
-        .map(|&(u, explicit)| if explicit { u } else { usage(page, (u & 0xFFFF) as u16) })
+        .map(|&(u, explicit)| {
+            if explicit {
+                u
+            } else {
+                usage(page, (u & 0xFFFF) as u16)
+            }
+        })
         .collect()
 }
 
@@ -346,12 +396,16 @@ mod tests {
     #[test]
     fn signed_logical_max_reading_follows_minimum() {
         // Logical Min 0, Logical Max 0xFF (one byte) = 255 (unsigned reading), not -1.
-        let d = [0x05, 0x01, 0x09, 0x30, 0x15, 0x00, 0x25, 0xFF, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02];
+        let d = [
+            0x05, 0x01, 0x09, 0x30, 0x15, 0x00, 0x25, 0xFF, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02,
+        ];
         let r = ReportDescriptor::parse(&d).unwrap();
         let f = &r.inputs[&0].variables[0];
         assert_eq!((f.logical_min, f.logical_max, f.signed), (0, 255, false));
         // Logical Min -127 (0x81), Logical Max 127: signed field.
-        let d = [0x05, 0x01, 0x09, 0x30, 0x15, 0x81, 0x25, 0x7F, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02];
+        let d = [
+            0x05, 0x01, 0x09, 0x30, 0x15, 0x81, 0x25, 0x7F, 0x75, 0x08, 0x95, 0x01, 0x81, 0x02,
+        ];
         let r = ReportDescriptor::parse(&d).unwrap();
         let f = &r.inputs[&0].variables[0];
         assert_eq!((f.logical_min, f.logical_max, f.signed), (-127, 127, true));
@@ -360,7 +414,10 @@ mod tests {
     #[test]
     fn pop_without_push_is_an_error_with_offset() {
         let d = [0x05, 0x01, 0xB4];
-        assert_eq!(ReportDescriptor::parse(&d), Err(DescriptorError::PopWithoutPush { offset: 2 }));
+        assert_eq!(
+            ReportDescriptor::parse(&d),
+            Err(DescriptorError::PopWithoutPush { offset: 2 })
+        );
     }
 
     #[test]
@@ -369,24 +426,34 @@ mod tests {
         let d = [0x05, 0x01, 0x26, 0xFF];
         assert_eq!(
             ReportDescriptor::parse(&d),
-            Err(DescriptorError::Truncated { offset: 2, needed: 2, left: 1 })
+            Err(DescriptorError::Truncated {
+                offset: 2,
+                needed: 2,
+                left: 1
+            })
         );
     }
 
     #[test]
     fn unclosed_collection_is_an_error() {
         let d = [0x05, 0x01, 0x09, 0x04, 0xA1, 0x01];
-        assert_eq!(ReportDescriptor::parse(&d), Err(DescriptorError::UnclosedCollection(1)));
+        assert_eq!(
+            ReportDescriptor::parse(&d),
+            Err(DescriptorError::UnclosedCollection(1))
+        );
     }
 
     #[test]
     fn extended_usage_keeps_its_own_page() {
         // Usage page Generic Desktop, then a 4-byte usage naming Simulation Controls / Brake (0x0002_00C5).
         let d = [
-            0x05, 0x01, 0x0B, 0xC5, 0x00, 0x02, 0x00, 0x15, 0x00, 0x26, 0xFF, 0x0F, 0x75, 0x0C, 0x95, 0x01,
-            0x81, 0x02,
+            0x05, 0x01, 0x0B, 0xC5, 0x00, 0x02, 0x00, 0x15, 0x00, 0x26, 0xFF, 0x0F, 0x75, 0x0C,
+            0x95, 0x01, 0x81, 0x02,
         ];
         let r = ReportDescriptor::parse(&d).unwrap();
-        assert_eq!(r.inputs[&0].variables[0].usage, usage(PAGE_SIMULATION, 0xC5));
+        assert_eq!(
+            r.inputs[&0].variables[0].usage,
+            usage(PAGE_SIMULATION, 0xC5)
+        );
     }
 }

@@ -2,8 +2,8 @@
 //! that turns one raw input report into their values.
 
 use super::descriptor::{
-    usage, usage_id, usage_page, ReportDescriptor, Usage, VariableField, PAGE_BUTTON, PAGE_GENERIC_DESKTOP,
-    PAGE_SIMULATION,
+    usage, usage_id, usage_page, ReportDescriptor, Usage, VariableField, PAGE_BUTTON,
+    PAGE_GENERIC_DESKTOP, PAGE_SIMULATION,
 };
 use std::collections::BTreeMap;
 use std::fmt;
@@ -51,14 +51,21 @@ impl AxisId {
         let usage = if let Some(hex) = name.strip_prefix("0x").or_else(|| name.strip_prefix("0X")) {
             u32::from_str_radix(hex, 16).ok()?
         } else {
-            AXIS_NAMES.iter().find(|(_, n)| n.eq_ignore_ascii_case(name))?.0
+            AXIS_NAMES
+                .iter()
+                .find(|(_, n)| n.eq_ignore_ascii_case(name))?
+                .0
         };
         Some(AxisId { usage, instance })
     }
 
     /// All axis names the parser knows, for error messages.
     pub fn known_names() -> String {
-        AXIS_NAMES.iter().map(|(_, n)| *n).collect::<Vec<_>>().join(", ")
+        AXIS_NAMES
+            .iter()
+            .map(|(_, n)| *n)
+            .collect::<Vec<_>>()
+            .join(", ")
     }
 }
 
@@ -126,7 +133,11 @@ pub enum ReportError {
     #[error("input report with ID {0}, which the report descriptor does not declare")]
     UnknownReportId(u8),
     #[error("input report ID {report_id}: {got} data byte(s), descriptor declares {expected}")]
-    TooShort { report_id: u8, got: usize, expected: usize },
+    TooShort {
+        report_id: u8,
+        got: usize,
+        expected: usize,
+    },
 }
 
 /// Reads `size` bits LSB-first from `data` starting at bit `offset` (HID reports are little-endian
@@ -164,7 +175,10 @@ impl FieldMap {
     /// Collects axes (known axis usages, and any other multi-bit variable field of the Generic
     /// Desktop or Simulation Controls pages) and buttons (Button page) from a descriptor.
     pub fn from_descriptor(d: &ReportDescriptor) -> FieldMap {
-        let mut map = FieldMap { uses_report_ids: d.uses_report_ids, ..Default::default() };
+        let mut map = FieldMap {
+            uses_report_ids: d.uses_report_ids,
+            ..Default::default()
+        };
         let mut seen: BTreeMap<Usage, u8> = BTreeMap::new();
         for (&rid, report) in &d.inputs {
             map.report_lengths.insert(rid, report.byte_len());
@@ -172,12 +186,27 @@ impl FieldMap {
                 let page = usage_page(f.usage);
                 if page == PAGE_BUTTON {
                     if f.bit_size == 1 {
-                        map.buttons.insert(usage_id(f.usage), ButtonSource::Variable { report_id: rid, bit_offset: f.bit_offset });
+                        map.buttons.insert(
+                            usage_id(f.usage),
+                            ButtonSource::Variable {
+                                report_id: rid,
+                                bit_offset: f.bit_offset,
+                            },
+                        );
                     }
-                } else if (page == PAGE_GENERIC_DESKTOP || page == PAGE_SIMULATION) && f.bit_size > 1 {
+                } else if (page == PAGE_GENERIC_DESKTOP || page == PAGE_SIMULATION)
+                    && f.bit_size > 1
+                {
                     let n = seen.entry(f.usage).or_insert(0);
                     *n += 1;
-                    map.axes.push(AxisField { id: AxisId { usage: f.usage, instance: *n }, report_id: rid, field: f.clone() });
+                    map.axes.push(AxisField {
+                        id: AxisId {
+                            usage: f.usage,
+                            instance: *n,
+                        },
+                        report_id: rid,
+                        field: f.clone(),
+                    });
                 }
             }
             for a in &report.arrays {
@@ -198,7 +227,12 @@ impl FieldMap {
     pub fn button_count(&self) -> usize {
         let mut all: Vec<u16> = self.buttons.keys().copied().collect();
         for (_, a) in &self.button_arrays {
-            all.extend(a.usages.iter().filter(|&&u| usage_page(u) == PAGE_BUTTON).map(|&u| usage_id(u)));
+            all.extend(
+                a.usages
+                    .iter()
+                    .filter(|&&u| usage_page(u) == PAGE_BUTTON)
+                    .map(|&u| usage_id(u)),
+            );
         }
         all.sort_unstable();
         all.dedup();
@@ -213,11 +247,24 @@ impl FieldMap {
             .map(|a| {
                 format!(
                     "{} (report {}, bit {}, {} bits, {}..{})",
-                    a.id, a.report_id, a.field.bit_offset, a.field.bit_size, a.field.logical_min, a.field.logical_max
+                    a.id,
+                    a.report_id,
+                    a.field.bit_offset,
+                    a.field.bit_size,
+                    a.field.logical_min,
+                    a.field.logical_max
                 )
             })
             .collect();
-        format!("axes: {}; buttons: {}", if axes.is_empty() { "none".into() } else { axes.join(", ") }, self.button_count())
+        format!(
+            "axes: {}; buttons: {}",
+            if axes.is_empty() {
+                "none".into()
+            } else {
+                axes.join(", ")
+            },
+            self.button_count()
+        )
     }
 
     /// Decodes one input report as hidapi returns it (first byte = report ID when the descriptor
@@ -233,16 +280,28 @@ impl FieldMap {
             }
             (0, report)
         };
-        let expected = *self.report_lengths.get(&rid).ok_or(ReportError::UnknownReportId(rid))?;
+        let expected = *self
+            .report_lengths
+            .get(&rid)
+            .ok_or(ReportError::UnknownReportId(rid))?;
         if data.len() < expected {
-            return Err(ReportError::TooShort { report_id: rid, got: data.len(), expected });
+            return Err(ReportError::TooShort {
+                report_id: rid,
+                got: data.len(),
+                expected,
+            });
         }
         for a in self.axes.iter().filter(|a| a.report_id == rid) {
             let f = &a.field;
-            state.axes.insert(a.id, field_value(data, f.bit_offset, f.bit_size, f.signed));
+            state
+                .axes
+                .insert(a.id, field_value(data, f.bit_offset, f.bit_size, f.signed));
         }
         for (&n, src) in &self.buttons {
-            let ButtonSource::Variable { report_id, bit_offset } = src;
+            let ButtonSource::Variable {
+                report_id,
+                bit_offset,
+            } = src;
             if *report_id == rid && (1..=32).contains(&n) {
                 let bit = 1u32 << (n - 1);
                 if extract_bits(data, *bit_offset, 1) == 1 {
@@ -282,7 +341,10 @@ impl FieldMap {
     /// Axis values as ADC counts: raw − logical minimum (so a signed −2048..2047 field reads
     /// 0..4095 like an unsigned one).
     pub fn counts(&self, raw: &RawInputs) -> BTreeMap<AxisId, i32> {
-        self.axes.iter().filter_map(|a| Some((a.id, raw.axis(a.id)? - a.field.logical_min))).collect()
+        self.axes
+            .iter()
+            .filter_map(|a| Some((a.id, raw.axis(a.id)? - a.field.logical_min)))
+            .collect()
     }
 
     /// Decodes one report into a fresh state.

@@ -31,20 +31,31 @@ impl Curve {
             }
             Curve::Points(p) => {
                 if p.len() < 2 {
-                    return Err(format!("{} point(s): expected at least 2, from [0, y0] to [1, y1]", p.len()));
+                    return Err(format!(
+                        "{} point(s): expected at least 2, from [0, y0] to [1, y1]",
+                        p.len()
+                    ));
                 }
                 if p[0][0] != 0.0 || p[p.len() - 1][0] != 1.0 {
                     return Err("points must start at input 0 and end at input 1".into());
                 }
                 for w in p.windows(2) {
                     if w[1][0] <= w[0][0] {
-                        return Err(format!("inputs must increase strictly ({} then {})", w[0][0], w[1][0]));
+                        return Err(format!(
+                            "inputs must increase strictly ({} then {})",
+                            w[0][0], w[1][0]
+                        ));
                     }
                     if w[1][1] < w[0][1] {
-                        return Err(format!("outputs must not decrease ({} then {})", w[0][1], w[1][1]));
+                        return Err(format!(
+                            "outputs must not decrease ({} then {})",
+                            w[0][1], w[1][1]
+                        ));
                     }
                 }
-                if p.iter().any(|q| !(0.0..=1.0).contains(&q[1]) || !q[0].is_finite()) {
+                if p.iter()
+                    .any(|q| !(0.0..=1.0).contains(&q[1]) || !q[0].is_finite())
+                {
                     return Err("outputs must lie in 0..=1".into());
                 }
                 Ok(())
@@ -89,8 +100,16 @@ mod tests {
     fn bad_curves_are_refused() {
         assert!(Curve::Gamma(0.0).validate().is_err());
         assert!(Curve::Points(vec![[0.0, 0.0]]).validate().is_err());
-        assert!(Curve::Points(vec![[0.0, 0.0], [0.5, 0.6], [0.4, 0.7], [1.0, 1.0]]).validate().is_err());
-        assert!(Curve::Points(vec![[0.0, 0.5], [1.0, 0.4]]).validate().is_err());
-        assert!(Curve::Points(vec![[0.1, 0.0], [1.0, 1.0]]).validate().is_err());
+        assert!(
+            Curve::Points(vec![[0.0, 0.0], [0.5, 0.6], [0.4, 0.7], [1.0, 1.0]])
+                .validate()
+                .is_err()
+        );
+        assert!(Curve::Points(vec![[0.0, 0.5], [1.0, 0.4]])
+            .validate()
+            .is_err());
+        assert!(Curve::Points(vec![[0.1, 0.0], [1.0, 1.0]])
+            .validate()
+            .is_err());
     }
 }

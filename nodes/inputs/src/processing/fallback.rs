@@ -71,7 +71,12 @@ mod tests {
     const MS: i64 = 1_000_000;
 
     fn policy() -> BrakeFallback {
-        BrakeFallback::new(&FallbackConfig { hold_ms: 200.0, ramp_bar_per_s: 50.0, safe_hold_bar: 20.0, ..Default::default() })
+        BrakeFallback::new(&FallbackConfig {
+            hold_ms: 200.0,
+            ramp_bar_per_s: 50.0,
+            safe_hold_bar: 20.0,
+            ..Default::default()
+        })
     }
 
     #[test]
@@ -104,7 +109,12 @@ mod tests {
 
     #[test]
     fn coast_policy_with_zero_safe_pressure() {
-        let mut f = BrakeFallback::new(&FallbackConfig { hold_ms: 0.0, ramp_bar_per_s: 100.0, safe_hold_bar: 0.0, ..Default::default() });
+        let mut f = BrakeFallback::new(&FallbackConfig {
+            hold_ms: 0.0,
+            ramp_bar_per_s: 100.0,
+            safe_hold_bar: 0.0,
+            ..Default::default()
+        });
         f.live(50.0);
         assert_eq!(f.lost(0), 50.0);
         assert!((f.lost(100 * MS) - 40.0).abs() < 1e-9);

@@ -15,7 +15,13 @@ pub struct FaultDetector {
 impl FaultDetector {
     /// Window `below_v..above_v` [V] (exclusive), `clear_after_ms` [ms].
     pub fn new(below_v: f64, above_v: f64, clear_after_ms: f64) -> Self {
-        FaultDetector { below_v, above_v, clear_after_ns: (clear_after_ms * 1e6) as i64, faulted: false, in_range_since_ns: None }
+        FaultDetector {
+            below_v,
+            above_v,
+            clear_after_ns: (clear_after_ms * 1e6) as i64,
+            faulted: false,
+            in_range_since_ns: None,
+        }
     }
 
     /// True when `volts` itself is outside the window.
@@ -54,7 +60,10 @@ mod tests {
         let mut f = FaultDetector::new(0.25, 4.75, 100.0);
         assert!(!f.update(0, 0.5));
         assert!(f.update(MS, 0.0), "open wire reads 0 V: fault at once");
-        assert!(f.update(2 * MS, 1.0), "back in range but not for 100 ms yet");
+        assert!(
+            f.update(2 * MS, 1.0),
+            "back in range but not for 100 ms yet"
+        );
         assert!(f.update(101 * MS, 1.0));
         assert!(!f.update(102 * MS, 1.0), "in range for 100 ms: cleared");
         assert!(f.update(103 * MS, 4.9), "short to supply");

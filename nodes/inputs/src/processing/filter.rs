@@ -16,7 +16,10 @@ pub struct LowPass {
 impl LowPass {
     /// `tau_s` time constant [s] (0 = pass-through), `period_s` sample period [s].
     pub fn new(tau_s: f64, period_s: f64) -> Self {
-        LowPass { a: period_s / (tau_s.max(0.0) + period_s), y: None }
+        LowPass {
+            a: period_s / (tau_s.max(0.0) + period_s),
+            y: None,
+        }
     }
 
     /// Feeds one sample, returns the filtered value. The first sample after [`reset`](Self::reset)
@@ -60,7 +63,10 @@ mod tests {
                 y = f.step(x);
             }
             let lag_s = (x - y) / rate;
-            assert!((lag_s - LowPass::ramp_lag_s(tau)).abs() < 1e-9, "tau {tau}: lag {lag_s}");
+            assert!(
+                (lag_s - LowPass::ramp_lag_s(tau)).abs() < 1e-9,
+                "tau {tau}: lag {lag_s}"
+            );
             assert!(lag_s <= 2e-3 + 1e-12);
         }
     }

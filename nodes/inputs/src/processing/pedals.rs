@@ -44,12 +44,20 @@ impl Binding {
         let find = |key: &str, id: AxisId| {
             map.axis(id).map(|a| a.field.logical_min).ok_or_else(|| {
                 let have: Vec<String> = map.axes.iter().map(|a| a.id.to_string()).collect();
-                format!("calibration {key} = {id}: the device has no such axis (it has: {})", have.join(", "))
+                format!(
+                    "calibration {key} = {id}: the device has no such axis (it has: {})",
+                    have.join(", ")
+                )
             })
         };
         let throttle = cal.throttle_axis();
         let brake = cal.brake_axis();
-        Ok(Binding { throttle, brake, throttle_offset: find("throttle.axis", throttle)?, brake_offset: find("brake.axis", brake)? })
+        Ok(Binding {
+            throttle,
+            brake,
+            throttle_offset: find("throttle.axis", throttle)?,
+            brake_offset: find("brake.axis", brake)?,
+        })
     }
 
     /// The pedal reading in a decoded state, or `None` until both axes have been reported.
@@ -139,8 +147,16 @@ impl PedalProcessor {
             brake_shaping: cal.brake_shaping(),
             throttle_filter: LowPass::new(cal.throttle.filter_tau_ms * 1e-3, period_s),
             brake_filter: LowPass::new(cal.brake.filter_tau_ms * 1e-3, period_s),
-            throttle_fault: FaultDetector::new(cal.throttle.fault_below_v, cal.throttle.fault_above_v, f.fault_clear_ms),
-            brake_fault: FaultDetector::new(cal.brake.fault_below_v, cal.brake.fault_above_v, f.fault_clear_ms),
+            throttle_fault: FaultDetector::new(
+                cal.throttle.fault_below_v,
+                cal.throttle.fault_above_v,
+                f.fault_clear_ms,
+            ),
+            brake_fault: FaultDetector::new(
+                cal.brake.fault_below_v,
+                cal.brake.fault_above_v,
+                f.fault_clear_ms,
+            ),
             fallback: BrakeFallback::new(f),
             gear_up_mask: button_mask(cal.buttons.gear_up),
             gear_down_mask: button_mask(cal.buttons.gear_down),
@@ -149,7 +165,8 @@ impl PedalProcessor {
 
     /// Throttle travel 0..1 before shaping for a counts value (inverted when pressed < released).
     pub fn throttle_travel(&self, counts: f64) -> f64 {
-        ((counts - self.released_counts) / (self.pressed_counts - self.released_counts)).clamp(0.0, 1.0)
+        ((counts - self.released_counts) / (self.pressed_counts - self.released_counts))
+            .clamp(0.0, 1.0)
     }
 
     /// One tick at `now_ns` with this tick's reading, or `None` when the device is not connected.
@@ -178,7 +195,11 @@ impl PedalProcessor {
             brake_fault,
             throttle_v: Some(tv),
             brake_v: Some(bv),
-            status: if throttle_fault || brake_fault { DeviceStatus::Fault } else { DeviceStatus::Live },
+            status: if throttle_fault || brake_fault {
+                DeviceStatus::Fault
+            } else {
+                DeviceStatus::Live
+            },
             ..Default::default()
         };
 
@@ -226,7 +247,11 @@ mod tests {
     }
 
     fn reading(t: i32, b: i32) -> PedalReading {
-        PedalReading { throttle_counts: t, brake_counts: b, buttons: 0 }
+        PedalReading {
+            throttle_counts: t,
+            brake_counts: b,
+            buttons: 0,
+        }
     }
 
     #[test]
@@ -264,7 +289,11 @@ mod tests {
         let adc = c.adc();
         let s = c.pressure_sensor();
         let counts = |bar: f64| adc.counts(s.volts(bar)).round() as i32;
-        assert_eq!(p.step(0, Some(&reading(410, counts(5.0)))).brake_bar, 0.0, "5 bar is in the dead zone");
+        assert_eq!(
+            p.step(0, Some(&reading(410, counts(5.0)))).brake_bar,
+            0.0,
+            "5 bar is in the dead zone"
+        );
         // 57.75 bar → u = 0.525 → (0.525 − 0.05)/0.95 = 0.5 → 55 bar (within one count ≈ 0.2 bar).
         let o = p.step(MS, Some(&reading(410, counts(57.75))));
         assert!((o.brake_bar - 55.0).abs() < 0.25, "{}", o.brake_bar);
@@ -274,12 +303,15 @@ mod tests {
     fn sensor_fault_is_flagged_not_clamped() {
         let mut p = PedalProcessor::new(&plain(), 1e-3);
         p.step(0, Some(&reading(2048, 2048))); // 80 bar live
-        // Brake wire open: 0 counts = 0 V < 0.25 V.
+                                               // Brake wire open: 0 counts = 0 V < 0.25 V.
         let o = p.step(MS, Some(&reading(2048, 0)));
         assert_eq!(o.status, DeviceStatus::Fault);
         assert!(o.brake_fault && !o.throttle_fault);
         assert_eq!(o.throttle, 0.0, "throttle 0 on any fault");
-        assert_eq!(o.brake_bar, 80.0, "brake held at the last live value, not clamped to 0 bar");
+        assert_eq!(
+            o.brake_bar, 80.0,
+            "brake held at the last live value, not clamped to 0 bar"
+        );
         // Throttle wire shorted to supply (4095 counts = 4.9988 V > 4.9 V), brake healthy: brake stays live.
         let mut p = PedalProcessor::new(&plain(), 1e-3);
         let o = p.step(0, Some(&reading(4095, 2048)));
@@ -316,14 +348,24 @@ mod tests {
         let mut c = Calibration::default();
         c.brake.dead_zone_low_frac = 0.0;
         let mut p = PedalProcessor::new(&c, 1e-3);
-        let mut unfiltered = PedalProcessor::new(&Calibration { brake: crate::calibration::BrakeConfig { filter_tau_ms: 0.0, ..c.brake.clone() }, ..c.clone() }, 1e-3);
+        let mut unfiltered = PedalProcessor::new(
+            &Calibration {
+                brake: crate::calibration::BrakeConfig {
+                    filter_tau_ms: 0.0,
+                    ..c.brake.clone()
+                },
+                ..c.clone()
+            },
+            1e-3,
+        );
         let (mut a, mut b) = (0.0, 0.0);
         for k in 0..300 {
             let r = reading(2048, 1000 + k);
             a = p.step(k as i64 * MS, Some(&r)).brake_bar;
             b = unfiltered.step(k as i64 * MS, Some(&r)).brake_bar;
         }
-        let bar_per_count = c.pressure_sensor().full_scale_bar / c.brake.sensor_span_v * c.adc.reference_v / 4096.0;
+        let bar_per_count =
+            c.pressure_sensor().full_scale_bar / c.brake.sensor_span_v * c.adc.reference_v / 4096.0;
         let lag_ms = (b - a) / bar_per_count;
         assert!((lag_ms - 1.0).abs() < 1e-6, "{lag_ms}");
     }

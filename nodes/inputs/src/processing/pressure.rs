@@ -51,8 +51,15 @@ impl PressureSensor {
 mod tests {
     use super::*;
 
-    const ADC: Adc = Adc { reference_v: 5.0, full_scale_counts: 4096 };
-    const SENSOR: PressureSensor = PressureSensor { zero_v: 0.5, span_v: 4.0, full_scale_bar: 160.0 };
+    const ADC: Adc = Adc {
+        reference_v: 5.0,
+        full_scale_counts: 4096,
+    };
+    const SENSOR: PressureSensor = PressureSensor {
+        zero_v: 0.5,
+        span_v: 4.0,
+        full_scale_bar: 160.0,
+    };
 
     #[test]
     fn counts_to_volts_by_hand() {

@@ -35,7 +35,11 @@ mod tests {
     use super::*;
 
     fn s(lo: f64, hi: f64) -> Shaping {
-        Shaping { dead_zone_low_frac: lo, dead_zone_high_frac: hi, curve: Curve::Linear }
+        Shaping {
+            dead_zone_low_frac: lo,
+            dead_zone_high_frac: hi,
+            curve: Curve::Linear,
+        }
     }
 
     #[test]

@@ -16,15 +16,25 @@ pub const PADDLE_PULSE_S: f64 = 0.06;
 /// A scripted pedal profile.
 #[derive(Debug, Clone, PartialEq)]
 pub enum MockProfile {
-    Constant { throttle: f64, brake_bar: f64 },
-    Ramp { throttle: (f64, f64), brake_bar: (f64, f64), duration_s: f64 },
+    Constant {
+        throttle: f64,
+        brake_bar: f64,
+    },
+    Ramp {
+        throttle: (f64, f64),
+        brake_bar: (f64, f64),
+        duration_s: f64,
+    },
     /// One lap-like cycle of `period_s` (≥ 8.5 s), times from the cycle start:
     /// - 0–5 s full throttle, upshift pulses at 1.5, 3.0 and 4.5 s;
     /// - 5.00–5.05 s lift (throttle 1 → 0);
     /// - 5.05–5.15 s brake hit 0 → `peak_bar`, held to 5.65 s;
     /// - 5.65–7.15 s trail-braking, linear `peak_bar` → 0; downshift pulses at 5.4, 5.7, 6.0 s;
     /// - 7.15–7.45 s coast; 7.45–8.45 s throttle 0 → 1; then full throttle to the period's end.
-    BrakingZone { peak_bar: f64, period_s: f64 },
+    BrakingZone {
+        peak_bar: f64,
+        period_s: f64,
+    },
 }
 
 fn lerp(a: f64, b: f64, f: f64) -> f64 {
@@ -42,17 +52,26 @@ impl MockProfile {
         let (name, args) = spec.split_once(':').unwrap_or((spec, ""));
         let mut kv: Vec<(String, String)> = Vec::new();
         for part in args.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-            let (k, v) = part.split_once('=').ok_or_else(|| format!("mock profile `{spec}`: `{part}` is not key=value"))?;
+            let (k, v) = part
+                .split_once('=')
+                .ok_or_else(|| format!("mock profile `{spec}`: `{part}` is not key=value"))?;
             kv.push((k.trim().to_string(), v.trim().to_string()));
         }
         let num = |k: &str, v: &str| -> Result<f64, String> {
-            v.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| format!("mock profile `{spec}`: {k} = `{v}` is not a number"))
+            v.parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("mock profile `{spec}`: {k} = `{v}` is not a number"))
         };
         let range = |k: &str, v: &str| -> Result<(f64, f64), String> {
-            let (a, b) = v.split_once("..").ok_or_else(|| format!("mock profile `{spec}`: {k} = `{v}`: expected FROM..TO"))?;
+            let (a, b) = v
+                .split_once("..")
+                .ok_or_else(|| format!("mock profile `{spec}`: {k} = `{v}`: expected FROM..TO"))?;
             Ok((num(k, a)?, num(k, b)?))
         };
-        let unknown = |k: &str, allowed: &str| format!("mock profile `{spec}`: unknown key `{k}` (expected {allowed})");
+        let unknown = |k: &str, allowed: &str| {
+            format!("mock profile `{spec}`: unknown key `{k}` (expected {allowed})")
+        };
         let p = match name {
             "constant" => {
                 let (mut throttle, mut brake_bar) = (0.0, 0.0);
@@ -63,7 +82,10 @@ impl MockProfile {
                         _ => return Err(unknown(k, "throttle, brake_bar")),
                     }
                 }
-                MockProfile::Constant { throttle, brake_bar }
+                MockProfile::Constant {
+                    throttle,
+                    brake_bar,
+                }
             }
             "ramp" => {
                 let (mut throttle, mut brake_bar, mut duration_s) = ((0.0, 1.0), (0.0, 0.0), 2.0);
@@ -76,9 +98,15 @@ impl MockProfile {
                     }
                 }
                 if duration_s <= 0.0 {
-                    return Err(format!("mock profile `{spec}`: duration_s = {duration_s}: expected > 0 s"));
+                    return Err(format!(
+                        "mock profile `{spec}`: duration_s = {duration_s}: expected > 0 s"
+                    ));
                 }
-                MockProfile::Ramp { throttle, brake_bar, duration_s }
+                MockProfile::Ramp {
+                    throttle,
+                    brake_bar,
+                    duration_s,
+                }
             }
             "braking-zone" => {
                 let (mut peak_bar, mut period_s) = (100.0, 10.0);
@@ -94,7 +122,11 @@ impl MockProfile {
                 }
                 MockProfile::BrakingZone { peak_bar, period_s }
             }
-            _ => return Err(format!("unknown mock profile `{name}` (expected constant, ramp or braking-zone)")),
+            _ => {
+                return Err(format!(
+                    "unknown mock profile `{name}` (expected constant, ramp or braking-zone)"
+                ))
+            }
         };
         p.check()?;
         Ok(p)
@@ -102,15 +134,24 @@ impl MockProfile {
 
     fn check(&self) -> Result<(), String> {
         let (throttles, brakes): (Vec<f64>, Vec<f64>) = match self {
-            MockProfile::Constant { throttle, brake_bar } => (vec![*throttle], vec![*brake_bar]),
-            MockProfile::Ramp { throttle, brake_bar, .. } => (vec![throttle.0, throttle.1], vec![brake_bar.0, brake_bar.1]),
+            MockProfile::Constant {
+                throttle,
+                brake_bar,
+            } => (vec![*throttle], vec![*brake_bar]),
+            MockProfile::Ramp {
+                throttle,
+                brake_bar,
+                ..
+            } => (vec![throttle.0, throttle.1], vec![brake_bar.0, brake_bar.1]),
             MockProfile::BrakingZone { peak_bar, .. } => (vec![], vec![*peak_bar]),
         };
         if throttles.iter().any(|t| !(0.0..=1.0).contains(t)) {
             return Err(format!("mock profile {self}: throttle must be 0..=1"));
         }
         if brakes.iter().any(|b| !(0.0..=200.0).contains(b)) {
-            return Err(format!("mock profile {self}: brake_bar must be 0..=200 bar"));
+            return Err(format!(
+                "mock profile {self}: brake_bar must be 0..=200 bar"
+            ));
         }
         Ok(())
     }
@@ -119,10 +160,22 @@ impl MockProfile {
     pub fn sample(&self, t_s: f64) -> DriverInputs {
         let t = t_s.max(0.0);
         let (throttle, brake_bar, gear_up, gear_down) = match *self {
-            MockProfile::Constant { throttle, brake_bar } => (throttle, brake_bar, false, false),
-            MockProfile::Ramp { throttle, brake_bar, duration_s } => {
+            MockProfile::Constant {
+                throttle,
+                brake_bar,
+            } => (throttle, brake_bar, false, false),
+            MockProfile::Ramp {
+                throttle,
+                brake_bar,
+                duration_s,
+            } => {
                 let f = t / duration_s;
-                (lerp(throttle.0, throttle.1, f), lerp(brake_bar.0, brake_bar.1, f), false, false)
+                (
+                    lerp(throttle.0, throttle.1, f),
+                    lerp(brake_bar.0, brake_bar.1, f),
+                    false,
+                    false,
+                )
             }
             MockProfile::BrakingZone { peak_bar, period_s } => {
                 let tau = t % period_s;
@@ -135,7 +188,7 @@ impl MockProfile {
                 } else {
                     lerp(0.0, 1.0, (tau - 7.45) / 1.0)
                 };
-                let brake = if tau < 5.05 || tau >= 7.15 {
+                let brake = if !(5.05..7.15).contains(&tau) {
                     0.0
                 } else if tau < 5.15 {
                     lerp(0.0, peak_bar, (tau - 5.05) / 0.1)
@@ -144,23 +197,44 @@ impl MockProfile {
                 } else {
                     lerp(peak_bar, 0.0, (tau - 5.65) / 1.5)
                 };
-                (throttle, brake, pulse_at(tau, &[1.5, 3.0, 4.5]), pulse_at(tau, &[5.4, 5.7, 6.0]))
+                (
+                    throttle,
+                    brake,
+                    pulse_at(tau, &[1.5, 3.0, 4.5]),
+                    pulse_at(tau, &[5.4, 5.7, 6.0]),
+                )
             }
         };
-        DriverInputs { throttle, brake_bar, gear_up, gear_down, device: DeviceStatus::Mock, ..Default::default() }
+        DriverInputs {
+            throttle,
+            brake_bar,
+            gear_up,
+            gear_down,
+            device: DeviceStatus::Mock,
+            ..Default::default()
+        }
     }
 }
 
 impl fmt::Display for MockProfile {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            MockProfile::Constant { throttle, brake_bar } => write!(f, "constant:throttle={throttle},brake_bar={brake_bar}"),
-            MockProfile::Ramp { throttle, brake_bar, duration_s } => write!(
+            MockProfile::Constant {
+                throttle,
+                brake_bar,
+            } => write!(f, "constant:throttle={throttle},brake_bar={brake_bar}"),
+            MockProfile::Ramp {
+                throttle,
+                brake_bar,
+                duration_s,
+            } => write!(
                 f,
                 "ramp:throttle={}..{},brake_bar={}..{},duration_s={duration_s}",
                 throttle.0, throttle.1, brake_bar.0, brake_bar.1
             ),
-            MockProfile::BrakingZone { peak_bar, period_s } => write!(f, "braking-zone:peak_bar={peak_bar},period_s={period_s}"),
+            MockProfile::BrakingZone { peak_bar, period_s } => {
+                write!(f, "braking-zone:peak_bar={peak_bar},period_s={period_s}")
+            }
         }
     }
 }
@@ -171,14 +245,32 @@ mod tests {
 
     #[test]
     fn parse_and_display_round_trip() {
-        for s in ["constant:throttle=0.3,brake_bar=0", "ramp:throttle=0..1,brake_bar=0..80,duration_s=4", "braking-zone:peak_bar=100,period_s=10"] {
+        for s in [
+            "constant:throttle=0.3,brake_bar=0",
+            "ramp:throttle=0..1,brake_bar=0..80,duration_s=4",
+            "braking-zone:peak_bar=100,period_s=10",
+        ] {
             assert_eq!(MockProfile::parse(s).unwrap().to_string(), s);
         }
-        assert_eq!(MockProfile::parse("constant").unwrap(), MockProfile::Constant { throttle: 0.0, brake_bar: 0.0 });
-        assert!(MockProfile::parse("constant:throttle=2").unwrap_err().contains("0..=1"));
-        assert!(MockProfile::parse("ramp:speed=3").unwrap_err().contains("unknown key `speed`"));
-        assert!(MockProfile::parse("wobble").unwrap_err().contains("unknown mock profile"));
-        assert!(MockProfile::parse("braking-zone:period_s=5").unwrap_err().contains(">= 8.5"));
+        assert_eq!(
+            MockProfile::parse("constant").unwrap(),
+            MockProfile::Constant {
+                throttle: 0.0,
+                brake_bar: 0.0
+            }
+        );
+        assert!(MockProfile::parse("constant:throttle=2")
+            .unwrap_err()
+            .contains("0..=1"));
+        assert!(MockProfile::parse("ramp:speed=3")
+            .unwrap_err()
+            .contains("unknown key `speed`"));
+        assert!(MockProfile::parse("wobble")
+            .unwrap_err()
+            .contains("unknown mock profile"));
+        assert!(MockProfile::parse("braking-zone:period_s=5")
+            .unwrap_err()
+            .contains(">= 8.5"));
     }
 
     #[test]
@@ -193,7 +285,10 @@ mod tests {
     #[test]
     fn braking_zone_pattern() {
         let p = MockProfile::parse("braking-zone:peak_bar=100,period_s=10").unwrap();
-        assert_eq!((p.sample(2.0).throttle, p.sample(2.0).brake_bar), (1.0, 0.0));
+        assert_eq!(
+            (p.sample(2.0).throttle, p.sample(2.0).brake_bar),
+            (1.0, 0.0)
+        );
         assert_eq!(p.sample(5.4).brake_bar, 100.0);
         assert_eq!(p.sample(5.4).throttle, 0.0);
         assert!(p.sample(5.41).gear_down);

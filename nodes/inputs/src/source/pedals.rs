@@ -13,7 +13,11 @@ pub const PERIOD_S: f64 = 1e-3;
 
 /// A pedal source.
 pub enum Pedals<O: DeviceOpener> {
-    Device { link: Box<PedalLink<O>>, processor: PedalProcessor, cal: Calibration },
+    Device {
+        link: Box<PedalLink<O>>,
+        processor: Box<PedalProcessor>,
+        cal: Box<Calibration>,
+    },
     Mock(MockProfile),
     Replay(Replay),
 }
@@ -35,13 +39,19 @@ impl PedalOutput {
 
 impl<O: DeviceOpener> Pedals<O> {
     pub fn device(opener: O, cal: &Calibration) -> Self {
-        Pedals::Device { link: Box::new(PedalLink::new(opener, cal)), processor: PedalProcessor::new(cal, PERIOD_S), cal: cal.clone() }
+        Pedals::Device {
+            link: Box::new(PedalLink::new(opener, cal)),
+            processor: Box::new(PedalProcessor::new(cal, PERIOD_S)),
+            cal: Box::new(cal.clone()),
+        }
     }
 
     /// The pedals at `t_ns` since start [ns]. Devices are polled (never blocking).
     pub fn tick(&mut self, t_ns: i64) -> PedalOutput {
         match self {
-            Pedals::Device { link, processor, .. } => {
+            Pedals::Device {
+                link, processor, ..
+            } => {
                 let reading = link.poll(t_ns);
                 processor.step(t_ns, reading.as_ref())
             }
@@ -62,7 +72,9 @@ impl<O: DeviceOpener> Pedals<O> {
     pub fn describe(&self) -> String {
         match self {
             Pedals::Device { link, .. } => match link.status() {
-                LinkStatus::Connected => format!("device connected ({} bad reports)", link.bad_reports),
+                LinkStatus::Connected => {
+                    format!("device connected ({} bad reports)", link.bad_reports)
+                }
                 LinkStatus::Opened => "device opened, waiting for its first report".into(),
                 LinkStatus::Disconnected { error } => format!("device disconnected: {error}"),
             },
@@ -73,8 +85,12 @@ impl<O: DeviceOpener> Pedals<O> {
 
     /// Raw axes of the device, for `monitor` (empty for mock/replay or while disconnected).
     pub fn raw_view(&self) -> Vec<RawAxisView> {
-        let Pedals::Device { link, cal, .. } = self else { return vec![] };
-        let (Some(map), Some(raw)) = (link.field_map(), link.raw()) else { return vec![] };
+        let Pedals::Device { link, cal, .. } = self else {
+            return vec![];
+        };
+        let (Some(map), Some(raw)) = (link.field_map(), link.raw()) else {
+            return vec![];
+        };
         let adc = cal.adc();
         let (t, b) = (cal.throttle_axis(), cal.brake_axis());
         map.counts(raw)

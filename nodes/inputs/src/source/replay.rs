@@ -21,7 +21,11 @@ pub enum ReplayError {
     #[error("{file}: cannot read: {message}")]
     Read { file: PathBuf, message: String },
     #[error("{file}: line {line}: {message}")]
-    Format { file: PathBuf, line: u64, message: String },
+    Format {
+        file: PathBuf,
+        line: u64,
+        message: String,
+    },
 }
 
 /// A loaded pedal recording.
@@ -37,14 +41,25 @@ pub struct Replay {
 
 impl Replay {
     pub fn load_csv(path: &Path) -> Result<Replay, ReplayError> {
-        let f = std::fs::File::open(path).map_err(|e| ReplayError::Read { file: path.into(), message: e.to_string() })?;
+        let f = std::fs::File::open(path).map_err(|e| ReplayError::Read {
+            file: path.into(),
+            message: e.to_string(),
+        })?;
         Self::from_csv(f, path)
     }
 
     /// Parses CSV text from `reader`; `file` is used in errors only.
     pub fn from_csv<R: std::io::Read>(reader: R, file: &Path) -> Result<Replay, ReplayError> {
-        let fmt = |line: u64, message: String| ReplayError::Format { file: file.into(), line, message };
-        let mut rd = csv::ReaderBuilder::new().has_headers(false).flexible(false).trim(csv::Trim::All).from_reader(reader);
+        let fmt = |line: u64, message: String| ReplayError::Format {
+            file: file.into(),
+            line,
+            message,
+        };
+        let mut rd = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(false)
+            .trim(csv::Trim::All)
+            .from_reader(reader);
         let mut rows = rd.records();
         let mut next = |what: &str| -> Result<csv::StringRecord, ReplayError> {
             match rows.next() {
@@ -55,34 +70,68 @@ impl Replay {
         };
         let names = next("header row of channel names (line 1)")?;
         let units = next("units row (line 2)")?;
-        let col = |name: &str, unit: &[&str], required: bool| -> Result<Option<usize>, ReplayError> {
-            let Some(i) = names.iter().position(|n| n == name) else {
-                return if required { Err(fmt(1, format!("no `{name}` column (have: {})", names.iter().collect::<Vec<_>>().join(", ")))) } else { Ok(None) };
+        let col =
+            |name: &str, unit: &[&str], required: bool| -> Result<Option<usize>, ReplayError> {
+                let Some(i) = names.iter().position(|n| n == name) else {
+                    return if required {
+                        Err(fmt(
+                            1,
+                            format!(
+                                "no `{name}` column (have: {})",
+                                names.iter().collect::<Vec<_>>().join(", ")
+                            ),
+                        ))
+                    } else {
+                        Ok(None)
+                    };
+                };
+                let u = units.get(i).unwrap_or("");
+                if !unit.contains(&u) {
+                    return Err(fmt(
+                        2,
+                        format!(
+                            "column `{name}` has unit `{u}`, expected `{}`",
+                            unit.join("` or `")
+                        ),
+                    ));
+                }
+                Ok(Some(i))
             };
-            let u = units.get(i).unwrap_or("");
-            if !unit.contains(&u) {
-                return Err(fmt(2, format!("column `{name}` has unit `{u}`, expected `{}`", unit.join("` or `"))));
-            }
-            Ok(Some(i))
-        };
         let it = col("t", &["s"], true)?.unwrap();
         let ith = col("throttle", &["%"], true)?.unwrap();
         let ibr = col("brake_pressure", &["bar"], true)?.unwrap();
         let igear = col("gear", &["", "-"], false)?;
 
-        let mut r = Replay { t_s: vec![], throttle: vec![], brake_bar: vec![], up_at_s: vec![], down_at_s: vec![] };
+        let mut r = Replay {
+            t_s: vec![],
+            throttle: vec![],
+            brake_bar: vec![],
+            up_at_s: vec![],
+            down_at_s: vec![],
+        };
         let mut last_gear: Option<i64> = None;
         for rec in rows {
             let rec = rec.map_err(|e| fmt(e.position().map_or(0, |p| p.line()), e.to_string()))?;
             let line = rec.position().map_or(0, |p| p.line());
             let get = |i: usize, name: &str, unit: &str| -> Result<f64, ReplayError> {
                 let s = rec.get(i).unwrap_or("");
-                s.parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| fmt(line, format!("column `{name}` = `{s}` is not a number [{unit}]")))
+                s.parse::<f64>()
+                    .ok()
+                    .filter(|v| v.is_finite())
+                    .ok_or_else(|| {
+                        fmt(
+                            line,
+                            format!("column `{name}` = `{s}` is not a number [{unit}]"),
+                        )
+                    })
             };
             let t = get(it, "t", "s")?;
             if let Some(&prev) = r.t_s.last() {
                 if t <= prev {
-                    return Err(fmt(line, format!("t = {t} s does not increase (previous row {prev} s)")));
+                    return Err(fmt(
+                        line,
+                        format!("t = {t} s does not increase (previous row {prev} s)"),
+                    ));
                 }
             }
             let th = get(ith, "throttle", "%")?;
@@ -91,7 +140,10 @@ impl Replay {
             }
             let br = get(ibr, "brake_pressure", "bar")?;
             if !(0.0..=250.0).contains(&br) {
-                return Err(fmt(line, format!("brake_pressure = {br} bar: expected 0..=250 bar")));
+                return Err(fmt(
+                    line,
+                    format!("brake_pressure = {br} bar: expected 0..=250 bar"),
+                ));
             }
             if let Some(ig) = igear {
                 let g = get(ig, "gear", "-")?;
@@ -101,7 +153,11 @@ impl Replay {
                 let g = g as i64;
                 if let Some(prev) = last_gear {
                     let steps = g - prev;
-                    let list = if steps > 0 { &mut r.up_at_s } else { &mut r.down_at_s };
+                    let list = if steps > 0 {
+                        &mut r.up_at_s
+                    } else {
+                        &mut r.down_at_s
+                    };
                     for k in 0..steps.unsigned_abs() {
                         list.push(t + k as f64 * 2.0 * PADDLE_PULSE_S);
                     }
@@ -120,29 +176,51 @@ impl Replay {
 
     /// Reads the `DriverInputs` of an MCAP file (JSON channel ending in `/driver/inputs`).
     pub fn load_mcap(path: &Path) -> Result<Replay, ReplayError> {
-        let bytes = std::fs::read(path).map_err(|e| ReplayError::Read { file: path.into(), message: e.to_string() })?;
+        let bytes = std::fs::read(path).map_err(|e| ReplayError::Read {
+            file: path.into(),
+            message: e.to_string(),
+        })?;
         Self::from_mcap(&bytes, path)
     }
 
     /// Parses MCAP bytes; `file` is used in errors only (line = message number, 1-based).
     pub fn from_mcap(bytes: &[u8], file: &Path) -> Result<Replay, ReplayError> {
-        let fmt = |line: u64, message: String| ReplayError::Format { file: file.into(), line, message };
-        let stream = mcap::MessageStream::new(bytes).map_err(|e| fmt(0, format!("not an MCAP file: {e}")))?;
-        let mut r = Replay { t_s: vec![], throttle: vec![], brake_bar: vec![], up_at_s: vec![], down_at_s: vec![] };
+        let fmt = |line: u64, message: String| ReplayError::Format {
+            file: file.into(),
+            line,
+            message,
+        };
+        let stream = mcap::MessageStream::new(bytes)
+            .map_err(|e| fmt(0, format!("not an MCAP file: {e}")))?;
+        let mut r = Replay {
+            t_s: vec![],
+            throttle: vec![],
+            brake_bar: vec![],
+            up_at_s: vec![],
+            down_at_s: vec![],
+        };
         let (mut up, mut down) = (false, false);
         let mut n = 0u64;
         let mut topics = std::collections::BTreeSet::new();
         for m in stream {
             let m = m.map_err(|e| fmt(n + 1, format!("corrupt MCAP record: {e}")))?;
             topics.insert(m.channel.topic.clone());
-            if !(m.channel.topic.ends_with("/driver/inputs") || m.channel.topic == "driver/inputs") {
+            if !(m.channel.topic.ends_with("/driver/inputs") || m.channel.topic == "driver/inputs")
+            {
                 continue;
             }
             n += 1;
             if m.channel.message_encoding != "json" {
-                return Err(fmt(n, format!("channel `{}` has message encoding `{}`, expected `json`", m.channel.topic, m.channel.message_encoding)));
+                return Err(fmt(
+                    n,
+                    format!(
+                        "channel `{}` has message encoding `{}`, expected `json`",
+                        m.channel.topic, m.channel.message_encoding
+                    ),
+                ));
             }
-            let d: DriverInputs = serde_json::from_slice(&m.data).map_err(|e| fmt(n, format!("not a DriverInputs JSON message: {e}")))?;
+            let d: DriverInputs = serde_json::from_slice(&m.data)
+                .map_err(|e| fmt(n, format!("not a DriverInputs JSON message: {e}")))?;
             let t = m.log_time as f64 * 1e-9;
             if let Some(&prev) = r.t_s.last() {
                 if t <= prev {
@@ -161,14 +239,23 @@ impl Replay {
             r.brake_bar.push(d.brake_bar);
         }
         if r.t_s.is_empty() {
-            return Err(fmt(0, format!("no `.../driver/inputs` messages (topics: {})", topics.into_iter().collect::<Vec<_>>().join(", "))));
+            return Err(fmt(
+                0,
+                format!(
+                    "no `.../driver/inputs` messages (topics: {})",
+                    topics.into_iter().collect::<Vec<_>>().join(", ")
+                ),
+            ));
         }
         Ok(r)
     }
 
     /// Loads `.mcap` files as MCAP, anything else as standard-channels CSV.
     pub fn load(path: &Path) -> Result<Replay, ReplayError> {
-        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("mcap")) {
+        if path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+        {
             Self::load_mcap(path)
         } else {
             Self::load_csv(path)
@@ -231,10 +318,16 @@ mod tests {
         assert_eq!(r.rows(), 3);
         assert!((r.duration_s() - 0.2).abs() < 1e-12);
         let s = r.sample(0.0);
-        assert_eq!((s.throttle, s.brake_bar, s.device), (1.0, 0.0, DeviceStatus::Replay));
+        assert_eq!(
+            (s.throttle, s.brake_bar, s.device),
+            (1.0, 0.0, DeviceStatus::Replay)
+        );
         // Halfway between rows 2 and 3 (t = 10.15 s): throttle 25 %, brake 50 bar.
         let s = r.sample(0.15);
-        assert!((s.throttle - 0.25).abs() < 1e-9 && (s.brake_bar - 50.0).abs() < 1e-9, "{s:?}");
+        assert!(
+            (s.throttle - 0.25).abs() < 1e-9 && (s.brake_bar - 50.0).abs() < 1e-9,
+            "{s:?}"
+        );
         assert!(!s.gear_down);
         // Gear 5 → 4 at 10.2 s: downshift held for the pulse, then released; end value held.
         assert!(r.sample(0.21).gear_down);
@@ -248,15 +341,42 @@ mod tests {
         let mut buf = std::io::Cursor::new(Vec::new());
         {
             let mut w = mcap::Writer::new(&mut buf).unwrap();
-            let schema = w.add_schema("rigsim.DriverInputs", "jsonschema", b"{}").unwrap();
-            let ch = w.add_channel(schema, "rigsim/desk/driver/inputs", "json", &BTreeMap::new()).unwrap();
-            let other = w.add_channel(0, "rigsim/desk/vehicle/state", "json", &BTreeMap::new()).unwrap();
+            let schema = w
+                .add_schema("rigsim.DriverInputs", "jsonschema", b"{}")
+                .unwrap();
+            let ch = w
+                .add_channel(
+                    schema,
+                    "rigsim/desk/driver/inputs",
+                    "json",
+                    &BTreeMap::new(),
+                )
+                .unwrap();
+            let other = w
+                .add_channel(0, "rigsim/desk/vehicle/state", "json", &BTreeMap::new())
+                .unwrap();
             for k in 0..5u64 {
-                let d = DriverInputs { throttle: 0.1 * k as f64, brake_bar: 10.0 * k as f64, gear_up: k == 2 || k == 3, ..Default::default() };
+                let d = DriverInputs {
+                    throttle: 0.1 * k as f64,
+                    brake_bar: 10.0 * k as f64,
+                    gear_up: k == 2 || k == 3,
+                    ..Default::default()
+                };
                 let t = 1_000_000_000 + k * 1_000_000; // 1 ms apart
-                let h = mcap::records::MessageHeader { channel_id: ch, sequence: k as u32, log_time: t, publish_time: t };
-                w.write_to_known_channel(&h, &serde_json::to_vec(&d).unwrap()).unwrap();
-                let h = mcap::records::MessageHeader { channel_id: other, sequence: k as u32, log_time: t, publish_time: t };
+                let h = mcap::records::MessageHeader {
+                    channel_id: ch,
+                    sequence: k as u32,
+                    log_time: t,
+                    publish_time: t,
+                };
+                w.write_to_known_channel(&h, &serde_json::to_vec(&d).unwrap())
+                    .unwrap();
+                let h = mcap::records::MessageHeader {
+                    channel_id: other,
+                    sequence: k as u32,
+                    log_time: t,
+                    publish_time: t,
+                };
                 w.write_to_known_channel(&h, b"{}").unwrap();
             }
             w.finish().unwrap();
@@ -271,23 +391,44 @@ mod tests {
         // One upshift press from the rising edge at 2 ms (held in the recording for 2 ms).
         assert!(r.sample(0.002).gear_up && !r.sample(0.001).gear_up);
         assert!(!r.sample(0.002 + PADDLE_PULSE_S + 1e-4).gear_up);
-        let e = Replay::from_mcap(b"not mcap", Path::new("x.mcap")).unwrap_err().to_string();
+        let e = Replay::from_mcap(b"not mcap", Path::new("x.mcap"))
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("x.mcap: "), "{e}");
     }
 
     #[test]
     fn bad_files_name_line_column_and_unit() {
-        let e = load("t,throttle,brake_pressure\ns,%,psi\n0,0,0\n").unwrap_err().to_string();
-        assert_eq!(e, "run.csv: line 2: column `brake_pressure` has unit `psi`, expected `bar`");
+        let e = load("t,throttle,brake_pressure\ns,%,psi\n0,0,0\n")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "run.csv: line 2: column `brake_pressure` has unit `psi`, expected `bar`"
+        );
         let e = load("t,throttle\ns,%\n").unwrap_err().to_string();
         assert!(e.contains("line 1: no `brake_pressure` column"), "{e}");
-        let e = load("t,throttle,brake_pressure\ns,%,bar\n0,0,0\n0,1,x\n").unwrap_err().to_string();
-        assert!(e.contains("line 4:") && e.contains("does not increase"), "{e}");
-        let e = load("t,throttle,brake_pressure\ns,%,bar\n0,0,0\n1,1,x\n").unwrap_err().to_string();
-        assert_eq!(e, "run.csv: line 4: column `brake_pressure` = `x` is not a number [bar]");
-        let e = load("t,throttle,brake_pressure\ns,%,bar\n0,150,0\n").unwrap_err().to_string();
+        let e = load("t,throttle,brake_pressure\ns,%,bar\n0,0,0\n0,1,x\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 4:") && e.contains("does not increase"),
+            "{e}"
+        );
+        let e = load("t,throttle,brake_pressure\ns,%,bar\n0,0,0\n1,1,x\n")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "run.csv: line 4: column `brake_pressure` = `x` is not a number [bar]"
+        );
+        let e = load("t,throttle,brake_pressure\ns,%,bar\n0,150,0\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("throttle = 150 %"), "{e}");
-        let e = load("t,throttle,brake_pressure\ns,%,bar\n").unwrap_err().to_string();
+        let e = load("t,throttle,brake_pressure\ns,%,bar\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("no data rows"), "{e}");
     }
 }
