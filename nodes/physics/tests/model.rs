@@ -130,3 +130,47 @@ fn bad_options_are_refused_with_file_and_key() {
     let e = Setup::load_with_options(&dir, &p).unwrap_err().to_string();
     assert!(e.contains("options.toml: key 'steering.column_inertia': unit 'kg'"), "{e}");
 }
+
+/// Hand formula on the real F312 geometry (design position): with r = C − A = (−trail,
+/// side·scrub, 0) and the kingpin axis e = e_z·(−tan caster, −side·tan KPI, 1), the moment of
+/// the vertical load about the axis is e·(r × Fz·ẑ) = −side·e_z·Fz·(scrub·tan caster +
+/// trail·tan KPI). Compared with the vector computation of `kingpin_moment` from the K&C
+/// sample's points and axis.
+#[test]
+fn jacking_moment_at_static_matches_caster_kpi_formula() {
+    use rigsim_physics::steering::{kingpin_moment, WheelLoads};
+    use rigsim_vehicle::Corner;
+    let s = setup();
+    for (c, side) in [(Corner::FL, 1.0), (Corner::FR, -1.0)] {
+        let kc = s.kc.corner_kc(c, 0.0, 0.0);
+        let fz = s.vehicle.static_wheel_load_n(c);
+        let e = [kc.kingpin_axis.x, kc.kingpin_axis.y, kc.kingpin_axis.z];
+        let cp = [kc.contact_point_m.x, kc.contact_point_m.y, kc.contact_point_m.z];
+        let ap = [kc.kingpin_ground_point_m.x, kc.kingpin_ground_point_m.y, kc.kingpin_ground_point_m.z];
+        let p = kingpin_moment(&WheelLoads { fz, ..Default::default() }, kc.steer_rad, cp, ap, e);
+        let hand = -side * e[2] * fz * (kc.scrub_radius_m * kc.caster_rad.tan() + kc.mechanical_trail_m * kc.kpi_rad.tan());
+        assert!((p.jacking - hand).abs() < 1e-3 * hand.abs().max(1.0), "{c:?}: {} vs hand {hand}", p.jacking);
+        // Physically: load through KPI and caster pushes each wheel towards straight ahead —
+        // the two front wheels' moments are equal and opposite at static.
+        assert!(hand.abs() > 1.0);
+    }
+}
+
+/// With the compliant column, the steady-state torque at the hands equals the rigid column's
+/// (the torsion spring only adds dynamics), within 2 %.
+#[test]
+fn compliant_column_has_the_same_steady_torque() {
+    let mut s = setup();
+    let mut rigid = Model::new(s.clone()).unwrap();
+    s.options.steering.column_compliance = true;
+    let mut soft = Model::new(s).unwrap();
+    for m in [&mut rigid, &mut soft] {
+        m.reset_at(30.0, 3);
+        for _ in 0..4000 {
+            m.step(&Inputs::prescribed(8f64.to_radians(), 30.0));
+        }
+    }
+    let (a, b) = (rigid.state().steering.column_torque_nm, soft.state().steering.column_torque_nm);
+    assert!((a - b).abs() < 0.02 * a.abs(), "rigid {a} vs compliant {b}");
+    assert!(soft.state().steering.pinion_rad < 8f64.to_radians(), "the column twists under load");
+}
