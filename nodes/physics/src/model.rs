@@ -609,6 +609,9 @@ impl Model {
         self.out.angular_velocity = s.omega;
         self.out.acceleration = acc_spec;
         self.out.speed = (s.vel[0] * s.vel[0] + s.vel[1] * s.vel[1]).sqrt();
+        for (c, w) in corner_out.iter_mut().zip(s.spin) {
+            c.spin = w; // after the wheel update (and any prescribed speed)
+        }
         self.out.corners = corner_out;
         self.out.gear = s.gearbox.gear;
         self.out.engine_rpm = match inputs.drive {

@@ -174,3 +174,38 @@ fn compliant_column_has_the_same_steady_torque() {
     assert!((a - b).abs() < 0.02 * a.abs(), "rigid {a} vs compliant {b}");
     assert!(soft.state().steering.pinion_rad < 8f64.to_radians(), "the column twists under load");
 }
+
+/// Prescribed motion (thesis §5.1.7): the forward speed and the front wheel speeds are imposed.
+#[test]
+fn prescribed_motion_imposes_speed_and_front_wheel_speeds() {
+    let mut m = Model::new(setup()).unwrap();
+    m.reset_at(40.0, 4);
+    for k in 0..3000 {
+        let v = 40.0 + k as f64 * 1e-3; // +1 m/s²
+        let w = v / 0.27;
+        m.step(&Inputs { steering_wheel_rad: 0.05, drive: Drive::Prescribed(PrescribedMotion { speed_mps: v, front_wheel_speeds_rad_s: Some([w, w * 1.01]) }) });
+    }
+    let s = m.state();
+    assert_eq!(s.velocity[0], 40.0 + 2999.0 * 1e-3);
+    assert_eq!(s.corners[0].spin, (40.0 + 2999.0 * 1e-3) / 0.27);
+    assert!(s.acceleration[1] > 0.0, "left steer turns left");
+}
+
+/// A road height function is felt: a 20 mm step under the front wheels compresses the front
+/// suspension (bump) while the wheels pass it.
+#[test]
+fn road_height_function_moves_the_wheels() {
+    let mut m = Model::new(setup()).unwrap();
+    m.reset_at(10.0, 2);
+    for _ in 0..1000 {
+        m.step(&Inputs::prescribed(0.0, 10.0));
+    }
+    let x0 = m.state().position[0];
+    let bump = move |x: f64, _y: f64| if x > x0 + 3.0 && x < x0 + 3.5 { 0.02 } else { 0.0 };
+    let mut max_travel: f64 = 0.0;
+    for _ in 0..600 {
+        m.step_on(&Inputs::prescribed(0.0, 10.0), &bump);
+        max_travel = max_travel.max(m.state().corners[0].travel);
+    }
+    assert!(max_travel > 0.005, "front wheel travel over a 20 mm bump: {max_travel}");
+}
