@@ -4,6 +4,7 @@ use crate::calibrate::{calibrate, CalibrationOptions};
 use crate::config::FfbConfig;
 use crate::config_file::write_gain;
 use crate::session_csv::read_channels_csv;
+use crate::session_mcap::read_mcap;
 use anyhow::{bail, Context, Result};
 use std::path::PathBuf;
 
@@ -13,8 +14,9 @@ pub enum FfbCommand {
     /// (spike-filtered) column torque sits at the soft knee, print before/after figures and write
     /// the gain into the FFB config.
     Calibrate {
-        /// Run file: rigsim channels CSV (row 1 names, row 2 units; needs `t` [s], `steer_torque`
-        /// [Nm], uses `lap_distance` [m] when present).
+        /// Session: rigsim-logger MCAP (`*.mcap`: JSON `.../steering/torque`, optional
+        /// `.../vehicle/state` for lap distance) or a channels CSV (row 1 names, row 2 units;
+        /// needs `t` [s], `steer_torque` [Nm], uses `lap_distance` [m] when present).
         input: PathBuf,
         /// Motor torque limit [Nm].
         #[arg(long = "limit", default_value_t = 16.0)]
@@ -42,13 +44,10 @@ pub fn run(cmd: FfbCommand) -> Result<()> {
                 bail!("--limit {limit_nm} Nm: expected a positive torque in Nm");
             }
             let ext = input.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-            if ext == "mcap" {
-                bail!("{}: MCAP input is not implemented yet; export the run to the channels CSV and calibrate on that", input.display());
-            }
             let existing = if config.exists() { Some(FfbConfig::load(&config)?) } else { None };
             let knee = existing.as_ref().map_or(FfbConfig::default().knee_fraction, |c| c.knee_fraction);
             let previous_gain = existing.as_ref().map_or(1.0, |c| c.gain);
-            let session = read_channels_csv(&input)?;
+            let session = if ext == "mcap" { read_mcap(&input)? } else { read_channels_csv(&input)? };
             let opts = CalibrationOptions {
                 limit_nm,
                 knee_fraction: knee,

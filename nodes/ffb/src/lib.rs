@@ -21,6 +21,7 @@ pub mod effects;
 pub mod knee;
 pub mod pipeline;
 pub mod session_csv;
+pub mod session_mcap;
 pub mod sign_check;
 pub mod slew;
 pub mod watchdog;

@@ -77,7 +77,7 @@ fn calibrate_writes_gain_and_clipping_drops_under_one_percent() {
 }
 
 #[test]
-fn dry_run_leaves_config_and_mcap_is_refused_clearly() {
+fn dry_run_leaves_config_and_a_broken_mcap_is_refused_clearly() {
     let dir = tempfile::tempdir().unwrap();
     let (csv, _) = session_csv();
     let input = dir.path().join("run.csv");
@@ -95,5 +95,5 @@ fn dry_run_leaves_config_and_mcap_is_refused_clearly() {
     })
     .unwrap_err()
     .to_string();
-    assert!(e.contains("MCAP"), "{e}");
+    assert!(e.contains("s.mcap"), "{e}");
 }
