@@ -7,7 +7,8 @@ use std::path::Path;
 use std::time::Instant;
 
 fn model() -> Model {
-    let setup = Setup::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312")).unwrap();
+    let setup =
+        Setup::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312")).unwrap();
     let mut m = Model::new(setup).unwrap();
     m.reset_at(210.0 / 3.6, 5);
     m

@@ -37,9 +37,19 @@ impl BrakeParams {
         let f = DataFile::read(path)?;
         let axle = |a: &str| -> Result<AxleBrake, DataError> {
             Ok(AxleBrake {
-                piston_area_per_side: f.scalar(&format!("{a}.piston_area_per_side"), &["cm^2", "m^2"], 1e-5, 1e-2)?,
+                piston_area_per_side: f.scalar(
+                    &format!("{a}.piston_area_per_side"),
+                    &["cm^2", "m^2"],
+                    1e-5,
+                    1e-2,
+                )?,
                 pad_friction: f.scalar(&format!("{a}.pad_friction"), &["1"], 0.05, 1.5)?,
-                effective_radius: f.scalar(&format!("{a}.effective_radius"), &["mm", "m"], 0.02, 0.3)?,
+                effective_radius: f.scalar(
+                    &format!("{a}.effective_radius"),
+                    &["mm", "m"],
+                    0.02,
+                    0.3,
+                )?,
             })
         };
         Ok(BrakeParams {
@@ -72,14 +82,21 @@ mod tests {
 
     #[test]
     fn f312_brake_torque_by_hand() {
-        let b = BrakeParams::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312/brakes.toml")).unwrap();
+        let b = BrakeParams::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312/brakes.toml"),
+        )
+        .unwrap();
         let t = b.wheel_torques(100.0);
         // Hand: 100e5 Pa · 16.15e-4 m² · 2 · 0.45 · 0.115 m = 1671.5 N·m front.
         assert!((t[0] - 100e5 * 16.15e-4 * 2.0 * 0.45 * 0.115).abs() < 1e-6);
         // Rear: 0.8 · 100e5 · 14.14e-4 · 2 · 0.45 · 0.110 = 1119.9 N·m.
         assert!((t[2] - 0.8 * 100e5 * 14.14e-4 * 2.0 * 0.45 * 0.110).abs() < 1e-6);
         // Balance about 60 % front, as the file says it was chosen for.
-        assert!((b.front_fraction() - 0.60).abs() < 0.005, "{}", b.front_fraction());
+        assert!(
+            (b.front_fraction() - 0.60).abs() < 0.005,
+            "{}",
+            b.front_fraction()
+        );
         // Clamped at 110 bar.
         assert_eq!(b.wheel_torques(500.0), b.wheel_torques(110.0));
         assert_eq!(b.wheel_torques(-3.0), [0.0; 4]);

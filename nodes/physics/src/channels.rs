@@ -40,7 +40,10 @@ pub const STANDARD_CHANNELS: &[(&str, &str)] = &[
 
 /// The unit a standard channel must have, or `None` for a non-standard channel.
 pub fn standard_unit(name: &str) -> Option<&'static str> {
-    STANDARD_CHANNELS.iter().find(|(n, _)| *n == name).map(|(_, u)| *u)
+    STANDARD_CHANNELS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, u)| *u)
 }
 
 /// Errors reading or writing a channels file. Rows are 1-based file lines (row 1 = names,
@@ -48,17 +51,46 @@ pub fn standard_unit(name: &str) -> Option<&'static str> {
 #[derive(Debug, thiserror::Error)]
 pub enum ChannelsError {
     #[error("{file}: {source}")]
-    Io { file: PathBuf, source: std::io::Error },
+    Io {
+        file: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{file}: row {row}: {message}")]
-    Format { file: PathBuf, row: usize, message: String },
+    Format {
+        file: PathBuf,
+        row: usize,
+        message: String,
+    },
     #[error("{file}: row {row}, column {column} ('{name}' [{unit}]): '{text}' is not a number")]
-    BadNumber { file: PathBuf, row: usize, column: usize, name: String, unit: String, text: String },
+    BadNumber {
+        file: PathBuf,
+        row: usize,
+        column: usize,
+        name: String,
+        unit: String,
+        text: String,
+    },
     #[error("{file}: column {column} '{name}': unit '{found}', expected '{expected}' for this standard channel")]
-    WrongUnit { file: PathBuf, column: usize, name: String, found: String, expected: String },
+    WrongUnit {
+        file: PathBuf,
+        column: usize,
+        name: String,
+        found: String,
+        expected: String,
+    },
     #[error("{file}: channel '{name}' [{unit}] is missing")]
-    Missing { file: PathBuf, name: String, unit: String },
+    Missing {
+        file: PathBuf,
+        name: String,
+        unit: String,
+    },
     #[error("{file}: channel '{name}' appears twice (columns {first} and {second})")]
-    Duplicate { file: PathBuf, name: String, first: usize, second: usize },
+    Duplicate {
+        file: PathBuf,
+        name: String,
+        first: usize,
+        second: usize,
+    },
 }
 
 /// A table of channels: names, units and equally long columns of samples.
@@ -121,7 +153,13 @@ impl Channels {
     /// # Panics
     /// If `row` has the wrong length (a programming error, not a data error).
     pub fn push_row(&mut self, row: &[f64]) {
-        assert_eq!(row.len(), self.names.len(), "push_row: {} values for {} channels", row.len(), self.names.len());
+        assert_eq!(
+            row.len(),
+            self.names.len(),
+            "push_row: {} values for {} channels",
+            row.len(),
+            self.names.len()
+        );
         for (c, v) in self.columns.iter_mut().zip(row) {
             c.push(*v);
         }
@@ -138,7 +176,11 @@ impl Channels {
                 found: self.units[i].clone(),
                 expected: unit.into(),
             }),
-            None => Err(ChannelsError::Missing { file: file.to_path_buf(), name: name.into(), unit: unit.into() }),
+            None => Err(ChannelsError::Missing {
+                file: file.to_path_buf(),
+                name: name.into(),
+                unit: unit.into(),
+            }),
         }
     }
 
@@ -166,9 +208,18 @@ impl Channels {
 
     /// Write the file atomically (temporary file in the same directory, then rename).
     pub fn write(&self, path: &Path) -> Result<(), ChannelsError> {
-        let io = |e| ChannelsError::Io { file: path.to_path_buf(), source: e };
-        let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let io = |e| ChannelsError::Io {
+            file: path.to_path_buf(),
+            source: e,
+        };
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
         std::fs::write(&tmp, self.to_csv_string()).map_err(io)?;
         std::fs::rename(&tmp, path).map_err(|e| {
@@ -180,17 +231,30 @@ impl Channels {
     /// Read a channels file. Checks: two header rows of equal width, unique names, the unit of any
     /// standard channel, every data cell a finite number, every row the header's width.
     pub fn read(path: &Path) -> Result<Channels, ChannelsError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ChannelsError::Io { file: path.to_path_buf(), source: e })?;
+        let text = std::fs::read_to_string(path).map_err(|e| ChannelsError::Io {
+            file: path.to_path_buf(),
+            source: e,
+        })?;
         Channels::parse(&text, path)
     }
 
     /// Parse the text of a channels file; `file` is only used in error messages.
     pub fn parse(text: &str, file: &Path) -> Result<Channels, ChannelsError> {
-        let fmt = |row: usize, message: String| ChannelsError::Format { file: file.to_path_buf(), row, message };
-        let mut rdr = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(text.as_bytes());
+        let fmt = |row: usize, message: String| ChannelsError::Format {
+            file: file.to_path_buf(),
+            row,
+            message,
+        };
+        let mut rdr = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .from_reader(text.as_bytes());
         let mut records = rdr.records();
         let mut next_row = |row: usize| -> Result<Option<csv::StringRecord>, ChannelsError> {
-            records.next().transpose().map_err(|e| fmt(row, format!("not readable as CSV: {e}")))
+            records
+                .next()
+                .transpose()
+                .map_err(|e| fmt(row, format!("not readable as CSV: {e}")))
         };
         let names: Vec<String> = match next_row(1)? {
             Some(r) => r.iter().map(|s| s.trim().to_string()).collect(),
@@ -198,17 +262,33 @@ impl Channels {
         };
         let units: Vec<String> = match next_row(2)? {
             Some(r) => r.iter().map(|s| s.trim().to_string()).collect(),
-            None => return Err(fmt(2, "missing the row of units under the channel names".into())),
+            None => {
+                return Err(fmt(
+                    2,
+                    "missing the row of units under the channel names".into(),
+                ))
+            }
         };
         if units.len() != names.len() {
-            return Err(fmt(2, format!("{} units for {} channel names", units.len(), names.len())));
+            return Err(fmt(
+                2,
+                format!("{} units for {} channel names", units.len(), names.len()),
+            ));
         }
         for (i, n) in names.iter().enumerate() {
             if n.is_empty() {
-                return Err(fmt(1, format!("column {} has an empty channel name", i + 1)));
+                return Err(fmt(
+                    1,
+                    format!("column {} has an empty channel name", i + 1),
+                ));
             }
             if let Some(j) = names[..i].iter().position(|m| m == n) {
-                return Err(ChannelsError::Duplicate { file: file.to_path_buf(), name: n.clone(), first: j + 1, second: i + 1 });
+                return Err(ChannelsError::Duplicate {
+                    file: file.to_path_buf(),
+                    name: n.clone(),
+                    first: j + 1,
+                    second: i + 1,
+                });
             }
             if let Some(expected) = standard_unit(n) {
                 if units[i] != expected {
@@ -235,7 +315,14 @@ impl Channels {
                 continue; // blank line
             }
             if rec.len() != out.names.len() {
-                return Err(fmt(row, format!("{} values, expected {} (one per channel)", rec.len(), out.names.len())));
+                return Err(fmt(
+                    row,
+                    format!(
+                        "{} values, expected {} (one per channel)",
+                        rec.len(),
+                        out.names.len()
+                    ),
+                ));
             }
             for (c, cell) in rec.iter().enumerate() {
                 let t = cell.trim();
@@ -266,7 +353,9 @@ mod tests {
     fn round_trip_is_byte_identical() {
         let mut c = Channels::standard();
         for i in 0..5 {
-            let row: Vec<f64> = (0..STANDARD_CHANNELS.len()).map(|j| (i * 31 + j) as f64 * 0.1234567 - 1.0).collect();
+            let row: Vec<f64> = (0..STANDARD_CHANNELS.len())
+                .map(|j| (i * 31 + j) as f64 * 0.1234567 - 1.0)
+                .collect();
             c.push_row(&row);
         }
         let text = c.to_csv_string();
@@ -288,35 +377,57 @@ mod tests {
         c.write(&p).unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
         assert_eq!(text, "t,ay\ns,g\n0.000000,0.500000\n0.001000,-0.250000\n");
-        assert_eq!(Channels::read(&p).unwrap().column("ay").unwrap(), &[0.5, -0.25]);
+        assert_eq!(
+            Channels::read(&p).unwrap().column("ay").unwrap(),
+            &[0.5, -0.25]
+        );
     }
 
     #[test]
     fn bad_number_names_file_row_column_and_unit() {
-        let e = Channels::parse("t,ay\ns,g\n0,0.1\n0.1,abc\n", Path::new("x.csv")).unwrap_err().to_string();
-        assert_eq!(e, "x.csv: row 4, column 2 ('ay' [g]): 'abc' is not a number");
+        let e = Channels::parse("t,ay\ns,g\n0,0.1\n0.1,abc\n", Path::new("x.csv"))
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            e,
+            "x.csv: row 4, column 2 ('ay' [g]): 'abc' is not a number"
+        );
     }
 
     #[test]
     fn wrong_unit_of_standard_channel_is_refused() {
-        let e = Channels::parse("t,ay\ns,m/s^2\n0,1\n", Path::new("x.csv")).unwrap_err().to_string();
-        assert!(e.contains("column 2 'ay': unit 'm/s^2', expected 'g'"), "{e}");
+        let e = Channels::parse("t,ay\ns,m/s^2\n0,1\n", Path::new("x.csv"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("column 2 'ay': unit 'm/s^2', expected 'g'"),
+            "{e}"
+        );
     }
 
     #[test]
     fn short_row_and_missing_units_are_refused() {
-        let e = Channels::parse("t,ay\ns,g\n0\n", Path::new("x.csv")).unwrap_err().to_string();
+        let e = Channels::parse("t,ay\ns,g\n0\n", Path::new("x.csv"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("row 3: 1 values, expected 2"), "{e}");
-        let e = Channels::parse("t,ay\n", Path::new("x.csv")).unwrap_err().to_string();
+        let e = Channels::parse("t,ay\n", Path::new("x.csv"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("row 2: missing the row of units"), "{e}");
-        let e = Channels::parse("t,t\ns,s\n", Path::new("x.csv")).unwrap_err().to_string();
+        let e = Channels::parse("t,t\ns,s\n", Path::new("x.csv"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("appears twice"), "{e}");
     }
 
     #[test]
     fn require_reports_missing_channel() {
         let c = Channels::new(&[("t", "s")]);
-        let e = c.require(Path::new("r.csv"), "steer_torque", "Nm").unwrap_err().to_string();
+        let e = c
+            .require(Path::new("r.csv"), "steer_torque", "Nm")
+            .unwrap_err()
+            .to_string();
         assert_eq!(e, "r.csv: channel 'steer_torque' [Nm] is missing");
     }
 }

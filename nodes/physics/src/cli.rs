@@ -85,21 +85,56 @@ pub fn run(cmd: SimCliCommand) -> anyhow::Result<()> {
 }
 
 pub fn run_sim(a: &SimArgs) -> anyhow::Result<()> {
-    let opts = a.options.clone().unwrap_or_else(|| a.vehicle.join("options.toml"));
-    let setup = Setup::load_with_options(&a.vehicle, &opts).with_context(|| format!("loading {}", a.vehicle.display()))?;
+    let opts = a
+        .options
+        .clone()
+        .unwrap_or_else(|| a.vehicle.join("options.toml"));
+    let setup = Setup::load_with_options(&a.vehicle, &opts)
+        .with_context(|| format!("loading {}", a.vehicle.display()))?;
     let manoeuvre = match a.manoeuvre {
-        ManoeuvreKind::Weave => Manoeuvre::Weave { amplitude_deg: a.amplitude, freq_hz: a.freq },
-        ManoeuvreKind::RampSteer => Manoeuvre::RampSteer { amplitude_deg: a.amplitude, rate_deg_s: a.freq },
-        ManoeuvreKind::StepSteer => Manoeuvre::StepSteer { amplitude_deg: a.amplitude },
+        ManoeuvreKind::Weave => Manoeuvre::Weave {
+            amplitude_deg: a.amplitude,
+            freq_hz: a.freq,
+        },
+        ManoeuvreKind::RampSteer => Manoeuvre::RampSteer {
+            amplitude_deg: a.amplitude,
+            rate_deg_s: a.freq,
+        },
+        ManoeuvreKind::StepSteer => Manoeuvre::StepSteer {
+            amplitude_deg: a.amplitude,
+        },
         ManoeuvreKind::ConstantRadius => Manoeuvre::ConstantRadius { radius_m: a.radius },
-        ManoeuvreKind::SineSweep => Manoeuvre::SineSweep { amplitude_deg: a.amplitude, freq_hz: a.freq },
+        ManoeuvreKind::SineSweep => Manoeuvre::SineSweep {
+            amplitude_deg: a.amplitude,
+            freq_hz: a.freq,
+        },
     };
-    anyhow::ensure!(a.speed > 0.0 && a.speed < 400.0, "--speed {} km/h: expected 0 < speed < 400", a.speed);
-    anyhow::ensure!(a.duration > 0.0 && a.duration <= 3600.0, "--duration {} s: expected 0 < duration <= 3600", a.duration);
-    anyhow::ensure!(a.manoeuvre != ManoeuvreKind::ConstantRadius || a.radius.abs() >= 5.0, "--radius {} m: expected |radius| >= 5", a.radius);
+    anyhow::ensure!(
+        a.speed > 0.0 && a.speed < 400.0,
+        "--speed {} km/h: expected 0 < speed < 400",
+        a.speed
+    );
+    anyhow::ensure!(
+        a.duration > 0.0 && a.duration <= 3600.0,
+        "--duration {} s: expected 0 < duration <= 3600",
+        a.duration
+    );
+    anyhow::ensure!(
+        a.manoeuvre != ManoeuvreKind::ConstantRadius || a.radius.abs() >= 5.0,
+        "--radius {} m: expected |radius| >= 5",
+        a.radius
+    );
     let mut model = Model::new(setup)?;
     let t0 = std::time::Instant::now();
-    let ch = manoeuvre::run(&mut model, &RunSpec { manoeuvre, speed_kmh: a.speed, duration_s: a.duration, log_hz: a.log_hz });
+    let ch = manoeuvre::run(
+        &mut model,
+        &RunSpec {
+            manoeuvre,
+            speed_kmh: a.speed,
+            duration_s: a.duration,
+            log_hz: a.log_hz,
+        },
+    );
     let wall = t0.elapsed().as_secs_f64();
     ch.write(&a.out)?;
     let ay = ch.column("ay").unwrap_or(&[]);
@@ -109,13 +144,26 @@ pub fn run_sim(a: &SimArgs) -> anyhow::Result<()> {
 }
 
 pub fn run_metrics(a: &MetricsArgs) -> anyhow::Result<()> {
-    let m = steering_metrics_of_file(&a.file, Selection { from_s: a.from, to_s: a.to, min_ay_g: a.min_ay })?;
+    let m = steering_metrics_of_file(
+        &a.file,
+        Selection {
+            from_s: a.from,
+            to_s: a.to,
+            min_ay_g: a.min_ay,
+        },
+    )?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&m)?);
     } else {
         println!("samples                   {}", m.samples);
-        println!("steering sensitivity      {:8.3} deg/g  (offset {:7.3} deg)", m.steering_sensitivity.gradient, m.steering_sensitivity.offset);
-        println!("steering torque gradient  {:8.3} Nm/g   (offset {:7.3} Nm)", m.steering_torque_gradient.gradient, m.steering_torque_gradient.offset);
+        println!(
+            "steering sensitivity      {:8.3} deg/g  (offset {:7.3} deg)",
+            m.steering_sensitivity.gradient, m.steering_sensitivity.offset
+        );
+        println!(
+            "steering torque gradient  {:8.3} Nm/g   (offset {:7.3} Nm)",
+            m.steering_torque_gradient.gradient, m.steering_torque_gradient.offset
+        );
     }
     Ok(())
 }

@@ -41,10 +41,24 @@ pub struct Inputs {
 impl Inputs {
     /// Closed-loop inputs.
     pub fn closed(steering_wheel_rad: f64, throttle: f64, brake_bar: f64) -> Inputs {
-        Inputs { steering_wheel_rad, drive: Drive::ClosedLoop(DriverControls { throttle, brake_bar, gear_up: false, gear_down: false }) }
+        Inputs {
+            steering_wheel_rad,
+            drive: Drive::ClosedLoop(DriverControls {
+                throttle,
+                brake_bar,
+                gear_up: false,
+                gear_down: false,
+            }),
+        }
     }
     /// Prescribed speed and steering, free-rolling front wheels.
     pub fn prescribed(steering_wheel_rad: f64, speed_mps: f64) -> Inputs {
-        Inputs { steering_wheel_rad, drive: Drive::Prescribed(PrescribedMotion { speed_mps, front_wheel_speeds_rad_s: None }) }
+        Inputs {
+            steering_wheel_rad,
+            drive: Drive::Prescribed(PrescribedMotion {
+                speed_mps,
+                front_wheel_speeds_rad_s: None,
+            }),
+        }
     }
 }

@@ -60,7 +60,12 @@ pub fn run(model: &mut Model, spec: &RunSpec) -> Channels {
     let v_target = spec.speed_kmh / 3.6;
     let g0 = gear_for(model, v_target);
     model.reset_at(v_target, g0);
-    let mut d = Driver { int_speed: 0.0, int_yaw: 0.0, up_held: false, down_held: false };
+    let mut d = Driver {
+        int_speed: 0.0,
+        int_yaw: 0.0,
+        up_held: false,
+        down_held: false,
+    };
     let mut ch = Channels::standard();
     let n = (spec.duration_s * 1000.0).round() as usize;
     let every = (1000.0 / spec.log_hz.clamp(1.0, 1000.0)).round().max(1.0) as usize;
@@ -73,7 +78,11 @@ pub fn run(model: &mut Model, spec: &RunSpec) -> Channels {
         let e = v_target - s.speed;
         d.int_speed = (d.int_speed + e * 1e-3).clamp(-5.0, 5.0);
         let effort = 0.5 * e + 0.2 * d.int_speed;
-        let (throttle, brake) = if effort >= 0.0 { (effort.min(1.0), 0.0) } else { (0.0, (-effort * 40.0).min(110.0)) };
+        let (throttle, brake) = if effort >= 0.0 {
+            (effort.min(1.0), 0.0)
+        } else {
+            (0.0, (-effort * 40.0).min(110.0))
+        };
         let up = s.engine_rpm > 6500.0 && s.gear < 6;
         let down = s.engine_rpm < 4000.0 && s.gear > 1;
         let mut inp = Inputs::closed(sw, throttle, brake);
@@ -95,10 +104,19 @@ pub fn run(model: &mut Model, spec: &RunSpec) -> Channels {
 fn steer(spec: &RunSpec, d: &mut Driver, s: &ModelState, t: f64, v: f64) -> f64 {
     let t1 = (t - 1.0).max(0.0);
     let deg = match spec.manoeuvre {
-        Manoeuvre::Weave { amplitude_deg, freq_hz } => amplitude_deg * (2.0 * PI * freq_hz * t1).sin(),
-        Manoeuvre::RampSteer { amplitude_deg, rate_deg_s } => (rate_deg_s * t1).min(amplitude_deg.abs()) * amplitude_deg.signum(),
+        Manoeuvre::Weave {
+            amplitude_deg,
+            freq_hz,
+        } => amplitude_deg * (2.0 * PI * freq_hz * t1).sin(),
+        Manoeuvre::RampSteer {
+            amplitude_deg,
+            rate_deg_s,
+        } => (rate_deg_s * t1).min(amplitude_deg.abs()) * amplitude_deg.signum(),
         Manoeuvre::StepSteer { amplitude_deg } => amplitude_deg * (t1 / 0.05).min(1.0),
-        Manoeuvre::SineSweep { amplitude_deg, freq_hz } => {
+        Manoeuvre::SineSweep {
+            amplitude_deg,
+            freq_hz,
+        } => {
             let dur = (spec.duration_s - 1.0).max(1.0);
             let k = (freq_hz - 0.1) / dur;
             amplitude_deg * (2.0 * PI * (0.1 * t1 + 0.5 * k * t1 * t1)).sin()

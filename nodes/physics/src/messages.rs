@@ -6,7 +6,11 @@ use rigsim_schemas::{CornerState, Header, SteeringTorque, VehicleState};
 
 fn header(s: &ModelState) -> Header {
     let ns = (s.t * 1e9).round() as i64;
-    Header { tick: (ns / 1_000_000) as u64, sim_time_ns: ns, ..Header::default() }
+    Header {
+        tick: (ns / 1_000_000) as u64,
+        sim_time_ns: ns,
+        ..Header::default()
+    }
 }
 
 impl Model {

@@ -48,36 +48,75 @@ pub enum MetricsError {
     #[error(transparent)]
     Channels(#[from] ChannelsError),
     #[error("{file}: no samples left after the selection (from {from:?} s, to {to:?} s, min |ay| {min_ay:?} g)")]
-    NoSamples { file: String, from: Option<f64>, to: Option<f64>, min_ay: Option<f64> },
+    NoSamples {
+        file: String,
+        from: Option<f64>,
+        to: Option<f64>,
+        min_ay: Option<f64>,
+    },
     #[error("{file}: {what}: {source}")]
-    Fit { file: String, what: &'static str, source: FitError },
+    Fit {
+        file: String,
+        what: &'static str,
+        source: FitError,
+    },
 }
 
 fn line(f: RobustFit) -> Line {
-    Line { gradient: f.gradient, offset: f.offset }
+    Line {
+        gradient: f.gradient,
+        offset: f.offset,
+    }
 }
 
 /// Steering metrics of the samples `(t [s], ay [g], steer_angle [deg], steer_torque [Nm])`.
-pub fn steering_metrics(t: &[f64], ay_g: &[f64], steer_deg: &[f64], torque_nm: &[f64], sel: Selection, file: &str) -> Result<SteeringMetrics, MetricsError> {
+pub fn steering_metrics(
+    t: &[f64],
+    ay_g: &[f64],
+    steer_deg: &[f64],
+    torque_nm: &[f64],
+    sel: Selection,
+    file: &str,
+) -> Result<SteeringMetrics, MetricsError> {
     let keep: Vec<usize> = (0..t.len())
         .filter(|&i| sel.from_s.is_none_or(|f| t[i] >= f))
         .filter(|&i| sel.to_s.is_none_or(|f| t[i] <= f))
         .filter(|&i| sel.min_ay_g.is_none_or(|m| ay_g[i].abs() >= m))
         .collect();
     if keep.is_empty() {
-        return Err(MetricsError::NoSamples { file: file.into(), from: sel.from_s, to: sel.to_s, min_ay: sel.min_ay_g });
+        return Err(MetricsError::NoSamples {
+            file: file.into(),
+            from: sel.from_s,
+            to: sel.to_s,
+            min_ay: sel.min_ay_g,
+        });
     }
     let ay: Vec<f64> = keep.iter().map(|&i| ay_g[i]).collect();
     let sa: Vec<f64> = keep.iter().map(|&i| steer_deg[i]).collect();
     let tq: Vec<f64> = keep.iter().map(|&i| torque_nm[i]).collect();
-    let ss = robustfit(&ay, &sa).map_err(|e| MetricsError::Fit { file: file.into(), what: "steering sensitivity", source: e })?;
-    let tg = robustfit(&ay, &tq).map_err(|e| MetricsError::Fit { file: file.into(), what: "steering torque gradient", source: e })?;
-    Ok(SteeringMetrics { steering_sensitivity: line(ss), steering_torque_gradient: line(tg), samples: keep.len() })
+    let ss = robustfit(&ay, &sa).map_err(|e| MetricsError::Fit {
+        file: file.into(),
+        what: "steering sensitivity",
+        source: e,
+    })?;
+    let tg = robustfit(&ay, &tq).map_err(|e| MetricsError::Fit {
+        file: file.into(),
+        what: "steering torque gradient",
+        source: e,
+    })?;
+    Ok(SteeringMetrics {
+        steering_sensitivity: line(ss),
+        steering_torque_gradient: line(tg),
+        samples: keep.len(),
+    })
 }
 
 /// Steering metrics of a standard-channels file (needs `t` [s], `ay` [g], `steer_angle` [deg],
 /// `steer_torque` [Nm]).
-pub fn steering_metrics_of_file(path: &Path, sel: Selection) -> Result<SteeringMetrics, MetricsError> {
+pub fn steering_metrics_of_file(
+    path: &Path,
+    sel: Selection,
+) -> Result<SteeringMetrics, MetricsError> {
     let c = Channels::read(path)?;
     let t = c.require(path, "t", "s")?;
     let ay = c.require(path, "ay", "g")?;
@@ -103,9 +142,15 @@ mod tests {
         assert!((m.steering_sensitivity.gradient - 5.0).abs() < 1e-9);
         assert!((m.steering_torque_gradient.gradient - 8.0).abs() < 1e-9);
         assert!((m.steering_torque_gradient.offset + 0.1).abs() < 1e-9);
-        let sel = Selection { from_s: Some(2.0), to_s: Some(4.0), min_ay_g: Some(0.5) };
+        let sel = Selection {
+            from_s: Some(2.0),
+            to_s: Some(4.0),
+            min_ay_g: Some(0.5),
+        };
         let m2 = steering_metrics(&t, &ay, &sa, &tq, sel, "mem").unwrap();
-        let expect = (0..1000).filter(|&i| t[i] >= 2.0 && t[i] <= 4.0 && ay[i].abs() >= 0.5).count();
+        let expect = (0..1000)
+            .filter(|&i| t[i] >= 2.0 && t[i] <= 4.0 && ay[i].abs() >= 0.5)
+            .count();
         assert_eq!(m2.samples, expect);
         let json = serde_json::to_value(m2).unwrap();
         assert!(json["steering_sensitivity"]["gradient"].is_f64() && json["samples"].is_u64());
@@ -113,7 +158,18 @@ mod tests {
 
     #[test]
     fn empty_selection_is_an_error() {
-        let e = steering_metrics(&[0.0, 1.0], &[0.1, 0.2], &[1.0, 2.0], &[1.0, 2.0], Selection { min_ay_g: Some(3.0), ..Default::default() }, "r.csv").unwrap_err();
+        let e = steering_metrics(
+            &[0.0, 1.0],
+            &[0.1, 0.2],
+            &[1.0, 2.0],
+            &[1.0, 2.0],
+            Selection {
+                min_ay_g: Some(3.0),
+                ..Default::default()
+            },
+            "r.csv",
+        )
+        .unwrap_err();
         assert!(e.to_string().starts_with("r.csv: no samples left"));
     }
 }

@@ -26,7 +26,6 @@
 //! roll and pitch the sprung mass; wheel gyroscopic moments are not modelled; the road normal is
 //! taken as vertical. Integration: semi-implicit Euler at 1 ms / `substeps`.
 
-use crate::brakes::BrakeParams;
 use crate::inputs::{Drive, Inputs};
 use crate::powertrain::{driveline, Gearbox};
 use crate::road::Road;
@@ -166,7 +165,11 @@ fn mul(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     [dot3(r[0], v), dot3(r[1], v), dot3(r[2], v)]
 }
 fn mul_t(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
-    [r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2], r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2], r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2]]
+    [
+        r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
+        r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
+        r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2],
+    ]
 }
 fn dot3(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
@@ -189,7 +192,10 @@ struct Delay {
 }
 impl Delay {
     fn new(ticks: usize) -> Delay {
-        Delay { buf: vec![0.0; ticks + 1], pos: 0 }
+        Delay {
+            buf: vec![0.0; ticks + 1],
+            pos: 0,
+        }
     }
     fn push(&mut self, v: f64) -> f64 {
         self.buf[self.pos] = v;
@@ -321,7 +327,12 @@ impl Model {
         s.sw_rate_prev = 0.0;
         self.delay_steer.fill(0.0);
         self.delay_torque.fill(0.0);
-        self.out = ModelState { t: 0.0, speed: speed_mps, gear, ..ModelState::default() };
+        self.out = ModelState {
+            t: 0.0,
+            speed: speed_mps,
+            gear,
+            ..ModelState::default()
+        };
     }
 
     /// The state after the last step.
@@ -336,14 +347,27 @@ impl Model {
 
     /// Advance one 1 ms tick on `road`.
     pub fn step_on(&mut self, inputs: &Inputs, road: &dyn Road) {
-        let sw = if inputs.steering_wheel_rad.is_finite() { inputs.steering_wheel_rad } else { self.s.sw_prev };
+        let sw = if inputs.steering_wheel_rad.is_finite() {
+            inputs.steering_wheel_rad
+        } else {
+            self.s.sw_prev
+        };
         let sw_rate = (sw - self.s.sw_prev) / DT;
         let sw_acc = (sw_rate - self.s.sw_rate_prev) / DT;
         let (throttle, brake_bar) = match inputs.drive {
             Drive::ClosedLoop(c) => {
                 let n = self.setup.powertrain.ratios.len();
-                self.s.gearbox.update(c.gear_up, c.gear_down, n, self.setup.powertrain.shift_time_s, DT);
-                (finite_or(c.throttle, 0.0).clamp(0.0, 1.0), finite_or(c.brake_bar, 0.0).clamp(0.0, self.setup.brakes.max_pressure_pa / 1e5))
+                self.s.gearbox.update(
+                    c.gear_up,
+                    c.gear_down,
+                    n,
+                    self.setup.powertrain.shift_time_s,
+                    DT,
+                );
+                (
+                    finite_or(c.throttle, 0.0).clamp(0.0, 1.0),
+                    finite_or(c.brake_bar, 0.0).clamp(0.0, self.setup.brakes.max_pressure_pa / 1e5),
+                )
             }
             Drive::Prescribed(_) => (0.0, 0.0),
         };
@@ -364,11 +388,21 @@ impl Model {
         let ms = self.delay_steer.push(sw);
         self.out.measured_steer_rad = o.steer_angle_sensor.gain * ms + o.steer_angle_sensor.offset;
         let mt = self.delay_torque.push(-self.out.steering.column_torque_nm);
-        self.out.measured_steer_torque_nm = o.steer_torque_sensor.gain * mt + o.steer_torque_sensor.offset;
+        self.out.measured_steer_torque_nm =
+            o.steer_torque_sensor.gain * mt + o.steer_torque_sensor.offset;
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn substep(&mut self, sw: f64, sw_rate: f64, sw_acc: f64, throttle: f64, brake_bar: f64, inputs: &Inputs, road: &dyn Road) {
+    fn substep(
+        &mut self,
+        sw: f64,
+        sw_rate: f64,
+        sw_acc: f64,
+        throttle: f64,
+        brake_bar: f64,
+        inputs: &Inputs,
+        road: &dyn Road,
+    ) {
         let p = &self.p;
         let opt = &self.setup.options;
         let st = &opt.steering;
@@ -394,8 +428,6 @@ impl Model {
         let mut wheel_force = [0.0; 4]; // net vertical force on each unsprung mass (no gravity)
         let mut kp_total = KingpinParts::default();
         let mut rack_force = 0.0;
-        let mut fx_w = [0.0; 4];
-        let mut my_w = [0.0; 4];
         let mut rl = [0.0; 4];
         let mut vx_wheel = [0.0; 4];
         let mut re_w = [0.0; 4];
@@ -409,12 +441,21 @@ impl Model {
             travel[i] = s.zu[i] - zb;
             travel_rate[i] = s.zu_dot[i] - vb[2];
             let corner = Corner::ALL[i];
-            let kc = self.setup.kc.corner_kc(corner, travel[i], if i < 2 { rack } else { 0.0 });
+            let kc = self
+                .setup
+                .kc
+                .corner_kc(corner, travel[i], if i < 2 { rack } else { 0.0 });
             samples[i] = Some(kc);
         }
         let mut corner_out = [CornerOut::default(); 4];
         let drive = match inputs.drive {
-            Drive::ClosedLoop(_) => driveline(&self.setup.powertrain, &s.gearbox, throttle, s.spin[2], s.spin[3]),
+            Drive::ClosedLoop(_) => driveline(
+                &self.setup.powertrain,
+                &s.gearbox,
+                throttle,
+                s.spin[2],
+                s.spin[3],
+            ),
             Drive::Prescribed(_) => crate::powertrain::Drive::default(),
         };
         let brake_cap = self.setup.brakes.wheel_torques(brake_bar);
@@ -436,30 +477,71 @@ impl Model {
             s.road_prev[i] = road_h;
             let centre_h = s.zu[i] - road_h;
             let defl = p.r0[a] - centre_h;
-            let fz = if defl > 0.0 { (p.kz[a] * defl - p.cz[a] * (s.zu_dot[i] - road_rate)).max(0.0) } else { 0.0 };
+            let fz = if defl > 0.0 {
+                (p.kz[a] * defl - p.cz[a] * (s.zu_dot[i] - road_rate)).max(0.0)
+            } else {
+                0.0
+            };
             rl[i] = centre_h.min(p.r0[a]);
             let tyre = &self.setup.tyres[a];
-            let re = rigsim_tyre::mf::effective_rolling_radius(&tyre.p, vx, fz.max(1.0), 0.0, 0.0, Some(s.spin[i])).0;
+            let re = rigsim_tyre::mf::effective_rolling_radius(
+                &tyre.p,
+                vx,
+                fz.max(1.0),
+                0.0,
+                0.0,
+                Some(s.spin[i]),
+            )
+            .0;
             re_w[i] = re;
             let sig_x = (s.kxk[i].abs() / p.cx_carcass[a]).clamp(0.01, 2.0);
             let sig_y = (s.kya[i].abs() / p.cy_carcass[a]).clamp(0.01, 2.0);
-            let slip = s.relax[i].step(&SlipKinematics { vx_mps: vx, vsx_mps: vx - re * s.spin[i], vsy_mps: vy, sigma_x_m: sig_x, sigma_y_m: sig_y }, h);
+            let slip = s.relax[i].step(
+                &SlipKinematics {
+                    vx_mps: vx,
+                    vsx_mps: vx - re * s.spin[i],
+                    vsy_mps: vy,
+                    sigma_x_m: sig_x,
+                    sigma_y_m: sig_y,
+                },
+                h,
+            );
             let gamma = (s.euler[0] - side(i) * kc.camber_rad) * opt.tyre.camber_sensitivity;
-            let f = tyre.evaluate_forces(&TyreInput { fz_n: fz, kappa: slip.kappa, alpha_rad: slip.alpha_rad, gamma_rad: gamma, phit_per_m: 0.0, vx_mps: vx, pressure_pa: None, omega_radps: Some(s.spin[i]) }, Mode::M121);
+            let f = tyre.evaluate_forces(
+                &TyreInput {
+                    fz_n: fz,
+                    kappa: slip.kappa,
+                    alpha_rad: slip.alpha_rad,
+                    gamma_rad: gamma,
+                    phit_per_m: 0.0,
+                    vx_mps: vx,
+                    pressure_pa: None,
+                    omega_radps: Some(s.spin[i]),
+                },
+                Mode::M121,
+            );
             let (fx, fy) = if fz > 0.0 { (f.fx, f.fy) } else { (0.0, 0.0) };
-            let (mx, my, mz) = if fz > 0.0 { (f.mx, f.my, f.mz) } else { (0.0, 0.0, 0.0) };
+            let (mx, my, mz) = if fz > 0.0 {
+                (f.mx, f.my, f.mz)
+            } else {
+                (0.0, 0.0, 0.0)
+            };
             if f.kya_nprad.is_finite() && f.kya_nprad != 0.0 {
                 s.kya[i] = f.kya_nprad;
             }
             if f.kxk_n.is_finite() && f.kxk_n != 0.0 {
                 s.kxk[i] = f.kxk_n;
             }
-            fx_w[i] = fx;
-            my_w[i] = my;
             let fxb = cd * fx - sd * fy;
             let fyb = sd * fx + cd * fy;
             // suspension force at the wheel (+ pushes the body up)
-            let spring = p.spring_rate[i] * if p.rotational[i] { kc.rocker_rad } else { kc.strut_compression_m } * kc.spring_ratio;
+            let spring = p.spring_rate[i]
+                * if p.rotational[i] {
+                    kc.rocker_rad
+                } else {
+                    kc.strut_compression_m
+                }
+                * kc.spring_ratio;
             let damper = p.damper[i] * kc.damper_ratio * kc.damper_ratio * travel_rate[i];
             let other = i ^ 1;
             let arb = p.arb[a] * (travel[i] - travel[other]);
@@ -473,7 +555,11 @@ impl Model {
             let f_susp = p.preload[i] + spring + damper + arb + stop;
             // linkage reaction of the horizontal tyre force on the wheel-travel coordinate
             let drive_here = i >= 2 && fx > 0.0 && matches!(inputs.drive, Drive::ClosedLoop(_));
-            let fwd = if drive_here { kc.centre_forward_per_travel } else { kc.contact_forward_per_travel };
+            let fwd = if drive_here {
+                kc.centre_forward_per_travel
+            } else {
+                kc.contact_forward_per_travel
+            };
             let q = side(i) * kc.contact_lateral_per_travel * fyb + fwd * fxb;
             wheel_force[i] = fz - f_susp + q;
             fz_body_sprung += f_susp - q;
@@ -493,14 +579,44 @@ impl Model {
                 let mut ap = v3(&kc.kingpin_ground_point_m);
                 ap[0] += cd * st.caster_trail_offset;
                 ap[1] += sd * st.caster_trail_offset;
-                let parts = kingpin_moment(&WheelLoads { fx, fy, fz, mx, my, mz }, delta, contact, ap, e);
+                let parts = kingpin_moment(
+                    &WheelLoads {
+                        fx,
+                        fy,
+                        fz,
+                        mx,
+                        my,
+                        mz,
+                    },
+                    delta,
+                    contact,
+                    ap,
+                    e,
+                );
                 let per_rack = kc.steer_per_rack_rad_per_m / e[2].max(0.1);
                 kp_total = kp_total.add(&parts.scaled(per_rack));
                 rack_force += parts.total() * per_rack;
             }
-            corner_out[i] = CornerOut { fz, fx, fy, mz, alpha: slip.alpha_rad, kappa: slip.kappa, gamma, steer: delta, travel: travel[i], spin: s.spin[i], rolling_radius: re };
+            corner_out[i] = CornerOut {
+                fz,
+                fx,
+                fy,
+                mz,
+                alpha: slip.alpha_rad,
+                kappa: slip.kappa,
+                gamma,
+                steer: delta,
+                travel: travel[i],
+                spin: s.spin[i],
+                rolling_radius: re,
+            };
             // wheel spin
-            let j = p.j_wheel[i] + if i >= 2 { drive.reflected_inertia_each } else { 0.0 };
+            let j = p.j_wheel[i]
+                + if i >= 2 {
+                    drive.reflected_inertia_each
+                } else {
+                    0.0
+                };
             let t_drive = match i {
                 2 => drive.torque_rl,
                 3 => drive.torque_rr,
@@ -514,14 +630,24 @@ impl Model {
             }
             let w_free = s.spin[i] + h * torque / j;
             let brake_dw = h * brake_cap[i] / j;
-            s.spin[i] = if w_free.abs() <= brake_dw { 0.0 } else { w_free - brake_dw * w_free.signum() };
+            s.spin[i] = if w_free.abs() <= brake_dw {
+                0.0
+            } else {
+                w_free - brake_dw * w_free.signum()
+            };
         }
 
         // --- aero
         let vfwd = s.vel[0];
-        let rh = [ride_height(p, &rot, s.pos[2], 0), ride_height(p, &rot, s.pos[2], 1)];
+        let rh = [
+            ride_height(p, &rot, s.pos[2], 0),
+            ride_height(p, &rot, s.pos[2], 1),
+        ];
         let loads = self.setup.vehicle.aero.loads(vfwd.abs(), rh[0], rh[1]);
-        let df = [loads.front_downforce_n * opt.front_downforce_scale, loads.rear_downforce_n * opt.rear_downforce_scale];
+        let df = [
+            loads.front_downforce_n * opt.front_downforce_scale,
+            loads.rear_downforce_n * opt.rear_downforce_scale,
+        ];
         let drag = loads.drag_n * opt.drag_scale * vfwd.signum();
         f_body[0] -= drag;
         fz_body_sprung -= df[0] + df[1];
@@ -535,9 +661,17 @@ impl Model {
 
         // --- body dynamics (semi-implicit Euler)
         let g_b = mul_t(&rot, [0.0, 0.0, -G]);
-        let acc_spec = [f_body[0] / p.m_total, f_body[1] / p.m_total, fz_body_sprung / p.m_sprung];
+        let acc_spec = [
+            f_body[0] / p.m_total,
+            f_body[1] / p.m_total,
+            fz_body_sprung / p.m_sprung,
+        ];
         let wxv = cross3(s.omega, s.vel);
-        let vdot = [acc_spec[0] + g_b[0] - wxv[0], acc_spec[1] + g_b[1] - wxv[1], acc_spec[2] + g_b[2] - wxv[2]];
+        let vdot = [
+            acc_spec[0] + g_b[0] - wxv[0],
+            acc_spec[1] + g_b[1] - wxv[1],
+            acc_spec[2] + g_b[2] - wxv[2],
+        ];
         let i3 = p.inertia;
         let iw = [i3[0] * s.omega[0], i3[1] * s.omega[1], i3[2] * s.omega[2]];
         let gyro = cross3(s.omega, iw);
@@ -585,7 +719,8 @@ impl Model {
             let twist = sw - s.pinion;
             let t_spring = st.column_stiffness * twist;
             let jp = st.column_inertia.max(1e-4);
-            let acc = (t_rack + t_spring - st.column_damping * s.pinion_rate - fric(s.pinion_rate)) / jp;
+            let acc =
+                (t_rack + t_spring - st.column_damping * s.pinion_rate - fric(s.pinion_rate)) / jp;
             s.pinion_rate += h * acc;
             s.pinion = (s.pinion + h * s.pinion_rate).clamp(-pinion_limit, pinion_limit);
             -t_spring
@@ -619,8 +754,6 @@ impl Model {
             Drive::Prescribed(_) => 0.0,
         };
         self.out.aero_n = [df[0], df[1], drag];
-        let _ = fx_w;
-        let _ = my_w;
     }
 }
 
@@ -670,7 +803,11 @@ fn params(setup: &Setup) -> Result<Params, ModelError> {
         fz_static[i] = v.static_wheel_load_n(*c);
         let front = c.axle() == Axle::Front;
         m_unsprung[i] = m.unsprung_kg(front);
-        j_wheel[i] = if front { m.front_corner.wheel_spin_inertia_kg_m2 } else { m.rear_corner.wheel_spin_inertia_kg_m2 };
+        j_wheel[i] = if front {
+            m.front_corner.wheel_spin_inertia_kg_m2
+        } else {
+            m.rear_corner.wheel_spin_inertia_kg_m2
+        };
     }
     let track = [contact[0][1] - contact[1][1], contact[2][1] - contact[3][1]];
     let o = &setup.options;
@@ -682,7 +819,10 @@ fn params(setup: &Setup) -> Result<Params, ModelError> {
     let m_total = m.total_kg;
     let m_sprung = m_total - m_unsprung.iter().sum::<f64>();
     if !(m_sprung > 0.0) {
-        return Err(bad(format!("unsprung masses {:?} kg exceed the total {m_total} kg", m_unsprung)));
+        return Err(bad(format!(
+            "unsprung masses {:?} kg exceed the total {m_total} kg",
+            m_unsprung
+        )));
     }
     let mut izz = m.chassis_inertia_kg_m2[2];
     for i in 0..4 {
@@ -694,7 +834,10 @@ fn params(setup: &Setup) -> Result<Params, ModelError> {
     let kz = [t[0].p.VERTICAL_STIFFNESS, t[1].p.VERTICAL_STIFFNESS];
     for a in 0..2 {
         if !(r0[a] > 0.1 && kz[a] > 1e4) {
-            return Err(bad(format!("tyre {a}: UNLOADED_RADIUS {} m / VERTICAL_STIFFNESS {} N/m not usable", r0[a], kz[a])));
+            return Err(bad(format!(
+                "tyre {a}: UNLOADED_RADIUS {} m / VERTICAL_STIFFNESS {} N/m not usable",
+                r0[a], kz[a]
+            )));
         }
     }
     Ok(Params {
@@ -715,18 +858,22 @@ fn params(setup: &Setup) -> Result<Params, ModelError> {
         r0,
         kz,
         cz: [t[0].p.VERTICAL_DAMPING, t[1].p.VERTICAL_DAMPING],
-        cx_carcass: [t[0].p.LONGITUDINAL_STIFFNESS.max(1e3), t[1].p.LONGITUDINAL_STIFFNESS.max(1e3)],
-        cy_carcass: [t[0].p.LATERAL_STIFFNESS.max(1e3), t[1].p.LATERAL_STIFFNESS.max(1e3)],
+        cx_carcass: [
+            t[0].p.LONGITUDINAL_STIFFNESS.max(1e3),
+            t[1].p.LONGITUDINAL_STIFFNESS.max(1e3),
+        ],
+        cy_carcass: [
+            t[0].p.LATERAL_STIFFNESS.max(1e3),
+            t[1].p.LATERAL_STIFFNESS.max(1e3),
+        ],
         j_wheel,
         pinion_r: v.steering.pinion_radius_m(),
         rack_max: v.steering.rack_travel_max_m,
         axle_x: [refs.axle_x_m(Axle::Front), refs.axle_x_m(Axle::Rear)],
         ride_height0: v.setup.static_setup.ride_height_m,
-        relax: [RelaxationParams::from_tyre(&t[0]), RelaxationParams::from_tyre(&t[1])],
+        relax: [
+            RelaxationParams::from_tyre(&t[0]),
+            RelaxationParams::from_tyre(&t[1]),
+        ],
     })
-}
-
-/// Brake parameters are used through `Setup`; re-exported for callers that size inputs.
-pub fn brake_params(setup: &Setup) -> &BrakeParams {
-    &setup.brakes
 }

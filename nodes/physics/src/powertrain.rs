@@ -46,21 +46,38 @@ impl PowertrainParams {
         let curve_w = f.array("engine.rpm", &["rpm"], 0.0, 2000.0, 2)?;
         let curve_t = f.array("engine.torque", &["N*m"], 0.0, 2000.0, 2)?;
         if curve_w.len() != curve_t.len() {
-            return Err(DataError::Key { file: path.into(), key: "engine.torque".into(), message: format!("{} values for {} rpm points", curve_t.len(), curve_w.len()) });
+            return Err(DataError::Key {
+                file: path.into(),
+                key: "engine.torque".into(),
+                message: format!("{} values for {} rpm points", curve_t.len(), curve_w.len()),
+            });
         }
         if curve_w.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(DataError::Key { file: path.into(), key: "engine.rpm".into(), message: "must increase strictly".into() });
+            return Err(DataError::Key {
+                file: path.into(),
+                key: "engine.rpm".into(),
+                message: "must increase strictly".into(),
+            });
         }
         let ratios = f.array("gearbox.ratios", &["1"], 0.1, 10.0, 1)?;
         if ratios.windows(2).any(|w| w[1] >= w[0]) {
-            return Err(DataError::Key { file: path.into(), key: "gearbox.ratios".into(), message: "must decrease from 1st to top gear".into() });
+            return Err(DataError::Key {
+                file: path.into(),
+                key: "gearbox.ratios".into(),
+                message: "must decrease from 1st to top gear".into(),
+            });
         }
         Ok(PowertrainParams {
             engine: EngineParams {
                 curve_w,
                 curve_t,
                 friction_base_nm: f.scalar("engine.friction_torque_base", &["N*m"], 0.0, 500.0)?,
-                friction_per_w: f.scalar("engine.friction_torque_per_rpm", &["N*m/rpm"], 0.0, 10.0)?,
+                friction_per_w: f.scalar(
+                    "engine.friction_torque_per_rpm",
+                    &["N*m/rpm"],
+                    0.0,
+                    10.0,
+                )?,
                 idle_w: f.scalar("engine.idle_rpm", &["rpm"], 0.0, 2000.0)?,
                 rev_limit_w: f.scalar("engine.rev_limit_rpm", &["rpm"], 10.0, 2000.0)?,
                 inertia: f.scalar("engine.inertia", &["kg*m^2"], 1e-4, 10.0)?,
@@ -88,7 +105,11 @@ impl PowertrainParams {
     pub fn engine_torque(&self, w: f64, throttle: f64) -> f64 {
         let e = &self.engine;
         let th = throttle.clamp(0.0, 1.0);
-        let full = if w >= e.rev_limit_w { 0.0 } else { interp(&e.curve_w, &e.curve_t, w) };
+        let full = if w >= e.rev_limit_w {
+            0.0
+        } else {
+            interp(&e.curve_w, &e.curve_t, w)
+        };
         let drag = e.friction_base_nm + e.friction_per_w * w;
         th * full - (1.0 - th) * drag
     }
@@ -120,7 +141,12 @@ pub struct Gearbox {
 
 impl Gearbox {
     pub fn new(gear: i8) -> Gearbox {
-        Gearbox { gear, shifting_to: None, prev_up: false, prev_down: false }
+        Gearbox {
+            gear,
+            shifting_to: None,
+            prev_up: false,
+            prev_down: false,
+        }
     }
 
     /// Advance by `dt` with the paddle states (held = true); a press is its rising edge.
@@ -175,13 +201,24 @@ pub struct Drive {
 
 /// Drive torques at the rear wheels from throttle, gear and the rear wheel speeds [rad/s].
 pub fn driveline(p: &PowertrainParams, gb: &Gearbox, throttle: f64, w_rl: f64, w_rr: f64) -> Drive {
-    let ratio = if gb.is_shifting() { None } else { p.overall_ratio(gb.gear) };
+    let ratio = if gb.is_shifting() {
+        None
+    } else {
+        p.overall_ratio(gb.gear)
+    };
     match ratio {
-        None => Drive { torque_rl: 0.0, torque_rr: 0.0, engine_w: p.engine.idle_w, reflected_inertia_each: 0.0 },
+        None => Drive {
+            torque_rl: 0.0,
+            torque_rr: 0.0,
+            engine_w: p.engine.idle_w,
+            reflected_inertia_each: 0.0,
+        },
         Some(i) => {
             let w_axle = 0.5 * (w_rl + w_rr);
             let engine_w = (w_axle * i).max(p.engine.idle_w);
-            let t_axle = p.engine_torque(engine_w, throttle) * i * if throttle > 0.0 { p.efficiency } else { 1.0 };
+            let t_axle = p.engine_torque(engine_w, throttle)
+                * i
+                * if throttle > 0.0 { p.efficiency } else { 1.0 };
             let cap = p.diff_preload_nm + p.diff_lock_ratio * t_axle.abs();
             let lock = (p.diff_coupling * (w_rl - w_rr)).clamp(-cap, cap);
             Drive {
@@ -199,7 +236,10 @@ mod tests {
     use super::*;
 
     fn f312() -> PowertrainParams {
-        PowertrainParams::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312/powertrain.toml")).unwrap()
+        PowertrainParams::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312/powertrain.toml"),
+        )
+        .unwrap()
     }
 
     #[test]
@@ -242,14 +282,23 @@ mod tests {
         assert!((d.torque_rl + d.torque_rr - t_axle).abs() < 1e-9);
         // Left wheel slower: it gets more torque, the transfer capped at preload + 0.3·T.
         let transfer = 0.5 * (d.torque_rl - d.torque_rr);
-        assert!((transfer - (p.diff_preload_nm + 0.3 * t_axle).min(p.diff_coupling * 20.0)).abs() < 1e-9);
+        assert!(
+            (transfer - (p.diff_preload_nm + 0.3 * t_axle).min(p.diff_coupling * 20.0)).abs()
+                < 1e-9
+        );
     }
 
     #[test]
     fn bad_file_names_key() {
         let dir = tempfile::tempdir().unwrap();
-        let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312/powertrain.toml")).unwrap();
-        let bad = src.replace("final_drive = { value = 2.33, unit = \"1\"", "final_drive = { value = 2.33, unit = \"mm\"");
+        let src = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312/powertrain.toml"),
+        )
+        .unwrap();
+        let bad = src.replace(
+            "final_drive = { value = 2.33, unit = \"1\"",
+            "final_drive = { value = 2.33, unit = \"mm\"",
+        );
         let path = dir.path().join("powertrain.toml");
         std::fs::write(&path, bad).unwrap();
         let e = PowertrainParams::load(&path).unwrap_err().to_string();

@@ -93,7 +93,10 @@ pub fn robustfit(x: &[f64], y: &[f64]) -> Result<RobustFit, FitError> {
     // Leverage of the OLS fit: h_i = 1/n + (x_i − x̄)² / Sxx.
     let xm = x.iter().sum::<f64>() / n as f64;
     let sxx: f64 = x.iter().map(|v| (v - xm) * (v - xm)).sum();
-    let adj: Vec<f64> = x.iter().map(|v| 1.0 / (1.0 - (1.0 / n as f64 + (v - xm).powi(2) / sxx).min(0.9999)).sqrt()).collect();
+    let adj: Vec<f64> = x
+        .iter()
+        .map(|v| 1.0 / (1.0 - (1.0 / n as f64 + (v - xm).powi(2) / sxx).min(0.9999)).sqrt())
+        .collect();
 
     let ym = y.iter().sum::<f64>() / n as f64;
     let std_y = (y.iter().map(|v| (v - ym) * (v - ym)).sum::<f64>() / (n as f64 - 1.0)).sqrt();
@@ -120,7 +123,11 @@ pub fn robustfit(x: &[f64], y: &[f64]) -> Result<RobustFit, FitError> {
         let k = s.max(tiny_s) * BISQUARE_TUNE;
         for i in 0..n {
             let u = radj[i] / k;
-            w[i] = if u.abs() < 1.0 { (1.0 - u * u).powi(2) } else { 0.0 };
+            w[i] = if u.abs() < 1.0 {
+                (1.0 - u * u).powi(2)
+            } else {
+                0.0
+            };
         }
         let b0 = b;
         b = wls(x, y, &w)?;
@@ -129,7 +136,13 @@ pub fn robustfit(x: &[f64], y: &[f64]) -> Result<RobustFit, FitError> {
             break;
         }
     }
-    Ok(RobustFit { offset: b[0], gradient: b[1], scale: s, iterations: iter, converged })
+    Ok(RobustFit {
+        offset: b[0],
+        gradient: b[1],
+        scale: s,
+        iterations: iter,
+        converged,
+    })
 }
 
 #[cfg(test)]
@@ -147,9 +160,16 @@ mod tests {
         x.extend([2.5, 7.5]);
         y.extend([60.0, -40.0]);
         let ols = wls(&x, &y, &vec![1.0; x.len()]).unwrap();
-        assert!((ols[1] - 3.0).abs() > 0.5, "OLS slope {} should be spoiled by the outliers", ols[1]);
+        assert!(
+            (ols[1] - 3.0).abs() > 0.5,
+            "OLS slope {} should be spoiled by the outliers",
+            ols[1]
+        );
         let f = robustfit(&x, &y).unwrap();
-        assert!((f.gradient - 3.0).abs() < 1e-9 && (f.offset - 2.0).abs() < 1e-9, "{f:?}");
+        assert!(
+            (f.gradient - 3.0).abs() < 1e-9 && (f.offset - 2.0).abs() < 1e-9,
+            "{f:?}"
+        );
         assert!(f.converged);
     }
 
@@ -167,7 +187,9 @@ mod tests {
         let ols = wls(&x, &y, &[1.0; 5]).unwrap();
         assert!((ols[1] - 2.2).abs() < 1e-12 && (ols[0] + 1.2).abs() < 1e-12);
         let h = [0.6, 0.3, 0.2, 0.3, 0.6];
-        let mut a: Vec<f64> = (0..5).map(|i| ((y[i] - ols[0] - ols[1] * x[i]) / (1.0f64 - h[i]).sqrt()).abs()).collect();
+        let mut a: Vec<f64> = (0..5)
+            .map(|i| ((y[i] - ols[0] - ols[1] * x[i]) / (1.0f64 - h[i]).sqrt()).abs())
+            .collect();
         let s = mad_sigma(&mut a, 2);
         assert!((s - 3.5330).abs() < 1e-3, "{s}");
         let f = robustfit(&x, &y).unwrap();
@@ -181,7 +203,9 @@ mod tests {
         // Deterministic pseudo-noise (LCG) with a few spikes.
         let mut seed: u64 = 12345;
         let mut rnd = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
         };
         let x: Vec<f64> = (0..200).map(|i| -2.0 + i as f64 * 0.02).collect();
@@ -195,12 +219,25 @@ mod tests {
         let xm = x.iter().sum::<f64>() / n as f64;
         let sxx: f64 = x.iter().map(|v| (v - xm).powi(2)).sum();
         let radj: Vec<f64> = (0..n)
-            .map(|i| (y[i] - f.offset - f.gradient * x[i]) / (1.0 - (1.0 / n as f64 + (x[i] - xm).powi(2) / sxx)).sqrt())
+            .map(|i| {
+                (y[i] - f.offset - f.gradient * x[i])
+                    / (1.0 - (1.0 / n as f64 + (x[i] - xm).powi(2) / sxx)).sqrt()
+            })
             .collect();
         let mut a: Vec<f64> = radj.iter().map(|r| r.abs()).collect();
         a.sort_by(f64::total_cmp);
         let s = median_sorted(&a[1..]) / 0.6745;
-        let w: Vec<f64> = radj.iter().map(|r| { let u = r / (4.685 * s); if u.abs() < 1.0 { (1.0 - u * u).powi(2) } else { 0.0 } }).collect();
+        let w: Vec<f64> = radj
+            .iter()
+            .map(|r| {
+                let u = r / (4.685 * s);
+                if u.abs() < 1.0 {
+                    (1.0 - u * u).powi(2)
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         let b = wls(&x, &y, &w).unwrap();
         assert!((b[1] - f.gradient).abs() < 1e-6 && (b[0] - f.offset).abs() < 1e-6);
         assert!((f.gradient + 7.0).abs() < 0.05, "{f:?}");
@@ -212,6 +249,9 @@ mod tests {
 
     #[test]
     fn constant_x_is_refused() {
-        assert_eq!(robustfit(&[1.0; 5], &[1.0, 2.0, 3.0, 4.0, 5.0]), Err(FitError::RankDeficient));
+        assert_eq!(
+            robustfit(&[1.0; 5], &[1.0, 2.0, 3.0, 4.0, 5.0]),
+            Err(FitError::RankDeficient)
+        );
     }
 }

@@ -78,7 +78,13 @@ impl Options {
         let f = DataFile::read(path)?;
         let model = f.string("tyre.model")?;
         if model != "mf" {
-            return Err(DataError::Key { file: path.into(), key: "tyre.model".into(), message: format!("'{model}': only \"mf\" (Magic Formula from the .tir files) is available") });
+            return Err(DataError::Key {
+                file: path.into(),
+                key: "tyre.model".into(),
+                message: format!(
+                    "'{model}': only \"mf\" (Magic Formula from the .tir files) is available"
+                ),
+            });
         }
         let scale = |k: &str| f.scalar(k, &["1"], 0.0, 10.0);
         let sensor = |p: &str, units: &[&str]| -> Result<SensorOptions, DataError> {
@@ -92,7 +98,12 @@ impl Options {
             substeps: f.scalar("integration.substeps", &["1"], 1.0, 20.0)?.round() as usize,
             tyre: TyreOptions {
                 relaxation: f.boolean("tyre.relaxation")?,
-                load_sensitivity_scale: f.scalar("tyre.load_sensitivity_scale", &["1"], 0.1, 10.0)?,
+                load_sensitivity_scale: f.scalar(
+                    "tyre.load_sensitivity_scale",
+                    &["1"],
+                    0.1,
+                    10.0,
+                )?,
                 grip_scale: f.scalar("tyre.grip_scale", &["1"], 0.1, 3.0)?,
                 camber_sensitivity: scale("tyre.camber_sensitivity")?,
             },
@@ -108,11 +119,31 @@ impl Options {
                 column_inertia: f.scalar("steering.column_inertia", &["kg*m^2"], 0.0, 1.0)?,
                 column_damping: f.scalar("steering.column_damping", &["N*m*s/rad"], 0.0, 100.0)?,
                 column_friction: f.scalar("steering.column_friction", &["N*m"], 0.0, 50.0)?,
-                friction_velocity: f.scalar("steering.friction_velocity", &["rad/s"], 1e-4, 10.0)?,
+                friction_velocity: f.scalar(
+                    "steering.friction_velocity",
+                    &["rad/s"],
+                    1e-4,
+                    10.0,
+                )?,
                 column_compliance: f.boolean("steering.column_compliance")?,
-                column_stiffness: f.scalar("steering.column_stiffness", &["N*m/rad", "N*m/deg"], 10.0, 1e6)?,
-                steering_ratio_scale: f.scalar("steering.steering_ratio_scale", &["1"], 0.2, 5.0)?,
-                caster_trail_offset: f.scalar("steering.caster_trail_offset", &["mm", "m"], -0.1, 0.1)?,
+                column_stiffness: f.scalar(
+                    "steering.column_stiffness",
+                    &["N*m/rad", "N*m/deg"],
+                    10.0,
+                    1e6,
+                )?,
+                steering_ratio_scale: f.scalar(
+                    "steering.steering_ratio_scale",
+                    &["1"],
+                    0.2,
+                    5.0,
+                )?,
+                caster_trail_offset: f.scalar(
+                    "steering.caster_trail_offset",
+                    &["mm", "m"],
+                    -0.1,
+                    0.1,
+                )?,
             },
             steer_angle_sensor: sensor("steer_angle", &["deg", "rad"])?,
             steer_torque_sensor: sensor("steer_torque", &["N*m"])?,
@@ -145,15 +176,33 @@ impl Setup {
         let options = Options::load(options)?;
         let powertrain = PowertrainParams::load(&dir.join("powertrain.toml"))?;
         let brakes = BrakeParams::load(&dir.join("brakes.toml"))?;
-        let kc = vehicle.build_kc_tables().map_err(|e| SetupError::Kinematics { dir: dir.into(), message: e.to_string() })?;
+        let kc = vehicle
+            .build_kc_tables()
+            .map_err(|e| SetupError::Kinematics {
+                dir: dir.into(),
+                message: e.to_string(),
+            })?;
         let load_tyre = |p: &Path| -> Result<Tyre, SetupError> {
-            let mut t = Tyre::from_file(p).map_err(|e| SetupError::Tyre { file: p.into(), message: e.to_string() })?;
+            let mut t = Tyre::from_file(p).map_err(|e| SetupError::Tyre {
+                file: p.into(),
+                message: e.to_string(),
+            })?;
             t.p.LFZO *= options.tyre.load_sensitivity_scale;
             t.p.LMUX *= options.tyre.grip_scale;
             t.p.LMUY *= options.tyre.grip_scale;
             Ok(t)
         };
-        let tyres = [load_tyre(&vehicle.setup.files.tyre_front)?, load_tyre(&vehicle.setup.files.tyre_rear)?];
-        Ok(Setup { vehicle, kc, tyres, powertrain, brakes, options })
+        let tyres = [
+            load_tyre(&vehicle.setup.files.tyre_front)?,
+            load_tyre(&vehicle.setup.files.tyre_rear)?,
+        ];
+        Ok(Setup {
+            vehicle,
+            kc,
+            tyres,
+            powertrain,
+            brakes,
+            options,
+        })
     }
 }

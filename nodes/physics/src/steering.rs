@@ -14,7 +14,11 @@
 /// Vector helpers on `[f64; 3]` (vehicle axes).
 #[inline]
 pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 #[inline]
 pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
@@ -40,10 +44,20 @@ impl KingpinParts {
         self.aligning + self.trail + self.jacking + self.scrub
     }
     pub fn scaled(&self, k: f64) -> KingpinParts {
-        KingpinParts { aligning: self.aligning * k, trail: self.trail * k, jacking: self.jacking * k, scrub: self.scrub * k }
+        KingpinParts {
+            aligning: self.aligning * k,
+            trail: self.trail * k,
+            jacking: self.jacking * k,
+            scrub: self.scrub * k,
+        }
     }
     pub fn add(&self, o: &KingpinParts) -> KingpinParts {
-        KingpinParts { aligning: self.aligning + o.aligning, trail: self.trail + o.trail, jacking: self.jacking + o.jacking, scrub: self.scrub + o.scrub }
+        KingpinParts {
+            aligning: self.aligning + o.aligning,
+            trail: self.trail + o.trail,
+            jacking: self.jacking + o.jacking,
+            scrub: self.scrub + o.scrub,
+        }
     }
 }
 
@@ -61,13 +75,27 @@ pub struct WheelLoads {
 
 /// Kingpin moment parts of one wheel. `steer` is the wheel heading [rad] (vehicle axes),
 /// `contact` and `axis_point` in vehicle axes [m], `axis` the unit kingpin axis (upward).
-pub fn kingpin_moment(loads: &WheelLoads, steer: f64, contact: [f64; 3], axis_point: [f64; 3], axis: [f64; 3]) -> KingpinParts {
+pub fn kingpin_moment(
+    loads: &WheelLoads,
+    steer: f64,
+    contact: [f64; 3],
+    axis_point: [f64; 3],
+    axis: [f64; 3],
+) -> KingpinParts {
     let (s, c) = steer.sin_cos();
     let xw = [c, s, 0.0];
     let yw = [-s, c, 0.0];
-    let r = [contact[0] - axis_point[0], contact[1] - axis_point[1], contact[2] - axis_point[2]];
+    let r = [
+        contact[0] - axis_point[0],
+        contact[1] - axis_point[1],
+        contact[2] - axis_point[2],
+    ];
     let about = |f: [f64; 3]| dot(axis, cross(r, f));
-    let m = [loads.mx * xw[0] + loads.my * yw[0], loads.mx * xw[1] + loads.my * yw[1], loads.mz];
+    let m = [
+        loads.mx * xw[0] + loads.my * yw[0],
+        loads.mx * xw[1] + loads.my * yw[1],
+        loads.mz,
+    ];
     KingpinParts {
         aligning: dot(axis, m),
         trail: about([loads.fy * yw[0], loads.fy * yw[1], 0.0]),
@@ -89,11 +117,29 @@ mod tests {
     fn lateral_force_times_mechanical_trail() {
         let th = 10f64.to_radians();
         let axis = [-th.sin(), 0.0, th.cos()];
-        let p = kingpin_moment(&WheelLoads { fy: 1000.0, ..Default::default() }, 0.0, [0.0, 0.8, 0.0], [0.03, 0.8, 0.0], axis);
+        let p = kingpin_moment(
+            &WheelLoads {
+                fy: 1000.0,
+                ..Default::default()
+            },
+            0.0,
+            [0.0, 0.8, 0.0],
+            [0.03, 0.8, 0.0],
+            axis,
+        );
         assert!((p.trail + 30.0 * th.cos()).abs() < 1e-12, "{p:?}");
         assert_eq!(p.jacking, 0.0);
         // An aligning moment Mz = 20 N·m contributes Mz·cos θ.
-        let p = kingpin_moment(&WheelLoads { mz: 20.0, ..Default::default() }, 0.0, [0.0, 0.8, 0.0], [0.03, 0.8, 0.0], axis);
+        let p = kingpin_moment(
+            &WheelLoads {
+                mz: 20.0,
+                ..Default::default()
+            },
+            0.0,
+            [0.0, 0.8, 0.0],
+            [0.03, 0.8, 0.0],
+            axis,
+        );
         assert!((p.aligning - 20.0 * th.cos()).abs() < 1e-12);
     }
 
@@ -106,10 +152,28 @@ mod tests {
         let th = 8f64.to_radians();
         let axis = [-th.sin(), 0.0, th.cos()];
         let (s, fz) = (0.05, 3000.0);
-        let p = kingpin_moment(&WheelLoads { fz, ..Default::default() }, 0.0, [0.0, 0.75 + s, 0.0], [0.0, 0.75, 0.0], axis);
+        let p = kingpin_moment(
+            &WheelLoads {
+                fz,
+                ..Default::default()
+            },
+            0.0,
+            [0.0, 0.75 + s, 0.0],
+            [0.0, 0.75, 0.0],
+            axis,
+        );
         assert!((p.jacking + s * fz * th.sin()).abs() < 1e-9, "{p:?}");
         // Longitudinal force Fx = −1000 N (braking) with scrub s and a vertical axis: r × F = (0,0,−s·Fx)
-        let p = kingpin_moment(&WheelLoads { fx: -1000.0, ..Default::default() }, 0.0, [0.0, 0.75 + s, 0.0], [0.0, 0.75, 0.0], [0.0, 0.0, 1.0]);
+        let p = kingpin_moment(
+            &WheelLoads {
+                fx: -1000.0,
+                ..Default::default()
+            },
+            0.0,
+            [0.0, 0.75 + s, 0.0],
+            [0.0, 0.75, 0.0],
+            [0.0, 0.0, 1.0],
+        );
         assert!((p.scrub - s * 1000.0).abs() < 1e-9);
     }
 }

@@ -1,6 +1,6 @@
 //! `rigsim sim` / `rigsim metrics` through the CLI module; messages conversion.
-use rigsim_physics::cli::{run_metrics, run_sim, ManoeuvreKind, MetricsArgs, SimArgs};
 use rigsim_physics::channels::Channels;
+use rigsim_physics::cli::{run_metrics, run_sim, ManoeuvreKind, MetricsArgs, SimArgs};
 use rigsim_physics::*;
 use std::path::{Path, PathBuf};
 
@@ -9,7 +9,18 @@ fn vehicle() -> PathBuf {
 }
 
 fn args(out: PathBuf) -> SimArgs {
-    SimArgs { manoeuvre: ManoeuvreKind::Weave, speed: 150.0, radius: 100.0, amplitude: 10.0, freq: 0.5, duration: 6.0, log_hz: 100.0, vehicle: vehicle(), options: None, out }
+    SimArgs {
+        manoeuvre: ManoeuvreKind::Weave,
+        speed: 150.0,
+        radius: 100.0,
+        amplitude: 10.0,
+        freq: 0.5,
+        duration: 6.0,
+        log_hz: 100.0,
+        vehicle: vehicle(),
+        options: None,
+        out,
+    }
 }
 
 /// Same inputs → byte-identical CSV, with the standard channels, readable back; metrics run on it.
@@ -26,10 +37,20 @@ fn sim_writes_byte_identical_standard_channels() {
         assert_eq!(ch.unit(n), Some(*u));
     }
     assert_eq!(ch.len(), 600);
-    run_metrics(&MetricsArgs { file: a.clone(), from: Some(1.0), to: None, min_ay: None, json: true }).unwrap();
+    run_metrics(&MetricsArgs {
+        file: a.clone(),
+        from: Some(1.0),
+        to: None,
+        min_ay: None,
+        json: true,
+    })
+    .unwrap();
     let m = rigsim_physics::metrics::steering_metrics_of_file(&a, Default::default()).unwrap();
     // A weave of a real car: steering angle and driver torque both rise with ay.
-    assert!(m.steering_sensitivity.gradient > 0.0 && m.steering_torque_gradient.gradient > 0.0, "{m:?}");
+    assert!(
+        m.steering_sensitivity.gradient > 0.0 && m.steering_torque_gradient.gradient > 0.0,
+        "{m:?}"
+    );
 }
 
 #[test]
@@ -59,6 +80,10 @@ fn messages_mirror_the_state() {
     assert_eq!(vs.speed_mps, s.speed);
     assert_eq!(vs.corners[1].fz_n, s.corners[1].fz);
     assert_eq!(st.column_torque_nm, s.steering.column_torque_nm);
-    let sum = st.aligning_part_nm + st.trail_part_nm + st.jacking_part_nm + st.scrub_part_nm + st.column_part_nm;
+    let sum = st.aligning_part_nm
+        + st.trail_part_nm
+        + st.jacking_part_nm
+        + st.scrub_part_nm
+        + st.column_part_nm;
     assert!((sum - st.column_torque_nm).abs() < 1e-9);
 }

@@ -16,7 +16,11 @@ fn deterministic_over_60_s() {
         let mut trace = Vec::new();
         for k in 0..60_000 {
             let t = k as f64 * 1e-3;
-            let mut i = Inputs::closed(0.1 * (t * 1.3).sin(), 0.6 + 0.4 * (t * 0.2).sin(), if (t % 10.0) > 8.0 { 30.0 } else { 0.0 });
+            let mut i = Inputs::closed(
+                0.1 * (t * 1.3).sin(),
+                0.6 + 0.4 * (t * 0.2).sin(),
+                if (t % 10.0) > 8.0 { 30.0 } else { 0.0 },
+            );
             if let Drive::ClosedLoop(c) = &mut i.drive {
                 c.gear_up = (t % 7.0) < 0.1 && t > 1.0;
                 c.gear_down = (t % 11.0) < 0.1 && t > 1.0;
@@ -24,10 +28,15 @@ fn deterministic_over_60_s() {
             m.step(&i);
             if k % 1000 == 0 {
                 let st = m.state();
-                trace.push((st.position, st.velocity, st.steering.column_torque_nm.to_bits(), st.corners.map(|c| c.fz.to_bits())));
+                trace.push((
+                    st.position,
+                    st.velocity,
+                    st.steering.column_torque_nm.to_bits(),
+                    st.corners.map(|c| c.fz.to_bits()),
+                ));
             }
         }
-        (trace, m.state().clone())
+        (trace, *m.state())
     };
     let (a, sa) = run();
     let (b, sb) = run();
@@ -69,16 +78,34 @@ fn ten_minutes_of_random_inputs_stay_finite_and_bounded() {
         }
         m.step(&i);
         let s = m.state();
-        let finite = s.position.iter().chain(&s.velocity).chain(&s.angular_velocity).all(|v| v.is_finite())
+        let finite = s
+            .position
+            .iter()
+            .chain(&s.velocity)
+            .chain(&s.angular_velocity)
+            .all(|v| v.is_finite())
             && s.steering.column_torque_nm.is_finite()
-            && s.corners.iter().all(|c| c.fz.is_finite() && c.fx.is_finite() && c.fy.is_finite() && c.spin.is_finite());
+            && s.corners.iter().all(|c| {
+                c.fz.is_finite() && c.fx.is_finite() && c.fy.is_finite() && c.spin.is_finite()
+            });
         assert!(finite, "non-finite state at tick {k}: {s:?}");
         // Runaway bounds (physical: a car on tyres): speed < 120 m/s, body rates < 20 rad/s,
         // roll and pitch < 30°, tyre loads < 30 kN.
         assert!(s.speed < 120.0, "speed {} at tick {k}", s.speed);
-        assert!(s.angular_velocity.iter().all(|w| w.abs() < 20.0), "rates {:?} at tick {k}", s.angular_velocity);
-        assert!(s.orientation[0].abs() < 0.5 && s.orientation[1].abs() < 0.5, "attitude {:?} at tick {k}", s.orientation);
-        assert!(s.corners.iter().all(|c| c.fz < 30_000.0), "loads at tick {k}");
+        assert!(
+            s.angular_velocity.iter().all(|w| w.abs() < 20.0),
+            "rates {:?} at tick {k}",
+            s.angular_velocity
+        );
+        assert!(
+            s.orientation[0].abs() < 0.5 && s.orientation[1].abs() < 0.5,
+            "attitude {:?} at tick {k}",
+            s.orientation
+        );
+        assert!(
+            s.corners.iter().all(|c| c.fz < 30_000.0),
+            "loads at tick {k}"
+        );
     }
 }
 
@@ -109,13 +136,19 @@ fn steady_cornering_torque_is_restoring_and_decomposes() {
         let s = m.state();
         let st = &s.steering;
         assert!(sign * s.acceleration[1] > 3.0, "ay {}", s.acceleration[1]);
-        assert!(sign * st.column_torque_nm < -1.0, "column torque {} for steer sign {sign}", st.column_torque_nm);
-        let sum = st.parts_nm.aligning + st.parts_nm.trail + st.parts_nm.jacking + st.parts_nm.scrub + st.column_part_nm;
+        assert!(
+            sign * st.column_torque_nm < -1.0,
+            "column torque {} for steer sign {sign}",
+            st.column_torque_nm
+        );
+        let sum = st.parts_nm.aligning
+            + st.parts_nm.trail
+            + st.parts_nm.jacking
+            + st.parts_nm.scrub
+            + st.column_part_nm;
         assert!((sum - st.column_torque_nm).abs() < 1e-9 * st.column_torque_nm.abs().max(1.0));
         // In steady state the driver's measured torque equals −column torque (no sensor options).
         assert!((s.measured_steer_torque_nm + st.column_torque_nm).abs() < 1e-3);
-        let vs = m.state();
-        let _ = vs;
     }
 }
 
@@ -124,11 +157,19 @@ fn steady_cornering_torque_is_restoring_and_decomposes() {
 fn bad_options_are_refused_with_file_and_key() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312");
     let tmp = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(dir.join("options.toml")).unwrap().replace("column_inertia = { value = 0.02, unit = \"kg*m^2\"", "column_inertia = { value = 0.02, unit = \"kg\"");
+    let text = std::fs::read_to_string(dir.join("options.toml"))
+        .unwrap()
+        .replace(
+            "column_inertia = { value = 0.02, unit = \"kg*m^2\"",
+            "column_inertia = { value = 0.02, unit = \"kg\"",
+        );
     let p = tmp.path().join("options.toml");
     std::fs::write(&p, text).unwrap();
     let e = Setup::load_with_options(&dir, &p).unwrap_err().to_string();
-    assert!(e.contains("options.toml: key 'steering.column_inertia': unit 'kg'"), "{e}");
+    assert!(
+        e.contains("options.toml: key 'steering.column_inertia': unit 'kg'"),
+        "{e}"
+    );
 }
 
 /// Hand formula on the real F312 geometry (design position): with r = C − A = (−trail,
@@ -145,11 +186,35 @@ fn jacking_moment_at_static_matches_caster_kpi_formula() {
         let kc = s.kc.corner_kc(c, 0.0, 0.0);
         let fz = s.vehicle.static_wheel_load_n(c);
         let e = [kc.kingpin_axis.x, kc.kingpin_axis.y, kc.kingpin_axis.z];
-        let cp = [kc.contact_point_m.x, kc.contact_point_m.y, kc.contact_point_m.z];
-        let ap = [kc.kingpin_ground_point_m.x, kc.kingpin_ground_point_m.y, kc.kingpin_ground_point_m.z];
-        let p = kingpin_moment(&WheelLoads { fz, ..Default::default() }, kc.steer_rad, cp, ap, e);
-        let hand = -side * e[2] * fz * (kc.scrub_radius_m * kc.caster_rad.tan() + kc.mechanical_trail_m * kc.kpi_rad.tan());
-        assert!((p.jacking - hand).abs() < 1e-3 * hand.abs().max(1.0), "{c:?}: {} vs hand {hand}", p.jacking);
+        let cp = [
+            kc.contact_point_m.x,
+            kc.contact_point_m.y,
+            kc.contact_point_m.z,
+        ];
+        let ap = [
+            kc.kingpin_ground_point_m.x,
+            kc.kingpin_ground_point_m.y,
+            kc.kingpin_ground_point_m.z,
+        ];
+        let p = kingpin_moment(
+            &WheelLoads {
+                fz,
+                ..Default::default()
+            },
+            kc.steer_rad,
+            cp,
+            ap,
+            e,
+        );
+        let hand = -side
+            * e[2]
+            * fz
+            * (kc.scrub_radius_m * kc.caster_rad.tan() + kc.mechanical_trail_m * kc.kpi_rad.tan());
+        assert!(
+            (p.jacking - hand).abs() < 1e-3 * hand.abs().max(1.0),
+            "{c:?}: {} vs hand {hand}",
+            p.jacking
+        );
         // Physically: load through KPI and caster pushes each wheel towards straight ahead —
         // the two front wheels' moments are equal and opposite at static.
         assert!(hand.abs() > 1.0);
@@ -170,9 +235,15 @@ fn compliant_column_has_the_same_steady_torque() {
             m.step(&Inputs::prescribed(8f64.to_radians(), 30.0));
         }
     }
-    let (a, b) = (rigid.state().steering.column_torque_nm, soft.state().steering.column_torque_nm);
+    let (a, b) = (
+        rigid.state().steering.column_torque_nm,
+        soft.state().steering.column_torque_nm,
+    );
     assert!((a - b).abs() < 0.02 * a.abs(), "rigid {a} vs compliant {b}");
-    assert!(soft.state().steering.pinion_rad < 8f64.to_radians(), "the column twists under load");
+    assert!(
+        soft.state().steering.pinion_rad < 8f64.to_radians(),
+        "the column twists under load"
+    );
 }
 
 /// Prescribed motion (thesis §5.1.7): the forward speed and the front wheel speeds are imposed.
@@ -183,7 +254,13 @@ fn prescribed_motion_imposes_speed_and_front_wheel_speeds() {
     for k in 0..3000 {
         let v = 40.0 + k as f64 * 1e-3; // +1 m/s²
         let w = v / 0.27;
-        m.step(&Inputs { steering_wheel_rad: 0.05, drive: Drive::Prescribed(PrescribedMotion { speed_mps: v, front_wheel_speeds_rad_s: Some([w, w * 1.01]) }) });
+        m.step(&Inputs {
+            steering_wheel_rad: 0.05,
+            drive: Drive::Prescribed(PrescribedMotion {
+                speed_mps: v,
+                front_wheel_speeds_rad_s: Some([w, w * 1.01]),
+            }),
+        });
     }
     let s = m.state();
     assert_eq!(s.velocity[0], 40.0 + 2999.0 * 1e-3);
@@ -201,11 +278,20 @@ fn road_height_function_moves_the_wheels() {
         m.step(&Inputs::prescribed(0.0, 10.0));
     }
     let x0 = m.state().position[0];
-    let bump = move |x: f64, _y: f64| if x > x0 + 3.0 && x < x0 + 3.5 { 0.02 } else { 0.0 };
+    let bump = move |x: f64, _y: f64| {
+        if x > x0 + 3.0 && x < x0 + 3.5 {
+            0.02
+        } else {
+            0.0
+        }
+    };
     let mut max_travel: f64 = 0.0;
     for _ in 0..600 {
         m.step_on(&Inputs::prescribed(0.0, 10.0), &bump);
         max_travel = max_travel.max(m.state().corners[0].travel);
     }
-    assert!(max_travel > 0.005, "front wheel travel over a 20 mm bump: {max_travel}");
+    assert!(
+        max_travel > 0.005,
+        "front wheel travel over a 20 mm bump: {max_travel}"
+    );
 }

@@ -32,7 +32,11 @@ fn yaw_rate_matches_linear_bicycle_model_at_low_ay() {
     let straight = steady(&s, v, 0.0, 2.0);
     let sw = 2f64.to_radians();
     let turn = steady(&s, v, sw, 4.0);
-    assert!(turn.acceleration[1].abs() / G < 0.2, "ay {} g should be low", turn.acceleration[1] / G);
+    assert!(
+        turn.acceleration[1].abs() / G < 0.2,
+        "ay {} g should be low",
+        turn.acceleration[1] / G
+    );
     let mut c_axle = [0.0; 2];
     for (i, c) in straight.corners.iter().enumerate() {
         c_axle[i / 2] += s.tyres[i / 2].cornering_stiffness(c.fz, c.gamma).abs();
@@ -43,12 +47,23 @@ fn yaw_rate_matches_linear_bicycle_model_at_low_ay() {
     let b = l - a;
     // K&C: mean road-wheel angle at this rack travel, straight-running wheel travel.
     let rack = sw * s.vehicle.steering.pinion_radius_m();
-    let d: f64 = [Corner::FL, Corner::FR].iter().enumerate().map(|(i, c)| s.kc.corner_kc(*c, straight.corners[i].travel, rack).steer_rad).sum::<f64>() / 2.0;
+    let d: f64 = [Corner::FL, Corner::FR]
+        .iter()
+        .enumerate()
+        .map(|(i, c)| {
+            s.kc.corner_kc(*c, straight.corners[i].travel, rack)
+                .steer_rad
+        })
+        .sum::<f64>()
+        / 2.0;
     let k = mass / l * (b / c_axle[0] - a / c_axle[1]);
     let r_bicycle = v * d / (l + k * v * v);
     let r = turn.angular_velocity[2];
     println!("yaw rate {r:.5} vs bicycle {r_bicycle:.5} rad/s, K = {k:.5}");
-    assert!((r / r_bicycle - 1.0).abs() < 0.05, "yaw rate {r:.5} vs bicycle {r_bicycle:.5} rad/s (K = {k:.5} rad/(m/s²))");
+    assert!(
+        (r / r_bicycle - 1.0).abs() < 0.05,
+        "yaw rate {r:.5} vs bicycle {r_bicycle:.5} rad/s (K = {k:.5} rad/(m/s²))"
+    );
 }
 
 /// Understeer: at the same radius the mean road-wheel angle grows with lateral acceleration
@@ -60,7 +75,15 @@ fn understeer_gradient_is_positive() {
     let mut out = Vec::new();
     for kmh in [60.0, 100.0] {
         let mut m = Model::new(s.clone()).unwrap();
-        let ch = run(&mut m, &RunSpec { manoeuvre: Manoeuvre::ConstantRadius { radius_m: 60.0 }, speed_kmh: kmh, duration_s: 12.0, log_hz: 100.0 });
+        let ch = run(
+            &mut m,
+            &RunSpec {
+                manoeuvre: Manoeuvre::ConstantRadius { radius_m: 60.0 },
+                speed_kmh: kmh,
+                duration_s: 12.0,
+                log_hz: 100.0,
+            },
+        );
         let n = ch.len();
         let mean = |name: &str| ch.column(name).unwrap()[n - 100..].iter().sum::<f64>() / 100.0;
         out.push((mean("ay"), mean("steer_angle")));
@@ -68,7 +91,10 @@ fn understeer_gradient_is_positive() {
     let grad = (out[1].1 - out[0].1) / (out[1].0 - out[0].0);
     println!("constant radius 60 m: {out:?}, gradient {grad:.3} deg/g");
     assert!(out[1].0 > out[0].0 + 0.5, "{out:?}");
-    assert!(grad > 0.0, "steering-wheel angle vs ay at R = 60 m: {out:?}, gradient {grad} deg/g should be > 0");
+    assert!(
+        grad > 0.0,
+        "steering-wheel angle vs ay at R = 60 m: {out:?}, gradient {grad} deg/g should be > 0"
+    );
 }
 
 /// Lateral load transfer per axle (Milliken eq. 18.4, steady state, rigid axles ignored):
@@ -100,13 +126,23 @@ fn lateral_load_transfer_follows_roll_stiffness_split() {
     let h_axis = h_rc[0] + (h_rc[1] - h_rc[0]) * a / l;
     let ay = st.acceleration[1];
     let share = [(l - a) / l, a / l];
-    let pred: Vec<f64> = (0..2).map(|i| m * ay / track[i] * ((h - h_axis) * k_roll[i] / (k_roll[0] + k_roll[1]) + share[i] * h_rc[i])).collect();
+    let pred: Vec<f64> = (0..2)
+        .map(|i| {
+            m * ay / track[i]
+                * ((h - h_axis) * k_roll[i] / (k_roll[0] + k_roll[1]) + share[i] * h_rc[i])
+        })
+        .collect();
     let c = &st.corners;
     let got = [(c[1].fz - c[0].fz) / 2.0, (c[3].fz - c[2].fz) / 2.0];
     let frac_pred = pred[0] / (pred[0] + pred[1]);
     let frac_got = got[0] / (got[0] + got[1]);
-    println!("front share of load transfer {frac_got:.3} vs {frac_pred:.3}; pred {pred:?} got {got:?}");
-    assert!((frac_got / frac_pred - 1.0).abs() < 0.10, "front share of load transfer {frac_got:.3} vs {frac_pred:.3} (pred {pred:?}, got {got:?})");
+    println!(
+        "front share of load transfer {frac_got:.3} vs {frac_pred:.3}; pred {pred:?} got {got:?}"
+    );
+    assert!(
+        (frac_got / frac_pred - 1.0).abs() < 0.10,
+        "front share of load transfer {frac_got:.3} vs {frac_pred:.3} (pred {pred:?}, got {got:?})"
+    );
     assert!((got[0] + got[1]) / (pred[0] + pred[1]) - 1.0 < 0.10);
 }
 
@@ -134,14 +170,24 @@ fn coast_down_follows_drag_and_rolling_resistance() {
     let mut j_eff = 0.0;
     for (i, c) in st0.corners.iter().enumerate() {
         let t = &s.tyres[i / 2];
-        let f = t.evaluate_forces(&TyreInput::new(c.fz, 0.0, 0.0, c.gamma, 0.0, vm), Mode::M121);
+        let f = t.evaluate_forces(
+            &TyreInput::new(c.fz, 0.0, 0.0, c.gamma, 0.0, vm),
+            Mode::M121,
+        );
         rr += f.my.abs() / c.rolling_radius;
-        let j = if i < 2 { s.vehicle.masses.front_corner.wheel_spin_inertia_kg_m2 } else { s.vehicle.masses.rear_corner.wheel_spin_inertia_kg_m2 };
+        let j = if i < 2 {
+            s.vehicle.masses.front_corner.wheel_spin_inertia_kg_m2
+        } else {
+            s.vehicle.masses.rear_corner.wheel_spin_inertia_kg_m2
+        };
         j_eff += j / (c.rolling_radius * c.rolling_radius);
     }
     let pred = (drag + rr) / (s.vehicle.masses.total_kg + j_eff);
     println!("coast-down {decel:.4} vs {pred:.4} m/s^2 (drag {drag:.0} N, rolling {rr:.0} N)");
-    assert!((decel / pred - 1.0).abs() < 0.05, "coast-down {decel:.4} m/s² vs predicted {pred:.4} (drag {drag:.0} N, rolling {rr:.0} N)");
+    assert!(
+        (decel / pred - 1.0).abs() < 0.05,
+        "coast-down {decel:.4} m/s² vs predicted {pred:.4} (drag {drag:.0} N, rolling {rr:.0} N)"
+    );
 }
 
 /// Braking at 110 bar from 50 m/s: the deceleration never exceeds what the tyres can give, i.e.
@@ -164,7 +210,16 @@ fn braking_at_110_bar_stays_within_tyre_mux() {
         let mut cap = st.aero_n[2].abs();
         for (i, c) in st.corners.iter().enumerate() {
             let t = &s.tyres[i / 2];
-            let peak = (1..60).map(|k| t.evaluate_forces(&TyreInput::new(c.fz, -(k as f64) * 0.005, 0.0, c.gamma, 0.0, st.speed), Mode::M121).fx.abs()).fold(0.0, f64::max);
+            let peak = (1..60)
+                .map(|k| {
+                    t.evaluate_forces(
+                        &TyreInput::new(c.fz, -(k as f64) * 0.005, 0.0, c.gamma, 0.0, st.speed),
+                        Mode::M121,
+                    )
+                    .fx
+                    .abs()
+                })
+                .fold(0.0, f64::max);
             cap += peak;
         }
         let decel_force = -st.acceleration[0] * s.vehicle.masses.total_kg;
@@ -172,5 +227,8 @@ fn braking_at_110_bar_stays_within_tyre_mux() {
     }
     println!("braking 110 bar: max decel force / tyre capacity {max_ratio:.3}");
     assert!(max_ratio > 0.5, "110 bar should brake hard: {max_ratio}");
-    assert!(max_ratio <= 1.02, "deceleration exceeds the tyres' peak: ratio {max_ratio}");
+    assert!(
+        max_ratio <= 1.02,
+        "deceleration exceeds the tyres' peak: ratio {max_ratio}"
+    );
 }
