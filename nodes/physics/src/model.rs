@@ -520,11 +520,14 @@ impl Model {
                 },
                 Mode::M121,
             );
-            let (fx, fy) = if fz > 0.0 { (f.fx, f.fy) } else { (0.0, 0.0) };
-            let (mx, my, mz) = if fz > 0.0 {
-                (f.mx, f.my, f.mz)
-            } else {
-                (0.0, 0.0, 0.0)
+            // The MF evaluation also gives the stiffnesses for the relaxation lengths (TBC too).
+            let (fx, fy, mx, my, mz) = match (&self.setup.tbc, fz > 0.0) {
+                (_, false) => (0.0, 0.0, 0.0, 0.0, 0.0),
+                (None, true) => (f.fx, f.fy, f.mx, f.my, f.mz),
+                (Some(tbc), true) => {
+                    let t = tbc[a].evaluate(fz, slip.kappa, slip.alpha_rad, gamma);
+                    (t.fx, t.fy, 0.0, 0.0, t.mz)
+                }
             };
             if f.kya_nprad.is_finite() && f.kya_nprad != 0.0 {
                 s.kya[i] = f.kya_nprad;

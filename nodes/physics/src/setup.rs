@@ -5,6 +5,8 @@
 use crate::brakes::BrakeParams;
 use crate::datafile::{DataError, DataFile};
 use crate::powertrain::PowertrainParams;
+use rigsim_tyre::tbc::convert::{mf_to_tbc, ConversionSettings};
+use rigsim_tyre::tbc::TbcCompound;
 use rigsim_tyre::Tyre;
 use rigsim_vehicle::{KcTables, Vehicle};
 use std::path::{Path, PathBuf};
@@ -22,9 +24,20 @@ pub enum SetupError {
     Data(#[from] DataError),
 }
 
+/// Which tyre force model the model evaluates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TyreModelKind {
+    /// Magic Formula of the .tir files (rigsim-tyre), mode 121.
+    MagicFormula,
+    /// rFactor TBC model, converted from the .tir files by the thesis's App. B method at setup load
+    /// (rigsim-tyre `tbc::convert`). Forces Fx, Fy, Mz only (no Mx, My: no rolling resistance).
+    Tbc,
+}
+
 /// Tyre options (`[tyre]` of options.toml).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TyreOptions {
+    pub model: TyreModelKind,
     pub relaxation: bool,
     pub load_sensitivity_scale: f64,
     pub grip_scale: f64,
@@ -77,15 +90,17 @@ impl Options {
     pub fn load(path: &Path) -> Result<Options, DataError> {
         let f = DataFile::read(path)?;
         let model = f.string("tyre.model")?;
-        if model != "mf" {
-            return Err(DataError::Key {
-                file: path.into(),
-                key: "tyre.model".into(),
-                message: format!(
-                    "'{model}': only \"mf\" (Magic Formula from the .tir files) is available"
-                ),
-            });
-        }
+        let tyre_model = match model.as_str() {
+            "mf" => TyreModelKind::MagicFormula,
+            "tbc" => TyreModelKind::Tbc,
+            _ => {
+                return Err(DataError::Key {
+                    file: path.into(),
+                    key: "tyre.model".into(),
+                    message: format!("'{model}': expected \"mf\" (Magic Formula from the .tir files) or \"tbc\" (rFactor TBC converted from them, thesis App. B)"),
+                })
+            }
+        };
         let scale = |k: &str| f.scalar(k, &["1"], 0.0, 10.0);
         let sensor = |p: &str, units: &[&str]| -> Result<SensorOptions, DataError> {
             Ok(SensorOptions {
@@ -97,6 +112,7 @@ impl Options {
         Ok(Options {
             substeps: f.scalar("integration.substeps", &["1"], 1.0, 20.0)?.round() as usize,
             tyre: TyreOptions {
+                model: tyre_model,
                 relaxation: f.boolean("tyre.relaxation")?,
                 load_sensitivity_scale: f.scalar(
                     "tyre.load_sensitivity_scale",
@@ -158,6 +174,8 @@ pub struct Setup {
     pub kc: KcTables,
     /// Front and rear tyre with the option scalings applied.
     pub tyres: [Tyre; 2],
+    /// TBC compounds (front, rear) when `options.tyre.model` is TBC.
+    pub tbc: Option<[TbcCompound; 2]>,
     pub powertrain: PowertrainParams,
     pub brakes: BrakeParams,
     pub options: Options,
@@ -196,10 +214,45 @@ impl Setup {
             load_tyre(&vehicle.setup.files.tyre_front)?,
             load_tyre(&vehicle.setup.files.tyre_rear)?,
         ];
+        let tbc = match options.tyre.model {
+            TyreModelKind::MagicFormula => None,
+            TyreModelKind::Tbc => {
+                // Thesis App. B: camber analysis at the static wheel load; pneumatic trail at the
+                // thesis's test loads (980.7 N front, 1471.0 N rear, issue 3 §5).
+                let conv = |i: usize,
+                            corner: rigsim_vehicle::Corner,
+                            trail_load: f64,
+                            name: &str|
+                 -> Result<TbcCompound, SetupError> {
+                    let file = if i == 0 {
+                        &vehicle.setup.files.tyre_front
+                    } else {
+                        &vehicle.setup.files.tyre_rear
+                    };
+                    mf_to_tbc(
+                        &tyres[i],
+                        &ConversionSettings::thesis(
+                            vehicle.static_wheel_load_n(corner),
+                            trail_load,
+                        ),
+                        name,
+                    )
+                    .map_err(|e| SetupError::Tyre {
+                        file: file.clone(),
+                        message: format!("TBC conversion: {e}"),
+                    })
+                };
+                Some([
+                    conv(0, rigsim_vehicle::Corner::FL, 980.7, "front")?,
+                    conv(1, rigsim_vehicle::Corner::RL, 1471.0, "rear")?,
+                ])
+            }
+        };
         Ok(Setup {
             vehicle,
             kc,
             tyres,
+            tbc,
             powertrain,
             brakes,
             options,

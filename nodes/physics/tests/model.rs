@@ -295,3 +295,28 @@ fn road_height_function_moves_the_wheels() {
         "front wheel travel over a 20 mm bump: {max_travel}"
     );
 }
+
+/// The TBC tyre (thesis App. B conversion of the same .tir files) is selectable from the options
+/// file and drives the car: steady left cornering with restoring column torque.
+#[test]
+fn tbc_tyre_is_selectable_and_corners() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312");
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(dir.join("options.toml")).unwrap();
+    let text = text.replacen("model = \"mf\"", "model = \"tbc\"", 1);
+    let p = tmp.path().join("options.toml");
+    std::fs::write(&p, text).unwrap();
+    let s = Setup::load_with_options(&dir, &p).unwrap();
+    assert!(s.tbc.is_some());
+    let mut m = Model::new(s).unwrap();
+    m.reset_at(30.0, 3);
+    for _ in 0..4000 {
+        m.step(&Inputs::prescribed(10f64.to_radians(), 30.0));
+    }
+    let st = m.state();
+    assert!(
+        st.acceleration[1] > 3.0 && st.steering.column_torque_nm < 0.0,
+        "{:?}",
+        (st.acceleration, st.steering)
+    );
+}
