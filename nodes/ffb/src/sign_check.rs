@@ -87,13 +87,9 @@ impl SignCheck {
     pub fn step(&mut self, angle_rad: f64, dt_ms: f64) -> f64 {
         let dt = if dt_ms.is_finite() { dt_ms.max(0.0) } else { 0.0 };
         match self.state {
-            SignCheckState::Waiting => {
-                if angle_rad.is_finite() {
-                    self.state = SignCheckState::Running { start_angle_rad: angle_rad, elapsed_ms: 0.0 };
-                    self.cfg.torque_nm
-                } else {
-                    0.0
-                }
+            SignCheckState::Waiting if angle_rad.is_finite() => {
+                self.state = SignCheckState::Running { start_angle_rad: angle_rad, elapsed_ms: 0.0 };
+                self.cfg.torque_nm
             }
             SignCheckState::Running { start_angle_rad, elapsed_ms } => {
                 let elapsed = elapsed_ms + dt;

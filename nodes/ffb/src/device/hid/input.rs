@@ -59,7 +59,7 @@ impl InputLayout {
         for f in self.buttons.iter().filter(|f| f.report_id == id) {
             for i in 0..f.count {
                 let Some(u) = f.usage_of(i) else { continue };
-                let n = (u & 0xFFFF) as u32;
+                let n = u & 0xFFFF;
                 if (1..=32).contains(&n) && get_bits(payload, f.bit_offset + i, 1, false) == Some(1) {
                     out |= 1 << (n - 1);
                 }
