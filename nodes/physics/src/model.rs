@@ -286,6 +286,16 @@ impl Model {
         Ok(m)
     }
 
+    /// Replace the setup of a running model (`SimControl` "load another setup"): the new setup is
+    /// checked and the model rebuilt first; on error the running model is left untouched. The car
+    /// restarts at the current speed and gear, straight, at the origin.
+    pub fn replace_setup(&mut self, setup: Setup) -> Result<(), ModelError> {
+        let mut fresh = Model::new(setup)?;
+        fresh.reset_at(self.out.speed, self.s.gearbox.gear);
+        *self = fresh;
+        Ok(())
+    }
+
     /// The setup the model runs.
     pub fn setup(&self) -> &Setup {
         &self.setup

@@ -320,3 +320,29 @@ fn tbc_tyre_is_selectable_and_corners() {
         (st.acceleration, st.steering)
     );
 }
+
+/// Replacing the setup of a running model swaps it in (here: a stiffer front bar changes the
+/// load transfer), and the model keeps running.
+#[test]
+fn replace_setup_swaps_in_a_validated_setup() {
+    let s = setup();
+    let mut m = Model::new(s.clone()).unwrap();
+    m.reset_at(25.0, 3);
+    let mut stiff = s.clone();
+    stiff.options.arb_front_scale = 2.0;
+    let run = |m: &mut Model| {
+        for _ in 0..3000 {
+            m.step(&Inputs::prescribed(8f64.to_radians(), 25.0));
+        }
+        let c = m.state().corners;
+        (c[1].fz - c[0].fz) / (c[3].fz - c[2].fz)
+    };
+    let before = run(&mut m);
+    m.replace_setup(stiff).unwrap();
+    assert_eq!(m.setup().options.arb_front_scale, 2.0);
+    let after = run(&mut m);
+    assert!(
+        after > before * 1.05,
+        "front/rear load-transfer ratio {before} -> {after}"
+    );
+}
