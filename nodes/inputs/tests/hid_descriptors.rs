@@ -168,3 +168,10 @@ fn raw_report_through_calibration_to_bar() {
         "{e}"
     );
 }
+
+#[test]
+fn example_calibration_file_is_the_defaults() {
+    use rigsim_inputs::Calibration;
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("pedals.example.toml");
+    assert_eq!(Calibration::load(&p).unwrap(), Calibration::default());
+}
