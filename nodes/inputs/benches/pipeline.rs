@@ -15,9 +15,13 @@ fn bench(c: &mut Criterion) {
     let mut report = [0u8; 20];
     report[0..2].copy_from_slice(&2048u16.to_le_bytes());
     report[2..4].copy_from_slice(&2253u16.to_le_bytes());
-    c.bench_function("parse BU0836 descriptor", |b| b.iter(|| ReportDescriptor::parse(black_box(&desc)).unwrap()));
+    c.bench_function("parse BU0836 descriptor", |b| {
+        b.iter(|| ReportDescriptor::parse(black_box(&desc)).unwrap())
+    });
     let mut raw = RawInputs::default();
-    c.bench_function("decode one report", |b| b.iter(|| map.decode_into(black_box(&report), &mut raw).unwrap()));
+    c.bench_function("decode one report", |b| {
+        b.iter(|| map.decode_into(black_box(&report), &mut raw).unwrap())
+    });
     let mut p = PedalProcessor::new(&cal, 1e-3);
     let mut t = 0i64;
     c.bench_function("decode + process one tick", |b| {

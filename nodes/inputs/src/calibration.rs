@@ -340,6 +340,14 @@ impl Calibration {
                     ));
                 }
             }
+            if lo + hi >= 0.5 {
+                return Err(bad(
+                    &format!("{prefix}.dead_zone_high_frac"),
+                    hi.to_string(),
+                    "fraction",
+                    &format!("dead_zone_low_frac + dead_zone_high_frac < 0.5 (low is {lo}): at least half the travel must be live"),
+                ));
+            }
             if !(tau.is_finite() && (0.0..=MAX_FILTER_TAU_MS).contains(&tau)) {
                 return Err(bad(
                     &format!("{prefix}.filter_tau_ms"),
@@ -583,6 +591,17 @@ mod tests {
             .to_string();
         assert!(
             e.contains("`brake.max_bar` = 300 [bar]") && e.contains("160"),
+            "{e}"
+        );
+        let e = Calibration::from_toml(
+            "[throttle]\ndead_zone_low_frac = 0.3\ndead_zone_high_frac = 0.3\n",
+            p(),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`throttle.dead_zone_high_frac` = 0.3 [fraction]")
+                && e.contains("half the travel"),
             "{e}"
         );
         let e = Calibration::from_toml("[brake]\naxis = \"Pedal\"\n", p())

@@ -15,19 +15,44 @@ fn parse(args: &[&str]) -> Result<InputsCommand, clap::Error> {
 
 #[test]
 fn monitor_runs_with_mock_pedals_and_stops() {
-    let cmd = parse(&["monitor", "--mock", "braking-zone", "--seconds", "0.05", "--rate-hz", "100"]).unwrap();
+    let cmd = parse(&[
+        "monitor",
+        "--mock",
+        "braking-zone",
+        "--seconds",
+        "0.05",
+        "--rate-hz",
+        "100",
+    ])
+    .unwrap();
     run(cmd).unwrap();
 }
 
 #[test]
 fn bad_arguments_are_refused_with_reasons() {
-    let e = run(parse(&["monitor", "--mock", "wobble", "--seconds", "0.01"]).unwrap()).unwrap_err().to_string();
+    let e = run(parse(&["monitor", "--mock", "wobble", "--seconds", "0.01"]).unwrap())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("unknown mock profile `wobble`"), "{e}");
-    let e = run(parse(&["monitor", "--mock", "constant", "--rate-hz", "0"]).unwrap()).unwrap_err().to_string();
+    let e = run(parse(&["monitor", "--mock", "constant", "--rate-hz", "0"]).unwrap())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("--rate-hz"), "{e}");
-    assert!(parse(&["monitor", "--mock", "constant", "--replay", "x.csv"]).is_err(), "mock and replay conflict");
+    assert!(
+        parse(&["monitor", "--mock", "constant", "--replay", "x.csv"]).is_err(),
+        "mock and replay conflict"
+    );
     assert!(parse(&["calibrate", "--vid", "0xzz"]).is_err());
-    let e = run(parse(&["monitor", "--replay", "/nonexistent/run.csv", "--seconds", "0.01"]).unwrap()).unwrap_err().to_string();
+    let e = run(parse(&[
+        "monitor",
+        "--replay",
+        "/nonexistent/run.csv",
+        "--seconds",
+        "0.01",
+    ])
+    .unwrap())
+    .unwrap_err()
+    .to_string();
     assert!(e.contains("/nonexistent/run.csv: cannot read"), "{e}");
 }
 
@@ -35,6 +60,18 @@ fn bad_arguments_are_refused_with_reasons() {
 fn monitor_replays_a_csv() {
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("run.csv");
-    std::fs::write(&p, "t,throttle,brake_pressure,gear\ns,%,bar,\n0,0,50,3\n0.02,100,0,4\n").unwrap();
-    run(parse(&["monitor", "--replay", p.to_str().unwrap(), "--seconds", "0.03"]).unwrap()).unwrap();
+    std::fs::write(
+        &p,
+        "t,throttle,brake_pressure,gear\ns,%,bar,\n0,0,50,3\n0.02,100,0,4\n",
+    )
+    .unwrap();
+    run(parse(&[
+        "monitor",
+        "--replay",
+        p.to_str().unwrap(),
+        "--seconds",
+        "0.03",
+    ])
+    .unwrap())
+    .unwrap();
 }
