@@ -1,0 +1,248 @@
+//! Typed publishers and subscribers over a zenoh session.
+
+use crate::clock::mono_now_ns;
+use crate::counters::TopicCounter;
+use anyhow::{anyhow, Result};
+use rigsim_schemas::{codec, Delivery, Message};
+use std::marker::PhantomData;
+use std::sync::atomic::Ordering::Relaxed;
+use std::sync::{Arc, Mutex};
+use std::time::Duration;
+use zenoh::qos::{CongestionControl, Priority, Reliability};
+use zenoh::Wait;
+
+/// Publishes one message type on one key. `put` stamps the header's `seq` and `sent_mono_ns`.
+pub struct Publisher<T: Message> {
+    inner: zenoh::pubsub::Publisher<'static>,
+    counter: Arc<TopicCounter>,
+    seq: Mutex<(u64, Vec<u8>)>,
+    _t: PhantomData<fn(T)>,
+}
+
+impl<T: Message> Publisher<T> {
+    pub(crate) fn declare(session: &zenoh::Session, key: String, counter: Arc<TopicCounter>) -> Result<Self> {
+        let builder = session.declare_publisher(key.clone());
+        let builder = match T::DELIVERY {
+            // A late 1 kHz sample is worth less than the next one: never queue behind congestion.
+            Delivery::RealTime => builder
+                .congestion_control(CongestionControl::Drop)
+                .priority(Priority::RealTime)
+                .express(true)
+                .reliability(Reliability::BestEffort),
+            Delivery::Reliable => builder
+                .congestion_control(CongestionControl::Block)
+                .priority(Priority::InteractiveHigh)
+                .reliability(Reliability::Reliable),
+        };
+        let inner = builder.wait().map_err(|e| anyhow!("declaring publisher on {key}: {e}"))?;
+        Ok(Self { inner, counter, seq: Mutex::new((0, Vec::with_capacity(512))), _t: PhantomData })
+    }
+
+    /// Stamps `msg.header().seq` and `sent_mono_ns`, encodes and publishes.
+    pub fn put(&self, msg: &mut T) -> Result<()> {
+        let mut guard = self.seq.lock().expect("publisher poisoned");
+        let (seq, buf) = &mut *guard;
+        let h = msg.header_mut();
+        h.seq = *seq;
+        h.sent_mono_ns = mono_now_ns();
+        *seq += 1;
+        codec::encode_into(msg, buf);
+        self.inner
+            .put(buf.as_slice())
+            .wait()
+            .map_err(|e| anyhow!("publishing {} on {}: {e}", T::NAME, self.inner.key_expr()))?;
+        self.counter.sent.fetch_add(1, Relaxed);
+        Ok(())
+    }
+
+    /// Publishes raw bytes as they are (tests of the decoder's error path, replay).
+    pub fn put_raw(&self, bytes: &[u8]) -> Result<()> {
+        self.inner.put(bytes).wait().map_err(|e| anyhow!("publishing raw bytes: {e}"))?;
+        self.counter.sent.fetch_add(1, Relaxed);
+        Ok(())
+    }
+
+    pub fn key(&self) -> String {
+        self.inner.key_expr().to_string()
+    }
+}
+
+/// A decoded message and the receiver's monotonic time when it arrived [ns].
+#[derive(Debug, Clone)]
+pub struct Received<T> {
+    pub msg: T,
+    pub received_mono_ns: i64,
+}
+
+/// Decodes a payload, counting the outcome; logs the first undecodable payload of a topic and
+/// then every 1000th, so a flood of garbage cannot flood the log.
+fn decode_counted<T: Message>(bytes: &[u8], key: &str, counter: &TopicCounter) -> Option<T> {
+    match codec::decode::<T>(bytes) {
+        Ok(msg) => {
+            counter.received.fetch_add(1, Relaxed);
+            counter.note_seq(msg.header().seq);
+            Some(msg)
+        }
+        Err(e) => {
+            let n = counter.undecodable.fetch_add(1, Relaxed);
+            if n % 1000 == 0 {
+                tracing::warn!("{key}: dropped undecodable payload ({} so far): {e}", n + 1);
+            }
+            None
+        }
+    }
+}
+
+/// Keeps only the newest message of a topic: what a control loop wants from its inputs.
+pub struct Latest<T: Message> {
+    slot: Arc<Mutex<(Option<Received<T>>, bool)>>,
+    _sub: zenoh::pubsub::Subscriber<()>,
+}
+
+impl<T: Message> Latest<T> {
+    pub(crate) fn declare(session: &zenoh::Session, key: String, counter: Arc<TopicCounter>) -> Result<Self> {
+        let slot: Arc<Mutex<(Option<Received<T>>, bool)>> = Arc::new(Mutex::new((None, false)));
+        let s = slot.clone();
+        let k = key.clone();
+        let sub = session
+            .declare_subscriber(key.clone())
+            .callback(move |sample| {
+                let bytes = sample.payload().to_bytes();
+                if let Some(msg) = decode_counted::<T>(&bytes, &k, &counter) {
+                    let r = Received { msg, received_mono_ns: mono_now_ns() };
+                    *s.lock().expect("latest slot poisoned") = (Some(r), true);
+                }
+            })
+            .wait()
+            .map_err(|e| anyhow!("subscribing to {key}: {e}"))?;
+        Ok(Self { slot, _sub: sub })
+    }
+
+    /// The newest message, even if returned before.
+    pub fn get(&self) -> Option<Received<T>> {
+        self.slot.lock().expect("latest slot poisoned").0.clone()
+    }
+
+    /// The newest message, only if it was not returned by `take_new` before.
+    pub fn take_new(&self) -> Option<Received<T>> {
+        let mut g = self.slot.lock().expect("latest slot poisoned");
+        if g.1 {
+            g.1 = false;
+            g.0.clone()
+        } else {
+            None
+        }
+    }
+}
+
+/// A bounded FIFO of one topic. When it is full, new messages are dropped and counted; the
+/// zenoh callback never blocks.
+pub struct Queue<T: Message> {
+    rx: flume::Receiver<Received<T>>,
+    _sub: zenoh::pubsub::Subscriber<()>,
+}
+
+impl<T: Message> Queue<T> {
+    pub(crate) fn declare(session: &zenoh::Session, key: String, capacity: usize, counter: Arc<TopicCounter>) -> Result<Self> {
+        let (tx, rx) = flume::bounded(capacity.max(1));
+        let k = key.clone();
+        let sub = session
+            .declare_subscriber(key.clone())
+            .callback(move |sample| {
+                let bytes = sample.payload().to_bytes();
+                if let Some(msg) = decode_counted::<T>(&bytes, &k, &counter) {
+                    if tx.try_send(Received { msg, received_mono_ns: mono_now_ns() }).is_err() {
+                        counter.dropped.fetch_add(1, Relaxed);
+                    }
+                }
+            })
+            .wait()
+            .map_err(|e| anyhow!("subscribing to {key}: {e}"))?;
+        Ok(Self { rx, _sub: sub })
+    }
+
+    pub fn try_recv(&self) -> Option<Received<T>> {
+        self.rx.try_recv().ok()
+    }
+
+    pub fn recv_timeout(&self, d: Duration) -> Option<Received<T>> {
+        self.rx.recv_timeout(d).ok()
+    }
+
+    pub fn len(&self) -> usize {
+        self.rx.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.rx.is_empty()
+    }
+}
+
+/// One undecoded payload and where it came from.
+#[derive(Debug, Clone)]
+pub struct RawSample {
+    /// Full key of the sample.
+    pub key: String,
+    /// The payload (a rigsim envelope, or whatever a foreign publisher sent).
+    pub payload: Vec<u8>,
+    /// Receiver's monotonic time at arrival [ns].
+    pub received_mono_ns: i64,
+}
+
+/// Every payload on a key expression, undecoded, in a bounded FIFO (logger, tap). Overflow is
+/// dropped and counted per topic; the zenoh callback never blocks.
+pub struct RawQueue {
+    rx: flume::Receiver<RawSample>,
+    dropped: Arc<std::sync::atomic::AtomicU64>,
+    _sub: zenoh::pubsub::Subscriber<()>,
+}
+
+impl RawQueue {
+    pub(crate) fn declare(
+        session: &zenoh::Session,
+        key_expr: String,
+        capacity: usize,
+        counters: crate::CounterRegistry,
+    ) -> Result<Self> {
+        let (tx, rx) = flume::bounded(capacity.max(1));
+        let dropped = Arc::new(std::sync::atomic::AtomicU64::new(0));
+        let d = dropped.clone();
+        let sub = session
+            .declare_subscriber(key_expr.clone())
+            .callback(move |sample| {
+                let key = sample.key_expr().as_str().to_string();
+                let counter = counters.topic(&key);
+                let payload = sample.payload().to_bytes().into_owned();
+                if tx.try_send(RawSample { key, payload, received_mono_ns: mono_now_ns() }).is_err() {
+                    counter.dropped.fetch_add(1, Relaxed);
+                    d.fetch_add(1, Relaxed);
+                } else {
+                    counter.received.fetch_add(1, Relaxed);
+                }
+            })
+            .wait()
+            .map_err(|e| anyhow!("subscribing to {key_expr}: {e}"))?;
+        Ok(Self { rx, dropped, _sub: sub })
+    }
+
+    pub fn try_recv(&self) -> Option<RawSample> {
+        self.rx.try_recv().ok()
+    }
+
+    pub fn recv_timeout(&self, d: Duration) -> Option<RawSample> {
+        self.rx.recv_timeout(d).ok()
+    }
+
+    /// Samples dropped because the queue was full, over all topics.
+    pub fn dropped(&self) -> u64 {
+        self.dropped.load(Relaxed)
+    }
+
+    pub fn len(&self) -> usize {
+        self.rx.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.rx.is_empty()
+    }
+}
