@@ -19,6 +19,8 @@ pub mod config_file;
 pub mod device;
 pub mod effects;
 pub mod knee;
+#[cfg(feature = "node")]
+pub mod node;
 pub mod pipeline;
 pub mod session_csv;
 pub mod session_mcap;

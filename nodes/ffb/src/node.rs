@@ -1,0 +1,262 @@
+//! The FFB node: wires the pure signal path to the bus and the wheel.
+//!
+//! A 1 kHz absolute-deadline loop ([`rigsim_bus::Ticker`]: after a stall it resynchronises, it
+//! never bursts through missed ticks). Each tick: newest `SteeringTorque` (with its receipt time,
+//! for the watchdog), `SimControl` (Stop = e-stop until Start; Reset retries a failed sign check),
+//! `VehicleState.speed_mps` (parked fade) and, with `--mock`, `DriverInputs.steer_target_rad` for
+//! the simulated hands → pipeline → device write. Publishes `WheelState` every tick and
+//! `FfbStatus` every 10th tick (100 Hz); prints the clip report on exit.
+
+use crate::device::hid::{HidWheel, HidWheelConfig};
+use crate::device::mock::{MockWheel, MockWheelParams};
+use crate::device::{WheelDevice, WheelSample};
+use crate::{FfbConfig, FfbPipeline, TickInput, TorqueSample, WheelReading};
+use anyhow::{bail, Context, Result};
+use rigsim_bus::ticker::Window;
+use rigsim_bus::{mono_now_ns, BusArgs, Node, Ticker};
+use rigsim_schemas::{DeviceStatus, DriverInputs, FfbStatus, Header, LoopStats, SimCommand, SimControl, SteeringTorque, VehicleState, WatchdogState, WheelState};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Command-line arguments of `rigsim-ffb` / `rigsim node ffb`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct NodeArgs {
+    #[command(flatten)]
+    pub bus: BusArgs,
+    /// FFB config TOML (see nodes/ffb/ffb.toml); defaults when not given.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Use the simulated wheel; its hands follow `DriverInputs.steer_target_rad`.
+    #[arg(long)]
+    pub mock: bool,
+    /// Real wheel: hidraw path, e.g. /dev/hidraw3.
+    #[arg(long, value_name = "PATH")]
+    pub wheel_path: Option<String>,
+    /// Real wheel: USB vendor:product id in hex, e.g. 1dd2:1234.
+    #[arg(long, value_name = "VVVV:PPPP")]
+    pub wheel_vid_pid: Option<String>,
+    /// Real wheel: motor torque at full PID magnitude [Nm].
+    #[arg(long, default_value_t = 16.0)]
+    pub wheel_max_torque_nm: f64,
+    /// Real wheel: lock-to-lock rotation the axis range spans [deg].
+    #[arg(long, default_value_t = 900.0)]
+    pub wheel_range_deg: f64,
+    /// Real wheel: the device's positive force turns clockwise.
+    #[arg(long)]
+    pub wheel_invert_torque: bool,
+    /// Real wheel: the device's axis increases clockwise.
+    #[arg(long)]
+    pub wheel_invert_angle: bool,
+    /// Stop after this long [s] (tests, demos); runs until SIGINT/SIGTERM otherwise.
+    #[arg(long, value_name = "SECONDS")]
+    pub duration_s: Option<f64>,
+}
+
+fn parse_vid_pid(s: &str) -> Result<(u16, u16)> {
+    let (v, p) = s.split_once(':').with_context(|| format!("--wheel-vid-pid {s:?}: expected VVVV:PPPP in hex"))?;
+    let v = u16::from_str_radix(v, 16).with_context(|| format!("--wheel-vid-pid {s:?}: vendor id is not hex"))?;
+    let p = u16::from_str_radix(p, 16).with_context(|| format!("--wheel-vid-pid {s:?}: product id is not hex"))?;
+    Ok((v, p))
+}
+
+enum Wheel {
+    Mock(MockWheel),
+    Hid(Box<HidWheel>),
+}
+
+impl Wheel {
+    fn dev(&mut self) -> &mut dyn WheelDevice {
+        match self {
+            Wheel::Mock(w) => w,
+            Wheel::Hid(w) => w.as_mut(),
+        }
+    }
+}
+
+fn open_wheel(args: &NodeArgs, cfg: &FfbConfig) -> Result<Wheel> {
+    if args.mock {
+        return Ok(Wheel::Mock(MockWheel::new(MockWheelParams { max_torque_nm: cfg.limit_nm, ..Default::default() })));
+    }
+    let vid_pid = args.wheel_vid_pid.as_deref().map(parse_vid_pid).transpose()?;
+    if args.wheel_path.is_none() && vid_pid.is_none() {
+        bail!("no wheel: give --mock, --wheel-path /dev/hidrawN or --wheel-vid-pid VVVV:PPPP");
+    }
+    let w = HidWheel::open(HidWheelConfig {
+        path: args.wheel_path.clone(),
+        vid_pid,
+        max_torque_nm: args.wheel_max_torque_nm,
+        rotation_range_deg: args.wheel_range_deg,
+        torque_sign: if args.wheel_invert_torque { -1.0 } else { 1.0 },
+        angle_sign: if args.wheel_invert_angle { -1.0 } else { 1.0 },
+    })?;
+    Ok(Wheel::Hid(Box::new(w)))
+}
+
+/// Runs the node until shutdown (or `--duration-s`).
+pub fn run(args: NodeArgs) -> Result<()> {
+    let cfg = match &args.config {
+        Some(p) => FfbConfig::load(p)?,
+        None => FfbConfig::default(),
+    };
+    let mut pipeline = FfbPipeline::new(cfg.clone())?;
+    let mut wheel = open_wheel(&args, &cfg)?;
+    let node = Node::start("ffb", &args.bus)?;
+    let torque_in = node.latest::<SteeringTorque>()?;
+    let vehicle_in = node.latest::<VehicleState>()?;
+    let driver_in = node.latest::<DriverInputs>()?;
+    let control_in = node.queue::<SimControl>(64)?;
+    let wheel_out = node.publisher::<WheelState>()?;
+    let status_out = node.publisher::<FfbStatus>()?;
+    wheel.dev().set_enabled(true)?;
+    tracing::info!("ffb: {} wheel, gain {}, limit {} Nm", if args.mock { "mock" } else { "HID" }, cfg.gain, cfg.limit_nm);
+
+    let started = Instant::now();
+    let mut ticker = Ticker::kilohertz();
+    let (mut period_err, mut cost) = (Window::new(1000), Window::new(1000));
+    // Receipt of a new SteeringTorque → its torque written to the device [µs].
+    let mut latency = Window::new(10_000);
+    let mut last_torque_seq: Option<u64> = None;
+    let (mut missed, mut late) = (0u64, 0u64);
+    let mut estop = false;
+    let mut tick: u64 = 0;
+    let mut last_sample = WheelSample { angle_rad: 0.0, rate_rad_s: 0.0, buttons: 0, motor_torque_nm: 0.0, status: DeviceStatus::Disconnected };
+    let mut device_errors = 0u64;
+
+    while node.running() && args.duration_s.is_none_or(|d| started.elapsed().as_secs_f64() < d) {
+        let t = ticker.wait();
+        let t0 = Instant::now();
+        period_err.push(t.period_error_us);
+        missed += t.skipped;
+        late += t.late as u64;
+
+        while let Some(c) = control_in.try_recv() {
+            match c.msg.command {
+                SimCommand::Stop => estop = true,
+                SimCommand::Start => estop = false,
+                SimCommand::Reset => pipeline.retry_sign_check(),
+                _ => {}
+            }
+        }
+        if let Wheel::Mock(m) = &mut wheel {
+            if let Some(d) = driver_in.get() {
+                m.set_hands_target(d.msg.steer_target_rad);
+            }
+        }
+        let now = mono_now_ns();
+        let torque = torque_in.get();
+        let sample = match wheel.dev().read() {
+            Ok(s) => Some(s),
+            Err(e) => {
+                device_errors += 1;
+                if device_errors % 1000 == 1 {
+                    tracing::warn!("ffb: wheel read failed ({device_errors} so far): {e}");
+                }
+                None
+            }
+        };
+        let reading = sample.map(|s| WheelReading { angle_rad: s.angle_rad, rate_rad_s: s.rate_rad_s, buttons: s.buttons });
+        let out = pipeline.tick(&TickInput {
+            now_ns: now,
+            torque: torque.as_ref().map(|r| TorqueSample { column_torque_nm: r.msg.column_torque_nm, received_ns: r.received_mono_ns }),
+            // No reading: a NaN angle keeps the sign check waiting and the end stops off; an
+            // unreadable device also gets e-stopped below.
+            wheel: reading.unwrap_or(WheelReading { angle_rad: f64::NAN, rate_rad_s: 0.0, buttons: 0 }),
+            speed_mps: vehicle_in.get().map(|v| v.msg.speed_mps),
+            estop: estop || sample.is_none(),
+        });
+        match wheel.dev().write_torque(out.motor_nm) {
+            Ok(()) => {
+                if let Some(r) = &torque {
+                    if last_torque_seq != Some(r.msg.header.seq) {
+                        last_torque_seq = Some(r.msg.header.seq);
+                        latency.push((mono_now_ns() - r.received_mono_ns) as f64 * 1e-3);
+                    }
+                }
+            }
+            Err(e) => {
+                device_errors += 1;
+                if device_errors % 1000 == 1 {
+                    tracing::warn!("ffb: wheel write failed ({device_errors} so far): {e}");
+                }
+            }
+        }
+        // The mock integrates exactly one tick of simulated time per loop: deterministic.
+        wheel.dev().advance(1e-3);
+        if let Some(s) = sample {
+            last_sample = s;
+        }
+
+        let header = Header { tick, ..Default::default() };
+        let mut ws = WheelState {
+            header,
+            angle_rad: last_sample.angle_rad,
+            rate_rad_s: last_sample.rate_rad_s,
+            motor_torque_nm: out.motor_nm,
+            buttons: last_sample.buttons,
+            device: if sample.is_some() { wheel.dev().status() } else { DeviceStatus::Disconnected },
+        };
+        wheel_out.put(&mut ws)?;
+        if tick % 10 == 0 {
+            let mut st = pipeline.status();
+            st.header = header;
+            status_out.put(&mut st)?;
+        }
+        cost.push(t0.elapsed().as_secs_f64() * 1e6);
+        if tick % 1000 == 0 {
+            node.set_loop_stats(LoopStats {
+                period_us: 1000.0,
+                period_error_p50_us: period_err.percentile(50.0),
+                period_error_p99_us: period_err.percentile(99.0),
+                period_error_max_us: period_err.max_ever(),
+                step_cost_p50_us: cost.percentile(50.0),
+                step_cost_p99_us: cost.percentile(99.0),
+                missed_ticks: missed,
+                late_ticks: late,
+                input_age_ms: torque.map_or(f64::NAN, |r| (now - r.received_mono_ns) as f64 * 1e-6),
+            });
+            let mut warnings = Vec::new();
+            if out.sign_check.failed() {
+                warnings.push(out.sign_check.describe());
+            }
+            match out.watchdog {
+                WatchdogState::Fading | WatchdogState::Tripped => warnings.push(format!("no SteeringTorque: output {:?}", out.watchdog)),
+                WatchdogState::EStop => warnings.push("e-stop: output zero".into()),
+                _ => {}
+            }
+            if sample.is_none() {
+                warnings.push("wheel device unreadable: output zero".into());
+            }
+            node.set_warnings(warnings);
+        }
+        tick += 1;
+    }
+
+    let _ = wheel.dev().write_torque(0.0);
+    let _ = wheel.dev().set_enabled(false);
+    let report = pipeline.clip_report();
+    println!("{report}");
+    println!("  watchdog trips: {}, non-finite torque samples: {}, {}", pipeline.watchdog_trips(), pipeline.non_finite_inputs(), pipeline.last().sign_check.describe());
+    println!("  loop: {tick} ticks, {missed} skipped after stalls, {late} late");
+    if !latency.is_empty() {
+        println!(
+            "  SteeringTorque receipt -> device write: p50 {:.0} us, p99 {:.0} us, max {:.0} us (last {} samples)",
+            latency.percentile(50.0),
+            latency.percentile(99.0),
+            latency.max_ever(),
+            latency.len()
+        );
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_vid_pid;
+
+    #[test]
+    fn vid_pid_parsing() {
+        assert_eq!(parse_vid_pid("1dd2:00ff").unwrap(), (0x1dd2, 0x00ff));
+        assert!(parse_vid_pid("1dd2").unwrap_err().to_string().contains("VVVV:PPPP"));
+        assert!(parse_vid_pid("xyz:1").is_err());
+    }
+}
