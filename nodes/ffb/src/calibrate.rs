@@ -14,7 +14,9 @@
 //!    correlation of motor output with the physics torque (1 = shape fully kept), and the share of
 //!    torque *detail* kept above the knee: RMS of (signal − its 50 ms moving average) of the output
 //!    over RMS of the same of the request, over the samples above the knee. A hard clip scores 0
-//!    there, the identity 1.
+//!    there, the identity 1. Spike samples (|torque| more than half the percentile torque above
+//!    the running median) are left out of these two figures — they are meant to be compressed —
+//!    but counted in the clipped share.
 //! 4. Per corner, when `lap_distance` is present: 10 m lap-distance bins whose mean filtered
 //!    |torque| is above 40 % of the largest bin mean form corners (runs of ≥ 3 bins, gaps of ≤ 2
 //!    bins merged); the same figures per corner.
@@ -76,6 +78,9 @@ pub struct Calibration {
     /// Largest raw |torque| [Nm].
     pub peak_torque_nm: f64,
     pub samples: usize,
+    /// Samples taken as spikes (more than half the percentile torque above the running median),
+    /// left out of the correlation and detail figures.
+    pub spike_samples: usize,
     pub before: Quality,
     pub after: Quality,
     pub corners: Vec<CornerQuality>,
@@ -146,28 +151,29 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
     sab / (saa * sbb).sqrt()
 }
 
-/// Figures of `gain` on `torque` (samples `idx` of it), `detail_w` = moving-average width [samples].
-fn quality(torque: &[f64], idx: std::ops::Range<usize>, gain: f64, opts: &CalibrationOptions, detail_w: usize) -> Quality {
-    quality_of(&torque[idx], gain, opts, detail_w)
-}
-
-fn quality_of(torque: &[f64], gain: f64, opts: &CalibrationOptions, detail_w: usize) -> Quality {
-    let req: Vec<f64> = torque.iter().map(|t| gain * t).collect();
+/// Figures of `gain` on `torque`; `keep[i]` = false marks a spike sample, left out of the
+/// correlation and detail figures (spikes are meant to be compressed) but not of the clipped share.
+/// `detail_w` = moving-average width [samples].
+fn quality_of(torque: &[f64], keep: &[bool], clean: &[f64], gain: f64, opts: &CalibrationOptions, detail_w: usize) -> Quality {
+    let clipped = torque.iter().filter(|t| (gain * **t).abs() > opts.limit_nm).count();
+    // Correlation and detail on the spike-cleaned signal, so that a spike's 50 ms neighbourhood
+    // does not dominate the moving average.
+    let req: Vec<f64> = clean.iter().map(|t| gain * t).collect();
     let out: Vec<f64> = req.iter().map(|r| soft_knee(*r, opts.limit_nm, opts.knee_fraction)).collect();
-    let clipped = req.iter().filter(|r| r.abs() > opts.limit_nm).count();
     let knee = opts.knee_fraction * opts.limit_nm;
     let (ra, oa) = (moving_average(&req, detail_w), moving_average(&out, detail_w));
     let (mut sr, mut so, mut n) = (0.0, 0.0, 0usize);
     for i in 0..req.len() {
-        if req[i].abs() > knee {
+        if keep[i] && req[i].abs() > knee {
             sr += (req[i] - ra[i]).powi(2);
             so += (out[i] - oa[i]).powi(2);
             n += 1;
         }
     }
+    let (kt, ko): (Vec<f64>, Vec<f64>) = (0..req.len()).filter(|&i| keep[i]).map(|i| (clean[i], out[i])).unzip();
     Quality {
-        clipped_share: clipped as f64 / req.len().max(1) as f64,
-        correlation: correlation(torque, &out),
+        clipped_share: clipped as f64 / torque.len().max(1) as f64,
+        correlation: if kt.is_empty() { 0.0 } else { correlation(&kt, &ko) },
         detail_kept_above_knee: (n > 0 && sr > 0.0).then(|| (so / sr).sqrt()),
     }
 }
@@ -232,17 +238,24 @@ pub fn calibrate(s: &TorqueSession, opts: &CalibrationOptions, previous_gain: f6
     }
     let gain = opts.knee_fraction * opts.limit_nm / p;
     let tq = &s.steer_torque_nm;
+    // Spike samples: |torque| more than half the percentile torque above the running median.
+    let keep: Vec<bool> = abs.iter().zip(&filtered).map(|(a, m)| a - m <= 0.5 * p).collect();
+    let spikes = keep.iter().filter(|k| !**k).count();
+    // The signal with each spike sample replaced by the running median (sign kept).
+    let clean: Vec<f64> = (0..n).map(|i| if keep[i] { tq[i] } else { filtered[i].copysign(tq[i]) }).collect();
     let corners = match &s.lap_distance_m {
         Some(d) => corners(d, &filtered)
             .into_iter()
             .map(|(from_m, to_m, idx)| {
                 let part: Vec<f64> = idx.iter().map(|&i| tq[i]).collect();
+                let pk: Vec<bool> = idx.iter().map(|&i| keep[i]).collect();
+                let pc: Vec<f64> = idx.iter().map(|&i| clean[i]).collect();
                 CornerQuality {
                     from_m,
                     to_m,
                     samples: part.len(),
-                    before: quality_of(&part, previous_gain, opts, detail_w),
-                    after: quality_of(&part, gain, opts, detail_w),
+                    before: quality_of(&part, &pk, &pc, previous_gain, opts, detail_w),
+                    after: quality_of(&part, &pk, &pc, gain, opts, detail_w),
                 }
             })
             .collect(),
@@ -254,8 +267,9 @@ pub fn calibrate(s: &TorqueSession, opts: &CalibrationOptions, previous_gain: f6
         percentile_torque_nm: p,
         peak_torque_nm: abs.iter().cloned().fold(0.0, f64::max),
         samples: n,
-        before: quality(tq, 0..n, previous_gain, opts, detail_w),
-        after: quality(tq, 0..n, gain, opts, detail_w),
+        spike_samples: spikes,
+        before: quality_of(tq, &keep, &clean, previous_gain, opts, detail_w),
+        after: quality_of(tq, &keep, &clean, gain, opts, detail_w),
         corners,
     })
 }
@@ -272,6 +286,7 @@ fn fmt_q(q: &Quality) -> String {
 impl std::fmt::Display for Calibration {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(f, "{} samples, peak |torque| {:.2} Nm, spike-filtered percentile {:.2} Nm", self.samples, self.peak_torque_nm, self.percentile_torque_nm)?;
+        writeln!(f, "{} spike samples (kerbs, impacts) left out of correlation and detail figures", self.spike_samples)?;
         writeln!(f, "gain {:.5} -> {:.5}", self.previous_gain, self.gain)?;
         writeln!(f, "  before: {}", fmt_q(&self.before))?;
         writeln!(f, "  after:  {}", fmt_q(&self.after))?;
@@ -331,6 +346,9 @@ mod tests {
         // Hand value: knee 0.8·16 = 12.8 Nm; P99 ≈ 39.6 Nm → gain ≈ 0.3232.
         assert!((clean.gain - 12.8 / 39.6).abs() < 2e-3, "{}", clean.gain);
         assert!((spiky.gain - clean.gain).abs() / clean.gain < 0.01, "{} vs {}", spiky.gain, clean.gain);
+        // 20 spikes × 5 samples recognised as spikes; none on the clean ramp.
+        assert_eq!(spiky.spike_samples, 100);
+        assert_eq!(clean.spike_samples, 0);
         // Gain 1 on a 40 Nm ramp: 60 % of samples above 16 Nm; after: none of the ramp.
         assert!((clean.before.clipped_share - 0.6).abs() < 1e-3);
         assert_eq!(clean.after.clipped_share, 0.0);
