@@ -15,6 +15,7 @@ pub mod cli;
 pub mod device;
 pub mod hid;
 pub mod monitor;
+pub mod node;
 pub mod processing;
 pub mod source;
 

@@ -1,0 +1,176 @@
+//! The inputs node: pedals → `DriverInputs` on `rigsim/<rig>/driver/inputs` at 1 kHz.
+//!
+//! Sources (see [`SourceArgs`]): the real device (default), `--mock PROFILE`, `--replay FILE`.
+//!
+//! **Real time** (default): a [`Ticker`] with absolute deadlines; after a stall the missed ticks
+//! are skipped, not burst (the ticker resynchronises), and pedal time for mock/replay advances by
+//! the skipped ticks too, so it stays on wall time. The header carries no simulation tick (this
+//! node does not know the sim clock; `tick = 0`, `sim_time_ns = 0`); the publisher stamps
+//! `seq` and `sent_mono_ns`.
+//!
+//! **Lockstep** (`--lockstep`, mock or replay only): the inputs are stamped with the simulation
+//! tick they are for, and the node waits for the physics to publish the `VehicleState` of that
+//! tick before sending the next, so a replay drives the car deterministically at whatever speed
+//! the physics runs. Protocol (for the physics node's lockstep mode, issue 6): the first tick is
+//! the newest `VehicleState` tick + 1, or 1 when none has been seen (tick 0 = the initial state);
+//! inputs for tick k carry `header.tick = k`, `sim_time_ns = k·1 ms`, and the pedal time is
+//! (k − first tick) ms; while waiting, tick k's inputs are re-sent every 200 ms.
+
+use crate::cli::SourceArgs;
+use crate::source::Pedals;
+use anyhow::{bail, Result};
+use rigsim_bus::ticker::Window;
+use rigsim_bus::{BusArgs, Node, Ticker};
+use rigsim_schemas::{DeviceStatus, DriverInputs, LoopStats, VehicleState};
+use std::time::{Duration, Instant};
+
+/// Node name on the bus (health, liveliness).
+pub const NODE_NAME: &str = "inputs";
+/// Simulation tick length [ns].
+const TICK_NS: i64 = 1_000_000;
+
+#[derive(clap::Args, Debug, Clone)]
+pub struct NodeArgs {
+    #[command(flatten)]
+    pub bus: BusArgs,
+    #[command(flatten)]
+    pub source: SourceArgs,
+    /// Lockstep with the physics (with --mock or --replay): one tick of inputs per VehicleState.
+    #[arg(long)]
+    pub lockstep: bool,
+    /// Stop after this much pedal time [s]. A replay also stops at its last row.
+    #[arg(long)]
+    pub seconds: Option<f64>,
+}
+
+/// Runs the node until SIGINT/SIGTERM, `--seconds`, or the end of a replay.
+pub fn run(args: NodeArgs) -> Result<()> {
+    if args.lockstep && args.source.mock.is_none() && args.source.replay.is_none() {
+        bail!("--lockstep needs --mock or --replay: a real pedal board runs on wall time");
+    }
+    let mut pedals = args.source.build()?;
+    let node = Node::start(NODE_NAME, &args.bus)?;
+    let publisher = node.publisher::<DriverInputs>()?;
+    tracing::info!("inputs: {}", pedals.describe());
+    let end_ns = end_of(&pedals, args.seconds);
+    if args.lockstep {
+        run_lockstep(&node, &publisher, &mut pedals, end_ns)
+    } else {
+        run_real_time(&node, &publisher, &mut pedals, end_ns)
+    }
+}
+
+/// Pedal time after which to stop [ns].
+fn end_of<O: crate::device::DeviceOpener>(pedals: &Pedals<O>, seconds: Option<f64>) -> i64 {
+    let replay_end = match pedals {
+        Pedals::Replay(r) => Some((r.duration_s() * 1e9) as i64),
+        _ => None,
+    };
+    let asked = seconds.map(|s| (s * 1e9) as i64);
+    match (replay_end, asked) {
+        (Some(a), Some(b)) => a.min(b),
+        (a, b) => a.or(b).unwrap_or(i64::MAX),
+    }
+}
+
+fn run_real_time<O: crate::device::DeviceOpener>(
+    node: &Node,
+    publisher: &rigsim_bus::Publisher<DriverInputs>,
+    pedals: &mut Pedals<O>,
+    end_ns: i64,
+) -> Result<()> {
+    let mut ticker = Ticker::kilohertz();
+    let mut period_err = Window::new(1000);
+    let mut cost = Window::new(1000);
+    let (mut missed, mut late) = (0u64, 0u64);
+    let mut tick: i64 = 0;
+    let mut last_status = None;
+    while node.running() {
+        let t = ticker.wait();
+        tick += 1 + t.skipped as i64;
+        missed += t.skipped;
+        late += t.late as u64;
+        period_err.push(t.period_error_us);
+        let t_ns = tick * TICK_NS;
+        if t_ns > end_ns {
+            break;
+        }
+        let started = Instant::now();
+        let out = pedals.tick(t_ns);
+        let mut msg = out.to_driver_inputs();
+        publisher.put(&mut msg)?;
+        cost.push(started.elapsed().as_secs_f64() * 1e6);
+        for e in pedals.take_events() {
+            tracing::warn!("{e}");
+        }
+        if last_status != Some(out.status) {
+            last_status = Some(out.status);
+            node.set_warnings(status_warnings(out.status, pedals.describe()));
+        }
+        if tick % 1000 == 0 {
+            node.set_loop_stats(LoopStats {
+                period_us: 1000.0,
+                period_error_p50_us: period_err.percentile(50.0),
+                period_error_p99_us: period_err.percentile(99.0),
+                period_error_max_us: period_err.max_ever(),
+                step_cost_p50_us: cost.percentile(50.0),
+                step_cost_p99_us: cost.percentile(99.0),
+                missed_ticks: missed,
+                late_ticks: late,
+                input_age_ms: 0.0,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn status_warnings(s: DeviceStatus, describe: String) -> Vec<String> {
+    match s {
+        DeviceStatus::Disconnected => vec![format!(
+            "pedals disconnected: throttle 0, brake on the fallback policy ({describe})"
+        )],
+        DeviceStatus::Fault => {
+            vec!["pedal sensor out of range: throttle 0, faulted channel on its fallback".into()]
+        }
+        _ => vec![],
+    }
+}
+
+fn run_lockstep<O: crate::device::DeviceOpener>(
+    node: &Node,
+    publisher: &rigsim_bus::Publisher<DriverInputs>,
+    pedals: &mut Pedals<O>,
+    end_ns: i64,
+) -> Result<()> {
+    let states = node.latest::<VehicleState>()?;
+    let first: u64 = states.get().map(|s| s.msg.header.tick + 1).unwrap_or(1);
+    let mut k = first;
+    while node.running() {
+        let t_ns = (k - first) as i64 * TICK_NS;
+        if t_ns > end_ns {
+            break;
+        }
+        let mut msg = pedals.tick(t_ns).to_driver_inputs();
+        msg.header.tick = k;
+        msg.header.sim_time_ns = k as i64 * TICK_NS;
+        publisher.put(&mut msg)?;
+        // Wait for the physics to have stepped tick k.
+        let mut sent_at = Instant::now();
+        loop {
+            if !node.running() {
+                return Ok(());
+            }
+            if states.get().is_some_and(|s| s.msg.header.tick >= k) {
+                break;
+            }
+            if sent_at.elapsed() >= Duration::from_millis(200) {
+                let mut again = msg.clone();
+                publisher.put(&mut again)?;
+                sent_at = Instant::now();
+            }
+            std::thread::sleep(Duration::from_micros(50));
+        }
+        k += 1;
+    }
+    Ok(())
+}
