@@ -5,7 +5,7 @@ use crate::info::read_info;
 use crate::recover::recover;
 use std::path::PathBuf;
 
-#[derive(clap::Subcommand, Debug, Clone, PartialEq)]
+#[derive(clap::Subcommand, Debug, Clone)]
 pub enum LogCommand {
     /// Topics, message counts, rates, duration and drops of a log file.
     Info {
@@ -31,6 +31,20 @@ pub enum LogCommand {
         /// Write the recovered file here and leave the original as it is.
         #[arg(long)]
         output: Option<PathBuf>,
+    },
+    /// Republishes a recording on the bus, at real time (or --speed times faster), or with
+    /// --lockstep one SimControl::Step at a time.
+    Replay {
+        /// The .mcap file.
+        file: PathBuf,
+        /// Recording seconds per wall-clock second.
+        #[arg(long, default_value_t = 1.0)]
+        speed: f64,
+        /// Publish `ticks` ms of recording per `SimControl::Step { ticks }` on the control topic.
+        #[arg(long)]
+        lockstep: bool,
+        #[command(flatten)]
+        bus: rigsim_bus::BusArgs,
     },
 }
 
@@ -59,6 +73,11 @@ pub fn run(cmd: LogCommand) -> anyhow::Result<()> {
                     r.output.display()
                 );
             }
+        }
+        LogCommand::Replay { file, speed, lockstep, bus } => {
+            let node = rigsim_bus::Node::start("replay", &bus)?;
+            let r = crate::replay::replay(&node, &file, speed, lockstep)?;
+            println!("{}: published {} messages ({:.3} s of recording), skipped {}", file.display(), r.published, r.span_s, r.skipped);
         }
     }
     Ok(())

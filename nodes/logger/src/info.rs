@@ -43,6 +43,8 @@ pub struct FileInfo {
     /// `rigsim.logger.drops` record of a closed file, else from the last stats record.
     pub dropped: BTreeMap<String, u64>,
     pub undecodable: BTreeMap<String, u64>,
+    /// Missing sender sequence numbers per topic (lost before the logger).
+    pub seq_gaps: BTreeMap<String, u64>,
 }
 
 impl FileInfo {
@@ -122,7 +124,7 @@ pub fn read_info(path: &Path) -> anyhow::Result<FileInfo> {
     let counted = topics.iter().filter(|t| t.count > 0);
     let start_ns = counted.clone().map(|t| t.first_ns).min().unwrap_or(0);
     let end_ns = counted.map(|t| t.last_ns).max().unwrap_or(0);
-    let (mut dropped, mut undecodable) = (BTreeMap::new(), BTreeMap::new());
+    let (mut dropped, mut undecodable, mut seq_gaps) = (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
     if let Some(d) = metadata.get(DROPS_METADATA) {
         for (k, v) in d {
             let n: u64 = v.parse().unwrap_or(0);
@@ -130,11 +132,14 @@ pub fn read_info(path: &Path) -> anyhow::Result<FileInfo> {
                 dropped.insert(t.to_string(), n);
             } else if let Some(t) = k.strip_prefix("undecodable/") {
                 undecodable.insert(t.to_string(), n);
+            } else if let Some(t) = k.strip_prefix("seq_gaps/") {
+                seq_gaps.insert(t.to_string(), n);
             }
         }
     } else if let Some(s) = last_stats.and_then(|b| serde_json::from_slice::<LoggerStats>(&b).ok()) {
         dropped = s.dropped;
         undecodable = s.undecodable;
+        seq_gaps = s.seq_gaps;
     }
     Ok(FileInfo {
         path: path.to_path_buf(),
@@ -148,6 +153,7 @@ pub fn read_info(path: &Path) -> anyhow::Result<FileInfo> {
         attachments,
         dropped,
         undecodable,
+        seq_gaps,
     })
 }
 
@@ -166,16 +172,17 @@ impl fmt::Display for FileInfo {
                 }
             }
         }
-        writeln!(f, "{:<40} {:>10} {:>10} {:>9} {:>11}  schema / encoding", "topic", "messages", "rate [Hz]", "dropped", "undecodable")?;
+        writeln!(f, "{:<40} {:>10} {:>10} {:>9} {:>11} {:>8}  schema / encoding", "topic", "messages", "rate [Hz]", "dropped", "undecodable", "seq gaps")?;
         for t in &self.topics {
             writeln!(
                 f,
-                "{:<40} {:>10} {:>10.1} {:>9} {:>11}  {} / {}",
+                "{:<40} {:>10} {:>10.1} {:>9} {:>11} {:>8}  {} / {}",
                 t.topic,
                 t.count,
                 t.rate_hz,
                 self.dropped.get(&t.topic).copied().unwrap_or(0),
                 self.undecodable.get(&t.topic).copied().unwrap_or(0),
+                self.seq_gaps.get(&t.topic).copied().unwrap_or(0),
                 t.schema,
                 t.message_encoding
             )?;
@@ -188,9 +195,10 @@ impl fmt::Display for FileInfo {
         }
         writeln!(
             f,
-            "drops:     {} dropped (queue full), {} undecodable",
+            "drops:     {} dropped by the logger (queue full), {} undecodable; {} missing upstream (sender sequence gaps)",
             self.dropped.values().sum::<u64>(),
-            self.undecodable.values().sum::<u64>()
+            self.undecodable.values().sum::<u64>(),
+            self.seq_gaps.values().sum::<u64>()
         )?;
         for (name, size) in &self.attachments {
             writeln!(f, "attached:  {name} ({size} bytes)")?;

@@ -28,8 +28,9 @@ pub const STATS_TOPIC: &str = "rigsim-logger/stats";
 /// Metadata record with the session information.
 pub const SESSION_METADATA: &str = "rigsim.session";
 /// Metadata record, written when a file is closed, with messages lost in that file's time:
-/// keys `dropped/<topic>` (queue full), `undecodable/<topic>`, `dropped_total`,
-/// `undecodable_total`.
+/// keys `dropped/<topic>` (logger queue full), `undecodable/<topic>`, `seq_gaps/<topic>`
+/// (missing sender sequence numbers: lost before the logger), and `dropped_total`,
+/// `undecodable_total`, `seq_gaps_total`.
 pub const DROPS_METADATA: &str = "rigsim.logger.drops";
 /// Prefix of raw channels' topics: `raw/<key>`.
 pub const RAW_TOPIC_PREFIX: &str = "raw/";
@@ -86,6 +87,10 @@ pub struct LoggerStats {
     pub dropped: BTreeMap<String, u64>,
     /// Payloads refused by the decoder, per topic.
     pub undecodable: BTreeMap<String, u64>,
+    /// Messages missing upstream of the logger, per topic: forward jumps of the sender's
+    /// `header.seq` (lost by the bus or the sender, never seen here).
+    #[serde(default)]
+    pub seq_gaps: BTreeMap<String, u64>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -100,6 +105,22 @@ struct TopicEntry {
     channels: Vec<(u16, ChannelIds)>,
     written: u64,
     undecodable: u64,
+    /// Sender's next expected `header.seq` (None before the first message).
+    next_seq: Option<u64>,
+    seq_gaps: u64,
+}
+
+impl TopicEntry {
+    /// Counts a forward jump of the sender's sequence number as missing messages; a backward
+    /// jump (the sender restarted) just resynchronises.
+    fn note_seq(&mut self, seq: u64) {
+        if let Some(next) = self.next_seq {
+            if seq > next {
+                self.seq_gaps += seq - next;
+            }
+        }
+        self.next_seq = Some(seq.wrapping_add(1));
+    }
 }
 
 /// Totals of one closed file.
@@ -110,6 +131,7 @@ pub struct FileSummary {
     pub written: BTreeMap<String, u64>,
     pub undecodable: BTreeMap<String, u64>,
     pub dropped: BTreeMap<String, u64>,
+    pub seq_gaps: BTreeMap<String, u64>,
 }
 
 /// Why writing failed (I/O; a bad payload is never an error).
@@ -252,11 +274,12 @@ impl LogFile {
     }
 
     /// Channel ids of `key` for `schema_id`, creating them on first use; counts the message.
-    fn channel_for(&mut self, key: &str, schema_id: u16) -> Result<ChannelIds, mcap::McapError> {
+    fn channel_for(&mut self, key: &str, schema_id: u16, seq: u64) -> Result<ChannelIds, mcap::McapError> {
         if let Some(entry) = self.topics.get_mut(key) {
-            if let Some((_, ids)) = entry.channels.iter().find(|(id, _)| *id == schema_id) {
+            if let Some(ids) = entry.channels.iter().find(|(id, _)| *id == schema_id).map(|(_, ids)| *ids) {
                 entry.written += 1;
-                return Ok(*ids);
+                entry.note_seq(seq);
+                return Ok(ids);
             }
         }
         let info = self
@@ -291,6 +314,7 @@ impl LogFile {
         let entry = self.topics.entry(key.to_string()).or_default();
         entry.channels.push((schema_id, ids));
         entry.written += 1;
+        entry.note_seq(seq);
         Ok(ids)
     }
 
@@ -315,7 +339,7 @@ impl LogFile {
         info: crate::json_payload::DecodedInfo,
         json: &[u8],
     ) -> Result<(), mcap::McapError> {
-        let ids = self.channel_for(&rec.key, info.schema_id)?;
+        let ids = self.channel_for(&rec.key, info.schema_id, info.header.seq)?;
         let header = mcap::records::MessageHeader {
             channel_id: ids.json,
             // The sender's per-topic sequence number (low 32 bits), so gaps show in any reader.
@@ -364,6 +388,9 @@ impl LogFile {
             if e.undecodable > 0 {
                 s.undecodable.insert(topic.clone(), e.undecodable);
             }
+            if e.seq_gaps > 0 {
+                s.seq_gaps.insert(topic.clone(), e.seq_gaps);
+            }
         }
         s
     }
@@ -407,6 +434,10 @@ impl LogFile {
         for (t, n) in &stats.undecodable {
             meta.insert(format!("undecodable/{t}"), n.to_string());
         }
+        for (t, n) in &stats.seq_gaps {
+            meta.insert(format!("seq_gaps/{t}"), n.to_string());
+        }
+        meta.insert("seq_gaps_total".into(), stats.seq_gaps.values().sum::<u64>().to_string());
         meta.insert("dropped_total".into(), stats.dropped.values().sum::<u64>().to_string());
         meta.insert("undecodable_total".into(), stats.undecodable.values().sum::<u64>().to_string());
         let md = mcap::records::Metadata { name: DROPS_METADATA.to_string(), metadata: meta };
@@ -424,6 +455,7 @@ impl LogFile {
             written: stats.written,
             undecodable: stats.undecodable,
             dropped: stats.dropped,
+            seq_gaps: stats.seq_gaps,
         })
     }
 }

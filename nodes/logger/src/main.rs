@@ -1,0 +1,15 @@
+//! `rigsim-logger`: the MCAP logger node (see [`rigsim_logger::node`]).
+
+use clap::Parser;
+
+#[derive(Parser)]
+#[command(name = "rigsim-logger", about = "Records every rigsim topic to MCAP")]
+struct Cli {
+    #[command(flatten)]
+    args: rigsim_logger::node::NodeArgs,
+}
+
+fn main() -> anyhow::Result<()> {
+    rigsim_bus::init_logging();
+    rigsim_logger::node::run(Cli::parse().args)
+}

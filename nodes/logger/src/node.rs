@@ -1,0 +1,174 @@
+//! The logger node: every payload of `rigsim/<rig>/**` (or the configured keys) into MCAP.
+//!
+//! The bus subscription ([`rigsim_bus::RawQueue`]) never blocks zenoh: its callback queues the
+//! payload or counts a drop. The main thread moves what is queued into the [`Recorder`] (whose
+//! own queue never blocks either) every 5 ms, and once a second copies the drop counts of both
+//! queues into the node's [`rigsim_schemas::NodeHealth`] counters and into the file.
+
+use crate::recover::scan_dir;
+use crate::{ChunkCompression, LogRecord, Recorder, RecorderConfig, SessionInfo, DEFAULT_QUEUE_CAPACITY};
+use anyhow::Context;
+use rigsim_bus::{BusArgs, Node};
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::atomic::Ordering::Relaxed;
+use std::time::{Duration, Instant};
+
+/// Options of `rigsim-logger` / `rigsim node logger`.
+#[derive(clap::Args, Clone, Debug)]
+pub struct NodeArgs {
+    #[command(flatten)]
+    pub bus: BusArgs,
+    /// Directory for the log files (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "logs")]
+    pub out_dir: PathBuf,
+    /// Key expression to record (repeatable). Default: everything of the rig, `rigsim/<rig>/**`.
+    /// A relative one (`vehicle/*`) is taken under `rigsim/<rig>/`.
+    #[arg(long = "key", value_name = "KEYEXPR")]
+    pub keys: Vec<String>,
+    /// Also keep every raw envelope on a `raw/<key>` channel (encoding `rigsim-bincode`) for
+    /// bit-exact replay; about doubles the file size.
+    #[arg(long)]
+    pub raw: bool,
+    /// Chunk compression.
+    #[arg(long, value_enum, default_value_t = ChunkCompression::Zstd)]
+    pub compression: ChunkCompression,
+    /// Start a new file after this many MB (10^6 bytes).
+    #[arg(long, value_name = "MB")]
+    pub rotate_mb: Option<f64>,
+    /// Start a new file after this many minutes.
+    #[arg(long, value_name = "MIN")]
+    pub rotate_minutes: Option<f64>,
+    /// Queue length between the bus and the writer [messages]; the default holds 8 s at rig rate.
+    #[arg(long, default_value_t = DEFAULT_QUEUE_CAPACITY)]
+    pub queue: usize,
+    /// Vehicle setup file to attach (repeatable); the first one names the file.
+    #[arg(long = "setup", value_name = "FILE")]
+    pub setups: Vec<PathBuf>,
+    /// Tyre property file to attach (repeatable).
+    #[arg(long = "tyre", value_name = "FILE")]
+    pub tyres: Vec<PathBuf>,
+    /// Launch file to attach.
+    #[arg(long, value_name = "FILE")]
+    pub launch_file: Option<PathBuf>,
+    /// Setup name in the file name (default: the first setup file's stem).
+    #[arg(long)]
+    pub setup_name: Option<String>,
+    /// Git commit of the build, written into the session metadata.
+    #[arg(long, env = "RIGSIM_GIT_COMMIT", default_value = "unknown")]
+    pub git_commit: String,
+    /// Stop by itself after this many seconds (tests, benchmarks); default: until SIGINT/SIGTERM.
+    #[arg(long, value_name = "S")]
+    pub duration_s: Option<f64>,
+}
+
+/// Runs the logger until shutdown; prints the files written and their per-topic counts.
+pub fn run(args: NodeArgs) -> anyhow::Result<()> {
+    for (path, reason) in scan_dir(&args.out_dir)? {
+        tracing::warn!(
+            "truncated log file from an earlier session: {} ({reason}); `rigsim log recover {}` makes it readable",
+            path.display(),
+            path.display()
+        );
+        println!("truncated log file found: {} ({reason})", path.display());
+    }
+    let node = Node::start("logger", &args.bus)?;
+    let topics = node.topics().clone();
+    let keys: Vec<String> = if args.keys.is_empty() {
+        vec![topics.all()]
+    } else {
+        args.keys.iter().map(|k| topics.user_selector(k)).collect()
+    };
+    let mut config = RecorderConfig::new(&args.out_dir);
+    config.queue_capacity = args.queue;
+    config.rotate_bytes = args.rotate_mb.map(|mb| (mb * 1e6) as u64);
+    config.rotate_after = args.rotate_minutes.map(|m| Duration::from_secs_f64(m * 60.0));
+    config.file.raw_channels = args.raw;
+    config.file.compression = args.compression;
+    let now_ns = rigsim_bus::mono_now_ns();
+    let unix_ns = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_nanos() as i64)
+        .unwrap_or(0);
+    let session = SessionInfo {
+        rig: topics.rig().to_string(),
+        rigsim_version: env!("CARGO_PKG_VERSION").to_string(),
+        git_commit: args.git_commit.clone(),
+        launch_file: args.launch_file.clone(),
+        setup_files: args.setups.clone(),
+        tyre_files: args.tyres.clone(),
+        setup_name: args.setup_name.clone().unwrap_or_default(),
+        mono_to_unix_offset_ns: Some(unix_ns - now_ns),
+        extra: BTreeMap::from([("keys".to_string(), keys.join(";"))]),
+    };
+    let recorder = Recorder::start(config, session).context("starting the recorder")?;
+    let queues = keys
+        .iter()
+        .map(|k| node.raw_queue(k, args.queue))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    println!("recording {} to {}", keys.join(", "), recorder.current_file().display());
+
+    let started = Instant::now();
+    let stop_at = args.duration_s.map(|s| started + Duration::from_secs_f64(s));
+    let counters = node.counters().clone();
+    // Recorder drops already added to the node's counters, and bus drops already given to the
+    // recorder, per topic.
+    let mut recorder_drops_reported: BTreeMap<String, u64> = BTreeMap::new();
+    let mut bus_drops_reported: BTreeMap<String, u64> = BTreeMap::new();
+    let mut next_report = Instant::now();
+    loop {
+        let stopping = !node.running() || stop_at.is_some_and(|t| Instant::now() >= t);
+        for q in &queues {
+            while let Some(s) = q.try_recv() {
+                recorder.push(LogRecord { key: s.key, payload: s.payload, received_mono_ns: s.received_mono_ns });
+            }
+        }
+        if stopping || Instant::now() >= next_report {
+            next_report += Duration::from_secs(1);
+            for (topic, n) in recorder.dropped_by_topic() {
+                let before = recorder_drops_reported.get(&topic).copied().unwrap_or(0);
+                let bus_given = bus_drops_reported.get(&topic).copied().unwrap_or(0);
+                // Part of the recorder's count came from the bus (note_dropped); add only its own.
+                let own = n - bus_given;
+                if own > before {
+                    counters.topic(&topic).dropped.fetch_add(own - before, Relaxed);
+                    recorder_drops_reported.insert(topic, own);
+                }
+            }
+            for c in counters.snapshot() {
+                let own = recorder_drops_reported.get(&c.topic).copied().unwrap_or(0);
+                let bus = c.dropped.saturating_sub(own);
+                let given = bus_drops_reported.get(&c.topic).copied().unwrap_or(0);
+                if bus > given {
+                    recorder.note_dropped(&c.topic, bus - given);
+                    bus_drops_reported.insert(c.topic.clone(), bus);
+                }
+            }
+            let mut warnings = Vec::new();
+            let dropped: u64 = counters.snapshot().iter().map(|c| c.dropped).sum();
+            if dropped > 0 {
+                warnings.push(format!("{dropped} messages dropped by the logger"));
+            }
+            if let Some(f) = recorder.failure() {
+                warnings.push(format!("logger writer failed: {f}"));
+            }
+            node.set_warnings(warnings);
+        }
+        if stopping {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    drop(queues);
+    let summary = recorder.finish()?;
+    for f in &summary.files {
+        println!("wrote {} ({} bytes)", f.path.display(), f.bytes);
+        for (topic, n) in &f.written {
+            println!("  {topic:<40} {n:>9}");
+        }
+        let dropped: u64 = f.dropped.values().sum();
+        let undecodable: u64 = f.undecodable.values().sum();
+        println!("  dropped {dropped}, undecodable {undecodable}");
+    }
+    Ok(())
+}

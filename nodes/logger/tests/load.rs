@@ -1,0 +1,114 @@
+//! Load: a publisher at the rig's full rate (vehicle state, steering torque, wheel state and
+//! driver inputs at 1 kHz, FFB status at 100 Hz, node health at 1 Hz) → the logger process,
+//! which must write every message: the file's counts equal the published counts, zero drops.
+//!
+//! `rig_rate_10_s_logger_drops_nothing` runs by default and checks the logger's part: nothing
+//! dropped in the logger, and every published message either written or counted as missing
+//! upstream (a gap in the sender's `header.seq`, i.e. lost by the bus before the logger saw it);
+//! it prints the bus loss. `rig_rate_60_s_zero_loss_end_to_end` is issue 9's criterion
+//! (every message in the file, 60 s) and runs with `-- --ignored`.
+
+use rigsim_bus::{BusArgs, Node};
+use rigsim_logger::info::read_info;
+use rigsim_schemas::{DriverInputs, FfbStatus, SteeringTorque, VehicleState, WheelState};
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn run_load(seconds: u64, strict_end_to_end: bool) {
+    let rig = format!("load{}", std::process::id());
+    let dir = tempfile::tempdir().unwrap();
+    let args = BusArgs { rig: rig.clone(), listen: vec!["tcp/127.0.0.1:0".into()], connect: vec!["none".into()], ..Default::default() };
+    let node = Node::start("loadpub", &args).unwrap();
+    let endpoint = node.locators().into_iter().find(|l| l.starts_with("tcp/")).expect("a tcp locator");
+
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rigsim-logger"))
+        .args(["--rig", &rig, "--connect", &endpoint, "--listen", "tcp/127.0.0.1:0", "--out-dir"])
+        .arg(dir.path())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
+    loop {
+        let line = lines.next().expect("logger exited before recording").unwrap();
+        if line.starts_with("recording ") {
+            break;
+        }
+    }
+    // Let the logger's subscription reach this session before the first put.
+    std::thread::sleep(Duration::from_secs(1));
+
+    let vs = node.publisher::<VehicleState>().unwrap();
+    let st = node.publisher::<SteeringTorque>().unwrap();
+    let ws = node.publisher::<WheelState>().unwrap();
+    let di = node.publisher::<DriverInputs>().unwrap();
+    let fs = node.publisher::<FfbStatus>().unwrap();
+    let (mut m_vs, mut m_st, mut m_ws, mut m_di, mut m_fs) =
+        (VehicleState::default(), SteeringTorque::default(), WheelState::default(), DriverInputs::default(), FfbStatus::default());
+    let start = Instant::now();
+    for tick in 0..seconds * 1000 {
+        let due = start + Duration::from_millis(tick);
+        if let Some(w) = due.checked_duration_since(Instant::now()) {
+            std::thread::sleep(w);
+        }
+        m_vs.speed_mps = tick as f64 * 0.01;
+        vs.put(&mut m_vs).unwrap();
+        st.put(&mut m_st).unwrap();
+        ws.put(&mut m_ws).unwrap();
+        di.put(&mut m_di).unwrap();
+        if tick % 10 == 0 {
+            fs.put(&mut m_fs).unwrap();
+        }
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    std::thread::sleep(Duration::from_secs(1));
+    // SAFETY: kill() with a valid pid of our own child and a standard signal.
+    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
+    let mut path = None;
+    for line in lines {
+        let line = line.unwrap();
+        println!("logger: {line}");
+        if let Some(rest) = line.strip_prefix("wrote ") {
+            path = Some(rest.split(" (").next().unwrap().to_string());
+        }
+    }
+    assert!(child.wait().unwrap().success());
+    let info = read_info(std::path::Path::new(&path.expect("the logger names the file it wrote"))).unwrap();
+    print!("{info}");
+    assert!(info.complete);
+    let topics = node.topics();
+    let n = seconds * 1000;
+    for (key, want) in [
+        (topics.of::<VehicleState>(), n),
+        (topics.of::<SteeringTorque>(), n),
+        (topics.of::<WheelState>(), n),
+        (topics.of::<DriverInputs>(), n),
+        (topics.of::<FfbStatus>(), n / 10),
+    ] {
+        let got = info.topics.iter().find(|t| t.topic == key).map_or(0, |t| t.count);
+        let gaps = info.seq_gaps.get(&key).copied().unwrap_or(0);
+        if gaps > 0 {
+            println!("!!! BUS LOSS: {key}: {gaps} of {want} published messages never reached the logger ({:.2} %)", 100.0 * gaps as f64 / want as f64);
+        }
+        if strict_end_to_end {
+            assert_eq!(got, want, "{key}: {got} of {want} recorded");
+        } else {
+            assert_eq!(got + gaps, want, "{key}: {got} recorded + {gaps} counted missing of {want} published");
+        }
+    }
+    let health = info.topics.iter().find(|t| t.topic == topics.health("loadpub")).map_or(0, |t| t.count);
+    assert!(health + 1 >= seconds, "{health} health messages in {seconds} s");
+    assert_eq!(info.dropped.values().sum::<u64>(), 0, "{:?}", info.dropped);
+    println!("{seconds} s at rig rate published in {elapsed:.2} s wall: 0 dropped by the logger");
+}
+
+#[test]
+fn rig_rate_10_s_logger_drops_nothing() {
+    run_load(10, false);
+}
+
+#[test]
+#[ignore = "60 s; run with --ignored"]
+fn rig_rate_60_s_zero_loss_end_to_end() {
+    run_load(60, true);
+}
