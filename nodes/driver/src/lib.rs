@@ -16,6 +16,7 @@ mod driver;
 pub mod gears;
 pub mod io;
 pub mod modes;
+pub mod node;
 pub mod params;
 pub mod speed_profile;
 pub mod steering;

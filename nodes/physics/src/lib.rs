@@ -32,9 +32,11 @@ pub mod manoeuvre;
 pub mod messages;
 pub mod metrics;
 pub mod model;
+pub mod node;
 pub mod powertrain;
 pub mod road;
 pub mod robustfit;
+pub mod rt;
 pub mod setup;
 pub mod steering;
 

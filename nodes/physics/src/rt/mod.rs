@@ -1,0 +1,18 @@
+//! The physics node's run-time logic, kept pure (no bus; times are passed in) so it can be unit
+//! tested and so the lockstep node and an offline run share every line that shapes the result.
+//!
+//! * [`inputs`]: which steering-wheel angle to use, and the stale-input policy.
+//! * [`lockstep`]: when a lockstep node may advance one tick.
+//! * [`road`]: the track as the model's [`crate::Road`], in the model's frame, with per-wheel hints.
+//! * [`sim`]: model + track + lap timer = one tick of the node, producing the bus messages.
+//! * [`stats`]: loop statistics for `NodeHealth`.
+//! * [`os`]: real-time priority and CPU pinning (best effort, Linux).
+//! * [`bench`]: the loop benchmark behind `rigsim bench loop` (uses the wall clock).
+
+pub mod bench;
+pub mod inputs;
+pub mod lockstep;
+pub mod os;
+pub mod road;
+pub mod sim;
+pub mod stats;
