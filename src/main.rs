@@ -1,1 +1,79 @@
-fn main() {}
+//! `rigsim`: the command-line front end of the simulator.
+//!
+//! Every node also runs as `rigsim node <name> ...` (the same code as its own `rigsim-<name>`
+//! binary), so one executable is enough to start a whole rig: the launcher and `rigsim demo`
+//! start nodes that way.
+
+use anyhow::Result;
+use rigsim::{cli, launch};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(name = "rigsim", version, about = "rigsim: a real-time, driver-in-the-loop race-car simulator")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Start the nodes of a launch file as processes; restart those that die; Ctrl-C stops all.
+    Launch {
+        /// Launch file (TOML), e.g. launch/desk.toml.
+        file: PathBuf,
+        /// Only validate the file.
+        #[arg(long)]
+        check: bool,
+        /// Stop after this many seconds.
+        #[arg(long)]
+        seconds: Option<f64>,
+        #[command(flatten)]
+        bus: rigsim_bus::BusArgs,
+    },
+    /// List the live nodes of the rig.
+    Nodes(cli::nodes::NodesArgs),
+    /// Print decoded messages live (or their rates).
+    Tap(cli::tap::TapArgs),
+    /// Tyre models: curves, evaluation, the MFeval reference check.
+    #[command(subcommand)]
+    Tyre(rigsim_tyre::cli::TyreCommand),
+    /// Vehicle data: static kinematics and loads, rFactor PM export.
+    #[command(subcommand)]
+    Vehicle(rigsim_vehicle::cli::VehicleCommand),
+    /// Run one node in this process.
+    #[command(subcommand)]
+    Node(NodeCommand),
+    /// Benchmarks that print figures.
+    #[command(subcommand)]
+    Bench(BenchCommand),
+    /// (internal) the sending side of `rigsim bench bus`.
+    #[command(hide = true)]
+    BenchSource(cli::bench_bus::BenchSourceArgs),
+}
+
+#[derive(Subcommand)]
+enum NodeCommand {
+    /// Synthetic rig-rate traffic (transport tests, tools without physics).
+    Synth(cli::synth::SynthArgs),
+}
+
+#[derive(Subcommand)]
+enum BenchCommand {
+    /// Bus one-hop latency and maximum rate against raw UDP.
+    Bus(cli::bench_bus::BenchBusArgs),
+}
+
+fn main() -> Result<()> {
+    rigsim_bus::init_logging();
+    match Cli::parse().command {
+        Command::Launch { file, check, seconds, bus } => launch::supervisor::launch(&file, &bus, check, seconds),
+        Command::Nodes(a) => cli::nodes::run(a),
+        Command::Tyre(c) => rigsim_tyre::cli::run(c),
+        Command::Vehicle(c) => rigsim_vehicle::cli::run(c),
+        Command::Tap(a) => cli::tap::run(a),
+        Command::Node(NodeCommand::Synth(a)) => cli::synth::run(a),
+        Command::Bench(BenchCommand::Bus(a)) => cli::bench_bus::run(a),
+        Command::BenchSource(a) => cli::bench_bus::run_source(a),
+    }
+}

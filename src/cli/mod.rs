@@ -1,0 +1,5 @@
+//! The `rigsim` subcommands that belong to no single node crate.
+pub mod bench_bus;
+pub mod nodes;
+pub mod synth;
+pub mod tap;

@@ -1,0 +1,5 @@
+//! The `rigsim` command-line front end as a library, so integration tests can use the same
+//! code as the binary (launch files, the synthetic publisher's content).
+
+pub mod cli;
+pub mod launch;

@@ -1,0 +1,111 @@
+//! Helpers for the multi-process tests: a hub session in the test process, unique rig ids, and
+//! child processes that are always killed when a test ends.
+
+#![allow(dead_code)]
+
+use rigsim_bus::{BusArgs, Node};
+use std::io::{BufRead, BufReader};
+use std::process::{Child, Command, Stdio};
+use std::sync::atomic::{AtomicU32, Ordering};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+pub fn rigsim() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_rigsim"))
+}
+
+/// A rig id no other test (or test run) uses: the unique key prefix of one test.
+pub fn unique_rig(tag: &str) -> String {
+    static N: AtomicU32 = AtomicU32::new(0);
+    format!("t{}-{tag}-{}", std::process::id(), N.fetch_add(1, Ordering::Relaxed))
+}
+
+/// The test process as the rig's hub: listens on a free loopback port, connects nowhere.
+pub fn hub(rig: &str) -> Node {
+    Node::start(
+        "test-hub",
+        &BusArgs { rig: rig.into(), connect: vec!["none".into()], listen: vec!["tcp/127.0.0.1:0".into()], zenoh_config: None },
+    )
+    .expect("hub session")
+}
+
+/// `--rig R --connect <hub's real locators>` for a child process.
+pub fn child_bus_args(hub: &Node) -> Vec<String> {
+    BusArgs::connecting_to(hub.topics().rig(), &hub.locators()).to_cli_args()
+}
+
+/// A child process that is killed when dropped, with its stdout lines readable from a channel.
+pub struct Proc {
+    pub child: Child,
+    pub lines: mpsc::Receiver<String>,
+}
+
+impl Proc {
+    pub fn spawn(mut cmd: Command) -> Proc {
+        cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).stdin(Stdio::null());
+        let mut child = cmd.spawn().expect("spawn child");
+        let out = child.stdout.take().unwrap();
+        let err = child.stderr.take().unwrap();
+        let (tx, rx) = mpsc::channel();
+        let tx2 = tx.clone();
+        std::thread::spawn(move || {
+            for line in BufReader::new(out).lines().map_while(Result::ok) {
+                if tx.send(line).is_err() {
+                    break;
+                }
+            }
+        });
+        // stderr lines arrive on the same channel prefixed with "! ", and are echoed for
+        // debugging a failing test.
+        std::thread::spawn(move || {
+            for line in BufReader::new(err).lines().map_while(Result::ok) {
+                eprintln!("  child: {line}");
+                if tx2.send(format!("! {line}")).is_err() {
+                    break;
+                }
+            }
+        });
+        Proc { child, lines: rx }
+    }
+
+    /// Next stdout line (stderr lines skipped), waiting at most `timeout`.
+    pub fn next_stdout(&self, timeout: Duration) -> Option<String> {
+        self.wait_line(timeout, |l| !l.starts_with("! "))
+    }
+
+    /// Waits for a line satisfying `f`, for at most `timeout`.
+    pub fn wait_line(&self, timeout: Duration, f: impl Fn(&str) -> bool) -> Option<String> {
+        let until = Instant::now() + timeout;
+        while let Some(left) = until.checked_duration_since(Instant::now()) {
+            match self.lines.recv_timeout(left) {
+                Ok(l) if f(&l) => return Some(l),
+                Ok(_) => {}
+                Err(_) => return None,
+            }
+        }
+        None
+    }
+
+    /// Waits for the process to exit, for at most `timeout`.
+    pub fn wait_exit(&mut self, timeout: Duration) -> Option<std::process::ExitStatus> {
+        let until = Instant::now() + timeout;
+        while Instant::now() < until {
+            if let Ok(Some(s)) = self.child.try_wait() {
+                return Some(s);
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        None
+    }
+
+    pub fn signal(&self, sig: i32) {
+        unsafe { libc::kill(self.child.id() as i32, sig) };
+    }
+}
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
