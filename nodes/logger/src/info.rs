@@ -121,7 +121,9 @@ pub fn read_info(path: &Path) -> anyhow::Result<FileInfo> {
             count: c.count,
         })
         .collect();
-    let counted = topics.iter().filter(|t| t.count > 0);
+    // The logger's own stats record is stamped with the newest receive time; leave it out of
+    // the time range all the same.
+    let counted = topics.iter().filter(|t| t.count > 0 && t.topic != STATS_TOPIC);
     let start_ns = counted.clone().map(|t| t.first_ns).min().unwrap_or(0);
     let end_ns = counted.map(|t| t.last_ns).max().unwrap_or(0);
     let (mut dropped, mut undecodable, mut seq_gaps) = (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());

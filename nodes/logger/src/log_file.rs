@@ -396,7 +396,12 @@ impl LogFile {
     }
 
     /// Writes a [`LoggerStats`] record on [`STATS_TOPIC`].
+    /// Skipped while nothing has arrived and nothing was dropped: the record takes the newest
+    /// receive time, and a record at time 0 would stretch the file's time range back to boot.
     pub fn write_stats(&mut self, dropped: &BTreeMap<String, u64>) -> Result<(), LogFileError> {
+        if self.last_receive_ns == 0 && dropped.is_empty() {
+            return Ok(());
+        }
         let stats = self.stats(dropped);
         let res = (|| {
             let channel = match self.stats_channel {

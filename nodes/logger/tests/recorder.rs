@@ -209,7 +209,7 @@ fn info_reports_counts_rates_and_duration() {
     // Every 10th tick of 3000: 300 messages 10 ms apart → 100 Hz.
     assert_eq!(ffb.count, 300);
     assert!((ffb.rate_hz - 100.0).abs() < 1e-6, "{}", ffb.rate_hz);
-    // First message at 1.000 s, last at 2.999 s (the stats record carries the last receive time).
+    // First message at 1.000 s, last at 2.999 s.
     assert!((info.duration_s() - 2.999).abs() < 1e-9, "{}", info.duration_s());
     let text = info.to_string();
     assert!(text.contains("rigsim/desk/vehicle/state") && text.contains("complete"), "{text}");
