@@ -41,6 +41,21 @@ enum Command {
     /// Vehicle data: static kinematics and loads, rFactor PM export.
     #[command(subcommand)]
     Vehicle(rigsim_vehicle::cli::VehicleCommand),
+    /// Run a manoeuvre offline (faster than real time) and write a standard-channels CSV.
+    Sim(rigsim_physics::cli::SimArgs),
+    /// Steering metrics (sensitivity, torque gradient) of a standard-channels CSV.
+    Metrics(rigsim_physics::cli::MetricsArgs),
+    /// Force feedback tools: calibrate the gain from a recorded session.
+    #[command(subcommand)]
+    Ffb(rigsim_ffb::cli::FfbCommand),
+    /// Pedal tools: interactive calibration, live monitor.
+    #[command(subcommand)]
+    Inputs(rigsim_inputs::cli::InputsCommand),
+    /// MCAP log tools: info, export to CSV, recover a crashed file, replay.
+    #[command(subcommand)]
+    Log(rigsim_logger::cli::LogCommand),
+    /// Run the whole rig on this PC with no hardware, then print a summary.
+    Demo(cli::demo::DemoArgs),
     /// Run one node in this process.
     #[command(subcommand)]
     Node(NodeCommand),
@@ -56,6 +71,16 @@ enum Command {
 enum NodeCommand {
     /// Synthetic rig-rate traffic (transport tests, tools without physics).
     Synth(cli::synth::SynthArgs),
+    /// The vehicle model stepped at 1 kHz (or in lockstep).
+    Physics(rigsim_physics::node::NodeArgs),
+    /// The autonomous driver: laps the track or runs a manoeuvre.
+    Driver(rigsim_driver::node::NodeArgs),
+    /// Force feedback to a wheel (real HID or `--mock`).
+    Ffb(rigsim_ffb::node::NodeArgs),
+    /// Pedals (real HID, `--mock PROFILE` or `--replay FILE`).
+    Inputs(rigsim_inputs::node::NodeArgs),
+    /// Records every topic to MCAP.
+    Logger(rigsim_logger::node::NodeArgs),
 }
 
 #[derive(Subcommand)]
@@ -72,7 +97,18 @@ fn main() -> Result<()> {
         Command::Tyre(c) => rigsim_tyre::cli::run(c),
         Command::Vehicle(c) => rigsim_vehicle::cli::run(c),
         Command::Tap(a) => cli::tap::run(a),
+        Command::Sim(a) => rigsim_physics::cli::run_sim(&a),
+        Command::Metrics(a) => rigsim_physics::cli::run_metrics(&a),
+        Command::Ffb(c) => rigsim_ffb::cli::run(c),
+        Command::Inputs(c) => rigsim_inputs::cli::run(c),
+        Command::Log(c) => rigsim_logger::cli::run(c),
+        Command::Demo(a) => cli::demo::run(a),
         Command::Node(NodeCommand::Synth(a)) => cli::synth::run(a),
+        Command::Node(NodeCommand::Physics(a)) => rigsim_physics::node::run(a),
+        Command::Node(NodeCommand::Driver(a)) => rigsim_driver::node::run(a),
+        Command::Node(NodeCommand::Ffb(a)) => rigsim_ffb::node::run(a),
+        Command::Node(NodeCommand::Inputs(a)) => rigsim_inputs::node::run(a),
+        Command::Node(NodeCommand::Logger(a)) => rigsim_logger::node::run(a),
         Command::Bench(BenchCommand::Bus(a)) => cli::bench_bus::run(a),
         Command::BenchSource(a) => cli::bench_bus::run_source(a),
     }

@@ -78,7 +78,7 @@ fn yes() -> bool {
 }
 
 /// Built-in nodes `rigsim node <name>` can run.
-pub const BUILTIN_NODES: &[&str] = &["synth", "physics", "driver", "ffb", "mock-wheel", "inputs", "logger"];
+pub const BUILTIN_NODES: &[&str] = &["synth", "physics", "driver", "ffb", "inputs", "logger"];
 
 impl LaunchFile {
     /// Reads and validates a launch file. Errors name the file, and the line and field where the

@@ -1,0 +1,170 @@
+//! `rigsim demo`: the whole rig on one PC with no hardware — physics at 1 kHz, the autonomous
+//! driver, the FFB node with a mock wheel, and the MCAP logger, as separate processes over zenoh
+//! on loopback — then a summary.
+//!
+//! The pedals node is not started: the autonomous driver is the one source of `DriverInputs`
+//! here (two sources on one topic would fight). With real pedals, run `rigsim node inputs`
+//! instead of the driver's pedal output (see launch/desk.toml).
+
+use crate::launch::file::{LaunchFile, NodeSpec, Restart};
+use crate::launch::supervisor::{say, Rig};
+use anyhow::Result;
+use rigsim_bus::BusArgs;
+use rigsim_schemas::{FfbStatus, NodeHealth, VehicleState};
+use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+#[derive(clap::Args, Debug)]
+pub struct DemoArgs {
+    /// How long to run [s] (wall time).
+    #[arg(long, default_value_t = 90.0)]
+    pub seconds: f64,
+    /// Where the logger writes its MCAP file.
+    #[arg(long, default_value = "logs")]
+    pub log_dir: PathBuf,
+    /// Vehicle directory.
+    #[arg(long, default_value = "vehicles/f312")]
+    pub vehicle: PathBuf,
+    /// Track file.
+    #[arg(long, default_value = "tracks/default.toml")]
+    pub track: PathBuf,
+    /// Leave out the logger.
+    #[arg(long)]
+    pub no_log: bool,
+    #[command(flatten)]
+    pub bus: BusArgs,
+}
+
+fn node(name: &str, args: Vec<String>) -> NodeSpec {
+    NodeSpec { name: name.into(), node: Some(name.into()), program: None, args, restart: Restart::OnFailure, bus_args: true }
+}
+
+/// The demo's rig, as a launch file would describe it.
+pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
+    let v = a.vehicle.display().to_string();
+    let t = a.track.display().to_string();
+    let mut nodes = Vec::new();
+    if !a.no_log {
+        nodes.push(node(
+            "logger",
+            vec!["--out-dir".into(), a.log_dir.display().to_string(), "--setup".into(), format!("{v}/setup.toml"), "--tyre".into(), format!("{v}/tyres/front.tir"), "--tyre".into(), format!("{v}/tyres/rear.tir")],
+        ));
+    }
+    nodes.push(node("physics", vec!["--vehicle".into(), v.clone(), "--track".into(), t.clone()]));
+    nodes.push(node("driver", vec!["--track".into(), t, "--mode".into(), "lap".into()]));
+    nodes.push(node("ffb", vec!["--mock".into()]));
+    LaunchFile { rig: a.bus.rig.clone(), bus: Default::default(), nodes }
+}
+
+#[derive(Default)]
+struct Summary {
+    states: u64,
+    max_ay_g: f64,
+    max_speed_kmh: f64,
+    laps: u32,
+    best_lap_s: Option<f64>,
+    lap_distance_m: f64,
+    physics_p99_us: Option<f64>,
+    physics_missed: u64,
+    ffb: Option<FfbStatus>,
+}
+
+pub fn run(a: DemoArgs) -> Result<()> {
+    for p in [&a.vehicle, &a.track] {
+        if !p.exists() {
+            anyhow::bail!("{}: not found (run the demo from the rigsim repository root, or pass --vehicle/--track)", p.display());
+        }
+    }
+    let file = demo_launch(&a);
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, stop.clone())?;
+    }
+    let mut rig = Rig::start(&file, &a.bus)?;
+    let states = rig.hub.queue::<VehicleState>(20_000)?;
+    let ffb = rig.hub.latest::<FfbStatus>()?;
+    let health = rig.hub.queue_on::<NodeHealth>(rig.hub.topics().health("physics"), 100)?;
+    say(format!("demo running for {:.0} s (Ctrl-C stops early); watch it live with: rigsim tap --rig {} vehicle/state --rates", a.seconds, file.rig));
+    let until = Instant::now() + Duration::from_secs_f64(a.seconds);
+    let mut s = Summary::default();
+    let mut last_report = Instant::now();
+    while !stop.load(std::sync::atomic::Ordering::Relaxed) && Instant::now() < until {
+        rig.supervise_once();
+        while let Some(v) = states.try_recv() {
+            let v = v.msg;
+            s.states += 1;
+            s.max_ay_g = s.max_ay_g.max(v.acceleration_mps2[1].abs() / 9.80665);
+            s.max_speed_kmh = s.max_speed_kmh.max(v.speed_mps * 3.6);
+            if v.lap > s.laps && v.last_lap_time_s > 0.0 {
+                s.best_lap_s = Some(s.best_lap_s.map_or(v.last_lap_time_s, |b: f64| b.min(v.last_lap_time_s)));
+                say(format!("lap {} in {:.2} s", v.lap, v.last_lap_time_s));
+            }
+            s.laps = s.laps.max(v.lap);
+            s.lap_distance_m = v.lap_distance_m;
+            if last_report.elapsed() > Duration::from_secs(10) {
+                say(format!("t = {:.0} s, {:.0} km/h, lap distance {:.0} m, gear {}", v.header.sim_time_ns as f64 / 1e9, v.speed_mps * 3.6, v.lap_distance_m, v.gear));
+                last_report = Instant::now();
+            }
+        }
+        while let Some(h) = health.try_recv() {
+            if let Some(ls) = h.msg.loop_stats {
+                s.physics_p99_us = Some(ls.period_error_p99_us);
+                s.physics_missed = ls.missed_ticks;
+            }
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    s.ffb = ffb.get().map(|r| r.msg);
+    drop(states);
+    let outcomes = rig.stop();
+    println!();
+    println!("== rigsim demo summary ==");
+    println!("vehicle states received   {}", s.states);
+    match s.best_lap_s {
+        Some(t) => println!("laps completed            {} (best {t:.2} s)", s.laps),
+        None => println!("laps completed            0 (lap distance reached {:.0} m)", s.lap_distance_m),
+    }
+    println!("max lateral acceleration  {:.2} g", s.max_ay_g);
+    println!("max speed                 {:.0} km/h", s.max_speed_kmh);
+    match s.physics_p99_us {
+        Some(p) => println!("physics loop period error p99 {p:.0} µs, {} tick(s) skipped after stalls", s.physics_missed),
+        None => println!("physics loop timing       (no health message received)"),
+    }
+    match &s.ffb {
+        Some(f) => println!("FFB clipping share        {:.2} % (peak requested {:.1} Nm, limit {:.1} Nm, {} watchdog trip(s))", f.clip_share * 100.0, f.peak_requested_nm, f.limit_nm, f.watchdog_trips),
+        None => println!("FFB                       (no status received)"),
+    }
+    for o in &outcomes {
+        if o.restarts > 0 {
+            println!("node {} restarted {} time(s)", o.name, o.restarts);
+        }
+    }
+    if !a.no_log {
+        match newest_mcap(&a.log_dir) {
+            Some(path) => {
+                println!("log file                  {}", path.display());
+                match rigsim_logger::info::read_info(&path) {
+                    Ok(info) => {
+                        for t in &info.topics {
+                            println!("  {:<40} {:>8} messages  {:>7.1} Hz", t.topic, t.count, t.rate_hz);
+                        }
+                    }
+                    Err(e) => println!("  (could not read it: {e:#})"),
+                }
+            }
+            None => println!("log file                  (none found in {})", a.log_dir.display()),
+        }
+    }
+    Ok(())
+}
+
+fn newest_mcap(dir: &std::path::Path) -> Option<PathBuf> {
+    std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "mcap"))
+        .max_by_key(|e| e.metadata().and_then(|m| m.modified()).ok())
+        .map(|e| e.path())
+}
