@@ -45,7 +45,10 @@ fn rig_records(ticks: u64) -> Vec<LogRecord> {
 
 fn probe_records(n: usize) -> Vec<LogRecord> {
     // 300-byte envelope: 10 envelope + 4×(varint ≤ 9) header + length varint + padding.
-    let mut probe = rigsim_schemas::BenchProbe { padding: vec![0xa5; 279], ..Default::default() };
+    let mut probe = rigsim_schemas::BenchProbe {
+        padding: vec![0xa5; 279],
+        ..Default::default()
+    };
     (0..n)
         .map(|i| {
             probe.header.seq = i as u64;
@@ -70,7 +73,14 @@ fn config(dir: &std::path::Path, compression: ChunkCompression, queue: usize) ->
 fn throughput(records: Vec<LogRecord>, compression: ChunkCompression) -> (f64, u64, f64) {
     let dir = tempfile::tempdir().unwrap();
     let n = records.len();
-    let rec = Recorder::start(config(dir.path(), compression, n), SessionInfo { rig: "desk".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        config(dir.path(), compression, n),
+        SessionInfo {
+            rig: "desk".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let cpu0 = cpu_s();
     let t0 = Instant::now();
     for r in records {
@@ -85,9 +95,20 @@ fn throughput(records: Vec<LogRecord>, compression: ChunkCompression) -> (f64, u
 
 /// Pushes `records` at `rate` [messages/s] in 1 ms batches; returns (dropped, elapsed s,
 /// process CPU s, CPU s of this producing thread).
-fn paced(records: Vec<LogRecord>, rate: f64, compression: ChunkCompression) -> (u64, f64, f64, f64) {
+fn paced(
+    records: Vec<LogRecord>,
+    rate: f64,
+    compression: ChunkCompression,
+) -> (u64, f64, f64, f64) {
     let dir = tempfile::tempdir().unwrap();
-    let rec = Recorder::start(config(dir.path(), compression, DEFAULT_QUEUE_CAPACITY), SessionInfo { rig: "desk".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        config(dir.path(), compression, DEFAULT_QUEUE_CAPACITY),
+        SessionInfo {
+            rig: "desk".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let per_ms = (rate / 1000.0).max(1.0);
     let mut it = records.into_iter();
     let cpu0 = cpu_s();
@@ -123,11 +144,19 @@ fn main() {
     let rig_ticks = if quick { 200 } else { 50_000 }; // 50 s of rig traffic = 205 050 records
     let rig = rig_records(rig_ticks);
     let mean_len = rig.iter().map(|r| r.payload.len()).sum::<usize>() as f64 / rig.len() as f64;
-    println!("logger benchmark (rig mix: mean envelope {mean_len:.0} bytes; probe: {} bytes)", probe_records(1)[0].payload.len());
+    println!(
+        "logger benchmark (rig mix: mean envelope {mean_len:.0} bytes; probe: {} bytes)",
+        probe_records(1)[0].payload.len()
+    );
     let mut zstd_rate = 0.0;
-    for c in [ChunkCompression::Zstd, ChunkCompression::Lz4, ChunkCompression::None] {
+    for c in [
+        ChunkCompression::Zstd,
+        ChunkCompression::Lz4,
+        ChunkCompression::None,
+    ] {
         let (r_rig, bytes, cpu_rig) = throughput(rig.clone(), c);
-        let (r_probe, _, cpu_probe) = throughput(probe_records(if quick { 1000 } else { 200_000 }), c);
+        let (r_probe, _, cpu_probe) =
+            throughput(probe_records(if quick { 1000 } else { 200_000 }), c);
         println!(
             "  {c:?}: rig mix {:>7.0} msg/s wall ({:.2} µs CPU/msg = {:>7.0} msg/s per core; {:.1} bytes/msg in the file); \
              300-byte probe {:>7.0} msg/s wall ({:.2} µs CPU/msg = {:>7.0} msg/s per core)",
@@ -152,7 +181,8 @@ fn main() {
 
     let rig_secs = if quick { 0.5 } else { 5.0 };
     let recs = rig_records((rig_secs * 1000.0) as u64);
-    let (dropped, elapsed, cpu, producer) = paced(recs, MESSAGES_PER_SECOND as f64, ChunkCompression::Zstd);
+    let (dropped, elapsed, cpu, producer) =
+        paced(recs, MESSAGES_PER_SECOND as f64, ChunkCompression::Zstd);
     println!(
         "  rig load {MESSAGES_PER_SECOND} msg/s for {elapsed:.1} s: process CPU {:.2} % of one core = \
          writer thread {:.2} % + producing thread (1 ms pacing loop and push calls, stands in for the bus) {:.2} %; {dropped} dropped",
@@ -160,6 +190,13 @@ fn main() {
         100.0 * (cpu - producer) / elapsed,
         100.0 * producer / elapsed
     );
-    println!("  (wall-clock rates depend on the machine's load: load average {})", std::fs::read_to_string("/proc/loadavg").unwrap_or_default().split_whitespace().next().unwrap_or("?"));
+    println!(
+        "  (wall-clock rates depend on the machine's load: load average {})",
+        std::fs::read_to_string("/proc/loadavg")
+            .unwrap_or_default()
+            .split_whitespace()
+            .next()
+            .unwrap_or("?")
+    );
     println!("  targets: >= 200000 msg/s, < 5 % of one core at rig load");
 }

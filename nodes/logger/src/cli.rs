@@ -54,12 +54,22 @@ pub fn run(cmd: LogCommand) -> anyhow::Result<()> {
         LogCommand::Info { file } => print!("{}", read_info(&file)?),
         LogCommand::Export { file, topic, csv } => {
             let r = export_csv(&file, &topic, &csv)?;
-            println!("{}: {} rows, {} columns of {} written to {}", file.display(), r.rows, r.columns, r.topic, csv.display());
+            println!(
+                "{}: {} rows, {} columns of {} written to {}",
+                file.display(),
+                r.rows,
+                r.columns,
+                r.topic,
+                csv.display()
+            );
         }
         LogCommand::Recover { file, output } => {
             let r = recover(&file, output.as_deref())?;
             if r.already_complete {
-                println!("{} is complete (footer present); nothing to recover", file.display());
+                println!(
+                    "{} is complete (footer present); nothing to recover",
+                    file.display()
+                );
             } else {
                 println!(
                     "{}: read {} bytes up to: {}; wrote {} messages on {} channels, {} metadata records, {} attachments to {}",
@@ -74,10 +84,21 @@ pub fn run(cmd: LogCommand) -> anyhow::Result<()> {
                 );
             }
         }
-        LogCommand::Replay { file, speed, lockstep, bus } => {
+        LogCommand::Replay {
+            file,
+            speed,
+            lockstep,
+            bus,
+        } => {
             let node = rigsim_bus::Node::start("replay", &bus)?;
             let r = crate::replay::replay(&node, &file, speed, lockstep)?;
-            println!("{}: published {} messages ({:.3} s of recording), skipped {}", file.display(), r.published, r.span_s, r.skipped);
+            println!(
+                "{}: published {} messages ({:.3} s of recording), skipped {}",
+                file.display(),
+                r.published,
+                r.span_s,
+                r.skipped
+            );
         }
     }
     Ok(())

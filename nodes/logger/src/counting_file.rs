@@ -15,7 +15,11 @@ pub struct CountingFile {
 
 impl CountingFile {
     pub fn new(file: File) -> Self {
-        Self { inner: BufWriter::with_capacity(256 * 1024, file), pos: 0, shared_pos: Arc::new(AtomicU64::new(0)) }
+        Self {
+            inner: BufWriter::with_capacity(256 * 1024, file),
+            pos: 0,
+            shared_pos: Arc::new(AtomicU64::new(0)),
+        }
     }
 
     /// Flushes the buffer and waits until the OS has the data on disk (used once, at close).

@@ -44,7 +44,11 @@ pub fn unit_of(description: &str) -> Option<String> {
 fn resolve<'a>(root: &'a Value, node: &'a Value) -> &'a Value {
     let mut n = node;
     for _ in 0..16 {
-        match n.get("$ref").and_then(Value::as_str).and_then(|r| r.strip_prefix("#/")) {
+        match n
+            .get("$ref")
+            .and_then(Value::as_str)
+            .and_then(|r| r.strip_prefix("#/"))
+        {
             Some(ptr) => match root.pointer(&format!("/{ptr}")) {
                 Some(target) => n = target,
                 None => break,
@@ -64,7 +68,10 @@ fn variant<'a>(root: &'a Value, node: &'a Value, value: &Value) -> &'a Value {
             let pick = vs
                 .iter()
                 .map(|v| resolve(root, v))
-                .find(|v| v.get("properties").is_some() == wants_object && v.get("type") != Some(&Value::from("null")))
+                .find(|v| {
+                    v.get("properties").is_some() == wants_object
+                        && v.get("type") != Some(&Value::from("null"))
+                })
                 .or_else(|| vs.first().map(|v| resolve(root, v)));
             if let Some(p) = pick {
                 return p;
@@ -78,11 +85,23 @@ fn description_unit(root: &Value, node: &Value) -> Option<String> {
     node.get("description")
         .and_then(Value::as_str)
         .and_then(unit_of)
-        .or_else(|| resolve(root, node).get("description").and_then(Value::as_str).and_then(unit_of))
+        .or_else(|| {
+            resolve(root, node)
+                .get("description")
+                .and_then(Value::as_str)
+                .and_then(unit_of)
+        })
 }
 
 /// Flattens `value` into `(column, unit, cell)`.
-fn flatten(root: &Value, node: &Value, value: &Value, name: String, unit: Option<String>, out: &mut Vec<(String, Option<String>, String)>) {
+fn flatten(
+    root: &Value,
+    node: &Value,
+    value: &Value,
+    name: String,
+    unit: Option<String>,
+    out: &mut Vec<(String, Option<String>, String)>,
+) {
     let unit = description_unit(root, node).or(unit);
     let schema = variant(root, node, value);
     match value {
@@ -90,7 +109,11 @@ fn flatten(root: &Value, node: &Value, value: &Value, name: String, unit: Option
             let props = schema.get("properties");
             for (k, v) in map {
                 let child = props.and_then(|p| p.get(k)).unwrap_or(&Value::Null);
-                let col = if name.is_empty() { k.clone() } else { format!("{name}.{k}") };
+                let col = if name.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{name}.{k}")
+                };
                 flatten(root, child, v, col, None, out);
             }
         }
@@ -110,6 +133,9 @@ fn flatten(root: &Value, node: &Value, value: &Value, name: String, unit: Option
     }
 }
 
+/// Called per message with log_time, publish_time and the flattened `(column, unit, cell)`s.
+type RowFn<'a> = dyn FnMut(u64, u64, Vec<(String, Option<String>, String)>) + 'a;
+
 /// Picks the JSON channel whose topic is `wanted` or ends with `/wanted`.
 fn pick_topic(channels: &BTreeMap<u16, (String, String)>, wanted: &str) -> anyhow::Result<String> {
     let wanted = wanted.trim_matches('/');
@@ -124,12 +150,28 @@ fn pick_topic(channels: &BTreeMap<u16, (String, String)>, wanted: &str) -> anyho
     match topics.as_slice() {
         [one] => Ok((*one).clone()),
         [] => {
-            let mut all: Vec<&String> = channels.values().filter(|(_, e)| e == MESSAGE_ENCODING_JSON).map(|(t, _)| t).collect();
+            let mut all: Vec<&String> = channels
+                .values()
+                .filter(|(_, e)| e == MESSAGE_ENCODING_JSON)
+                .map(|(t, _)| t)
+                .collect();
             all.sort();
             all.dedup();
-            bail!("no JSON topic matches {wanted:?}; the file has: {}", all.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "))
+            bail!(
+                "no JSON topic matches {wanted:?}; the file has: {}",
+                all.iter()
+                    .map(|s| s.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
         }
-        many => bail!("{wanted:?} matches several topics: {}; give the full key", many.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ")),
+        many => bail!(
+            "{wanted:?} matches several topics: {}; give the full key",
+            many.iter()
+                .map(|s| s.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
     }
 }
 
@@ -164,14 +206,26 @@ pub fn export_csv(file: &Path, topic: &str, out: &Path) -> anyhow::Result<Export
     let null = Value::Null;
     let mut columns: Vec<String> = vec!["log_time_ns".into(), "publish_time_ns".into()];
     let mut units: Vec<String> = vec!["ns".into(), "ns".into()];
-    let mut index: HashMap<String, usize> = columns.iter().cloned().enumerate().map(|(i, c)| (c, i)).collect();
-    let for_each_row = |f: &mut dyn FnMut(u64, u64, Vec<(String, Option<String>, String)>)| -> anyhow::Result<()> {
+    let mut index: HashMap<String, usize> = columns
+        .iter()
+        .cloned()
+        .enumerate()
+        .map(|(i, c)| (c, i))
+        .collect();
+    let for_each_row = |f: &mut RowFn| -> anyhow::Result<()> {
         scan_records(file, |rec| {
             if let Record::Message { header, data } = rec {
                 if ids.contains(&header.channel_id) {
-                    let v: Value = serde_json::from_slice(&data)
-                        .with_context(|| format!("message at log_time {} on {key} is not JSON", header.log_time))?;
-                    let schema = channel_schema.get(&header.channel_id).and_then(|s| schemas.get(s)).unwrap_or(&null);
+                    let v: Value = serde_json::from_slice(&data).with_context(|| {
+                        format!(
+                            "message at log_time {} on {key} is not JSON",
+                            header.log_time
+                        )
+                    })?;
+                    let schema = channel_schema
+                        .get(&header.channel_id)
+                        .and_then(|s| schemas.get(s))
+                        .unwrap_or(&null);
                     let mut cells = Vec::new();
                     flatten(schema, schema, &v, String::new(), None, &mut cells);
                     f(header.log_time, header.publish_time, cells);
@@ -191,8 +245,14 @@ pub fn export_csv(file: &Path, topic: &str, out: &Path) -> anyhow::Result<Export
         }
     })?;
     // Pass 2: rows.
-    let dir = out.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let tmp = tempfile::Builder::new().prefix(".export-").suffix(".csv").tempfile_in(dir)
+    let dir = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let tmp = tempfile::Builder::new()
+        .prefix(".export-")
+        .suffix(".csv")
+        .tempfile_in(dir)
         .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
     let mut w = csv::Writer::from_writer(std::io::BufWriter::new(tmp.reopen()?));
     w.write_record(&columns)?;
@@ -218,8 +278,13 @@ pub fn export_csv(file: &Path, topic: &str, out: &Path) -> anyhow::Result<Export
     }
     w.flush()?;
     drop(w);
-    tmp.persist(out).with_context(|| format!("cannot write {}", out.display()))?;
-    Ok(ExportReport { topic: key, rows, columns: columns.len() })
+    tmp.persist(out)
+        .with_context(|| format!("cannot write {}", out.display()))?;
+    Ok(ExportReport {
+        topic: key,
+        rows,
+        columns: columns.len(),
+    })
 }
 
 #[cfg(test)]
@@ -228,9 +293,15 @@ mod tests {
 
     #[test]
     fn units_come_from_the_first_short_bracket() {
-        assert_eq!(unit_of("Velocity of the CG in body axes (vx forward) [m/s]."), Some("m/s".into()));
+        assert_eq!(
+            unit_of("Velocity of the CG in body axes (vx forward) [m/s]."),
+            Some("m/s".into())
+        );
         assert_eq!(unit_of("Throttle, 0 to 1 [-]."), Some("-".into()));
-        assert_eq!(unit_of("Hydraulic brake line pressure [bar], 0 to about 110."), Some("bar".into()));
+        assert_eq!(
+            unit_of("Hydraulic brake line pressure [bar], 0 to about 110."),
+            Some("bar".into())
+        );
         assert_eq!(unit_of("Completed laps."), None);
     }
 
@@ -241,7 +312,14 @@ mod tests {
         let v = serde_json::to_value(rigsim_schemas::VehicleState::default()).unwrap();
         let mut cells = Vec::new();
         flatten(&root, &root, &v, String::new(), None, &mut cells);
-        let unit = |n: &str| cells.iter().find(|c| c.0 == n).unwrap_or_else(|| panic!("no column {n}")).1.clone();
+        let unit = |n: &str| {
+            cells
+                .iter()
+                .find(|c| c.0 == n)
+                .unwrap_or_else(|| panic!("no column {n}"))
+                .1
+                .clone()
+        };
         assert_eq!(unit("velocity_mps[0]"), Some("m/s".into()));
         assert_eq!(unit("corners[3].fz_n"), Some("N".into()));
         assert_eq!(unit("header.sent_mono_ns"), Some("ns".into()));

@@ -100,7 +100,9 @@ pub fn read_info(path: &Path) -> anyhow::Result<FileInfo> {
             Record::Metadata(m) => {
                 metadata.insert(m.name, m.metadata);
             }
-            Record::Attachment { header, data, .. } => attachments.push((header.name, data.len() as u64)),
+            Record::Attachment { header, data, .. } => {
+                attachments.push((header.name, data.len() as u64))
+            }
             _ => {}
         }
         Ok(())
@@ -123,10 +125,13 @@ pub fn read_info(path: &Path) -> anyhow::Result<FileInfo> {
         .collect();
     // The logger's own stats record is stamped with the newest receive time; leave it out of
     // the time range all the same.
-    let counted = topics.iter().filter(|t| t.count > 0 && t.topic != STATS_TOPIC);
+    let counted = topics
+        .iter()
+        .filter(|t| t.count > 0 && t.topic != STATS_TOPIC);
     let start_ns = counted.clone().map(|t| t.first_ns).min().unwrap_or(0);
     let end_ns = counted.map(|t| t.last_ns).max().unwrap_or(0);
-    let (mut dropped, mut undecodable, mut seq_gaps) = (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
+    let (mut dropped, mut undecodable, mut seq_gaps) =
+        (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
     if let Some(d) = metadata.get(DROPS_METADATA) {
         for (k, v) in d {
             let n: u64 = v.parse().unwrap_or(0);
@@ -138,7 +143,8 @@ pub fn read_info(path: &Path) -> anyhow::Result<FileInfo> {
                 seq_gaps.insert(t.to_string(), n);
             }
         }
-    } else if let Some(s) = last_stats.and_then(|b| serde_json::from_slice::<LoggerStats>(&b).ok()) {
+    } else if let Some(s) = last_stats.and_then(|b| serde_json::from_slice::<LoggerStats>(&b).ok())
+    {
         dropped = s.dropped;
         undecodable = s.undecodable;
         seq_gaps = s.seq_gaps;
@@ -161,20 +167,44 @@ pub fn read_info(path: &Path) -> anyhow::Result<FileInfo> {
 
 impl fmt::Display for FileInfo {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        writeln!(f, "file:      {} ({} bytes)", self.path.display(), self.bytes)?;
+        writeln!(
+            f,
+            "file:      {} ({} bytes)",
+            self.path.display(),
+            self.bytes
+        )?;
         match &self.truncation {
             None => writeln!(f, "state:     complete")?,
-            Some(why) => writeln!(f, "state:     TRUNCATED ({why}); `rigsim log recover` rewrites it readable")?,
+            Some(why) => writeln!(
+                f,
+                "state:     TRUNCATED ({why}); `rigsim log recover` rewrites it readable"
+            )?,
         }
-        writeln!(f, "duration:  {:.3} s, {} messages", self.duration_s(), self.messages())?;
+        writeln!(
+            f,
+            "duration:  {:.3} s, {} messages",
+            self.duration_s(),
+            self.messages()
+        )?;
         if let Some(s) = self.metadata.get(crate::SESSION_METADATA) {
-            for key in ["rig", "rigsim_version", "git_commit", "setup_name", "launch_file", "opened_utc"] {
+            for key in [
+                "rig",
+                "rigsim_version",
+                "git_commit",
+                "setup_name",
+                "launch_file",
+                "opened_utc",
+            ] {
                 if let Some(v) = s.get(key) {
                     writeln!(f, "{:<10} {v}", format!("{key}:"))?;
                 }
             }
         }
-        writeln!(f, "{:<40} {:>10} {:>10} {:>9} {:>11} {:>8}  schema / encoding", "topic", "messages", "rate [Hz]", "dropped", "undecodable", "seq gaps")?;
+        writeln!(
+            f,
+            "{:<40} {:>10} {:>10} {:>9} {:>11} {:>8}  schema / encoding",
+            "topic", "messages", "rate [Hz]", "dropped", "undecodable", "seq gaps"
+        )?;
         for t in &self.topics {
             writeln!(
                 f,
@@ -192,7 +222,13 @@ impl fmt::Display for FileInfo {
         // Topics that lost messages but have no channel (every message dropped or undecodable).
         for (t, n) in &self.dropped {
             if !self.topics.iter().any(|c| &c.topic == t) {
-                writeln!(f, "{t:<40} {:>10} {:>10} {n:>9} {:>11}  (no channel)", 0, "-", self.undecodable.get(t).copied().unwrap_or(0))?;
+                writeln!(
+                    f,
+                    "{t:<40} {:>10} {:>10} {n:>9} {:>11}  (no channel)",
+                    0,
+                    "-",
+                    self.undecodable.get(t).copied().unwrap_or(0)
+                )?;
             }
         }
         writeln!(

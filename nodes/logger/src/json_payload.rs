@@ -30,7 +30,10 @@ pub fn payload_to_json(bytes: &[u8], out: &mut Vec<u8>) -> Result<DecodedInfo, A
                 out.clear();
                 serde_json::to_writer(&mut *out, &msg)
                     .expect("rigsim messages serialise to JSON (plain data, string keys)");
-                return Ok(DecodedInfo { schema_id: info.schema_id, header: *msg.header() });
+                return Ok(DecodedInfo {
+                    schema_id: info.schema_id,
+                    header: *msg.header(),
+                });
             }
         };
     }
@@ -45,7 +48,11 @@ mod tests {
 
     #[test]
     fn json_matches_the_registry_decoder() {
-        let mut msg = SteeringTorque { column_torque_nm: 3.25, rack_force_n: -120.5, ..Default::default() };
+        let mut msg = SteeringTorque {
+            column_torque_nm: 3.25,
+            rack_force_n: -120.5,
+            ..Default::default()
+        };
         msg.header.seq = 7;
         msg.header.sent_mono_ns = 123_456_789;
         let bytes = encode(&msg);
@@ -68,6 +75,9 @@ mod tests {
         // An id no message type has.
         let mut unknown = encode(&SteeringTorque::default());
         unknown[2..4].copy_from_slice(&999u16.to_le_bytes());
-        assert!(matches!(payload_to_json(&unknown, &mut out), Err(AnyDecodeError::UnknownSchema(999))));
+        assert!(matches!(
+            payload_to_json(&unknown, &mut out),
+            Err(AnyDecodeError::UnknownSchema(999))
+        ));
     }
 }

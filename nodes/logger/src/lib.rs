@@ -48,10 +48,13 @@ pub mod synthetic;
 
 pub use json_payload::{payload_to_json, DecodedInfo};
 pub use log_file::{
-    ChunkCompression, FileOptions, FileSummary, LogFile, LogFileError, LoggerStats, Undecodable, DROPS_METADATA,
-    RAW_TOPIC_PREFIX, SESSION_METADATA, STATS_TOPIC, UNDECODABLE_TOPIC,
+    ChunkCompression, FileOptions, FileSummary, LogFile, LogFileError, LoggerStats, Undecodable,
+    DROPS_METADATA, RAW_TOPIC_PREFIX, SESSION_METADATA, STATS_TOPIC, UNDECODABLE_TOPIC,
 };
-pub use recorder::{Recorder, RecorderConfig, RecorderCounters, RecorderError, RecorderSummary, DEFAULT_QUEUE_CAPACITY};
+pub use recorder::{
+    Recorder, RecorderConfig, RecorderCounters, RecorderError, RecorderSummary,
+    DEFAULT_QUEUE_CAPACITY,
+};
 pub use session::SessionInfo;
 
 /// Schema encoding of every schema record.

@@ -58,7 +58,11 @@ pub struct FileOptions {
 
 impl Default for FileOptions {
     fn default() -> Self {
-        Self { compression: ChunkCompression::Zstd, raw_channels: false, chunk_size_bytes: 4 << 20 }
+        Self {
+            compression: ChunkCompression::Zstd,
+            raw_channels: false,
+            chunk_size_bytes: 4 << 20,
+        }
     }
 }
 
@@ -138,9 +142,15 @@ pub struct FileSummary {
 #[derive(Debug, thiserror::Error)]
 pub enum LogFileError {
     #[error("cannot create log file {path}: {source}")]
-    Create { path: PathBuf, source: std::io::Error },
+    Create {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("writing log file {path}: {source}")]
-    Write { path: PathBuf, source: mcap::McapError },
+    Write {
+        path: PathBuf,
+        source: mcap::McapError,
+    },
 }
 
 /// One MCAP file being written.
@@ -184,8 +194,19 @@ impl LogFile {
             .write(true)
             .create_new(true)
             .open(path)
-            .map_err(|source| LogFileError::Create { path: path.to_path_buf(), source })?;
-        Self::from_file(file, path, options, session, attachments, file_index, opened)
+            .map_err(|source| LogFileError::Create {
+                path: path.to_path_buf(),
+                source,
+            })?;
+        Self::from_file(
+            file,
+            path,
+            options,
+            session,
+            attachments,
+            file_index,
+            opened,
+        )
     }
 
     fn from_file(
@@ -197,7 +218,10 @@ impl LogFile {
         file_index: u32,
         opened: SystemTime,
     ) -> Result<Self, LogFileError> {
-        let werr = |source| LogFileError::Write { path: path.to_path_buf(), source };
+        let werr = |source| LogFileError::Write {
+            path: path.to_path_buf(),
+            source,
+        };
         let sink = CountingFile::new(file);
         let position = sink.position_handle();
         let compression = match options.compression {
@@ -211,7 +235,11 @@ impl LogFile {
         };
         let mut writer = mcap::WriteOptions::new()
             .profile("")
-            .library(format!("rigsim-logger/{} {}", env!("CARGO_PKG_VERSION"), mcap::LIBRARY_IDENTIFIER))
+            .library(format!(
+                "rigsim-logger/{} {}",
+                env!("CARGO_PKG_VERSION"),
+                mcap::LIBRARY_IDENTIFIER
+            ))
             .compression(compression)
             .compression_level(level)
             // Compress on this thread: the worker pool of multi-threaded zstd costs more CPU at
@@ -264,19 +292,40 @@ impl LogFile {
     }
 
     fn werr(&self, source: mcap::McapError) -> LogFileError {
-        LogFileError::Write { path: self.path.clone(), source }
+        LogFileError::Write {
+            path: self.path.clone(),
+            source,
+        }
     }
 
-    fn own_channel(&mut self, topic: &str, schema_name: &str, schema: schemars::Schema) -> Result<u16, mcap::McapError> {
+    fn own_channel(
+        &mut self,
+        topic: &str,
+        schema_name: &str,
+        schema: schemars::Schema,
+    ) -> Result<u16, mcap::McapError> {
         let text = serde_json::to_vec(&schema).expect("a JSON Schema serialises");
-        let sid = self.writer.add_schema(schema_name, SCHEMA_ENCODING_JSON, &text)?;
-        self.writer.add_channel(sid, topic, MESSAGE_ENCODING_JSON, &BTreeMap::new())
+        let sid = self
+            .writer
+            .add_schema(schema_name, SCHEMA_ENCODING_JSON, &text)?;
+        self.writer
+            .add_channel(sid, topic, MESSAGE_ENCODING_JSON, &BTreeMap::new())
     }
 
     /// Channel ids of `key` for `schema_id`, creating them on first use; counts the message.
-    fn channel_for(&mut self, key: &str, schema_id: u16, seq: u64) -> Result<ChannelIds, mcap::McapError> {
+    fn channel_for(
+        &mut self,
+        key: &str,
+        schema_id: u16,
+        seq: u64,
+    ) -> Result<ChannelIds, mcap::McapError> {
         if let Some(entry) = self.topics.get_mut(key) {
-            if let Some(ids) = entry.channels.iter().find(|(id, _)| *id == schema_id).map(|(_, ids)| *ids) {
+            if let Some(ids) = entry
+                .channels
+                .iter()
+                .find(|(id, _)| *id == schema_id)
+                .map(|(_, ids)| *ids)
+            {
                 entry.written += 1;
                 entry.note_seq(seq);
                 return Ok(ids);
@@ -291,22 +340,34 @@ impl LogFile {
         let mcap_schema = match self.schemas.get(&schema_id) {
             Some(&id) => id,
             None => {
-                let id = self.writer.add_schema(info.name, SCHEMA_ENCODING_JSON, info.json_schema.as_bytes())?;
+                let id = self.writer.add_schema(
+                    info.name,
+                    SCHEMA_ENCODING_JSON,
+                    info.json_schema.as_bytes(),
+                )?;
                 self.schemas.insert(schema_id, id);
                 id
             }
         };
         let mut meta = BTreeMap::new();
         meta.insert("rigsim_schema_id".to_string(), info.id.to_string());
-        meta.insert("rigsim_schema_version".to_string(), info.version.to_string());
-        let json = self.writer.add_channel(mcap_schema, key, MESSAGE_ENCODING_JSON, &meta)?;
+        meta.insert(
+            "rigsim_schema_version".to_string(),
+            info.version.to_string(),
+        );
+        let json = self
+            .writer
+            .add_channel(mcap_schema, key, MESSAGE_ENCODING_JSON, &meta)?;
         let raw = if self.raw_channels {
             meta.insert(
                 "payload".to_string(),
                 "rigsim envelope as received (see rigsim_schemas::codec); the schema record is the JSON Schema of the decoded message".to_string(),
             );
             let topic = format!("{RAW_TOPIC_PREFIX}{key}");
-            Some(self.writer.add_channel(mcap_schema, &topic, MESSAGE_ENCODING_RAW, &meta)?)
+            Some(
+                self.writer
+                    .add_channel(mcap_schema, &topic, MESSAGE_ENCODING_RAW, &meta)?,
+            )
         } else {
             None
         };
@@ -349,17 +410,32 @@ impl LogFile {
         };
         self.writer.write_to_known_channel(&header, json)?;
         if let Some(raw) = ids.raw {
-            self.writer.write_to_known_channel(&mcap::records::MessageHeader { channel_id: raw, ..header }, &rec.payload)?;
+            self.writer.write_to_known_channel(
+                &mcap::records::MessageHeader {
+                    channel_id: raw,
+                    ..header
+                },
+                &rec.payload,
+            )?;
         }
         Ok(())
     }
 
-    fn write_undecodable(&mut self, rec: &LogRecord, log_time: u64, error: String) -> Result<(), mcap::McapError> {
+    fn write_undecodable(
+        &mut self,
+        rec: &LogRecord,
+        log_time: u64,
+        error: String,
+    ) -> Result<(), mcap::McapError> {
         self.topics.entry(rec.key.clone()).or_default().undecodable += 1;
         let channel = match self.undecodable_channel {
             Some(c) => c,
             None => {
-                let c = self.own_channel(UNDECODABLE_TOPIC, "rigsim.logger.Undecodable", schemars::schema_for!(Undecodable))?;
+                let c = self.own_channel(
+                    UNDECODABLE_TOPIC,
+                    "rigsim.logger.Undecodable",
+                    schemars::schema_for!(Undecodable),
+                )?;
                 self.undecodable_channel = Some(c);
                 c
             }
@@ -372,7 +448,12 @@ impl LogFile {
         };
         let data = serde_json::to_vec(&body).expect("plain data serialises");
         self.writer.write_to_known_channel(
-            &mcap::records::MessageHeader { channel_id: channel, sequence: 0, log_time, publish_time: log_time },
+            &mcap::records::MessageHeader {
+                channel_id: channel,
+                sequence: 0,
+                log_time,
+                publish_time: log_time,
+            },
             &data,
         )
     }
@@ -380,7 +461,10 @@ impl LogFile {
     /// Counters of this file so far; `dropped` is supplied by the caller (drops happen before a
     /// record reaches the file).
     pub fn stats(&self, dropped: &BTreeMap<String, u64>) -> LoggerStats {
-        let mut s = LoggerStats { dropped: dropped.clone(), ..Default::default() };
+        let mut s = LoggerStats {
+            dropped: dropped.clone(),
+            ..Default::default()
+        };
         for (topic, e) in &self.topics {
             if e.written > 0 {
                 s.written.insert(topic.clone(), e.written);
@@ -407,7 +491,11 @@ impl LogFile {
             let channel = match self.stats_channel {
                 Some(c) => c,
                 None => {
-                    let c = self.own_channel(STATS_TOPIC, "rigsim.logger.Stats", schemars::schema_for!(LoggerStats))?;
+                    let c = self.own_channel(
+                        STATS_TOPIC,
+                        "rigsim.logger.Stats",
+                        schemars::schema_for!(LoggerStats),
+                    )?;
                     self.stats_channel = Some(c);
                     c
                 }
@@ -415,7 +503,12 @@ impl LogFile {
             let data = serde_json::to_vec(&stats).expect("plain data serialises");
             let t = self.last_receive_ns;
             self.writer.write_to_known_channel(
-                &mcap::records::MessageHeader { channel_id: channel, sequence: 0, log_time: t, publish_time: t },
+                &mcap::records::MessageHeader {
+                    channel_id: channel,
+                    sequence: 0,
+                    log_time: t,
+                    publish_time: t,
+                },
                 &data,
             )
         })();
@@ -442,10 +535,22 @@ impl LogFile {
         for (t, n) in &stats.seq_gaps {
             meta.insert(format!("seq_gaps/{t}"), n.to_string());
         }
-        meta.insert("seq_gaps_total".into(), stats.seq_gaps.values().sum::<u64>().to_string());
-        meta.insert("dropped_total".into(), stats.dropped.values().sum::<u64>().to_string());
-        meta.insert("undecodable_total".into(), stats.undecodable.values().sum::<u64>().to_string());
-        let md = mcap::records::Metadata { name: DROPS_METADATA.to_string(), metadata: meta };
+        meta.insert(
+            "seq_gaps_total".into(),
+            stats.seq_gaps.values().sum::<u64>().to_string(),
+        );
+        meta.insert(
+            "dropped_total".into(),
+            stats.dropped.values().sum::<u64>().to_string(),
+        );
+        meta.insert(
+            "undecodable_total".into(),
+            stats.undecodable.values().sum::<u64>().to_string(),
+        );
+        let md = mcap::records::Metadata {
+            name: DROPS_METADATA.to_string(),
+            metadata: meta,
+        };
         self.writer.write_metadata(&md).map_err(|e| self.werr(e))?;
         self.writer.finish().map_err(|e| self.werr(e))?;
         let bytes = self.bytes_written();
@@ -453,7 +558,10 @@ impl LogFile {
         writer
             .into_inner()
             .finish()
-            .map_err(|e| LogFileError::Write { path: path.clone(), source: e.into() })?;
+            .map_err(|e| LogFileError::Write {
+                path: path.clone(),
+                source: e.into(),
+            })?;
         Ok(FileSummary {
             bytes,
             path,

@@ -8,7 +8,13 @@ use std::time::SystemTime;
 pub fn sanitize(part: &str) -> String {
     let s: String = part
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' { c } else { '-' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '-'
+            }
+        })
         .collect();
     if s.is_empty() {
         "nosetup".to_string()
@@ -21,13 +27,21 @@ pub fn sanitize(part: &str) -> String {
 pub fn utc_stamp(time: SystemTime) -> String {
     // RFC 3339 "2026-12-12T05:42:16Z" → "20261212-054216".
     let rfc = humantime::format_rfc3339_seconds(time).to_string();
-    let (date, clock) = rfc.trim_end_matches('Z').split_once('T').unwrap_or((&rfc, ""));
+    let (date, clock) = rfc
+        .trim_end_matches('Z')
+        .split_once('T')
+        .unwrap_or((&rfc, ""));
     format!("{}-{}", date.replace('-', ""), clock.replace(':', ""))
 }
 
 /// `<rig>_<YYYYmmdd-HHMMSS>_<setup>.mcap`.
 pub fn file_name(rig: &str, time: SystemTime, setup: &str) -> String {
-    format!("{}_{}_{}.mcap", sanitize(rig), utc_stamp(time), sanitize(setup))
+    format!(
+        "{}_{}_{}.mcap",
+        sanitize(rig),
+        utc_stamp(time),
+        sanitize(setup)
+    )
 }
 
 /// A path in `dir` for a new file named after `name` that does not exist yet: `name` itself, or
@@ -52,10 +66,18 @@ mod tests {
     #[test]
     fn names_follow_the_scheme() {
         // 1_780_000_000 s after the epoch is 2026-05-28 20:26:40 UTC (date -u -d @1780000000).
-        let t = SystemTime::UNIX_EPOCH + Duration::from_secs(1_780_000_000) + Duration::from_millis(999);
+        let t = SystemTime::UNIX_EPOCH
+            + Duration::from_secs(1_780_000_000)
+            + Duration::from_millis(999);
         assert_eq!(utc_stamp(t), "20260528-202640");
-        assert_eq!(file_name("desk", t, "f312 base/v2"), "desk_20260528-202640_f312-base-v2.mcap");
-        assert_eq!(file_name("rig-1", t, ""), "rig-1_20260528-202640_nosetup.mcap");
+        assert_eq!(
+            file_name("desk", t, "f312 base/v2"),
+            "desk_20260528-202640_f312-base-v2.mcap"
+        );
+        assert_eq!(
+            file_name("rig-1", t, ""),
+            "rig-1_20260528-202640_nosetup.mcap"
+        );
     }
 
     #[test]
@@ -63,6 +85,9 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         assert_eq!(unused_path(dir.path(), "a.mcap"), dir.path().join("a.mcap"));
         std::fs::write(dir.path().join("a.mcap"), b"x").unwrap();
-        assert_eq!(unused_path(dir.path(), "a.mcap"), dir.path().join("a_2.mcap"));
+        assert_eq!(
+            unused_path(dir.path(), "a.mcap"),
+            dir.path().join("a_2.mcap")
+        );
     }
 }

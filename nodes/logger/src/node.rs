@@ -6,7 +6,9 @@
 //! queues into the node's [`rigsim_schemas::NodeHealth`] counters and into the file.
 
 use crate::recover::scan_dir;
-use crate::{ChunkCompression, LogRecord, Recorder, RecorderConfig, SessionInfo, DEFAULT_QUEUE_CAPACITY};
+use crate::{
+    ChunkCompression, LogRecord, Recorder, RecorderConfig, SessionInfo, DEFAULT_QUEUE_CAPACITY,
+};
 use anyhow::Context;
 use rigsim_bus::{BusArgs, Node};
 use std::collections::BTreeMap;
@@ -82,7 +84,9 @@ pub fn run(args: NodeArgs) -> anyhow::Result<()> {
     let mut config = RecorderConfig::new(&args.out_dir);
     config.queue_capacity = args.queue;
     config.rotate_bytes = args.rotate_mb.map(|mb| (mb * 1e6) as u64);
-    config.rotate_after = args.rotate_minutes.map(|m| Duration::from_secs_f64(m * 60.0));
+    config.rotate_after = args
+        .rotate_minutes
+        .map(|m| Duration::from_secs_f64(m * 60.0));
     config.file.raw_channels = args.raw;
     config.file.compression = args.compression;
     let now_ns = rigsim_bus::mono_now_ns();
@@ -106,10 +110,16 @@ pub fn run(args: NodeArgs) -> anyhow::Result<()> {
         .iter()
         .map(|k| node.raw_queue(k, args.queue))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    println!("recording {} to {}", keys.join(", "), recorder.current_file().display());
+    println!(
+        "recording {} to {}",
+        keys.join(", "),
+        recorder.current_file().display()
+    );
 
     let started = Instant::now();
-    let stop_at = args.duration_s.map(|s| started + Duration::from_secs_f64(s));
+    let stop_at = args
+        .duration_s
+        .map(|s| started + Duration::from_secs_f64(s));
     let counters = node.counters().clone();
     // Recorder drops already added to the node's counters, and bus drops already given to the
     // recorder, per topic.
@@ -120,7 +130,11 @@ pub fn run(args: NodeArgs) -> anyhow::Result<()> {
         let stopping = !node.running() || stop_at.is_some_and(|t| Instant::now() >= t);
         for q in &queues {
             while let Some(s) = q.try_recv() {
-                recorder.push(LogRecord { key: s.key, payload: s.payload, received_mono_ns: s.received_mono_ns });
+                recorder.push(LogRecord {
+                    key: s.key,
+                    payload: s.payload,
+                    received_mono_ns: s.received_mono_ns,
+                });
             }
         }
         if stopping || Instant::now() >= next_report {
@@ -131,7 +145,10 @@ pub fn run(args: NodeArgs) -> anyhow::Result<()> {
                 // Part of the recorder's count came from the bus (note_dropped); add only its own.
                 let own = n - bus_given;
                 if own > before {
-                    counters.topic(&topic).dropped.fetch_add(own - before, Relaxed);
+                    counters
+                        .topic(&topic)
+                        .dropped
+                        .fetch_add(own - before, Relaxed);
                     recorder_drops_reported.insert(topic, own);
                 }
             }

@@ -62,7 +62,10 @@ impl RecorderConfig {
 #[derive(Debug, thiserror::Error)]
 pub enum RecorderError {
     #[error("cannot create the log directory {path}: {source}")]
-    Dir { path: PathBuf, source: std::io::Error },
+    Dir {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error(transparent)]
     Attach(#[from] AttachError),
     #[error(transparent)]
@@ -95,7 +98,10 @@ impl Shared {
         }
     }
     fn dropped_snapshot(&self) -> BTreeMap<String, u64> {
-        self.dropped.lock().unwrap_or_else(|p| p.into_inner()).clone()
+        self.dropped
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone()
     }
 }
 
@@ -148,7 +154,14 @@ impl Opener {
         let now = SystemTime::now();
         let name = file_name(&self.session.rig, now, &self.session.setup_for_name());
         let path = unused_path(&self.config.out_dir, &name);
-        let f = LogFile::create(&path, &self.config.file, &self.session, &self.attachments, self.next_index, now)?;
+        let f = LogFile::create(
+            &path,
+            &self.config.file,
+            &self.session,
+            &self.attachments,
+            self.next_index,
+            now,
+        )?;
         self.next_index += 1;
         Ok(f)
     }
@@ -158,12 +171,19 @@ impl Recorder {
     /// Reads the attachments, opens the first file (so a bad directory or a missing setup file
     /// is an error here, not later on the thread) and starts the writer thread.
     pub fn start(config: RecorderConfig, session: SessionInfo) -> Result<Recorder, RecorderError> {
-        std::fs::create_dir_all(&config.out_dir)
-            .map_err(|source| RecorderError::Dir { path: config.out_dir.clone(), source })?;
+        std::fs::create_dir_all(&config.out_dir).map_err(|source| RecorderError::Dir {
+            path: config.out_dir.clone(),
+            source,
+        })?;
         let attachments = load_attachments(&session)?;
         let (tx, rx) = sync_channel(config.queue_capacity.max(1));
         let shared = Arc::new(Shared::default());
-        let mut opener = Opener { config, session, attachments, next_index: 0 };
+        let mut opener = Opener {
+            config,
+            session,
+            attachments,
+            next_index: 0,
+        };
         let first = opener.open()?;
         *shared.current_file.lock().unwrap() = first.path().to_path_buf();
         let thread_shared = shared.clone();
@@ -173,12 +193,19 @@ impl Recorder {
                 let r = writer_loop(rx, first, opener, &thread_shared);
                 if let Err(e) = &r {
                     tracing::error!("logger writer stopped: {e}");
-                    *thread_shared.failure.lock().unwrap_or_else(|p| p.into_inner()) = Some(e.to_string());
+                    *thread_shared
+                        .failure
+                        .lock()
+                        .unwrap_or_else(|p| p.into_inner()) = Some(e.to_string());
                 }
                 r
             })
             .expect("spawning a thread");
-        Ok(Recorder { tx: Some(tx), shared, thread: Some(thread) })
+        Ok(Recorder {
+            tx: Some(tx),
+            shared,
+            thread: Some(thread),
+        })
     }
 
     /// Queues a record; never blocks. Returns false when it was dropped (queue full, or the
@@ -204,7 +231,11 @@ impl Recorder {
             return;
         }
         self.shared.dropped_total.fetch_add(n, Ordering::Relaxed);
-        let mut d = self.shared.dropped.lock().unwrap_or_else(|p| p.into_inner());
+        let mut d = self
+            .shared
+            .dropped
+            .lock()
+            .unwrap_or_else(|p| p.into_inner());
         *d.entry(key.to_string()).or_default() += n;
     }
 
@@ -223,12 +254,20 @@ impl Recorder {
 
     /// File being written now.
     pub fn current_file(&self) -> PathBuf {
-        self.shared.current_file.lock().unwrap_or_else(|p| p.into_inner()).clone()
+        self.shared
+            .current_file
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone()
     }
 
     /// The writer thread's error, once it has stopped on one.
     pub fn failure(&self) -> Option<String> {
-        self.shared.failure.lock().unwrap_or_else(|p| p.into_inner()).clone()
+        self.shared
+            .failure
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone()
     }
 
     /// Writes everything still queued, closes the file (summary, footer) and returns totals.
@@ -300,24 +339,35 @@ fn writer_loop(
             file.flush()?;
             next_flush = now + cfg.flush_interval;
             let too_big = cfg.rotate_bytes.is_some_and(|b| file.bytes_written() >= b);
-            let too_old = cfg.rotate_after.is_some_and(|d| now.duration_since(opened_at) >= d);
+            let too_old = cfg
+                .rotate_after
+                .is_some_and(|d| now.duration_since(opened_at) >= d);
             if too_big || too_old {
                 let dropped_now = shared.dropped_snapshot();
                 let next = opener.open()?;
-                *shared.current_file.lock().unwrap_or_else(|p| p.into_inner()) = next.path().to_path_buf();
+                *shared
+                    .current_file
+                    .lock()
+                    .unwrap_or_else(|p| p.into_inner()) = next.path().to_path_buf();
                 let old = std::mem::replace(&mut file, next);
-                summary.files.push(old.finish(&diff(&dropped_now, &dropped_at_open))?);
+                summary
+                    .files
+                    .push(old.finish(&diff(&dropped_now, &dropped_at_open))?);
                 dropped_at_open = dropped_now;
                 opened_at = now;
             }
         }
         if n < 64 {
-            let wait = cfg.poll_interval.min(next_flush.saturating_duration_since(Instant::now()));
+            let wait = cfg
+                .poll_interval
+                .min(next_flush.saturating_duration_since(Instant::now()));
             std::thread::sleep(wait);
         }
     }
     let dropped_now = shared.dropped_snapshot();
-    summary.files.push(file.finish(&diff(&dropped_now, &dropped_at_open))?);
+    summary
+        .files
+        .push(file.finish(&diff(&dropped_now, &dropped_at_open))?);
     summary.dropped = dropped_now;
     Ok(summary)
 }

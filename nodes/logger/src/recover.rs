@@ -36,7 +36,8 @@ const FOOTER_RECORD_LEN: usize = 1 + 8 + 20;
 
 /// Reads only the first and last bytes of the file.
 pub fn check(path: &Path) -> anyhow::Result<FileState> {
-    let mut f = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let mut f =
+        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
     let len = f.metadata()?.len();
     let magic = mcap::MAGIC;
     let mut head = vec![0u8; magic.len()];
@@ -45,16 +46,22 @@ pub fn check(path: &Path) -> anyhow::Result<FileState> {
     }
     let tail_len = (FOOTER_RECORD_LEN + magic.len()) as u64;
     if len < magic.len() as u64 + tail_len {
-        return Ok(FileState::Truncated { reason: format!("only {len} bytes, no footer") });
+        return Ok(FileState::Truncated {
+            reason: format!("only {len} bytes, no footer"),
+        });
     }
     f.seek(SeekFrom::End(-(tail_len as i64)))?;
     let mut tail = vec![0u8; tail_len as usize];
     f.read_exact(&mut tail)?;
     if &tail[FOOTER_RECORD_LEN..] != magic {
-        return Ok(FileState::Truncated { reason: "no end magic (the writer did not close the file)".into() });
+        return Ok(FileState::Truncated {
+            reason: "no end magic (the writer did not close the file)".into(),
+        });
     }
     if tail[0] != mcap::records::op::FOOTER || tail[1..9] != 20u64.to_le_bytes() {
-        return Ok(FileState::Truncated { reason: "end magic without a footer record before it".into() });
+        return Ok(FileState::Truncated {
+            reason: "end magic without a footer record before it".into(),
+        });
     }
     Ok(FileState::Complete)
 }
@@ -103,7 +110,10 @@ pub struct RecoverReport {
 /// A complete input is left alone (`already_complete`).
 pub fn recover(input: &Path, output: Option<&Path>) -> anyhow::Result<RecoverReport> {
     match check(input)? {
-        FileState::NotMcap => bail!("{} is not an MCAP file (no MCAP magic at the start)", input.display()),
+        FileState::NotMcap => bail!(
+            "{} is not an MCAP file (no MCAP magic at the start)",
+            input.display()
+        ),
         FileState::Complete => {
             return Ok(RecoverReport {
                 output: input.to_path_buf(),
@@ -115,7 +125,10 @@ pub fn recover(input: &Path, output: Option<&Path>) -> anyhow::Result<RecoverRep
         FileState::Truncated { .. } => {}
     }
     let target = output.unwrap_or(input).to_path_buf();
-    let dir = target.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = target
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let tmp = tempfile::Builder::new()
         .prefix(".recovering-")
         .suffix(".mcap")
@@ -123,26 +136,39 @@ pub fn recover(input: &Path, output: Option<&Path>) -> anyhow::Result<RecoverRep
         .with_context(|| format!("cannot create a temporary file in {}", dir.display()))?;
     let file = tmp.reopen()?;
     let mut writer = mcap::WriteOptions::new()
-        .library(format!("rigsim-logger/{} recover", env!("CARGO_PKG_VERSION")))
+        .library(format!(
+            "rigsim-logger/{} recover",
+            env!("CARGO_PKG_VERSION")
+        ))
         .compression(Some(mcap::Compression::Zstd))
         .compression_level(1)
         .compression_threads(0)
         .disable_seeking(true)
         .create(CountingFile::new(file))?;
-    let mut report = RecoverReport { output: target.clone(), ..Default::default() };
+    let mut report = RecoverReport {
+        output: target.clone(),
+        ..Default::default()
+    };
     let end = scan_records(input, |rec| {
         match rec {
             Record::Schema { header, data } => {
                 writer.add_schema_with_id(header.id, &header.name, &header.encoding, &data)?;
             }
             Record::Channel(c) => {
-                writer.add_channel_with_id(c.id, c.schema_id, &c.topic, &c.message_encoding, &c.metadata)?;
+                writer.add_channel_with_id(
+                    c.id,
+                    c.schema_id,
+                    &c.topic,
+                    &c.message_encoding,
+                    &c.metadata,
+                )?;
                 report.channels += 1;
             }
             Record::Message { header, data } => {
                 writer.write_to_known_channel(&header, &data)?;
                 report.messages += 1;
-                report.last_log_time_ns = Some(report.last_log_time_ns.unwrap_or(0).max(header.log_time));
+                report.last_log_time_ns =
+                    Some(report.last_log_time_ns.unwrap_or(0).max(header.log_time));
             }
             Record::Metadata(m) => {
                 writer.write_metadata(&m)?;
@@ -167,15 +193,28 @@ pub fn recover(input: &Path, output: Option<&Path>) -> anyhow::Result<RecoverRep
     report.stop_reason = end.error.clone();
     let mut meta = BTreeMap::new();
     meta.insert("original_bytes".to_string(), end.file_bytes.to_string());
-    meta.insert("stop_reason".to_string(), end.error.unwrap_or_else(|| "end of file".into()));
-    meta.insert("messages_recovered".to_string(), report.messages.to_string());
+    meta.insert(
+        "stop_reason".to_string(),
+        end.error.unwrap_or_else(|| "end of file".into()),
+    );
+    meta.insert(
+        "messages_recovered".to_string(),
+        report.messages.to_string(),
+    );
     meta.insert(
         "note".to_string(),
         "file rebuilt after a crash; rigsim.logger.drops is missing, the last rigsim-logger/stats record has the counters up to then".to_string(),
     );
-    writer.write_metadata(&mcap::records::Metadata { name: RECOVERED_METADATA.to_string(), metadata: meta })?;
+    writer.write_metadata(&mcap::records::Metadata {
+        name: RECOVERED_METADATA.to_string(),
+        metadata: meta,
+    })?;
     writer.finish()?;
-    writer.into_inner().finish().context("flushing the recovered file")?;
-    tmp.persist(&target).with_context(|| format!("cannot rename the recovered file to {}", target.display()))?;
+    writer
+        .into_inner()
+        .finish()
+        .context("flushing the recovered file")?;
+    tmp.persist(&target)
+        .with_context(|| format!("cannot rename the recovered file to {}", target.display()))?;
     Ok(report)
 }

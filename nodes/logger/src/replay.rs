@@ -49,7 +49,8 @@ fn json_to_envelope(schema: &str, json: &[u8]) -> anyhow::Result<Vec<u8>> {
     macro_rules! try_type {
         ($t:ty) => {
             if schema == <$t as Message>::NAME {
-                let msg: $t = serde_json::from_slice(json).with_context(|| format!("a {schema} message does not parse"))?;
+                let msg: $t = serde_json::from_slice(json)
+                    .with_context(|| format!("a {schema} message does not parse"))?;
                 return Ok(encode(&msg));
             }
         };
@@ -68,13 +69,22 @@ fn retarget(topics: &Topics, key: &str) -> Option<String> {
 /// Replays `file` through `node`. `speed` = recording seconds per wall second; `lockstep` waits
 /// for `SimControl::Step { ticks }` on the control topic and publishes `ticks` ms of recording
 /// per step. Returns when the file ends or the node is asked to stop.
-pub fn replay(node: &Node, file: &Path, speed: f64, lockstep: bool) -> anyhow::Result<ReplayReport> {
+pub fn replay(
+    node: &Node,
+    file: &Path,
+    speed: f64,
+    lockstep: bool,
+) -> anyhow::Result<ReplayReport> {
     if !(speed > 0.0 && speed.is_finite()) {
         bail!("--speed must be a positive number, got {speed}");
     }
     let topics = node.topics().clone();
     let control_key = topics.of::<SimControl>();
-    let steps = if lockstep { Some(node.queue::<SimControl>(64)?) } else { None };
+    let steps = if lockstep {
+        Some(node.queue::<SimControl>(64)?)
+    } else {
+        None
+    };
     // Pass 1: which channels exist, and whether raw twins are there.
     let mut schemas: HashMap<u16, String> = HashMap::new();
     let mut channels: HashMap<u16, (String, String, u16)> = HashMap::new();
@@ -94,15 +104,35 @@ pub fn replay(node: &Node, file: &Path, speed: f64, lockstep: bool) -> anyhow::R
     // channel id → (sink, is_raw, schema name, is control)
     let mut plan: HashMap<u16, (Sink, bool, String, bool)> = HashMap::new();
     for (&id, (topic, enc, schema_id)) in &channels {
-        let use_it = if has_raw { enc == MESSAGE_ENCODING_RAW } else { enc == MESSAGE_ENCODING_JSON };
+        let use_it = if has_raw {
+            enc == MESSAGE_ENCODING_RAW
+        } else {
+            enc == MESSAGE_ENCODING_JSON
+        };
         if !use_it {
             continue;
         }
-        let key = if has_raw { topic.strip_prefix(RAW_TOPIC_PREFIX).unwrap_or(topic) } else { topic.as_str() };
-        let Some(target) = retarget(&topics, key) else { continue };
-        let Some(schema) = schemas.get(schema_id) else { continue };
+        let key = if has_raw {
+            topic.strip_prefix(RAW_TOPIC_PREFIX).unwrap_or(topic)
+        } else {
+            topic.as_str()
+        };
+        let Some(target) = retarget(&topics, key) else {
+            continue;
+        };
+        let Some(schema) = schemas.get(schema_id) else {
+            continue;
+        };
         let is_control = target == control_key;
-        plan.insert(id, (sink_for(node, schema, target)?, has_raw, schema.clone(), is_control));
+        plan.insert(
+            id,
+            (
+                sink_for(node, schema, target)?,
+                has_raw,
+                schema.clone(),
+                is_control,
+            ),
+        );
     }
     if plan.is_empty() {
         bail!("{} has no rigsim topics to replay", file.display());
@@ -115,7 +145,9 @@ pub fn replay(node: &Node, file: &Path, speed: f64, lockstep: bool) -> anyhow::R
     let mut budget_ns: u64 = 0;
     let mut last_ns = 0;
     let end = scan_records(file, |rec| {
-        let Record::Message { header, data } = rec else { return Ok(()) };
+        let Record::Message { header, data } = rec else {
+            return Ok(());
+        };
         let Some((sink, raw, schema, is_control)) = plan.get(&header.channel_id) else {
             report.skipped += 1;
             return Ok(());

@@ -24,7 +24,8 @@ pub fn scan_records(
     path: &Path,
     mut on_record: impl FnMut(mcap::records::Record<'_>) -> anyhow::Result<()>,
 ) -> anyhow::Result<ScanEnd> {
-    let mut file = std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
+    let mut file =
+        std::fs::File::open(path).with_context(|| format!("cannot open {}", path.display()))?;
     let file_bytes = file.metadata().map(|m| m.len()).unwrap_or(0);
     let mut reader = LinearReader::new_with_options(
         LinearReaderOptions::default()
@@ -36,15 +37,35 @@ pub fn scan_records(
         match event {
             Ok(LinearReadEvent::ReadRequest(n)) => {
                 let buf = reader.insert(n.max(256 * 1024));
-                let got = file.read(buf).with_context(|| format!("reading {}", path.display()))?;
+                let got = file
+                    .read(buf)
+                    .with_context(|| format!("reading {}", path.display()))?;
                 reader.notify_read(got);
             }
-            Ok(LinearReadEvent::Record { data, opcode }) => match mcap::parse_record(opcode, data) {
-                Ok(rec) => on_record(rec)?,
-                Err(e) => return Ok(ScanEnd { complete: false, error: Some(format!("bad record: {e}")), file_bytes }),
-            },
-            Err(e) => return Ok(ScanEnd { complete: false, error: Some(e.to_string()), file_bytes }),
+            Ok(LinearReadEvent::Record { data, opcode }) => {
+                match mcap::parse_record(opcode, data) {
+                    Ok(rec) => on_record(rec)?,
+                    Err(e) => {
+                        return Ok(ScanEnd {
+                            complete: false,
+                            error: Some(format!("bad record: {e}")),
+                            file_bytes,
+                        })
+                    }
+                }
+            }
+            Err(e) => {
+                return Ok(ScanEnd {
+                    complete: false,
+                    error: Some(e.to_string()),
+                    file_bytes,
+                })
+            }
         }
     }
-    Ok(ScanEnd { complete: true, error: None, file_bytes })
+    Ok(ScanEnd {
+        complete: true,
+        error: None,
+        file_bytes,
+    })
 }

@@ -74,7 +74,11 @@ fn media_type(path: &Path) -> &'static str {
 }
 
 fn load(role: &'static str, path: &Path) -> Result<LoadedAttachment, AttachError> {
-    let err = |source| AttachError { role, path: path.to_path_buf(), source };
+    let err = |source| AttachError {
+        role,
+        path: path.to_path_buf(),
+        source,
+    };
     let data = std::fs::read(path).map_err(err)?;
     let create_time_ns = std::fs::metadata(path)
         .and_then(|m| m.modified())
@@ -82,7 +86,10 @@ fn load(role: &'static str, path: &Path) -> Result<LoadedAttachment, AttachError
         .and_then(|t| t.duration_since(SystemTime::UNIX_EPOCH).ok())
         .map(|d| d.as_nanos() as u64)
         .unwrap_or(0);
-    let file = path.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+    let file = path
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
     Ok(LoadedAttachment {
         name: format!("{role}/{file}"),
         media_type: media_type(path).to_string(),
@@ -108,24 +115,38 @@ pub fn load_attachments(info: &SessionInfo) -> Result<Vec<LoadedAttachment>, Att
 }
 
 fn join(paths: &[PathBuf]) -> String {
-    paths.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(";")
+    paths
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(";")
 }
 
 /// The `rigsim.session` metadata record of one file.
-pub fn session_metadata(info: &SessionInfo, file_index: u32, opened: SystemTime) -> BTreeMap<String, String> {
+pub fn session_metadata(
+    info: &SessionInfo,
+    file_index: u32,
+    opened: SystemTime,
+) -> BTreeMap<String, String> {
     let mut m = info.extra.clone();
     m.insert("rig".into(), info.rig.clone());
     m.insert("rigsim_version".into(), info.rigsim_version.clone());
     m.insert("git_commit".into(), info.git_commit.clone());
     m.insert(
         "launch_file".into(),
-        info.launch_file.as_ref().map(|p| p.display().to_string()).unwrap_or_default(),
+        info.launch_file
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_default(),
     );
     m.insert("setup_files".into(), join(&info.setup_files));
     m.insert("tyre_files".into(), join(&info.tyre_files));
     m.insert("setup_name".into(), info.setup_for_name());
     m.insert("file_index".into(), file_index.to_string());
-    m.insert("opened_utc".into(), humantime::format_rfc3339_seconds(opened).to_string());
+    m.insert(
+        "opened_utc".into(),
+        humantime::format_rfc3339_seconds(opened).to_string(),
+    );
     m.insert(
         "time_base".into(),
         "log_time = receive time, publish_time = header.sent_mono_ns; both CLOCK_MONOTONIC [ns] of the PC"

@@ -7,8 +7,8 @@
 
 use crate::LogRecord;
 use rigsim_schemas::{
-    encode, DriverInputs, FfbStatus, Message, NodeHealth, SteeringTorque, Topics, TopicCounters, VehicleState,
-    WheelState,
+    encode, DriverInputs, FfbStatus, Message, NodeHealth, SteeringTorque, TopicCounters, Topics,
+    VehicleState, WheelState,
 };
 
 /// Messages per second of [`RigTraffic`].
@@ -22,17 +22,32 @@ pub struct RigTraffic {
 
 impl RigTraffic {
     pub fn new(rig: &str) -> anyhow::Result<Self> {
-        Ok(Self { topics: Topics::new(rig)?, seq: [0; 6] })
+        Ok(Self {
+            topics: Topics::new(rig)?,
+            seq: [0; 6],
+        })
     }
 
-    fn stamp<T: Message>(&mut self, slot: usize, key: String, mut msg: T, tick: u64, now_ns: i64, out: &mut Vec<LogRecord>) {
+    fn stamp<T: Message>(
+        &mut self,
+        slot: usize,
+        key: String,
+        mut msg: T,
+        tick: u64,
+        now_ns: i64,
+        out: &mut Vec<LogRecord>,
+    ) {
         let h = msg.header_mut();
         h.seq = self.seq[slot];
         h.tick = tick;
         h.sim_time_ns = tick as i64 * 1_000_000;
         h.sent_mono_ns = now_ns;
         self.seq[slot] += 1;
-        out.push(LogRecord { key, payload: encode(&msg), received_mono_ns: now_ns });
+        out.push(LogRecord {
+            key,
+            payload: encode(&msg),
+            received_mono_ns: now_ns,
+        });
     }
 
     /// Appends the records of tick `tick` (1 tick = 1 ms), stamped sent = received = `now_ns`.
@@ -72,12 +87,28 @@ impl RigTraffic {
             ..Default::default()
         };
         self.stamp(1, self.topics.of::<SteeringTorque>(), st, tick, now_ns, out);
-        let ws = WheelState { angle_rad: steer, rate_rad_s: 0.15 * (t * 0.5).cos(), motor_torque_nm: 4.0 * steer, ..Default::default() };
+        let ws = WheelState {
+            angle_rad: steer,
+            rate_rad_s: 0.15 * (t * 0.5).cos(),
+            motor_torque_nm: 4.0 * steer,
+            ..Default::default()
+        };
         self.stamp(2, self.topics.of::<WheelState>(), ws, tick, now_ns, out);
-        let di = DriverInputs { throttle: 0.8, brake_bar: 0.0, steer_target_rad: Some(steer), ..Default::default() };
+        let di = DriverInputs {
+            throttle: 0.8,
+            brake_bar: 0.0,
+            steer_target_rad: Some(steer),
+            ..Default::default()
+        };
         self.stamp(3, self.topics.of::<DriverInputs>(), di, tick, now_ns, out);
         if tick % 10 == 0 {
-            let fs = FfbStatus { requested_nm: 4.0 * steer, output_nm: 4.0 * steer, gain: 0.5, limit_nm: 20.0, ..Default::default() };
+            let fs = FfbStatus {
+                requested_nm: 4.0 * steer,
+                output_nm: 4.0 * steer,
+                gain: 0.5,
+                limit_nm: 20.0,
+                ..Default::default()
+            };
             self.stamp(4, self.topics.of::<FfbStatus>(), fs, tick, now_ns, out);
         }
         if tick % 1000 == 0 {
@@ -85,7 +116,11 @@ impl RigTraffic {
                 node: "physics".into(),
                 pid: 1234,
                 uptime_s: t,
-                topics: vec![TopicCounters { topic: self.topics.of::<VehicleState>(), sent: tick, ..Default::default() }],
+                topics: vec![TopicCounters {
+                    topic: self.topics.of::<VehicleState>(),
+                    sent: tick,
+                    ..Default::default()
+                }],
                 ..Default::default()
             };
             self.stamp(5, self.topics.health("physics"), nh, tick, now_ns, out);

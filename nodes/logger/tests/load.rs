@@ -18,19 +18,39 @@ use std::time::{Duration, Instant};
 fn run_load(seconds: u64, strict_end_to_end: bool) {
     let rig = format!("load{}", std::process::id());
     let dir = tempfile::tempdir().unwrap();
-    let args = BusArgs { rig: rig.clone(), listen: vec!["tcp/127.0.0.1:0".into()], connect: vec!["none".into()], ..Default::default() };
+    let args = BusArgs {
+        rig: rig.clone(),
+        listen: vec!["tcp/127.0.0.1:0".into()],
+        connect: vec!["none".into()],
+        ..Default::default()
+    };
     let node = Node::start("loadpub", &args).unwrap();
-    let endpoint = node.locators().into_iter().find(|l| l.starts_with("tcp/")).expect("a tcp locator");
+    let endpoint = node
+        .locators()
+        .into_iter()
+        .find(|l| l.starts_with("tcp/"))
+        .expect("a tcp locator");
 
     let mut child = Command::new(env!("CARGO_BIN_EXE_rigsim-logger"))
-        .args(["--rig", &rig, "--connect", &endpoint, "--listen", "tcp/127.0.0.1:0", "--out-dir"])
+        .args([
+            "--rig",
+            &rig,
+            "--connect",
+            &endpoint,
+            "--listen",
+            "tcp/127.0.0.1:0",
+            "--out-dir",
+        ])
         .arg(dir.path())
         .stdout(Stdio::piped())
         .spawn()
         .unwrap();
     let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
     loop {
-        let line = lines.next().expect("logger exited before recording").unwrap();
+        let line = lines
+            .next()
+            .expect("logger exited before recording")
+            .unwrap();
         if line.starts_with("recording ") {
             break;
         }
@@ -43,8 +63,13 @@ fn run_load(seconds: u64, strict_end_to_end: bool) {
     let ws = node.publisher::<WheelState>().unwrap();
     let di = node.publisher::<DriverInputs>().unwrap();
     let fs = node.publisher::<FfbStatus>().unwrap();
-    let (mut m_vs, mut m_st, mut m_ws, mut m_di, mut m_fs) =
-        (VehicleState::default(), SteeringTorque::default(), WheelState::default(), DriverInputs::default(), FfbStatus::default());
+    let (mut m_vs, mut m_st, mut m_ws, mut m_di, mut m_fs) = (
+        VehicleState::default(),
+        SteeringTorque::default(),
+        WheelState::default(),
+        DriverInputs::default(),
+        FfbStatus::default(),
+    );
     let start = Instant::now();
     for tick in 0..seconds * 1000 {
         let due = start + Duration::from_millis(tick);
@@ -73,7 +98,10 @@ fn run_load(seconds: u64, strict_end_to_end: bool) {
         }
     }
     assert!(child.wait().unwrap().success());
-    let info = read_info(std::path::Path::new(&path.expect("the logger names the file it wrote"))).unwrap();
+    let info = read_info(std::path::Path::new(
+        &path.expect("the logger names the file it wrote"),
+    ))
+    .unwrap();
     print!("{info}");
     assert!(info.complete);
     let topics = node.topics();
@@ -85,7 +113,11 @@ fn run_load(seconds: u64, strict_end_to_end: bool) {
         (topics.of::<DriverInputs>(), n),
         (topics.of::<FfbStatus>(), n / 10),
     ] {
-        let got = info.topics.iter().find(|t| t.topic == key).map_or(0, |t| t.count);
+        let got = info
+            .topics
+            .iter()
+            .find(|t| t.topic == key)
+            .map_or(0, |t| t.count);
         let gaps = info.seq_gaps.get(&key).copied().unwrap_or(0);
         if gaps > 0 {
             println!("!!! BUS LOSS: {key}: {gaps} of {want} published messages never reached the logger ({:.2} %)", 100.0 * gaps as f64 / want as f64);
@@ -93,11 +125,22 @@ fn run_load(seconds: u64, strict_end_to_end: bool) {
         if strict_end_to_end {
             assert_eq!(got, want, "{key}: {got} of {want} recorded");
         } else {
-            assert_eq!(got + gaps, want, "{key}: {got} recorded + {gaps} counted missing of {want} published");
+            assert_eq!(
+                got + gaps,
+                want,
+                "{key}: {got} recorded + {gaps} counted missing of {want} published"
+            );
         }
     }
-    let health = info.topics.iter().find(|t| t.topic == topics.health("loadpub")).map_or(0, |t| t.count);
-    assert!(health + 1 >= seconds, "{health} health messages in {seconds} s");
+    let health = info
+        .topics
+        .iter()
+        .find(|t| t.topic == topics.health("loadpub"))
+        .map_or(0, |t| t.count);
+    assert!(
+        health + 1 >= seconds,
+        "{health} health messages in {seconds} s"
+    );
     assert_eq!(info.dropped.values().sum::<u64>(), 0, "{:?}", info.dropped);
     println!("{seconds} s at rig rate published in {elapsed:.2} s wall: 0 dropped by the logger");
 }

@@ -13,7 +13,10 @@ use std::collections::BTreeMap;
 use std::process::Command;
 
 fn python_has_modules() -> bool {
-    Command::new("python3").args(["-c", "import mcap, jsonschema"]).status().is_ok_and(|s| s.success())
+    Command::new("python3")
+        .args(["-c", "import mcap, jsonschema"])
+        .status()
+        .is_ok_and(|s| s.success())
 }
 
 #[test]
@@ -23,16 +26,35 @@ fn python_mcap_reads_our_file_and_every_message_validates() {
         return;
     }
     if !python_has_modules() {
-        eprintln!("python3 lacks mcap/jsonschema: running `python3 -m pip install mcap jsonschema`");
-        let out = Command::new("python3").args(["-m", "pip", "install", "mcap", "jsonschema"]).output().unwrap();
-        eprintln!("{}{}", String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-        assert!(out.status.success() && python_has_modules(), "pip could not install mcap and jsonschema");
+        eprintln!(
+            "python3 lacks mcap/jsonschema: running `python3 -m pip install mcap jsonschema`"
+        );
+        let out = Command::new("python3")
+            .args(["-m", "pip", "install", "mcap", "jsonschema"])
+            .output()
+            .unwrap();
+        eprintln!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            out.status.success() && python_has_modules(),
+            "pip could not install mcap and jsonschema"
+        );
     }
 
     let dir = tempfile::tempdir().unwrap();
     let mut cfg = RecorderConfig::new(dir.path());
     cfg.file.raw_channels = true;
-    let rec = Recorder::start(cfg, SessionInfo { rig: "desk".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        cfg,
+        SessionInfo {
+            rig: "desk".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let mut gen = RigTraffic::new("desk").unwrap();
     let mut records = Vec::new();
     // 1.5 s of every topic, and a SimControl (an enum with data) for good measure.
@@ -41,7 +63,9 @@ fn python_mcap_reads_our_file_and_every_message_validates() {
     }
     let ctl = rigsim_schemas::SimControl {
         header: Default::default(),
-        command: rigsim_schemas::SimCommand::LoadSetup { path: "vehicles/f312/setup.toml".into() },
+        command: rigsim_schemas::SimCommand::LoadSetup {
+            path: "vehicles/f312/setup.toml".into(),
+        },
     };
     records.push(LogRecord {
         key: "rigsim/desk/control".into(),
@@ -50,11 +74,17 @@ fn python_mcap_reads_our_file_and_every_message_validates() {
     });
     let mut counts: BTreeMap<String, (u64, &'static str)> = BTreeMap::new();
     for r in &records {
-        let name = rigsim_schemas::registry::decode_any(&r.payload).unwrap().name;
+        let name = rigsim_schemas::registry::decode_any(&r.payload)
+            .unwrap()
+            .name;
         counts.entry(r.key.clone()).or_insert((0, name)).0 += 1;
         assert!(rec.push(r.clone()));
     }
-    assert!(rec.push(LogRecord { key: "rigsim/desk/junk".into(), payload: b"junk".to_vec(), received_mono_ns: 3_700_000_000 }));
+    assert!(rec.push(LogRecord {
+        key: "rigsim/desk/junk".into(),
+        payload: b"junk".to_vec(),
+        received_mono_ns: 3_700_000_000
+    }));
     let path = rec.finish().unwrap().files[0].path.clone();
 
     let mut channels = serde_json::Map::new();
@@ -68,12 +98,24 @@ fn python_mcap_reads_our_file_and_every_message_validates() {
     channels.insert(UNDECODABLE_TOPIC.into(), json!({"schema": "rigsim.logger.Undecodable", "schema_encoding": "jsonschema", "message_encoding": "json", "count": 1}));
     channels.insert(STATS_TOPIC.into(), json!({"schema": "rigsim.logger.Stats", "schema_encoding": "jsonschema", "message_encoding": "json", "count": -1}));
     let expected = dir.path().join("expected.json");
-    std::fs::write(&expected, serde_json::to_vec_pretty(&json!({ "channels": channels })).unwrap()).unwrap();
+    std::fs::write(
+        &expected,
+        serde_json::to_vec_pretty(&json!({ "channels": channels })).unwrap(),
+    )
+    .unwrap();
 
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/py/check_mcap.py");
-    let out = Command::new("python3").arg(script).arg(&path).arg(&expected).output().unwrap();
+    let out = Command::new("python3")
+        .arg(script)
+        .arg(&path)
+        .arg(&expected)
+        .output()
+        .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
     eprintln!("{stdout}{}", String::from_utf8_lossy(&out.stderr));
-    assert!(out.status.success(), "the Python reader found problems (see above)");
+    assert!(
+        out.status.success(),
+        "the Python reader found problems (see above)"
+    );
     assert!(stdout.contains("rigsim/desk/vehicle/state") && stdout.trim_end().ends_with("OK"));
 }

@@ -56,7 +56,11 @@ fn every_record_is_written_decodable_with_its_times() {
     let mut corrupt = records[0].payload.clone();
     corrupt[20] ^= 0xff;
     for bad in [b"not rigsim".to_vec(), corrupt, Vec::new()] {
-        assert!(rec.push(LogRecord { key: "rigsim/desk/vehicle/state".into(), payload: bad, received_mono_ns: 3_000_000_000 }));
+        assert!(rec.push(LogRecord {
+            key: "rigsim/desk/vehicle/state".into(),
+            payload: bad,
+            received_mono_ns: 3_000_000_000
+        }));
     }
     let summary = rec.finish().unwrap();
     assert_eq!(summary.files.len(), 1);
@@ -65,10 +69,15 @@ fn every_record_is_written_decodable_with_its_times() {
     let files = mcap_files(&out_dir);
     assert_eq!(files.len(), 1);
     let name = files[0].file_name().unwrap().to_string_lossy().into_owned();
-    assert!(name.starts_with("desk_") && name.ends_with("_f312_base.mcap"), "{name}");
+    assert!(
+        name.starts_with("desk_") && name.ends_with("_f312_base.mcap"),
+        "{name}"
+    );
 
     let bytes = std::fs::read(&files[0]).unwrap();
-    let summary = mcap::Summary::read(&bytes).unwrap().expect("a closed file has a summary");
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("a closed file has a summary");
     let mut expected: BTreeMap<String, u64> = BTreeMap::new();
     for r in &records {
         *expected.entry(r.key.clone()).or_default() += 1;
@@ -89,7 +98,10 @@ fn every_record_is_written_decodable_with_its_times() {
         if ch.topic == STATS_TOPIC {
             continue;
         }
-        let schema = ch.schema.as_ref().expect("every rigsim channel has a schema");
+        let schema = ch
+            .schema
+            .as_ref()
+            .expect("every rigsim channel has a schema");
         assert_eq!(schema.encoding, SCHEMA_ENCODING_JSON);
         if let Some(key) = ch.topic.strip_prefix(RAW_TOPIC_PREFIX) {
             assert_eq!(ch.message_encoding, MESSAGE_ENCODING_RAW);
@@ -97,7 +109,12 @@ fn every_record_is_written_decodable_with_its_times() {
         } else {
             assert_eq!(ch.message_encoding, MESSAGE_ENCODING_JSON);
             *got_json.entry(ch.topic.clone()).or_default() += 1;
-            json_msgs.push((ch.topic.clone(), m.log_time, m.publish_time, m.data.into_owned()));
+            json_msgs.push((
+                ch.topic.clone(),
+                m.log_time,
+                m.publish_time,
+                m.data.into_owned(),
+            ));
         }
     }
     assert_eq!(got_json, expected);
@@ -111,7 +128,10 @@ fn every_record_is_written_decodable_with_its_times() {
         let any = rigsim_schemas::registry::decode_any(&r.payload).unwrap();
         assert_eq!(*log, r.received_mono_ns as u64);
         assert_eq!(*publish, any.header.sent_mono_ns as u64);
-        assert_eq!(serde_json::from_slice::<serde_json::Value>(data).unwrap(), any.json);
+        assert_eq!(
+            serde_json::from_slice::<serde_json::Value>(data).unwrap(),
+            any.json
+        );
     }
     // Metadata: session and drops; attachments: setup and tyre file.
     let meta: BTreeMap<String, BTreeMap<String, String>> = summary
@@ -130,7 +150,11 @@ fn every_record_is_written_decodable_with_its_times() {
     assert_eq!(d["dropped_total"], "0");
     assert_eq!(d["undecodable_total"], "3");
     assert_eq!(d["undecodable/rigsim/desk/vehicle/state"], "3");
-    let names: Vec<&str> = summary.attachment_indexes.iter().map(|a| a.name.as_str()).collect();
+    let names: Vec<&str> = summary
+        .attachment_indexes
+        .iter()
+        .map(|a| a.name.as_str())
+        .collect();
     assert_eq!(names, ["setup/f312_base.toml", "tyre/front.tir"]);
     let a = mcap::read::attachment(&bytes, &summary.attachment_indexes[0]).unwrap();
     assert_eq!(&a.data[..], b"# setup\nmass_kg = 565.0 # assumed\n");
@@ -141,7 +165,14 @@ fn a_full_queue_drops_without_blocking_and_counts_per_topic() {
     let dir = tempfile::tempdir().unwrap();
     let mut cfg = RecorderConfig::new(dir.path());
     cfg.queue_capacity = 1;
-    let rec = Recorder::start(cfg, SessionInfo { rig: "desk".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        cfg,
+        SessionInfo {
+            rig: "desk".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let records = traffic(5000);
     let mut dropped_here: BTreeMap<String, u64> = BTreeMap::new();
     for r in &records {
@@ -160,7 +191,15 @@ fn a_full_queue_drops_without_blocking_and_counts_per_topic() {
     assert_eq!(summary.dropped, dropped_here);
     let info = rigsim_logger::info::read_info(&summary.files[0].path).unwrap();
     assert_eq!(info.dropped, dropped_here);
-    assert_eq!(info.messages() - info.topics.iter().find(|t| t.topic == STATS_TOPIC).map_or(0, |t| t.count), c.pushed);
+    assert_eq!(
+        info.messages()
+            - info
+                .topics
+                .iter()
+                .find(|t| t.topic == STATS_TOPIC)
+                .map_or(0, |t| t.count),
+        c.pushed
+    );
 }
 
 #[test]
@@ -169,7 +208,15 @@ fn files_rotate_by_size_and_together_hold_everything() {
     let mut cfg = RecorderConfig::new(dir.path());
     cfg.flush_interval = Duration::from_millis(10);
     cfg.rotate_bytes = Some(20_000);
-    let rec = Recorder::start(cfg, SessionInfo { rig: "desk".into(), setup_name: "rot".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        cfg,
+        SessionInfo {
+            rig: "desk".into(),
+            setup_name: "rot".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let records = traffic(1000);
     for batch in records.chunks(400) {
         for r in batch {
@@ -194,31 +241,60 @@ fn files_rotate_by_size_and_together_hold_everything() {
 #[test]
 fn info_reports_counts_rates_and_duration() {
     let dir = tempfile::tempdir().unwrap();
-    let rec = Recorder::start(RecorderConfig::new(dir.path()), SessionInfo { rig: "desk".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        RecorderConfig::new(dir.path()),
+        SessionInfo {
+            rig: "desk".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     for r in traffic(3000) {
         rec.push(r);
     }
     let path = rec.finish().unwrap().files[0].path.clone();
     let info = rigsim_logger::info::read_info(&path).unwrap();
     assert!(info.complete);
-    let vs = info.topics.iter().find(|t| t.topic == "rigsim/desk/vehicle/state").unwrap();
+    let vs = info
+        .topics
+        .iter()
+        .find(|t| t.topic == "rigsim/desk/vehicle/state")
+        .unwrap();
     // 3000 messages 1 ms apart: (3000 − 1) / 2.999 s = 1000 Hz exactly.
     assert_eq!(vs.count, 3000);
     assert!((vs.rate_hz - 1000.0).abs() < 1e-6, "{}", vs.rate_hz);
-    let ffb = info.topics.iter().find(|t| t.topic == "rigsim/desk/ffb/status").unwrap();
+    let ffb = info
+        .topics
+        .iter()
+        .find(|t| t.topic == "rigsim/desk/ffb/status")
+        .unwrap();
     // Every 10th tick of 3000: 300 messages 10 ms apart → 100 Hz.
     assert_eq!(ffb.count, 300);
     assert!((ffb.rate_hz - 100.0).abs() < 1e-6, "{}", ffb.rate_hz);
     // First message at 1.000 s, last at 2.999 s.
-    assert!((info.duration_s() - 2.999).abs() < 1e-9, "{}", info.duration_s());
+    assert!(
+        (info.duration_s() - 2.999).abs() < 1e-9,
+        "{}",
+        info.duration_s()
+    );
     let text = info.to_string();
-    assert!(text.contains("rigsim/desk/vehicle/state") && text.contains("complete"), "{text}");
+    assert!(
+        text.contains("rigsim/desk/vehicle/state") && text.contains("complete"),
+        "{text}"
+    );
 }
 
 #[test]
 fn export_writes_flat_columns_with_units() {
     let dir = tempfile::tempdir().unwrap();
-    let rec = Recorder::start(RecorderConfig::new(dir.path()), SessionInfo { rig: "desk".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        RecorderConfig::new(dir.path()),
+        SessionInfo {
+            rig: "desk".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let records = traffic(50);
     for r in records.iter().cloned() {
         rec.push(r);
@@ -228,10 +304,18 @@ fn export_writes_flat_columns_with_units() {
     let report = rigsim_logger::export::export_csv(&path, "vehicle/state", &csv_path).unwrap();
     assert_eq!(report.topic, "rigsim/desk/vehicle/state");
     assert_eq!(report.rows, 50);
-    let mut rd = csv::ReaderBuilder::new().has_headers(false).from_path(&csv_path).unwrap();
+    let mut rd = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .from_path(&csv_path)
+        .unwrap();
     let rows: Vec<csv::StringRecord> = rd.records().map(|r| r.unwrap()).collect();
     assert_eq!(rows.len(), 52);
-    let col = |name: &str| rows[0].iter().position(|c| c == name).unwrap_or_else(|| panic!("no column {name}"));
+    let col = |name: &str| {
+        rows[0]
+            .iter()
+            .position(|c| c == name)
+            .unwrap_or_else(|| panic!("no column {name}"))
+    };
     assert_eq!(&rows[1][col("velocity_mps[0]")], "m/s");
     assert_eq!(&rows[1][col("corners[1].fz_n")], "N");
     assert_eq!(&rows[1][col("engine_rpm")], "rpm");
@@ -243,18 +327,33 @@ fn export_writes_flat_columns_with_units() {
         .map(|r| rigsim_schemas::decode::<rigsim_schemas::VehicleState>(&r.payload).unwrap())
         .unwrap();
     let row = &rows[2 + 7];
-    assert_eq!(row[col("velocity_mps[0]")].parse::<f64>().unwrap(), vs7.velocity_mps[0]);
+    assert_eq!(
+        row[col("velocity_mps[0]")].parse::<f64>().unwrap(),
+        vs7.velocity_mps[0]
+    );
     assert_eq!(row[col("header.seq")].parse::<u64>().unwrap(), 7);
-    assert_eq!(row[col("log_time_ns")].parse::<u64>().unwrap(), 1_007_000_000);
+    assert_eq!(
+        row[col("log_time_ns")].parse::<u64>().unwrap(),
+        1_007_000_000
+    );
     // Unknown topic: the error lists what the file has.
-    let err = rigsim_logger::export::export_csv(&path, "nope", &csv_path).unwrap_err().to_string();
+    let err = rigsim_logger::export::export_csv(&path, "nope", &csv_path)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("rigsim/desk/wheel/state"), "{err}");
 }
 
 #[test]
 fn a_missing_setup_file_is_refused_with_its_path() {
     let dir = tempfile::tempdir().unwrap();
-    let info = SessionInfo { rig: "desk".into(), setup_files: vec![dir.path().join("gone.toml")], ..Default::default() };
-    let err = Recorder::start(RecorderConfig::new(dir.path()), info).err().unwrap().to_string();
+    let info = SessionInfo {
+        rig: "desk".into(),
+        setup_files: vec![dir.path().join("gone.toml")],
+        ..Default::default()
+    };
+    let err = Recorder::start(RecorderConfig::new(dir.path()), info)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(err.contains("gone.toml") && err.contains("setup"), "{err}");
 }

@@ -24,7 +24,15 @@ fn write_complete_file(dir: &Path) -> PathBuf {
     let mut cfg = RecorderConfig::new(dir);
     // Small chunks, so that a cut falls among many chunk boundaries.
     cfg.file.chunk_size_bytes = 16 * 1024;
-    let rec = Recorder::start(cfg, SessionInfo { rig: "desk".into(), git_commit: "c0ffee".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        cfg,
+        SessionInfo {
+            rig: "desk".into(),
+            git_commit: "c0ffee".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let mut gen = RigTraffic::new("desk").unwrap();
     let mut out = Vec::new();
     for tick in 0..3000 {
@@ -45,21 +53,33 @@ fn a_file_cut_at_any_byte_recovers_to_its_complete_chunks() {
     let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
     let data_end = mcap::read::footer(&bytes).unwrap().summary_start as usize;
     let all = messages(&original);
-    assert!(summary.chunk_indexes.len() > 20, "{} chunks", summary.chunk_indexes.len());
+    assert!(
+        summary.chunk_indexes.len() > 20,
+        "{} chunks",
+        summary.chunk_indexes.len()
+    );
 
     // Cut points from a fixed linear congruential sequence (deterministic), most of them in the
     // last quarter of the data section, plus the exact end of one chunk.
     let mut x: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut cuts = vec![(summary.chunk_indexes[10].chunk_start_offset + summary.chunk_indexes[10].chunk_length) as usize];
+    let mut cuts = vec![
+        (summary.chunk_indexes[10].chunk_start_offset + summary.chunk_indexes[10].chunk_length)
+            as usize,
+    ];
     for i in 0..12 {
-        x = x.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        x = x
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         let span = if i < 9 { data_end / 4 } else { data_end };
         cuts.push(data_end - 1 - (x >> 11) as usize % span);
     }
     for cut in cuts {
         let path = dir.path().join(format!("cut_{cut}.mcap"));
         std::fs::write(&path, &bytes[..cut]).unwrap();
-        assert!(matches!(check(&path).unwrap(), FileState::Truncated { .. }), "cut at {cut}");
+        assert!(
+            matches!(check(&path).unwrap(), FileState::Truncated { .. }),
+            "cut at {cut}"
+        );
         let report = recover(&path, None).unwrap();
         assert!(!report.already_complete);
         assert_eq!(check(&path).unwrap(), FileState::Complete, "cut at {cut}");
@@ -78,11 +98,16 @@ fn a_file_cut_at_any_byte_recovers_to_its_complete_chunks() {
             .max()
             .unwrap_or(0);
         let got_end = got.iter().map(|m| m.1).max().unwrap_or(0);
-        assert!(got_end >= last_whole, "cut at {cut}: recovered up to {got_end}, a whole chunk ended at {last_whole}");
+        assert!(
+            got_end >= last_whole,
+            "cut at {cut}: recovered up to {got_end}, a whole chunk ended at {last_whole}"
+        );
         // Session metadata survives.
         let info = rigsim_logger::info::read_info(&path).unwrap();
         assert_eq!(info.metadata[SESSION_METADATA]["git_commit"], "c0ffee");
-        assert!(info.metadata.contains_key(rigsim_logger::recover::RECOVERED_METADATA));
+        assert!(info
+            .metadata
+            .contains_key(rigsim_logger::recover::RECOVERED_METADATA));
         std::fs::remove_file(&path).unwrap();
     }
     // A complete file is left alone.
@@ -95,7 +120,10 @@ fn not_mcap_is_refused() {
     let p = dir.path().join("x.mcap");
     std::fs::write(&p, b"hello").unwrap();
     assert_eq!(check(&p).unwrap(), FileState::NotMcap);
-    assert!(recover(&p, None).unwrap_err().to_string().contains("not an MCAP file"));
+    assert!(recover(&p, None)
+        .unwrap_err()
+        .to_string()
+        .contains("not an MCAP file"));
 }
 
 const CHILD_ENV: &str = "RIGSIM_LOGGER_CRASH_DIR";
@@ -107,7 +135,14 @@ const CHILD_ENV: &str = "RIGSIM_LOGGER_CRASH_DIR";
 #[ignore = "child process of sigkill_loses_less_than_one_second"]
 fn crash_child_records_until_killed() {
     let dir = std::env::var(CHILD_ENV).expect("run only by sigkill_loses_less_than_one_second");
-    let rec = Recorder::start(RecorderConfig::new(&dir), SessionInfo { rig: "desk".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        RecorderConfig::new(&dir),
+        SessionInfo {
+            rig: "desk".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let mut gen = RigTraffic::new("desk").unwrap();
     let start = Instant::now();
     let mut out = Vec::new();
@@ -136,14 +171,23 @@ fn crash_child_records_until_killed() {
 fn sigkill_loses_less_than_one_second() {
     let dir = tempfile::tempdir().unwrap();
     let mut child = Command::new(std::env::current_exe().unwrap())
-        .args(["--ignored", "--exact", "crash_child_records_until_killed", "--nocapture", "--test-threads=1"])
+        .args([
+            "--ignored",
+            "--exact",
+            "crash_child_records_until_killed",
+            "--nocapture",
+            "--test-threads=1",
+        ])
         .env(CHILD_ENV, dir.path())
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
         .spawn()
         .unwrap();
     let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
-    let parse = |l: &str| l.strip_prefix("pushed_ns=").and_then(|v| v.parse::<u64>().ok());
+    let parse = |l: &str| {
+        l.strip_prefix("pushed_ns=")
+            .and_then(|v| v.parse::<u64>().ok())
+    };
     // Kill at a point 2.5 s to 2.9 s into the recording that differs from run to run (pid), so
     // the kill lands at varying phases of the 500 ms flush cycle.
     let kill_at = 1_000_000_000 + 2_500_000_000 + (child.id() as u64 % 400) * 1_000_000;
@@ -153,7 +197,7 @@ fn sigkill_loses_less_than_one_second() {
         }
     }
     child.kill().unwrap(); // SIGKILL
-    // The last time the child reported before it died; pipe contents survive the kill.
+                           // The last time the child reported before it died; pipe contents survive the kill.
     let mut last_pushed = kill_at;
     for line in lines {
         if let Some(t) = line.ok().as_deref().and_then(parse) {
@@ -169,12 +213,28 @@ fn sigkill_loses_less_than_one_second() {
     assert_eq!(check(path).unwrap(), FileState::Complete);
     let msgs = messages(path);
     assert!(!msgs.is_empty());
-    let last = msgs.iter().filter(|m| m.0.starts_with("rigsim/desk/")).map(|m| m.1).max().unwrap();
-    assert_eq!(Some(last.max(report.last_log_time_ns.unwrap())), report.last_log_time_ns);
+    let last = msgs
+        .iter()
+        .filter(|m| m.0.starts_with("rigsim/desk/"))
+        .map(|m| m.1)
+        .max()
+        .unwrap();
+    assert_eq!(
+        Some(last.max(report.last_log_time_ns.unwrap())),
+        report.last_log_time_ns
+    );
     // The child pushed each tick before printing it, so the kill came after `last_pushed`
     // (printing granularity 5 ms).
     let lost_ns = last_pushed + 5_000_000 - last;
-    assert!(lost_ns < 1_000_000_000, "lost {:.3} s", lost_ns as f64 * 1e-9);
-    eprintln!("SIGKILL at ~{:.3} s: last recovered message {:.3} s before", last_pushed as f64 * 1e-9, lost_ns as f64 * 1e-9);
+    assert!(
+        lost_ns < 1_000_000_000,
+        "lost {:.3} s",
+        lost_ns as f64 * 1e-9
+    );
+    eprintln!(
+        "SIGKILL at ~{:.3} s: last recovered message {:.3} s before",
+        last_pushed as f64 * 1e-9,
+        lost_ns as f64 * 1e-9
+    );
     assert!(scan_dir(dir.path()).unwrap().is_empty());
 }

@@ -13,13 +13,24 @@ fn replay_republishes_raw_envelopes_on_the_target_rig() {
     let dir = tempfile::tempdir().unwrap();
     let mut cfg = RecorderConfig::new(dir.path());
     cfg.file.raw_channels = true;
-    let rec = Recorder::start(cfg, SessionInfo { rig: "rec".into(), ..Default::default() }).unwrap();
+    let rec = Recorder::start(
+        cfg,
+        SessionInfo {
+            rig: "rec".into(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let mut gen = RigTraffic::new("rec").unwrap();
     let mut records = Vec::new();
     for tick in 0..500 {
         gen.tick(tick, 1_000_000_000 + tick as i64 * 1_000_000, &mut records);
     }
-    let recorded_st: Vec<Vec<u8>> = records.iter().filter(|r| r.key.ends_with("steering/torque")).map(|r| r.payload.clone()).collect();
+    let recorded_st: Vec<Vec<u8>> = records
+        .iter()
+        .filter(|r| r.key.ends_with("steering/torque"))
+        .map(|r| r.payload.clone())
+        .collect();
     for r in records {
         assert!(rec.push(r));
     }
@@ -28,10 +39,19 @@ fn replay_republishes_raw_envelopes_on_the_target_rig() {
     let rig = format!("replay{}", std::process::id());
     let hub = Node::start(
         "sink",
-        &BusArgs { rig: rig.clone(), listen: vec!["tcp/127.0.0.1:0".into()], connect: vec!["none".into()], ..Default::default() },
+        &BusArgs {
+            rig: rig.clone(),
+            listen: vec!["tcp/127.0.0.1:0".into()],
+            connect: vec!["none".into()],
+            ..Default::default()
+        },
     )
     .unwrap();
-    let endpoint = hub.locators().into_iter().find(|l| l.starts_with("tcp/")).unwrap();
+    let endpoint = hub
+        .locators()
+        .into_iter()
+        .find(|l| l.starts_with("tcp/"))
+        .unwrap();
     // Subscribers on the target rig; a Queue keeps what arrives, in order.
     let q_st = hub.queue::<SteeringTorque>(4096).unwrap();
     let q_vs = hub.queue::<VehicleState>(4096).unwrap();
@@ -55,12 +75,19 @@ fn replay_republishes_raw_envelopes_on_the_target_rig() {
     }
     // Best-effort delivery may lose a few on a loaded machine; what arrives is exactly what was
     // recorded (same envelope bytes, header included), in order.
-    assert!(got_st.len() >= 450 && n_vs >= 450, "{} steering, {n_vs} vehicle", got_st.len());
+    assert!(
+        got_st.len() >= 450 && n_vs >= 450,
+        "{} steering, {n_vs} vehicle",
+        got_st.len()
+    );
     let mut i = 0;
     for g in &got_st {
         while i < recorded_st.len() && &recorded_st[i] != g {
             i += 1;
         }
-        assert!(i < recorded_st.len(), "a replayed message that was not recorded (or out of order)");
+        assert!(
+            i < recorded_st.len(),
+            "a replayed message that was not recorded (or out of order)"
+        );
     }
 }
