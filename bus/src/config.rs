@@ -63,6 +63,10 @@ impl BusArgs {
                 set(&mut c, "scouting/multicast/enabled", "false")?;
                 // Peers learn each other's loopback listeners from the hub and connect directly.
                 set(&mut c, "scouting/gossip/enabled", "true")?;
+                // Express 1 kHz messages each take a batch of the real-time queue; zenoh's default
+                // of 2 batches drops messages whenever the sending thread is held up for a moment
+                // (a loaded or paused VM). 16 (zenoh's maximum) rides out such hiccups.
+                set(&mut c, "transport/link/tx/queue/size/real_time", "16")?;
                 c
             }
         };
