@@ -138,10 +138,16 @@ pub fn inputs_for(cmd: &DriverCommand, state_tick: u64) -> DriverInputs {
     }
 }
 
+/// Upshift engine speed [rpm] (assumed: under the F312 model's ~7 000 rpm limiter).
+pub const UPSHIFT_RPM: f64 = 6600.0;
+
 /// Runs the node until SIGINT/SIGTERM.
 pub fn run(args: NodeArgs) -> Result<()> {
     let track = Track::load(&args.track).with_context(|| format!("loading the track {}", args.track.display()))?;
-    let params = DriverParams::for_vehicle(&f3_knowledge(), args.grip_share);
+    let mut params = DriverParams::for_vehicle(&f3_knowledge(), args.grip_share);
+    // The F312 model's engine is limited near 7 000 rpm, below the library's default 7 300 rpm
+    // upshift point, so the driver would stay in 1st gear: shift up at 6 600 rpm (assumed).
+    params.upshift_rpm = UPSHIFT_RPM;
     let mut driver = Driver::new(params, args.driver_mode(), &track).context("setting up the driver")?;
     let node = Node::start("driver", &args.bus)?;
     let publisher = node.publisher::<DriverInputs>()?;
