@@ -30,6 +30,10 @@ pub struct DemoArgs {
     /// Track file.
     #[arg(long, default_value = "tracks/default.toml")]
     pub track: PathBuf,
+    /// Rolling start at this speed [km/h]. A standing start is not yet driveable: the autonomous
+    /// driver's launch from rest is unreliable on the full model (issue #6 note).
+    #[arg(long, default_value_t = 100.0)]
+    pub start_speed: f64,
     /// Leave out the logger.
     #[arg(long)]
     pub no_log: bool,
@@ -52,7 +56,7 @@ pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
             vec!["--out-dir".into(), a.log_dir.display().to_string(), "--setup".into(), format!("{v}/setup.toml"), "--tyre".into(), format!("{v}/tyres/front.tir"), "--tyre".into(), format!("{v}/tyres/rear.tir")],
         ));
     }
-    nodes.push(node("physics", vec!["--vehicle".into(), v.clone(), "--track".into(), t.clone()]));
+    nodes.push(node("physics", vec!["--vehicle".into(), v.clone(), "--track".into(), t.clone(), "--start-speed".into(), a.start_speed.to_string()]));
     nodes.push(node("driver", vec!["--track".into(), t, "--mode".into(), "lap".into()]));
     nodes.push(node("ffb", vec!["--mock".into()]));
     LaunchFile { rig: a.bus.rig.clone(), bus: Default::default(), nodes }

@@ -24,7 +24,7 @@ pub struct Anchor {
 impl Anchor {
     /// The track's start line, at rest on the grid.
     pub fn grid(track: &Track) -> Anchor {
-        let (x, y, h) = track.start_pose();
+        let (x, y, h) = grid_pose(track);
         Anchor::at(track, x, y, h)
     }
 
@@ -135,5 +135,20 @@ mod tests {
         }
         // At the anchor itself the model's road is at z = 0 by construction.
         assert!(road.height(0.0, 0.0).abs() < 1e-9);
+    }
+}
+
+/// Distance of the grid before the start/finish line on a circuit [m]. As on a real grid, the
+/// car starts behind the line, so its first crossing (which starts lap timing) comes at once and
+/// the first full lap is timed.
+pub const GRID_BEHIND_LINE_M: f64 = 25.0;
+
+/// Where the car starts: [`GRID_BEHIND_LINE_M`] before the line on a circuit, the track's start
+/// pose on an open strip. (x, y, heading) in track coordinates [m, m, rad].
+pub fn grid_pose(track: &Track) -> (f64, f64, f64) {
+    if track.is_closed() {
+        track.point_at(track.length_m() - GRID_BEHIND_LINE_M, 0.0)
+    } else {
+        track.start_pose()
     }
 }

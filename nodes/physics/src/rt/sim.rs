@@ -182,7 +182,7 @@ mod tests {
     fn starts_on_the_grid_and_rolls_down_the_straight() {
         let (model, track) = load();
         let mut sim = Sim::new(model, &track, 30.0);
-        let (x0, y0, h0) = track.start_pose();
+        let (x0, y0, h0) = super::super::road::grid_pose(&track);
         let vs = sim.vehicle_state();
         assert_eq!(vs.header.tick, 0);
         assert!((vs.position_m[0] - x0).hypot(vs.position_m[1] - y0) < 1e-9);
@@ -197,7 +197,9 @@ mod tests {
         assert_eq!(vs.header.tick, 1000);
         assert_eq!(vs.header.sim_time_ns, 1_000_000_000);
         let (s, _) = sim.track_position();
-        assert!(s > 27.0 && s < 30.5, "lap distance {s} m after 1 s at 30 m/s");
+        // The grid is GRID_BEHIND_LINE_M before the line: the distance covered wraps past s = 0.
+        let covered = (s + super::super::road::GRID_BEHIND_LINE_M).rem_euclid(track.length_m());
+        assert!(covered > 27.0 && covered < 30.5, "covered {covered} m after 1 s at 30 m/s");
         assert!(sim.on_track());
         assert!(vs.lap_distance_m == s);
         // Reset: back on the start pose at rest, tick keeps counting.
