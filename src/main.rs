@@ -87,6 +87,8 @@ enum NodeCommand {
 enum BenchCommand {
     /// Bus one-hop latency and maximum rate against raw UDP.
     Bus(cli::bench_bus::BenchBusArgs),
+    /// Physics loop timing at 1 kHz against a bare loop.
+    Loop(cli::bench_loop::BenchLoopArgs),
 }
 
 fn main() -> Result<()> {
@@ -110,6 +112,7 @@ fn main() -> Result<()> {
         Command::Node(NodeCommand::Inputs(a)) => rigsim_inputs::node::run(a),
         Command::Node(NodeCommand::Logger(a)) => rigsim_logger::node::run(a),
         Command::Bench(BenchCommand::Bus(a)) => cli::bench_bus::run(a),
+        Command::Bench(BenchCommand::Loop(a)) => cli::bench_loop::run(a),
         Command::BenchSource(a) => cli::bench_bus::run_source(a),
     }
 }
