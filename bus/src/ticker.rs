@@ -166,3 +166,19 @@ mod tests {
         assert!(Instant::now() - before >= Duration::from_micros(500), "the tick after a stall came at once");
     }
 }
+
+/// The [`rigsim_schemas::LoopStats`] of a 1 kHz loop from its windows of period errors and step
+/// costs [µs], shared by every node with a periodic loop.
+pub fn loop_stats(period_err: &Window, cost: &Window, missed_ticks: u64, late_ticks: u64, input_age_ms: f64) -> rigsim_schemas::LoopStats {
+    rigsim_schemas::LoopStats {
+        period_us: 1000.0,
+        period_error_p50_us: period_err.percentile(50.0),
+        period_error_p99_us: period_err.percentile(99.0),
+        period_error_max_us: period_err.max_ever(),
+        step_cost_p50_us: cost.percentile(50.0),
+        step_cost_p99_us: cost.percentile(99.0),
+        missed_ticks,
+        late_ticks,
+        input_age_ms,
+    }
+}

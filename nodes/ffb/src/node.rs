@@ -14,7 +14,7 @@ use crate::{FfbConfig, FfbPipeline, TickInput, TorqueSample, WheelReading};
 use anyhow::{bail, Context, Result};
 use rigsim_bus::ticker::Window;
 use rigsim_bus::{mono_now_ns, BusArgs, Node, Ticker};
-use rigsim_schemas::{DeviceStatus, DriverInputs, FfbStatus, Header, LoopStats, SimCommand, SimControl, SteeringTorque, VehicleState, WatchdogState, WheelState};
+use rigsim_schemas::{DeviceStatus, DriverInputs, FfbStatus, Header, SimCommand, SimControl, SteeringTorque, VehicleState, WatchdogState, WheelState};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -203,17 +203,7 @@ pub fn run(args: NodeArgs) -> Result<()> {
         }
         cost.push(t0.elapsed().as_secs_f64() * 1e6);
         if tick % 1000 == 0 {
-            node.set_loop_stats(LoopStats {
-                period_us: 1000.0,
-                period_error_p50_us: period_err.percentile(50.0),
-                period_error_p99_us: period_err.percentile(99.0),
-                period_error_max_us: period_err.max_ever(),
-                step_cost_p50_us: cost.percentile(50.0),
-                step_cost_p99_us: cost.percentile(99.0),
-                missed_ticks: missed,
-                late_ticks: late,
-                input_age_ms: torque.map_or(f64::NAN, |r| (now - r.received_mono_ns) as f64 * 1e-6),
-            });
+            node.set_loop_stats(rigsim_bus::ticker::loop_stats(&period_err, &cost, missed, late, torque.map_or(f64::NAN, |r| (now - r.received_mono_ns) as f64 * 1e-6)));
             let mut warnings = Vec::new();
             if out.sign_check.failed() {
                 warnings.push(out.sign_check.describe());

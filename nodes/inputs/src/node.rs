@@ -21,7 +21,7 @@ use crate::source::Pedals;
 use anyhow::{bail, Result};
 use rigsim_bus::ticker::Window;
 use rigsim_bus::{BusArgs, Node, Ticker};
-use rigsim_schemas::{DeviceStatus, DriverInputs, LoopStats, VehicleState};
+use rigsim_schemas::{DeviceStatus, DriverInputs, VehicleState};
 use std::time::{Duration, Instant};
 
 /// Node name on the bus (health, liveliness).
@@ -108,17 +108,7 @@ fn run_real_time<O: crate::device::DeviceOpener>(
             node.set_warnings(status_warnings(out.status, pedals.describe()));
         }
         if tick % 1000 == 0 {
-            node.set_loop_stats(LoopStats {
-                period_us: 1000.0,
-                period_error_p50_us: period_err.percentile(50.0),
-                period_error_p99_us: period_err.percentile(99.0),
-                period_error_max_us: period_err.max_ever(),
-                step_cost_p50_us: cost.percentile(50.0),
-                step_cost_p99_us: cost.percentile(99.0),
-                missed_ticks: missed,
-                late_ticks: late,
-                input_age_ms: 0.0,
-            });
+            node.set_loop_stats(rigsim_bus::ticker::loop_stats(&period_err, &cost, missed, late, 0.0));
         }
     }
     Ok(())
