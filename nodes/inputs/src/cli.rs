@@ -42,7 +42,7 @@ pub struct SourceArgs {
     #[arg(long)]
     pub calibration: Option<PathBuf>,
     /// Mock pedals: `constant:throttle=0.3,brake_bar=0`, `ramp:throttle=0..1,brake_bar=0..0,duration_s=2`
-    /// or `braking-zone:peak_bar=100,period_s=10`.
+    /// `braking-zone:peak_bar=100,period_s=10` or `steps:brake_bar=0/15/30,throttle=0,hold_s=1.5`.
     #[arg(long, conflicts_with = "replay")]
     pub mock: Option<String>,
     /// Replay a recording: a standard-channels CSV (columns t [s], throttle [%],

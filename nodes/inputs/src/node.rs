@@ -15,12 +15,22 @@
 //! the newest `VehicleState` tick + 1, or 1 when none has been seen (tick 0 = the initial state);
 //! inputs for tick k carry `header.tick = k`, `sim_time_ns = k·1 ms`, and the pedal time is
 //! (k − first tick) ms; while waiting, tick k's inputs are re-sent every 200 ms.
+//!
+//! **Follow** (`--follow SUFFIX`): a simulated pedal box ([`Follower`]) driven by the pedal
+//! demand another node publishes as `DriverInputs` on `rigsim/<rig>/SUFFIX` (the autonomous
+//! driver with `--pedal-topic SUFFIX`): demand → inverse calibration → 12-bit counts → BU0836
+//! report → the real device/processing path → the official `DriverInputs`. In real time, each
+//! tick uses the newest demand if it arrived within [`DEMAND_TIMEOUT_NS`] (else the board counts
+//! as unplugged: throttle 0, brake fallback, status `Disconnected`). With `--lockstep`, one
+//! output per demand tick (from a FIFO), stamped with the demand's tick, pedal time (tick − first
+//! tick) ms; a repeated demand tick (the driver answering a re-published state) is answered with
+//! the same output, not a new filter step.
 
 use crate::cli::SourceArgs;
-use crate::source::Pedals;
-use anyhow::{bail, Result};
+use crate::source::{Follower, Pedals};
+use anyhow::{bail, Context, Result};
 use rigsim_bus::ticker::Window;
-use rigsim_bus::{BusArgs, Node, Ticker};
+use rigsim_bus::{mono_now_ns, BusArgs, Latest, Node, Queue, Ticker};
 use rigsim_schemas::{DeviceStatus, DriverInputs, VehicleState};
 use std::time::{Duration, Instant};
 
@@ -28,6 +38,9 @@ use std::time::{Duration, Instant};
 pub const NODE_NAME: &str = "inputs";
 /// Simulation tick length [ns].
 const TICK_NS: i64 = 1_000_000;
+/// Follow mode: a pedal demand older than this is no demand (the board counts as unplugged)
+/// [ns]; the physics node's stale-input timeout, so both notice a dead driver alike.
+pub const DEMAND_TIMEOUT_NS: i64 = 100_000_000;
 
 #[derive(clap::Args, Debug, Clone)]
 pub struct NodeArgs {
@@ -35,7 +48,13 @@ pub struct NodeArgs {
     pub bus: BusArgs,
     #[command(flatten)]
     pub source: SourceArgs,
-    /// Lockstep with the physics (with --mock or --replay): one tick of inputs per VehicleState.
+    /// Simulated pedal box following the pedal demand (DriverInputs) published on
+    /// rigsim/<rig>/SUFFIX, e.g. `driver/pedal-demand` (the driver's --pedal-topic); the demand
+    /// goes through --calibration's sensors and the real processing path.
+    #[arg(long, value_name = "SUFFIX", conflicts_with_all = ["mock", "replay"])]
+    pub follow: Option<String>,
+    /// Lockstep with the physics (with --mock or --replay): one tick of inputs per VehicleState;
+    /// with --follow: one output per demand tick.
     #[arg(long)]
     pub lockstep: bool,
     /// Stop after this much pedal time [s]. A replay also stops at its last row.
@@ -45,8 +64,13 @@ pub struct NodeArgs {
 
 /// Runs the node until SIGINT/SIGTERM, `--seconds`, or the end of a replay.
 pub fn run(args: NodeArgs) -> Result<()> {
+    if let Some(suffix) = &args.follow {
+        return run_follow(&args, suffix);
+    }
     if args.lockstep && args.source.mock.is_none() && args.source.replay.is_none() {
-        bail!("--lockstep needs --mock or --replay: a real pedal board runs on wall time");
+        bail!(
+            "--lockstep needs --mock, --replay or --follow: a real pedal board runs on wall time"
+        );
     }
     let mut pedals = args.source.build()?;
     let node = Node::start(NODE_NAME, &args.bus)?;
@@ -58,6 +82,123 @@ pub fn run(args: NodeArgs) -> Result<()> {
     } else {
         run_real_time(&node, &publisher, &mut pedals, end_ns)
     }
+}
+
+/// A pedal source stepped once per real-time tick.
+trait TickSource {
+    /// The message for pedal time `t_ns` [ns] (header tick/sim time as the source decides).
+    fn tick_msg(&mut self, t_ns: i64) -> DriverInputs;
+    fn take_events(&mut self) -> Vec<String>;
+    fn describe(&self) -> String;
+}
+
+impl<O: crate::device::DeviceOpener> TickSource for Pedals<O> {
+    fn tick_msg(&mut self, t_ns: i64) -> DriverInputs {
+        self.tick(t_ns).to_driver_inputs()
+    }
+    fn take_events(&mut self) -> Vec<String> {
+        Pedals::take_events(self)
+    }
+    fn describe(&self) -> String {
+        Pedals::describe(self)
+    }
+}
+
+/// Follow mode in real time: the newest demand, if fresh, drives the simulated board.
+struct Following {
+    follower: Follower,
+    demand: Latest<DriverInputs>,
+}
+
+impl TickSource for Following {
+    fn tick_msg(&mut self, t_ns: i64) -> DriverInputs {
+        let now = mono_now_ns();
+        let d = self
+            .demand
+            .get()
+            .filter(|r| now - r.received_mono_ns <= DEMAND_TIMEOUT_NS)
+            .map(|r| r.msg);
+        self.follower.step(t_ns, d.as_ref())
+    }
+    fn take_events(&mut self) -> Vec<String> {
+        self.follower.take_events()
+    }
+    fn describe(&self) -> String {
+        self.follower.describe()
+    }
+}
+
+fn run_follow(args: &NodeArgs, suffix: &str) -> Result<()> {
+    let suffix = suffix.trim().trim_matches('/');
+    if suffix.is_empty() || suffix.contains(['*', '$', '?', '#', '@']) {
+        bail!("--follow {suffix:?}: expected a topic suffix such as driver/pedal-demand (no wildcards)");
+    }
+    if suffix == <DriverInputs as rigsim_schemas::Message>::TOPIC {
+        bail!("--follow {suffix}: that is the official inputs topic this node publishes; give the driver --pedal-topic with another suffix, e.g. driver/pedal-demand");
+    }
+    let cal = args.source.calibration()?;
+    let what = match &args.source.calibration {
+        Some(p) => format!("pedal config {}", p.display()),
+        None => "the built-in pedal config (= nodes/inputs/pedals.example.toml)".into(),
+    };
+    let follower = Follower::new(&cal)
+        .map_err(anyhow::Error::msg)
+        .with_context(|| format!("follow mode with {what}"))?;
+    let node = Node::start(NODE_NAME, &args.bus)?;
+    let publisher = node.publisher::<DriverInputs>()?;
+    let key = node.topics().key(suffix);
+    tracing::info!("inputs: simulated pedal box following {key} through {what}");
+    let end_ns = args.seconds.map_or(i64::MAX, |s| (s * 1e9) as i64);
+    if args.lockstep {
+        let demand = node.queue_on::<DriverInputs>(key, 4096)?;
+        run_follow_lockstep(&node, &publisher, follower, &demand, end_ns)
+    } else {
+        let demand = node.latest_on::<DriverInputs>(key)?;
+        run_real_time(
+            &node,
+            &publisher,
+            &mut Following { follower, demand },
+            end_ns,
+        )
+    }
+}
+
+/// Follow mode in lockstep: one output per demand tick, in order.
+fn run_follow_lockstep(
+    node: &Node,
+    publisher: &rigsim_bus::Publisher<DriverInputs>,
+    mut follower: Follower,
+    demand: &Queue<DriverInputs>,
+    end_ns: i64,
+) -> Result<()> {
+    let mut first: Option<u64> = None;
+    let mut last: Option<(u64, DriverInputs)> = None;
+    while node.running() {
+        let Some(r) = demand.recv_timeout(Duration::from_millis(20)) else {
+            continue;
+        };
+        let k = r.msg.header.tick;
+        match &last {
+            Some((t, m)) if *t == k => {
+                publisher.put(&mut m.clone())?;
+                continue;
+            }
+            Some((t, _)) if k < *t => continue, // older than what was answered
+            _ => {}
+        }
+        let f = *first.get_or_insert(k);
+        let t_ns = (k - f) as i64 * TICK_NS;
+        if t_ns > end_ns {
+            break;
+        }
+        let mut msg = follower.step(t_ns, Some(&r.msg));
+        publisher.put(&mut msg)?;
+        for e in follower.take_events() {
+            tracing::info!("{e}");
+        }
+        last = Some((k, msg));
+    }
+    Ok(())
 }
 
 /// Pedal time after which to stop [ns].
@@ -73,10 +214,10 @@ fn end_of<O: crate::device::DeviceOpener>(pedals: &Pedals<O>, seconds: Option<f6
     }
 }
 
-fn run_real_time<O: crate::device::DeviceOpener>(
+fn run_real_time<S: TickSource>(
     node: &Node,
     publisher: &rigsim_bus::Publisher<DriverInputs>,
-    pedals: &mut Pedals<O>,
+    pedals: &mut S,
     end_ns: i64,
 ) -> Result<()> {
     let mut ticker = Ticker::kilohertz();
@@ -96,19 +237,25 @@ fn run_real_time<O: crate::device::DeviceOpener>(
             break;
         }
         let started = Instant::now();
-        let out = pedals.tick(t_ns);
-        let mut msg = out.to_driver_inputs();
+        let mut msg = pedals.tick_msg(t_ns);
+        let status = msg.device;
         publisher.put(&mut msg)?;
         cost.push(started.elapsed().as_secs_f64() * 1e6);
         for e in pedals.take_events() {
             tracing::warn!("{e}");
         }
-        if last_status != Some(out.status) {
-            last_status = Some(out.status);
-            node.set_warnings(status_warnings(out.status, pedals.describe()));
+        if last_status != Some(status) {
+            last_status = Some(status);
+            node.set_warnings(status_warnings(status, pedals.describe()));
         }
         if tick % 1000 == 0 {
-            node.set_loop_stats(rigsim_bus::ticker::loop_stats(&period_err, &cost, missed, late, 0.0));
+            node.set_loop_stats(rigsim_bus::ticker::loop_stats(
+                &period_err,
+                &cost,
+                missed,
+                late,
+                0.0,
+            ));
         }
     }
     Ok(())

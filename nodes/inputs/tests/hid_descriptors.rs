@@ -175,3 +175,25 @@ fn example_calibration_file_is_the_defaults() {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("pedals.example.toml");
     assert_eq!(Calibration::load(&p).unwrap(), Calibration::default());
 }
+
+/// The encoder the simulated pedal board uses (`FieldMap::encode`) is the exact inverse of the
+/// decoder: re-encoding each hand-packed report of both descriptors gives back the same bytes.
+#[test]
+fn encode_is_the_inverse_of_decode_byte_for_byte() {
+    for (desc, reps) in [
+        ("bu0836-joystick.desc.hex", "bu0836-reports.hex"),
+        ("variant-report-ids.desc.hex", "variant-reports.hex"),
+    ] {
+        let m = map_of(desc);
+        for r in reports(reps) {
+            let mut s = RawInputs::default();
+            let rid = m.decode_into(&r, &mut s).unwrap();
+            assert_eq!(m.encode(rid, &s).unwrap(), r, "{reps}: report {r:02x?}");
+        }
+    }
+    let m = map_of("variant-report-ids.desc.hex");
+    assert_eq!(
+        m.encode(3, &RawInputs::default()),
+        Err(ReportError::UnknownReportId(3))
+    );
+}

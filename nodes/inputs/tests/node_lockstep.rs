@@ -32,6 +32,7 @@ fn lockstep_mock_ramp_tick_by_tick() {
             mock: Some(spec.into()),
             ..Default::default()
         },
+        follow: None,
         lockstep: true,
         seconds: Some(0.05),
     };

@@ -153,6 +153,22 @@ pub fn extract_bits(data: &[u8], offset: u32, size: u32) -> u32 {
     (v & ((1u64 << size) - 1)) as u32
 }
 
+/// Writes the low `size` bits of `v` LSB-first into `data` at bit `offset`: the inverse of
+/// [`extract_bits`]. Bits past the end are dropped.
+pub fn insert_bits(data: &mut [u8], offset: u32, size: u32, v: u32) {
+    for b in 0..size {
+        let pos = offset + b;
+        if let Some(byte) = data.get_mut((pos / 8) as usize) {
+            let mask = 1u8 << (pos % 8);
+            if (v >> b) & 1 == 1 {
+                *byte |= mask;
+            } else {
+                *byte &= !mask;
+            }
+        }
+    }
+}
+
 /// Sign-extends the low `size` bits of `v` (two's complement).
 pub fn sign_extend(v: u32, size: u32) -> i32 {
     if size >= 32 {
@@ -352,6 +368,59 @@ impl FieldMap {
         let mut s = RawInputs::default();
         self.decode_into(report, &mut s)?;
         Ok(s)
+    }
+
+    /// The input report with ID `report_id` (0 without report IDs) that a device in `state` would
+    /// send, as hidapi returns it (ID byte first when the descriptor uses IDs): the inverse of
+    /// [`decode_into`](Self::decode_into) for the axes and buttons of that report. Axes missing
+    /// from `state` read 0; values are written in the field's width (two's complement when
+    /// signed). For the simulated pedal board (`source::pedal_box`) and tests.
+    pub fn encode(&self, report_id: u8, state: &RawInputs) -> Result<Vec<u8>, ReportError> {
+        let len = *self
+            .report_lengths
+            .get(&report_id)
+            .ok_or(ReportError::UnknownReportId(report_id))?;
+        let mut data = vec![0u8; len];
+        for a in self.axes.iter().filter(|a| a.report_id == report_id) {
+            let v = state.axis(a.id).unwrap_or(0);
+            insert_bits(&mut data, a.field.bit_offset, a.field.bit_size, v as u32);
+        }
+        for (&n, src) in &self.buttons {
+            let ButtonSource::Variable {
+                report_id: rid,
+                bit_offset,
+            } = src;
+            if *rid == report_id && (1..=32).contains(&n) {
+                insert_bits(&mut data, *bit_offset, 1, (state.buttons >> (n - 1)) & 1);
+            }
+        }
+        for (rid, a) in &self.button_arrays {
+            if *rid != report_id {
+                continue;
+            }
+            // Fill slots with the held buttons this array can name; empty slots hold a value
+            // outside the logical range (logical minimum − 1, the usual "no button" code).
+            let held = a.usages.iter().enumerate().filter(|(_, &u)| {
+                let n = usage_id(u);
+                usage_page(u) == PAGE_BUTTON
+                    && (1..=32).contains(&n)
+                    && state.buttons & (1 << (n - 1)) != 0
+            });
+            let mut slots = held.map(|(k, _)| a.logical_min + k as i32);
+            for slot in 0..a.count {
+                let v = slots.next().unwrap_or(a.logical_min - 1);
+                insert_bits(
+                    &mut data,
+                    a.bit_offset + slot * a.bit_size,
+                    a.bit_size,
+                    v as u32,
+                );
+            }
+        }
+        if self.uses_report_ids {
+            data.insert(0, report_id);
+        }
+        Ok(data)
     }
 }
 

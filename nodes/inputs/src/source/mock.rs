@@ -6,6 +6,8 @@
 //!   over `duration_s`, then held (defaults as shown).
 //! - `braking-zone:peak_bar=100,period_s=10` — a repeating straight / braking zone / exit, see
 //!   [`MockProfile::BrakingZone`].
+//! - `steps:brake_bar=0/15/30,throttle=0,hold_s=1.5` — levels held `hold_s` each, the last one
+//!   for ever (step pressure profiles for braking tests), see [`MockProfile::Steps`].
 
 use rigsim_schemas::{DeviceStatus, DriverInputs};
 use std::fmt;
@@ -34,6 +36,14 @@ pub enum MockProfile {
     BrakingZone {
         peak_bar: f64,
         period_s: f64,
+    },
+    /// Level `i` of each list from `i·hold_s` to `(i + 1)·hold_s`, the last level after that;
+    /// changes are instant steps. `throttle` has one level (held throughout) or as many as
+    /// `brake_bar`.
+    Steps {
+        throttle: Vec<f64>,
+        brake_bar: Vec<f64>,
+        hold_s: f64,
     },
 }
 
@@ -122,9 +132,40 @@ impl MockProfile {
                 }
                 MockProfile::BrakingZone { peak_bar, period_s }
             }
+            "steps" => {
+                let list = |k: &str, v: &str| -> Result<Vec<f64>, String> {
+                    v.split('/').map(|x| num(k, x.trim())).collect()
+                };
+                let (mut throttle, mut brake_bar, mut hold_s) = (vec![0.0], vec![0.0], 1.0);
+                for (k, v) in &kv {
+                    match k.as_str() {
+                        "throttle" => throttle = list(k, v)?,
+                        "brake_bar" => brake_bar = list(k, v)?,
+                        "hold_s" => hold_s = num(k, v)?,
+                        _ => return Err(unknown(k, "throttle, brake_bar, hold_s")),
+                    }
+                }
+                if hold_s <= 0.0 {
+                    return Err(format!(
+                        "mock profile `{spec}`: hold_s = {hold_s}: expected > 0 s"
+                    ));
+                }
+                if throttle.len() != 1 && throttle.len() != brake_bar.len() {
+                    return Err(format!(
+                        "mock profile `{spec}`: throttle has {} levels, brake_bar {}: expected 1 throttle level or one per brake level",
+                        throttle.len(),
+                        brake_bar.len()
+                    ));
+                }
+                MockProfile::Steps {
+                    throttle,
+                    brake_bar,
+                    hold_s,
+                }
+            }
             _ => {
                 return Err(format!(
-                    "unknown mock profile `{name}` (expected constant, ramp or braking-zone)"
+                    "unknown mock profile `{name}` (expected constant, ramp, braking-zone or steps)"
                 ))
             }
         };
@@ -144,6 +185,11 @@ impl MockProfile {
                 ..
             } => (vec![throttle.0, throttle.1], vec![brake_bar.0, brake_bar.1]),
             MockProfile::BrakingZone { peak_bar, .. } => (vec![], vec![*peak_bar]),
+            MockProfile::Steps {
+                throttle,
+                brake_bar,
+                ..
+            } => (throttle.clone(), brake_bar.clone()),
         };
         if throttles.iter().any(|t| !(0.0..=1.0).contains(t)) {
             return Err(format!("mock profile {self}: throttle must be 0..=1"));
@@ -159,11 +205,11 @@ impl MockProfile {
     /// The pedals at time `t_s` since the profile started [s].
     pub fn sample(&self, t_s: f64) -> DriverInputs {
         let t = t_s.max(0.0);
-        let (throttle, brake_bar, gear_up, gear_down) = match *self {
+        let (throttle, brake_bar, gear_up, gear_down) = match self {
             MockProfile::Constant {
                 throttle,
                 brake_bar,
-            } => (throttle, brake_bar, false, false),
+            } => (*throttle, *brake_bar, false, false),
             MockProfile::Ramp {
                 throttle,
                 brake_bar,
@@ -177,7 +223,7 @@ impl MockProfile {
                     false,
                 )
             }
-            MockProfile::BrakingZone { peak_bar, period_s } => {
+            &MockProfile::BrakingZone { peak_bar, period_s } => {
                 let tau = t % period_s;
                 let throttle = if tau < 5.0 {
                     1.0
@@ -203,6 +249,17 @@ impl MockProfile {
                     pulse_at(tau, &[1.5, 3.0, 4.5]),
                     pulse_at(tau, &[5.4, 5.7, 6.0]),
                 )
+            }
+            MockProfile::Steps {
+                throttle,
+                brake_bar,
+                hold_s,
+            } => {
+                let level = |v: &[f64]| {
+                    let i = ((t / hold_s).floor() as usize).min(v.len() - 1);
+                    v[i]
+                };
+                (level(throttle), level(brake_bar), false, false)
             }
         };
         DriverInputs {
@@ -235,6 +292,24 @@ impl fmt::Display for MockProfile {
             MockProfile::BrakingZone { peak_bar, period_s } => {
                 write!(f, "braking-zone:peak_bar={peak_bar},period_s={period_s}")
             }
+            MockProfile::Steps {
+                throttle,
+                brake_bar,
+                hold_s,
+            } => {
+                let join = |v: &[f64]| {
+                    v.iter()
+                        .map(|x| x.to_string())
+                        .collect::<Vec<_>>()
+                        .join("/")
+                };
+                write!(
+                    f,
+                    "steps:throttle={},brake_bar={},hold_s={hold_s}",
+                    join(throttle),
+                    join(brake_bar)
+                )
+            }
         }
     }
 }
@@ -249,6 +324,7 @@ mod tests {
             "constant:throttle=0.3,brake_bar=0",
             "ramp:throttle=0..1,brake_bar=0..80,duration_s=4",
             "braking-zone:peak_bar=100,period_s=10",
+            "steps:throttle=0,brake_bar=0/15/30,hold_s=1.5",
         ] {
             assert_eq!(MockProfile::parse(s).unwrap().to_string(), s);
         }
@@ -280,6 +356,39 @@ mod tests {
         assert_eq!((s.throttle, s.brake_bar), (0.25, 75.0));
         assert_eq!(p.sample(10.0).throttle, 1.0, "held after the ramp");
         assert_eq!(p.sample(0.0).device, DeviceStatus::Mock);
+    }
+
+    #[test]
+    fn steps_by_hand() {
+        let p = MockProfile::parse("steps:brake_bar=0/15/30,hold_s=1.5").unwrap();
+        // Level i from i·1.5 s: 0 bar on 0..1.5 s, 15 bar on 1.5..3 s, 30 bar from 3 s on.
+        let b = |t: f64| p.sample(t).brake_bar;
+        assert_eq!(
+            (b(0.0), b(1.499), b(1.5), b(2.999), b(3.0), b(100.0)),
+            (0.0, 0.0, 15.0, 15.0, 30.0, 30.0)
+        );
+        assert_eq!(p.sample(2.0).throttle, 0.0, "default throttle 0");
+        let p = MockProfile::parse("steps:throttle=1/0,brake_bar=0/40,hold_s=2").unwrap();
+        assert_eq!(
+            (p.sample(1.0).throttle, p.sample(1.0).brake_bar),
+            (1.0, 0.0)
+        );
+        assert_eq!(
+            (p.sample(2.5).throttle, p.sample(2.5).brake_bar),
+            (0.0, 40.0)
+        );
+        assert!(MockProfile::parse("steps:throttle=0/0/1,brake_bar=0/1")
+            .unwrap_err()
+            .contains("3 levels"));
+        assert!(MockProfile::parse("steps:brake_bar=0/x")
+            .unwrap_err()
+            .contains("not a number"));
+        assert!(MockProfile::parse("steps:brake_bar=0/250")
+            .unwrap_err()
+            .contains("0..=200"));
+        assert!(MockProfile::parse("steps:hold_s=0")
+            .unwrap_err()
+            .contains("> 0 s"));
     }
 
     #[test]
