@@ -8,6 +8,9 @@
 //!   FIFO, none skipped), stamped with the next tick. A repeated state (same tick, e.g. the
 //!   physics node's idle re-publish) is answered with the same command, not a new step.
 //! * `SimControl::Reset` resets the driver's memory (the car is back on the grid).
+//! * `--pedal-topic SUFFIX`: the commands go to `rigsim/<rig>/SUFFIX` as a pedal demand for a
+//!   simulated pedal box (`rigsim node inputs --follow SUFFIX`), which publishes the official
+//!   `driver/inputs` after the real pedal processing.
 //!
 //! Vehicle knowledge: the bus carries no vehicle data, so the driver is tuned with
 //! [`f3_knowledge`] (assumed Formula-3 figures, listed there), not read from `vehicles/`.
@@ -65,6 +68,11 @@ pub struct NodeArgs {
     /// One command per vehicle state (tests), instead of 1 kHz wall time.
     #[arg(long)]
     pub lockstep: bool,
+    /// Publish the commands (DriverInputs) on rigsim/<rig>/SUFFIX instead of the official
+    /// driver/inputs, as a pedal demand for `rigsim node inputs --follow SUFFIX` (a simulated
+    /// pedal box between the driver's feet and the car), e.g. `driver/pedal-demand`.
+    #[arg(long, value_name = "SUFFIX")]
+    pub pedal_topic: Option<String>,
     #[command(flatten)]
     pub bus: BusArgs,
 }
@@ -150,9 +158,24 @@ pub fn run(args: NodeArgs) -> Result<()> {
     params.upshift_rpm = UPSHIFT_RPM;
     let mut driver = Driver::new(params, args.driver_mode(), &track).context("setting up the driver")?;
     let node = Node::start("driver", &args.bus)?;
-    let publisher = node.publisher::<DriverInputs>()?;
+    let publisher = match &args.pedal_topic {
+        None => node.publisher::<DriverInputs>()?,
+        Some(suffix) => {
+            let suffix = suffix.trim().trim_matches('/');
+            if suffix.is_empty() || suffix.contains(['*', '$', '?', '#', '@']) {
+                anyhow::bail!("--pedal-topic {suffix:?}: expected a topic suffix such as driver/pedal-demand (no wildcards)");
+            }
+            node.publisher_on::<DriverInputs>(node.topics().key(suffix))?
+        }
+    };
     let control = node.queue::<SimControl>(64)?;
-    tracing::info!("driver: {:?} on {}, {}", args.mode, track.name(), if args.lockstep { "lockstep" } else { "1 kHz" });
+    tracing::info!(
+        "driver: {:?} on {}, {}, commands on {}",
+        args.mode,
+        track.name(),
+        if args.lockstep { "lockstep" } else { "1 kHz" },
+        publisher.key()
+    );
 
     // (tick of the state answered, command)
     let mut last: Option<(u64, DriverCommand)> = None;

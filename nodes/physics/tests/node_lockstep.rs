@@ -61,6 +61,7 @@ fn run_lockstep(rig: &str, seconds: u32) -> (Vec<VehicleState>, Vec<DriverInputs
         rate: 500.0,
         grip_share: 0.8,
         lockstep: true,
+        pedal_topic: None,
         bus: bus.clone(),
     };
     // The thread ends with the test process.
