@@ -14,6 +14,9 @@ pub struct BenchLoopArgs {
     pub vehicle: PathBuf,
     #[arg(long, default_value = "tracks/default.toml")]
     pub track: PathBuf,
+    /// Length of the end-to-end run through a real physics node [s] (0 = skip it).
+    #[arg(long, default_value_t = 20.0)]
+    pub e2e_seconds: f64,
 }
 
 fn row(name: &str, f: &LoopFigures) {
@@ -43,5 +46,13 @@ pub fn run(a: BenchLoopArgs) -> Result<()> {
         r.model.period_error_p99_us / r.bare.period_error_p99_us.max(1e-9),
         r.model.bursts
     );
+    if a.e2e_seconds > 0.0 {
+        println!("end to end for {} s: this process plays the wheel at 1 kHz, `rigsim node physics` answers", a.e2e_seconds);
+        let e = super::bench_e2e::measure(a.e2e_seconds, &a.vehicle, &a.track)?;
+        println!(
+            "WheelState publish -> SteeringTorque that used it: p50 {:.0} µs, p99 {:.0} µs, max {:.0} µs (target p50 ≤ 1500 µs); {} of {} wheel states used",
+            e.p50_us, e.p99_us, e.max_us, e.used, e.published
+        );
+    }
     Ok(())
 }

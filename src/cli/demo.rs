@@ -30,9 +30,9 @@ pub struct DemoArgs {
     /// Track file.
     #[arg(long, default_value = "tracks/default.toml")]
     pub track: PathBuf,
-    /// Rolling start at this speed [km/h]. A standing start is not yet driveable: the autonomous
-    /// driver's launch from rest is unreliable on the full model (issue #6 note).
-    #[arg(long, default_value_t = 100.0)]
+    /// Start rolling at this speed [km/h]; 0 = a standing start on the grid (25 m behind the
+    /// line, so lap 1 is timed from the launch).
+    #[arg(long, default_value_t = 0.0)]
     pub start_speed: f64,
     /// Leave out the logger.
     #[arg(long)]

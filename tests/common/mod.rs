@@ -38,6 +38,10 @@ pub fn child_bus_args(hub: &Node) -> Vec<String> {
 pub struct Proc {
     pub child: Child,
     pub lines: mpsc::Receiver<String>,
+    /// Lines read while waiting for another kind of line, kept for later waits: stdout and
+    /// stderr arrive on two reader threads, so a stderr summary can overtake the last stdout
+    /// line, and a wait for that stdout line must not throw the summary away.
+    skipped: std::cell::RefCell<std::collections::VecDeque<String>>,
 }
 
 impl Proc {
@@ -65,7 +69,7 @@ impl Proc {
                 }
             }
         });
-        Proc { child, lines: rx }
+        Proc { child, lines: rx, skipped: Default::default() }
     }
 
     /// Next stdout line (stderr lines skipped), waiting at most `timeout`.
@@ -75,11 +79,15 @@ impl Proc {
 
     /// Waits for a line satisfying `f`, for at most `timeout`.
     pub fn wait_line(&self, timeout: Duration, f: impl Fn(&str) -> bool) -> Option<String> {
+        let mut skipped = self.skipped.borrow_mut();
+        if let Some(i) = skipped.iter().position(|l| f(l)) {
+            return skipped.remove(i);
+        }
         let until = Instant::now() + timeout;
         while let Some(left) = until.checked_duration_since(Instant::now()) {
             match self.lines.recv_timeout(left) {
                 Ok(l) if f(&l) => return Some(l),
-                Ok(_) => {}
+                Ok(l) => skipped.push_back(l),
                 Err(_) => return None,
             }
         }
