@@ -104,6 +104,93 @@ pub fn kingpin_moment(
     }
 }
 
+/// Natural frequency of [`ColumnKinematics`] for the F312 column [Hz]. Assumed: above what a
+/// driver's hands do (steering inputs up to ~5 Hz: gain 0.90, 37° phase at 5 Hz; 0.98, 15° at
+/// 2 Hz — on a term that is ~1 N·m for real steering, J·ω²·A = 0.02·(2π·2)²·0.3), far below the
+/// 1 kHz tick: one repeated or skipped bus sample at 1 rad/s of wheel rate moves the inertia torque
+/// by at most ωn²·(1 rad/s · 1 ms)·J = 0.18 N·m (J = 0.02 kg m²), where the raw second difference
+/// gives 20 to 40 N·m (ω·J/dt, twice that when the next sample catches up). Chosen on session 1
+/// of tests/ffb_rig.rs (15 s, mock wheel, loaded 2-core VM): replaying its recorded wheel angles,
+/// the largest column torque is 30 N·m at 15 Hz, 44 N·m at 20 Hz, 97 N·m at 30 Hz, against
+/// 30 N·m from the tyres alone and 2 700 N·m with the raw second difference.
+pub const COLUMN_KINEMATICS_HZ: f64 = 15.0;
+
+/// Rate [rad/s] and acceleration [rad/s²] of the steering-wheel angle for the rigid column's
+/// damping, friction and inertia terms.
+///
+/// Why not finite differences: the angle is the wheel encoder's, sampled from another process
+/// over the bus. The physics tick takes the newest sample, so on two unsynchronised 1 kHz clocks
+/// a sample is now and then taken twice or skipped (in a recorded 15 s session: the same sample in
+/// 23 % of the ticks, two or more samples on in 17 %), and after a stall of either process the
+/// angle jumps by rate × stall. The second difference turns that into an acceleration of Δθ/dt²:
+/// a 37 mrad jump after a 20-sample gap is 37 000 rad/s², times J = 0.02 kg m² = 740 N·m at the
+/// hands for one tick, then the same the other way — the hundreds of N·m "peak requested" at the
+/// FFB in `rigsim demo`, while the tyres give at most ~30 N·m.
+///
+/// Instead a critically damped second-order tracking filter follows the angle:
+/// `a = ωn²(θ − x) − 2ωn·v`, `v += a·dt`, `x += v·dt` (semi-implicit Euler). Its outputs are the
+/// rate `v` and acceleration `a` of the low-passed angle `x` (transfer θ → x: ωn²/(s + ωn)²).
+/// A ramp θ = ω·t is tracked with `v → ω` exactly and `a → 0`; the response to a step Δθ has its
+/// largest acceleration at the first tick, `ωn²·Δθ` (the step response of the continuous filter:
+/// a(t) = Δθ·ωn²(1 − ωn t)e^(−ωn t)); at 15 Hz the 37 mrad jump gives 329 rad/s² (6.6 N·m)
+/// instead of 37 000 rad/s². The first angle after [`new`](Self::new) / [`reset`](Self::reset)
+/// only sets the filter (no rate, no acceleration): the wheel may be anywhere when a model starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColumnKinematics {
+    wn: f64,
+    primed: bool,
+    angle: f64,
+    rate: f64,
+    acc: f64,
+}
+
+impl ColumnKinematics {
+    /// A filter of natural frequency `natural_hz` [Hz], waiting for its first angle.
+    pub fn new(natural_hz: f64) -> Self {
+        Self {
+            wn: std::f64::consts::TAU * natural_hz,
+            primed: false,
+            angle: 0.0,
+            rate: 0.0,
+            acc: 0.0,
+        }
+    }
+
+    /// Forget the motion (a model reset): the next angle sets the filter at rest.
+    pub fn reset(&mut self) {
+        self.primed = false;
+        self.rate = 0.0;
+        self.acc = 0.0;
+    }
+
+    /// One step of `dt_s` [s] towards the measured `angle_rad`; returns (rate [rad/s],
+    /// acceleration [rad/s²]). A non-finite angle holds the filter's own angle (no kick).
+    pub fn update(&mut self, angle_rad: f64, dt_s: f64) -> (f64, f64) {
+        if !self.primed {
+            if angle_rad.is_finite() {
+                self.angle = angle_rad;
+                self.primed = true;
+            }
+            return (0.0, 0.0);
+        }
+        let target = if angle_rad.is_finite() {
+            angle_rad
+        } else {
+            self.angle
+        };
+        let wn = self.wn;
+        self.acc = wn * wn * (target - self.angle) - 2.0 * wn * self.rate;
+        self.rate += self.acc * dt_s;
+        self.angle += self.rate * dt_s;
+        (self.rate, self.acc)
+    }
+
+    /// The filtered angle [rad].
+    pub fn angle(&self) -> f64 {
+        self.angle
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -175,5 +262,94 @@ mod tests {
             [0.0, 0.0, 1.0],
         );
         assert!((p.scrub - s * 1000.0).abs() < 1e-9);
+    }
+
+    const DT: f64 = 1e-3;
+
+    /// Ramp θ = ω·t: a critically damped tracking filter has zero steady-state rate error (a
+    /// constant lag 2ω/ωn in angle) and zero acceleration.
+    #[test]
+    fn column_kinematics_tracks_a_ramp_exactly_in_rate() {
+        let mut k = ColumnKinematics::new(COLUMN_KINEMATICS_HZ);
+        let w = 1.5;
+        let mut out = (0.0, 0.0);
+        for i in 1..=2000 {
+            out = k.update(w * i as f64 * DT, DT);
+        }
+        let (rate, acc) = out;
+        assert!((rate - w).abs() < 1e-9, "rate {rate}");
+        assert!(acc.abs() < 1e-6, "acc {acc}");
+        let wn = std::f64::consts::TAU * COLUMN_KINEMATICS_HZ;
+        // Lag of the angle: 2ω/ωn (continuous), less ω·dt because the semi-implicit step moves
+        // the angle with the new rate.
+        let lag = w * 2000.0 * DT - k.angle();
+        assert!((lag - (2.0 * w / wn - w * DT)).abs() < 1e-9, "lag {lag}");
+    }
+
+    /// A sinusoid θ = A·sin(ωt): in steady state the acceleration amplitude is |H(jω)|·ω²A with
+    /// |H| = 1 / (1 + (ω/ωn)²) (hand calculation of ωn²/(s + ωn)²). At 2 Hz and 15 Hz: 0.983.
+    #[test]
+    fn column_kinematics_keeps_driver_frequencies() {
+        let (a, f) = (0.1, 2.0);
+        let w = std::f64::consts::TAU * f;
+        let wn = std::f64::consts::TAU * COLUMN_KINEMATICS_HZ;
+        let mut k = ColumnKinematics::new(COLUMN_KINEMATICS_HZ);
+        let mut peak = 0.0f64;
+        for i in 1..=3000 {
+            let (_, acc) = k.update(a * (w * i as f64 * DT).sin(), DT);
+            if i > 2000 {
+                peak = peak.max(acc.abs());
+            }
+        }
+        let expected = w * w * a / (1.0 + (w / wn).powi(2));
+        assert!(
+            (peak - expected).abs() < 0.01 * expected,
+            "peak {peak}, expected {expected}"
+        );
+    }
+
+    /// A step Δθ (the physics tick after a stall): the largest acceleration is ωn²·Δθ at the first
+    /// tick, and the rate never overshoots into the wrong direction; the raw second difference
+    /// would be Δθ/dt².
+    #[test]
+    fn column_kinematics_bounds_a_jump() {
+        let wn = std::f64::consts::TAU * COLUMN_KINEMATICS_HZ;
+        let d = 0.02;
+        let mut k = ColumnKinematics::new(COLUMN_KINEMATICS_HZ);
+        k.update(0.0, DT);
+        let mut peak = 0.0f64;
+        for _ in 0..1000 {
+            let (rate, acc) = k.update(d, DT);
+            assert!(rate >= 0.0);
+            peak = peak.max(acc.abs());
+        }
+        assert!(
+            (peak - wn * wn * d).abs() < 1e-9 * wn * wn * d,
+            "peak {peak}"
+        );
+        assert!(
+            peak < 0.02 * d / (DT * DT),
+            "{peak} vs raw {}",
+            d / (DT * DT)
+        );
+        assert!((k.angle() - d).abs() < 1e-9);
+    }
+
+    /// The first angle (a model starting with the wheel already turned: 0.135 rad in a recorded
+    /// session, 2 700 N·m of raw "inertia" torque) sets the filter without a kick; so does the
+    /// first one after a reset. A non-finite angle neither kicks nor primes.
+    #[test]
+    fn column_kinematics_first_angle_sets_the_filter() {
+        let mut k = ColumnKinematics::new(COLUMN_KINEMATICS_HZ);
+        assert_eq!(k.update(f64::NAN, DT), (0.0, 0.0));
+        assert_eq!(k.update(0.135, DT), (0.0, 0.0));
+        assert_eq!(k.update(0.135, DT), (0.0, 0.0));
+        assert_eq!(k.update(f64::NAN, DT), (0.0, 0.0));
+        assert_eq!(k.angle(), 0.135);
+        k.update(0.3, DT);
+        k.reset();
+        assert_eq!(k.update(-0.2, DT), (0.0, 0.0));
+        assert_eq!(k.update(-0.2, DT), (0.0, 0.0));
+        assert_eq!(k.angle(), -0.2);
     }
 }
