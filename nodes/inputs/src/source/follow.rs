@@ -13,8 +13,10 @@
 //! the demand's header tick and sim time (which state it answers); device status `Mock` while
 //! the board is live (`Fault` / `Disconnected` as the processing reports them). No demand, or a
 //! stale one (the caller decides), is the board being unplugged: the link's disconnect and
-//! reopen (every `fallback.retry_ms`) and the processor's brake fallback apply, as for a
-//! real board.
+//! reopen and the processor's brake fallback apply, as for a real board — except that the
+//! simulated board is reopened on the first tick its demand is back (`fallback.retry_ms` is not
+//! used: there is no USB re-enumeration to wait for, and a driver stalled for a moment on a busy
+//! PC should not cost the car half a second of fallback braking).
 
 use super::pedal_box::PedalBox;
 use super::sim_board::{BoardWire, SimulatedBoard};
@@ -34,7 +36,9 @@ impl Follower {
     pub fn new(cal: &Calibration) -> Result<Follower, String> {
         let pedal_box = PedalBox::new(cal)?;
         let wire = BoardWire::default();
-        let pedals = Pedals::device(SimulatedBoard::new(wire.clone()), cal);
+        let mut board_cal = cal.clone();
+        board_cal.fallback.retry_ms = 0.0; // reopen as soon as the demand is back
+        let pedals = Pedals::device(SimulatedBoard::new(wire.clone()), &board_cal);
         Ok(Follower {
             pedal_box,
             wire,
@@ -230,7 +234,7 @@ mod tests {
 
     #[test]
     fn lost_demand_is_an_unplugged_board() {
-        let cal = Calibration::default(); // fallback: hold 200 ms, retry every 500 ms
+        let cal = Calibration::default(); // fallback: hold 200 ms
         let mut f = Follower::new(&cal).unwrap();
         for k in 0..10 {
             f.step(k * MS, Some(&demand(0.0, 60.0)));
@@ -244,13 +248,13 @@ mod tests {
             m.brake_bar
         );
         assert_eq!(m.steer_target_rad, None);
-        // The demand is back: the board is reopened at the link's next retry (500 ms after the
-        // loss), not before — the same reconnect path as a real board.
-        let m = f.step(20 * MS, Some(&demand(0.5, 0.0)));
+        let m = f.step(11 * MS, None);
         assert_eq!(m.device, DeviceStatus::Disconnected);
-        let m = f.step(511 * MS, Some(&demand(0.5, 0.0)));
+        // The demand is back: the board is reopened (the same open / descriptor / bind path as
+        // a real board) on that very tick, and its first report is live at once.
+        let m = f.step(12 * MS, Some(&demand(0.5, 0.0)));
         assert_eq!(m.device, DeviceStatus::Mock);
-        assert!((m.throttle - 0.5).abs() < 1e-3);
+        assert!((m.throttle - 0.5).abs() < 1e-3, "{}", m.throttle);
         let ev = f.take_events().join("\n");
         assert!(
             ev.contains("pedals lost") && ev.contains("simulated BU0836"),
