@@ -42,7 +42,8 @@ pub fn measure(seconds: f64, vehicle: &Path, track: &Path) -> Result<E2eFigures>
             bus_args: true,
         }],
     };
-    let bus = BusArgs { rig: rig_id, listen: vec!["tcp/127.0.0.1:0".into()], connect: vec!["none".into()], ..Default::default() };
+    // No `connect`: this process is the hub, on a free loopback port, and the node connects to it.
+    let bus = BusArgs { rig: rig_id, listen: vec!["tcp/127.0.0.1:0".into()], connect: vec![], ..Default::default() };
     let mut rig = Rig::start(&file, &bus)?;
     let result = play_wheel(&mut rig, seconds);
     rig.stop();
