@@ -12,11 +12,18 @@
 //! pressure 0 bar for 1.5 s (coast), then 15 bar for 1.5 s, then 30 bar for 1.5 s (steps).
 //! In each phase the measured deceleration (least-squares slope of speed over sim time in the
 //! phase's last second) is compared with a hand calculation from the car's data files (below).
+//!
+//! A second test runs the demo's pedal chain in lockstep: the autonomous driver publishing its
+//! pedal demand (`--pedal-topic`), the inputs node as a simulated pedal box (`--follow`), and
+//! the physics driven by the pedal box's output.
 
 mod common;
 
 use common::{child_bus_args, hub, rigsim, unique_rig, Proc};
-use rigsim_schemas::VehicleState;
+use rigsim_inputs::source::Follower;
+use rigsim_inputs::Calibration;
+use rigsim_schemas::{DriverInputs, VehicleState};
+use rigsim_track::Track;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -120,8 +127,13 @@ fn speed_slope(states: &[&VehicleState]) -> f64 {
     sxy / sxx
 }
 
+/// The two lockstep runs go one after the other: on a 2-core machine two at once load the
+/// loopback enough for the best-effort 1 kHz topics to drop many samples to the recorder.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 #[test]
 fn mock_pedal_steps_brake_the_car_as_the_pressure_asks() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let rig = unique_rig("pedals-brake");
     let hub = hub(&rig);
     let states_q = hub.queue::<VehicleState>(100_000).unwrap();
@@ -229,4 +241,117 @@ fn mock_pedal_steps_brake_the_car_as_the_pressure_asks() {
         decel.push(measured);
     }
     assert!(decel[0] < decel[1] && decel[1] < decel[2], "deceleration rises with pressure: {decel:?}");
+}
+
+/// Suffix of the driver's pedal demand in the chain test (the demo's).
+const DEMAND: &str = "driver/pedal-demand";
+
+/// Driver → pedal demand → simulated pedal box → physics, all in lockstep, 30 s of the default
+/// track from a 100 km/h rolling start (the first braking zone included). Checked on the recorded messages:
+/// - the physics applied, tick by tick, exactly the pedal box's `driver/inputs` (not the demand);
+/// - those equal the library's pedal box (`Follower`, the same code) fed with the recorded
+///   demands — so the node adds nothing and loses nothing — and differ from the demand only by
+///   the pedal path (quantisation, 1 ms low-pass, dead zones);
+/// - the car laps: it covers more than 80 % of 30 s × 100 km/h.
+#[test]
+fn driver_pedal_demand_through_the_pedal_box_drives_the_car() {
+    let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let rig = unique_rig("pedal-chain");
+    let hub = hub(&rig);
+    let states_q = hub.queue::<VehicleState>(100_000).unwrap();
+    let official_q = hub.queue::<DriverInputs>(100_000).unwrap();
+    let demand_q = hub.queue_on::<DriverInputs>(hub.topics().key(DEMAND), 100_000).unwrap();
+    let bus = child_bus_args(&hub);
+    let seconds = 30u64;
+    let track = root().join("tracks/default.toml");
+
+    let mut physics_cmd = rigsim();
+    physics_cmd
+        .args(["node", "physics", "--lockstep", "--start-speed", "100", "--seconds", &seconds.to_string()])
+        .arg("--vehicle")
+        .arg(root().join("vehicles/f312"))
+        .arg("--track")
+        .arg(&track)
+        .args(&bus);
+    let mut physics = Proc::spawn(physics_cmd);
+    let mut driver_cmd = rigsim();
+    driver_cmd.args(["node", "driver", "--lockstep", "--mode", "lap", "--pedal-topic", DEMAND]).arg("--track").arg(&track).args(&bus);
+    let _driver = Proc::spawn(driver_cmd);
+    let mut inputs_cmd = rigsim();
+    inputs_cmd.args(["node", "inputs", "--lockstep", "--follow", DEMAND]).arg("--calibration").arg(root().join("nodes/inputs/pedals.example.toml")).args(&bus);
+    let _inputs = Proc::spawn(inputs_cmd);
+
+    let (mut states, mut official, mut demand) = (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
+    let drain = |states: &mut BTreeMap<u64, VehicleState>, official: &mut BTreeMap<u64, DriverInputs>, demand: &mut BTreeMap<u64, DriverInputs>| {
+        while let Some(r) = states_q.try_recv() {
+            states.insert(r.msg.header.tick, r.msg);
+        }
+        while let Some(r) = official_q.try_recv() {
+            official.insert(r.msg.header.tick, r.msg);
+        }
+        while let Some(r) = demand_q.try_recv() {
+            demand.insert(r.msg.header.tick, r.msg);
+        }
+    };
+    let deadline = Instant::now() + Duration::from_secs(400);
+    let mut exited = None;
+    while Instant::now() < deadline && exited.is_none() {
+        drain(&mut states, &mut official, &mut demand);
+        exited = physics.child.try_wait().unwrap();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let status = exited.expect("the physics did not finish its 30 s of sim time within 400 s");
+    assert!(status.success(), "physics exited with {status}");
+    std::thread::sleep(Duration::from_millis(300));
+    drain(&mut states, &mut official, &mut demand);
+    let last = seconds * 1000;
+    assert_eq!(states.keys().next_back().copied(), Some(last));
+    for (name, n) in [("states", states.len()), ("pedal box outputs", official.len()), ("demands", demand.len())] {
+        assert!(n as u64 > last * 9 / 10, "only {n} {name} of {last} ticks recorded");
+    }
+
+    // The physics applied the pedal box's output of the same tick (its clamp to 0..110 bar is
+    // a no-op here: the pedal box publishes at most max_bar = 110).
+    let mut compared = 0;
+    for (k, s) in &states {
+        if let Some(o) = official.get(k) {
+            assert_eq!((s.throttle, s.brake_bar), (o.throttle, o.brake_bar), "tick {k}: applied vs pedal box");
+            compared += 1;
+        }
+    }
+    assert!(compared as u64 > last * 8 / 10, "{compared} ticks compared");
+
+    // The node's outputs are the library pedal box's: replay each recorded output from a fresh
+    // Follower fed the 60 recorded demands before it (the 1 ms low-pass forgets its start by
+    // 2^-60 in 60 ticks, so the replay equals the node's state to far below 1e-9).
+    let cal = Calibration::default(); // = nodes/inputs/pedals.example.toml (tested in rigsim-inputs)
+    let (mut replayed, mut worst_brake, mut worst_throttle) = (0, 0.0f64, 0.0f64);
+    for (&k, o) in official.iter().filter(|(&k, _)| k > 60) {
+        let Some(history): Option<Vec<&DriverInputs>> = (k - 60..=k).map(|j| demand.get(&j)).collect() else {
+            continue;
+        };
+        let mut f = Follower::new(&cal).unwrap();
+        let mut m = DriverInputs::default();
+        for (n, d) in history.iter().enumerate() {
+            m = f.step(n as i64 * 1_000_000, Some(d));
+        }
+        assert!((m.throttle - o.throttle).abs() < 1e-9 && (m.brake_bar - o.brake_bar).abs() < 1e-9, "tick {k}: node {o:?} vs library {m:?}");
+        assert_eq!((o.gear_up, o.gear_down, o.steer_target_rad), (history[60].gear_up, history[60].gear_down, history[60].steer_target_rad), "tick {k}");
+        assert_eq!(o.device, rigsim_schemas::DeviceStatus::Mock);
+        worst_brake = worst_brake.max((o.brake_bar - history[60].brake_bar.min(110.0)).abs());
+        worst_throttle = worst_throttle.max((o.throttle - history[60].throttle.clamp(0.0, 1.0)).abs());
+        replayed += 1;
+    }
+    assert!(replayed as u64 > last / 2, "{replayed} outputs replayed");
+    println!("pedal box vs demand over {replayed} ticks: worst |Δbrake| {worst_brake:.2} bar, worst |Δthrottle| {worst_throttle:.3} (steps through the 1 ms low-pass)");
+
+    let (k_max, max_bar) = demand.iter().map(|(k, d)| (*k, d.brake_bar)).fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    println!("the driver's demand peaked at {max_bar:.1} bar (tick {k_max}), the pedal box's output at {:.1} bar", official.values().map(|o| o.brake_bar).fold(0.0, f64::max));
+    // The run includes the first braking zone (the driver brakes from ≈ 23 s on), so the brake
+    // path above carried real pressure, not only 0 bar.
+    assert!(max_bar > 10.0, "the driver never braked harder than {max_bar:.1} bar");
+    let (s0, s1) = (states[&0].lap_distance_m, states[&last].lap_distance_m);
+    let covered = (s1 - s0).rem_euclid(Track::load(&track).unwrap().length_m());
+    println!("covered {covered:.1} m in {seconds} s");
+    assert!(covered > 0.8 * seconds as f64 * 100.0 / 3.6, "covered only {covered:.1} m");
 }

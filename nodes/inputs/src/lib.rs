@@ -9,6 +9,8 @@
 //! - [`calibration`]: the calibration file (TOML, units in key names), load/validate/save.
 //! - [`processing`]: counts → volts → bar / travel, dead zones, curves, low-pass, fault
 //!   detection, the disconnect policy.
+//! - [`source`]: mock profiles, replay, and follow mode — a simulated pedal box that turns
+//!   another node's pedal demand into BU0836 reports and runs them through the real path.
 pub mod calibrate;
 pub mod calibration;
 pub mod cli;
