@@ -74,7 +74,7 @@ enum NodeCommand {
     /// The vehicle model stepped at 1 kHz (or in lockstep).
     Physics(rigsim_physics::node::NodeArgs),
     /// The autonomous driver: laps the track or runs a manoeuvre.
-    Driver(rigsim_driver::node::NodeArgs),
+    Driver(cli::driver_node::DriverNodeArgs),
     /// Force feedback to a wheel (real HID or `--mock`).
     Ffb(rigsim_ffb::node::NodeArgs),
     /// Pedals (real HID, `--mock PROFILE` or `--replay FILE`).
@@ -107,7 +107,7 @@ fn main() -> Result<()> {
         Command::Demo(a) => cli::demo::run(a),
         Command::Node(NodeCommand::Synth(a)) => cli::synth::run(a),
         Command::Node(NodeCommand::Physics(a)) => rigsim_physics::node::run(a),
-        Command::Node(NodeCommand::Driver(a)) => rigsim_driver::node::run(a),
+        Command::Node(NodeCommand::Driver(a)) => cli::driver_node::run(a),
         Command::Node(NodeCommand::Ffb(a)) => rigsim_ffb::node::run(a),
         Command::Node(NodeCommand::Inputs(a)) => rigsim_inputs::node::run(a),
         Command::Node(NodeCommand::Logger(a)) => rigsim_logger::node::run(a),

@@ -57,7 +57,7 @@ pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
         ));
     }
     nodes.push(node("physics", vec!["--vehicle".into(), v.clone(), "--track".into(), t.clone(), "--start-speed".into(), a.start_speed.to_string()]));
-    nodes.push(node("driver", vec!["--track".into(), t, "--mode".into(), "lap".into()]));
+    nodes.push(node("driver", vec!["--track".into(), t, "--mode".into(), "lap".into(), "--vehicle".into(), v.clone()]));
     nodes.push(node("ffb", vec!["--mock".into()]));
     LaunchFile { rig: a.bus.rig.clone(), bus: Default::default(), nodes }
 }

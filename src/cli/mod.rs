@@ -3,6 +3,7 @@ pub mod bench_bus;
 pub mod bench_e2e;
 pub mod bench_loop;
 pub mod demo;
+pub mod driver_node;
 pub mod nodes;
 pub mod synth;
 pub mod tap;

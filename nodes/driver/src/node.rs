@@ -12,8 +12,9 @@
 //!   simulated pedal box (`rigsim node inputs --follow SUFFIX`), which publishes the official
 //!   `driver/inputs` after the real pedal processing.
 //!
-//! Vehicle knowledge: the bus carries no vehicle data, so the driver is tuned with
-//! [`f3_knowledge`] (assumed Formula-3 figures, listed there), not read from `vehicles/`.
+//! Vehicle knowledge: the bus carries no vehicle data. `rigsim node driver --vehicle DIR` (the
+//! `rigsim` binary, which links the physics crate) computes it from the vehicle files and calls
+//! [`run_with`]; the standalone `rigsim-driver` uses [`f3_knowledge`] (assumed Formula-3 figures).
 
 use crate::{Driver, DriverCommand, DriverMode, DriverObservation, DriverParams, VehicleKnowledge};
 use anyhow::{Context, Result};
@@ -149,10 +150,18 @@ pub fn inputs_for(cmd: &DriverCommand, state_tick: u64) -> DriverInputs {
 /// Upshift engine speed [rpm] (assumed: under the F312 model's ~7 000 rpm limiter).
 pub const UPSHIFT_RPM: f64 = 6600.0;
 
-/// Runs the node until SIGINT/SIGTERM.
+/// Runs the node until SIGINT/SIGTERM, knowing the car by the assumed [`f3_knowledge`].
 pub fn run(args: NodeArgs) -> Result<()> {
+    run_with(args, &f3_knowledge(), "assumed Formula-3 figures")
+}
+
+/// Runs the node with `knowledge` of the car (e.g. computed from the vehicle files by
+/// `rigsim_physics::driver_knowledge`, as `rigsim node driver --vehicle DIR` does); `source`
+/// says where it came from, for the log.
+pub fn run_with(args: NodeArgs, knowledge: &VehicleKnowledge, source: &str) -> Result<()> {
     let track = Track::load(&args.track).with_context(|| format!("loading the track {}", args.track.display()))?;
-    let mut params = DriverParams::for_vehicle(&f3_knowledge(), args.grip_share);
+    tracing::info!("driver: car knowledge from {source}: {knowledge:?}");
+    let mut params = DriverParams::for_vehicle(knowledge, args.grip_share);
     // The F312 model's engine is limited near 7 000 rpm, below the library's default 7 300 rpm
     // upshift point, so the driver would stay in 1st gear: shift up at 6 600 rpm (assumed).
     params.upshift_rpm = UPSHIFT_RPM;

@@ -126,9 +126,13 @@ impl DriverParams {
         DriverParams {
             steering_ratio: v.steering_ratio,
             wheelbase_m: v.wheelbase_m,
-            understeer_gradient_rad_per_mps2: v.mass_kg
+            // Floored at 0: a car that is neutral-to-oversteer by its tyres alone (the F312's
+            // files give −1.4e-5 rad/(m/s²)) gets no feed-forward; the path follower's feedback
+            // handles the rest.
+            understeer_gradient_rad_per_mps2: (v.mass_kg
                 * (v.front_weight_share / v.front_cornering_stiffness_npr
-                    - (1.0 - v.front_weight_share) / v.rear_cornering_stiffness_npr),
+                    - (1.0 - v.front_weight_share) / v.rear_cornering_stiffness_npr))
+                .max(0.0),
             a_lat_max_mps2: grip_share * v.mu * G,
             a_lat_per_v2_1pm: grip_share * v.mu * 0.5 * RHO * v.cla_m2 / v.mass_kg,
             power_to_mass_wpkg: v.power_w / v.mass_kg,

@@ -27,6 +27,7 @@ pub mod brakes;
 pub mod channels;
 pub mod cli;
 mod datafile;
+pub mod driver_knowledge;
 pub mod inputs;
 pub mod manoeuvre;
 pub mod messages;

@@ -20,7 +20,9 @@ fn root() -> PathBuf {
 fn driver_launches_from_rest_and_laps() {
     let track = Track::load(root().join("tracks/default.toml")).unwrap();
     let setup = Setup::load(&root().join("vehicles/f312")).unwrap();
-    let mut params = DriverParams::for_vehicle(&rigsim_driver::node::f3_knowledge(), 0.8);
+    // The driver knows the car from the same files (as `rigsim node driver --vehicle` does).
+    let knowledge = rigsim_physics::driver_knowledge::driver_knowledge(&setup).unwrap();
+    let mut params = DriverParams::for_vehicle(&knowledge, 0.8);
     params.upshift_rpm = rigsim_driver::node::UPSHIFT_RPM;
     let mut driver = Driver::new(params, DriverMode::Lap, &track).unwrap();
     let mut sim = Sim::new(Model::new(setup).unwrap(), &track, 0.0);
