@@ -1,6 +1,6 @@
 //! Loop statistics of the 1 kHz loop, for `NodeHealth.loop_stats` and the exit summary.
 
-use rigsim_bus::ticker::{percentile, Window};
+use rigsim_bus::ticker::{loop_stats, percentile, Window};
 use rigsim_schemas::LoopStats;
 
 /// Samples kept for the whole-run percentiles of the exit summary (~17 min at 1 kHz); later
@@ -51,14 +51,7 @@ impl LoopStatsAcc {
     pub fn snapshot(&self) -> LoopStats {
         LoopStats {
             period_us: self.period_us,
-            period_error_p50_us: self.period_error.percentile(50.0),
-            period_error_p99_us: self.period_error.percentile(99.0),
-            period_error_max_us: self.period_error.max_ever(),
-            step_cost_p50_us: self.step_cost.percentile(50.0),
-            step_cost_p99_us: self.step_cost.percentile(99.0),
-            missed_ticks: self.missed_ticks,
-            late_ticks: self.late_ticks,
-            input_age_ms: self.input_age_ms,
+            ..loop_stats(&self.period_error, &self.step_cost, self.missed_ticks, self.late_ticks, self.input_age_ms)
         }
     }
 
