@@ -63,9 +63,10 @@ impl BusArgs {
                 set(&mut c, "scouting/multicast/enabled", "false")?;
                 // Peers learn each other's loopback listeners from the hub and connect directly.
                 set(&mut c, "scouting/gossip/enabled", "true")?;
-                // Express 1 kHz messages each take a batch of the real-time queue; zenoh's default
-                // of 2 batches drops messages whenever the sending thread is held up for a moment
-                // (a loaded or paused VM). 16 (zenoh's maximum) rides out such hiccups.
+                // Room for the real-time queue while the link's tx task is held up (a loaded or
+                // paused VM): 16 batches (zenoh's maximum) of up to 64 KB each, about 0.7 s of
+                // the rig's traffic, since the 1 kHz topics are batched, not express (see
+                // `Publisher::declare`). zenoh's default of 2 would hold about 0.1 s.
                 set(&mut c, "transport/link/tx/queue/size/real_time", "16")?;
                 c
             }

@@ -23,11 +23,21 @@ impl<T: Message> Publisher<T> {
     pub(crate) fn declare(session: &zenoh::Session, key: String, counter: Arc<TopicCounter>) -> Result<Self> {
         let builder = session.declare_publisher(key.clone());
         let builder = match T::DELIVERY {
-            // A late 1 kHz sample is worth less than the next one: never queue behind congestion.
+            // A late 1 kHz sample is worth less than the next one: the publisher never waits more
+            // than zenoh's `wait_before_drop` (1 ms) for queue space, then drops.
+            //
+            // Not `express`: an express message takes a whole tx batch of its own, so when the
+            // link's tx task is held up for a few ms (a loaded VM) the 16-batch real-time queue
+            // is full after 16 messages (4 ms at the rig's 4 kHz) and zenoh drops everything
+            // after it — 2.7 % of the rig's messages in a 60 s load test on a loaded 2-core VM.
+            // Without express, zenoh batches adaptively: an idle link still sends each message at
+            // once (the tx task takes the current batch when it wakes), and a held-up one packs
+            // the messages into 64 KB batches, so the same queue holds ~0.7 s of rig traffic
+            // (0 lost in the same test). Median latency measured the same (`rigsim bench bus`).
             Delivery::RealTime => builder
                 .congestion_control(CongestionControl::Drop)
                 .priority(Priority::RealTime)
-                .express(true)
+                .express(false)
                 .reliability(Reliability::BestEffort),
             Delivery::Reliable => builder
                 .congestion_control(CongestionControl::Block)

@@ -7,6 +7,17 @@
 //! upstream (a gap in the sender's `header.seq`, i.e. lost by the bus before the logger saw it);
 //! it prints the bus loss. `rig_rate_60_s_zero_loss_end_to_end` is issue 9's criterion
 //! (every message in the file, 60 s) and runs with `-- --ignored`.
+//!
+//! Why the default test does not assert zero bus loss: the 1 kHz topics are real-time (drop on
+//! congestion, by design: the publisher must never wait), so the bus loses messages whenever
+//! the publisher's zenoh tx task is starved for longer than its queue holds (about 0.7 s of rig
+//! traffic since the real-time topics are batched, see `rigsim_bus::Publisher`). That does not
+//! happen on a rig PC or on this VM under a few builds (0 lost in 60 s at load average 5-9),
+//! but a CI machine running every test binary at once can starve any thread for that long, and
+//! then a drop is the bus doing its job, not a logger fault. The logger's own guarantee — its
+//! queues never drop at rig rate — holds under any load, and is what the default test asserts.
+//! Before the real-time topics were batched (express: one message per tx batch), the 60 s test
+//! lost 2.7 % of vehicle/state (6 457 messages over all topics) at load average 2-9.
 
 use rigsim_bus::{BusArgs, Node};
 use rigsim_logger::info::read_info;
