@@ -2,9 +2,11 @@
 //! driver, the FFB node with a mock wheel, and the MCAP logger, as separate processes over zenoh
 //! on loopback — then a summary.
 //!
-//! The pedals node is not started: the autonomous driver is the one source of `DriverInputs`
-//! here (two sources on one topic would fight). With real pedals, run `rigsim node inputs`
-//! instead of the driver's pedal output (see launch/desk.toml).
+//! Pedals: the autonomous driver's feet work a simulated BU0836 pedal box — the driver publishes
+//! its pedal demand on `driver/pedal-demand`, and the inputs node (`--follow`) turns it into
+//! raw 12-bit reports and runs them through the real pedal processing, so the one source of
+//! `DriverInputs` is the inputs node, as on the rig. With a human on real pedals, run
+//! `rigsim node inputs` with the board and no driver node.
 
 use crate::launch::file::{LaunchFile, NodeSpec, Restart};
 use crate::launch::supervisor::{say, Rig};
@@ -41,6 +43,9 @@ pub struct DemoArgs {
     pub bus: BusArgs,
 }
 
+/// Topic suffix of the driver's pedal demand (read by the simulated pedal box).
+const PEDAL_DEMAND: &str = "driver/pedal-demand";
+
 fn node(name: &str, args: Vec<String>) -> NodeSpec {
     NodeSpec { name: name.into(), node: Some(name.into()), program: None, args, restart: Restart::OnFailure, bus_args: true }
 }
@@ -57,7 +62,14 @@ pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
         ));
     }
     nodes.push(node("physics", vec!["--vehicle".into(), v.clone(), "--track".into(), t.clone(), "--start-speed".into(), a.start_speed.to_string()]));
-    nodes.push(node("driver", vec!["--track".into(), t, "--mode".into(), "lap".into(), "--vehicle".into(), v.clone()]));
+    // The driver's feet press a simulated pedal box: its demand goes to `driver/pedal-demand`,
+    // the inputs node turns it into 12-bit board reports and publishes the official
+    // DriverInputs through the same decode/calibration/filter path as real pedals.
+    nodes.push(node(
+        "driver",
+        vec!["--track".into(), t, "--mode".into(), "lap".into(), "--vehicle".into(), v.clone(), "--pedal-topic".into(), PEDAL_DEMAND.into()],
+    ));
+    nodes.push(node("inputs", vec!["--follow".into(), PEDAL_DEMAND.into(), "--calibration".into(), "nodes/inputs/pedals.example.toml".into()]));
     nodes.push(node("ffb", vec!["--mock".into()]));
     LaunchFile { rig: a.bus.rig.clone(), bus: Default::default(), nodes }
 }

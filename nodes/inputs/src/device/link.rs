@@ -87,11 +87,12 @@ impl<O: DeviceOpener> PedalLink<O> {
         } else {
             Some(Binding::new(&self.cal, &map).map_err(DeviceError::Descriptor)?)
         };
-        self.events.push(format!(
-            "pedals opened: {}; {}",
-            dev.describe(),
-            map.summary()
-        ));
+        // The field layout once; a replug (or a simulated board's reopen) says just that.
+        self.events.push(if self.opens == 0 {
+            format!("pedals opened: {}; {}", dev.describe(), map.summary())
+        } else {
+            format!("pedals opened again ({} reopen(s)): {}", self.opens, dev.describe())
+        });
         Ok(Open {
             dev,
             map,
