@@ -380,14 +380,19 @@ impl LogFile {
     }
 
     /// Writes one received payload. A payload that does not decode is counted and written as an
-    /// [`Undecodable`] record; only an I/O failure is an error.
-    pub fn write(&mut self, rec: &LogRecord) -> Result<(), LogFileError> {
+    /// [`Undecodable`] record; only an I/O failure is an error. Returns whether the payload
+    /// decoded (false: it went to [`UNDECODABLE_TOPIC`]), so the caller can count it too.
+    pub fn write(&mut self, rec: &LogRecord) -> Result<bool, LogFileError> {
         let log_time = clamp_ns(rec.received_mono_ns);
         self.last_receive_ns = self.last_receive_ns.max(log_time);
         let mut json = std::mem::take(&mut self.json_buf);
         let result = match payload_to_json(&rec.payload, &mut json) {
-            Ok(info) => self.write_decoded(rec, log_time, info, &json),
-            Err(e) => self.write_undecodable(rec, log_time, e.to_string()),
+            Ok(info) => self
+                .write_decoded(rec, log_time, info, &json)
+                .map(|()| true),
+            Err(e) => self
+                .write_undecodable(rec, log_time, e.to_string())
+                .map(|()| false),
         };
         self.json_buf = json;
         result.map_err(|e| self.werr(e))

@@ -3,7 +3,10 @@
 //! The bus subscription ([`rigsim_bus::RawQueue`]) never blocks zenoh: its callback queues the
 //! payload or counts a drop. The main thread moves what is queued into the [`Recorder`] (whose
 //! own queue never blocks either) every 5 ms, and once a second copies the drop counts of both
-//! queues into the node's [`rigsim_schemas::NodeHealth`] counters and into the file.
+//! queues into the node's [`rigsim_schemas::NodeHealth`] counters and into the file, and the
+//! writer's per-topic counts of undecodable payloads into the health counters' `undecodable`
+//! (the raw subscription does not decode; the writer does, and writes what it refuses to
+//! `rigsim-logger/undecodable`).
 
 use crate::recover::scan_dir;
 use crate::{
@@ -125,6 +128,8 @@ pub fn run(args: NodeArgs) -> anyhow::Result<()> {
     // recorder, per topic.
     let mut recorder_drops_reported: BTreeMap<String, u64> = BTreeMap::new();
     let mut bus_drops_reported: BTreeMap<String, u64> = BTreeMap::new();
+    // Undecodable payloads already added to the node's counters, per topic.
+    let mut undecodable_reported: BTreeMap<String, u64> = BTreeMap::new();
     let mut next_report = Instant::now();
     loop {
         let stopping = !node.running() || stop_at.is_some_and(|t| Instant::now() >= t);
@@ -161,10 +166,24 @@ pub fn run(args: NodeArgs) -> anyhow::Result<()> {
                     bus_drops_reported.insert(c.topic.clone(), bus);
                 }
             }
+            for (topic, n) in recorder.undecodable_by_topic() {
+                let before = undecodable_reported.get(&topic).copied().unwrap_or(0);
+                if n > before {
+                    counters
+                        .topic(&topic)
+                        .undecodable
+                        .fetch_add(n - before, Relaxed);
+                    undecodable_reported.insert(topic, n);
+                }
+            }
             let mut warnings = Vec::new();
             let dropped: u64 = counters.snapshot().iter().map(|c| c.dropped).sum();
             if dropped > 0 {
                 warnings.push(format!("{dropped} messages dropped by the logger"));
+            }
+            let undecodable: u64 = undecodable_reported.values().sum();
+            if undecodable > 0 {
+                warnings.push(format!("{undecodable} undecodable payloads received"));
             }
             if let Some(f) = recorder.failure() {
                 warnings.push(format!("logger writer failed: {f}"));

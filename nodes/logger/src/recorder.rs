@@ -41,6 +41,10 @@ pub struct RecorderConfig {
     /// Start a new file once the current one is this old.
     pub rotate_after: Option<Duration>,
     pub file: FileOptions,
+    /// Keep, for every record, the time from its `received_mono_ns` to the moment the writer
+    /// handed it to the MCAP writer [ns], in [`RecorderSummary::latencies_ns`] (benchmarks; the
+    /// node leaves it off: 8 bytes per message).
+    pub record_latency: bool,
 }
 
 impl RecorderConfig {
@@ -54,6 +58,7 @@ impl RecorderConfig {
             rotate_bytes: None,
             rotate_after: None,
             file: FileOptions::default(),
+            record_latency: false,
         }
     }
 }
@@ -80,6 +85,8 @@ struct Shared {
     /// Records dropped because the queue was full, per topic, since start.
     dropped: Mutex<BTreeMap<String, u64>>,
     dropped_total: AtomicU64,
+    /// Payloads the decoder refused, per topic, since start (the writer thread counts them).
+    undecodable: Mutex<BTreeMap<String, u64>>,
     pushed: AtomicU64,
     written: AtomicU64,
     current_file: Mutex<PathBuf>,
@@ -94,6 +101,15 @@ impl Shared {
             Some(n) => *n += 1,
             None => {
                 d.insert(key.to_string(), 1);
+            }
+        }
+    }
+    fn count_undecodable(&self, key: &str) {
+        let mut u = self.undecodable.lock().unwrap_or_else(|p| p.into_inner());
+        match u.get_mut(key) {
+            Some(n) => *n += 1,
+            None => {
+                u.insert(key.to_string(), 1);
             }
         }
     }
@@ -123,6 +139,9 @@ pub struct RecorderSummary {
     pub files: Vec<FileSummary>,
     /// Records dropped (queue full) per topic over the whole session.
     pub dropped: BTreeMap<String, u64>,
+    /// With [`RecorderConfig::record_latency`]: per record, in write order, receive time to
+    /// handed to the MCAP writer [ns]. Empty otherwise.
+    pub latencies_ns: Vec<i64>,
 }
 
 /// Records to MCAP on a thread of its own.
@@ -252,6 +271,17 @@ impl Recorder {
         self.shared.dropped_snapshot()
     }
 
+    /// Payloads written as undecodable (not a rigsim envelope, unknown schema or version,
+    /// corrupted) per topic since start. Counted by the writer thread, so a record pushed a
+    /// moment ago may not be counted yet.
+    pub fn undecodable_by_topic(&self) -> BTreeMap<String, u64> {
+        self.shared
+            .undecodable
+            .lock()
+            .unwrap_or_else(|p| p.into_inner())
+            .clone()
+    }
+
     /// File being written now.
     pub fn current_file(&self) -> PathBuf {
         self.shared
@@ -309,7 +339,14 @@ fn writer_loop(
         loop {
             match rx.try_recv() {
                 Ok(rec) => {
-                    file.write(&rec)?;
+                    if !file.write(&rec)? {
+                        shared.count_undecodable(&rec.key);
+                    }
+                    if cfg.record_latency {
+                        summary
+                            .latencies_ns
+                            .push(rigsim_bus::mono_now_ns() - rec.received_mono_ns);
+                    }
                     n += 1;
                     // Count in batches: one atomic add per 64 records.
                     if n % 64 == 0 {

@@ -62,9 +62,27 @@ fn every_record_is_written_decodable_with_its_times() {
             received_mono_ns: 3_000_000_000
         }));
     }
+    // The writer counts them per topic for the node's health; wait for it to get there.
+    let until = std::time::Instant::now() + Duration::from_secs(60);
+    while rec.counters().written < records.len() as u64 + 3 {
+        assert!(
+            std::time::Instant::now() < until,
+            "writer stuck at {:?}",
+            rec.counters()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert_eq!(
+        rec.undecodable_by_topic(),
+        BTreeMap::from([("rigsim/desk/vehicle/state".to_string(), 3)])
+    );
     let summary = rec.finish().unwrap();
     assert_eq!(summary.files.len(), 1);
     assert!(summary.dropped.is_empty());
+    assert!(
+        summary.latencies_ns.is_empty(),
+        "latency recording is off by default"
+    );
 
     let files = mcap_files(&out_dir);
     assert_eq!(files.len(), 1);
@@ -356,4 +374,26 @@ fn a_missing_setup_file_is_refused_with_its_path() {
         .unwrap()
         .to_string();
     assert!(err.contains("gone.toml") && err.contains("setup"), "{err}");
+}
+
+#[test]
+fn latency_recording_keeps_one_sample_per_record_from_its_receive_time() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cfg = RecorderConfig::new(dir.path());
+    cfg.record_latency = true;
+    let rec = Recorder::start(cfg, session(dir.path())).unwrap();
+    let records = traffic(100);
+    for mut r in records.clone() {
+        r.received_mono_ns = rigsim_bus::mono_now_ns();
+        assert!(rec.push(r));
+    }
+    let summary = rec.finish().unwrap();
+    // One sample per record, and none negative: each is "handed to the writer" minus "pushed"
+    // on the same monotonic clock (no timing is asserted beyond causality).
+    assert_eq!(summary.latencies_ns.len(), records.len());
+    assert!(
+        summary.latencies_ns.iter().all(|&l| l >= 0),
+        "{:?}",
+        summary.latencies_ns
+    );
 }
