@@ -89,6 +89,8 @@ enum BenchCommand {
     Bus(cli::bench_bus::BenchBusArgs),
     /// Physics loop timing at 1 kHz against a bare loop.
     Loop(cli::bench_loop::BenchLoopArgs),
+    /// MCAP logger: sustained messages/s, CPU share at rig load, write latency.
+    Logger(cli::bench_logger::BenchLoggerArgs),
 }
 
 fn main() -> Result<()> {
@@ -113,6 +115,7 @@ fn main() -> Result<()> {
         Command::Node(NodeCommand::Logger(a)) => rigsim_logger::node::run(a),
         Command::Bench(BenchCommand::Bus(a)) => cli::bench_bus::run(a),
         Command::Bench(BenchCommand::Loop(a)) => cli::bench_loop::run(a),
+        Command::Bench(BenchCommand::Logger(a)) => cli::bench_logger::run(a),
         Command::BenchSource(a) => cli::bench_bus::run_source(a),
     }
 }

@@ -31,6 +31,7 @@
 //! - At close: metadata record [`DROPS_METADATA`] (`rigsim.logger.drops`), then summary
 //!   (schemas, channels, statistics, chunk/metadata/attachment indexes) and footer.
 
+pub mod bench;
 pub mod cli;
 mod counting_file;
 pub mod export;
