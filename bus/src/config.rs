@@ -64,9 +64,9 @@ impl BusArgs {
                 // Peers learn each other's loopback listeners from the hub and connect directly.
                 set(&mut c, "scouting/gossip/enabled", "true")?;
                 // Room for the real-time queue while the link's tx task is held up (a loaded or
-                // paused VM): 16 batches (zenoh's maximum) of up to 64 KB each, about 0.7 s of
-                // the rig's traffic, since the 1 kHz topics are batched, not express (see
-                // `Publisher::declare`). zenoh's default of 2 would hold about 0.1 s.
+                // paused VM): 16 batches (zenoh's maximum) of up to 64 KB each, about 1 s of the
+                // rig's ~0.8 MB/s (4 101 messages/s of ~200 bytes), since the 1 kHz topics are
+                // batched, not express (see `Publisher::declare`). zenoh's default of 2: 0.15 s.
                 set(&mut c, "transport/link/tx/queue/size/real_time", "16")?;
                 c
             }

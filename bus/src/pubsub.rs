@@ -32,7 +32,7 @@ impl<T: Message> Publisher<T> {
             // after it — 2.7 % of the rig's messages in a 60 s load test on a loaded 2-core VM.
             // Without express, zenoh batches adaptively: an idle link still sends each message at
             // once (the tx task takes the current batch when it wakes), and a held-up one packs
-            // the messages into 64 KB batches, so the same queue holds ~0.7 s of rig traffic
+            // the messages into 64 KB batches, so the same queue holds about 1 s of rig traffic
             // (0 lost in the same test). Median latency measured the same (`rigsim bench bus`).
             Delivery::RealTime => builder
                 .congestion_control(CongestionControl::Drop)

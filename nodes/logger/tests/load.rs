@@ -10,7 +10,7 @@
 //!
 //! Why the default test does not assert zero bus loss: the 1 kHz topics are real-time (drop on
 //! congestion, by design: the publisher must never wait), so the bus loses messages whenever
-//! the publisher's zenoh tx task is starved for longer than its queue holds (about 0.7 s of rig
+//! the publisher's zenoh tx task is starved for longer than its queue holds (about 1 s of rig
 //! traffic since the real-time topics are batched, see `rigsim_bus::Publisher`). That does not
 //! happen on a rig PC or on this VM under a few builds (0 lost in 60 s at load average 5-9),
 //! but a CI machine running every test binary at once can starve any thread for that long, and
