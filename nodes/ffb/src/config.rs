@@ -229,4 +229,14 @@ mod example_file {
         let text = include_str!("../ffb.toml");
         assert_eq!(super::FfbConfig::from_toml_str(text).unwrap(), super::FfbConfig::default());
     }
+
+    /// The demo's F312 config is valid and differs from the defaults only in the calibrated gain
+    /// (every other value there is documented as the default).
+    #[test]
+    fn f312_demo_config_is_the_defaults_with_a_calibrated_gain() {
+        let text = include_str!("../../../vehicles/f312/ffb.toml");
+        let c = super::FfbConfig::from_toml_str(text).unwrap();
+        assert!(c.gain > 0.0 && c.gain < 1.0, "gain {}", c.gain);
+        assert_eq!(super::FfbConfig { gain: 1.0, ..c }, super::FfbConfig::default());
+    }
 }

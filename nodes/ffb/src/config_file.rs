@@ -19,8 +19,8 @@ pub fn write_gain(path: &Path, gain: f64, limit_nm: f64) -> Result<()> {
         text.parse().with_context(|| format!("FFB config {} is not valid TOML", path.display()))?;
     // Rounded to 6 significant digits: a gain is not known better than that from one session.
     let round = |x: f64| format!("{x:.5e}").parse::<f64>().unwrap_or(x);
-    doc["gain"] = toml_edit::value(round(gain));
-    doc["limit_nm"] = toml_edit::value(limit_nm);
+    set_keeping_comment(&mut doc, "gain", round(gain));
+    set_keeping_comment(&mut doc, "limit_nm", limit_nm);
     let new_text = doc.to_string();
     FfbConfig::from_toml_str(&new_text)
         .with_context(|| format!("FFB config {} would be invalid after setting the gain", path.display()))?;
@@ -32,6 +32,16 @@ pub fn write_gain(path: &Path, gain: f64, limit_nm: f64) -> Result<()> {
     Ok(())
 }
 
+/// Sets `key = value`, keeping the old value's surroundings (the comment after it on its line):
+/// a plain `doc[key] = value(..)` would drop e.g. `# hard motor limit [Nm]`.
+fn set_keeping_comment(doc: &mut toml_edit::DocumentMut, key: &str, value: f64) {
+    let mut new = toml_edit::Value::from(value);
+    if let Some(old) = doc.get(key).and_then(|i| i.as_value()) {
+        *new.decor_mut() = old.decor().clone();
+    }
+    doc[key] = toml_edit::Item::Value(new);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -40,10 +50,11 @@ mod tests {
     fn keeps_comments_and_other_keys() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("ffb.toml");
-        std::fs::write(&p, "# my rig\nknee_fraction = 0.7 # softer\ngain = 1.0\n\n[sign_check]\nenabled = false\n").unwrap();
+        std::fs::write(&p, "# my rig\nknee_fraction = 0.7 # softer\ngain = 1.0   # physics Nm -> motor Nm [-]\n\n[sign_check]\nenabled = false\n").unwrap();
         write_gain(&p, 0.3232323, 16.0).unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
         assert!(text.contains("# my rig") && text.contains("# softer"), "{text}");
+        assert!(text.contains("gain = 0.323232   # physics Nm -> motor Nm [-]\n"), "{text}");
         let c = FfbConfig::load(&p).unwrap();
         assert_eq!(c.gain, 0.323232);
         assert_eq!(c.knee_fraction, 0.7);
