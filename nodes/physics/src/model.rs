@@ -30,7 +30,7 @@ use crate::inputs::{Drive, Inputs};
 use crate::powertrain::{driveline, Gearbox};
 use crate::road::Road;
 use crate::setup::Setup;
-use crate::steering::{kingpin_moment, KingpinParts, WheelLoads};
+use crate::steering::{kingpin_moment, ColumnKinematics, KingpinParts, WheelLoads, COLUMN_KINEMATICS_HZ};
 use rigsim_tyre::relax::{RelaxationParams, SlipKinematics, SlipRelaxation};
 use rigsim_tyre::{Mode, TyreInput};
 use rigsim_vehicle::{Axle, Corner, Spring, Vehicle};
@@ -223,7 +223,8 @@ struct State {
     pinion: f64,
     pinion_rate: f64,
     sw_prev: f64,
-    sw_rate_prev: f64,
+    /// Rate and acceleration of the steering-wheel angle (filtered: the angle is a bus sample).
+    sw_kin: ColumnKinematics,
     /// Last cornering / slip stiffness per tyre (for the relaxation lengths) [N/rad], [N].
     kya: [f64; 4],
     kxk: [f64; 4],
@@ -269,7 +270,7 @@ impl Model {
             pinion: 0.0,
             pinion_rate: 0.0,
             sw_prev: 0.0,
-            sw_rate_prev: 0.0,
+            sw_kin: ColumnKinematics::new(COLUMN_KINEMATICS_HZ),
             kya: [0.0; 4],
             kxk: [0.0; 4],
             road_prev: [0.0; 4],
@@ -334,7 +335,7 @@ impl Model {
         s.pinion = 0.0;
         s.pinion_rate = 0.0;
         s.sw_prev = 0.0;
-        s.sw_rate_prev = 0.0;
+        s.sw_kin.reset();
         self.delay_steer.fill(0.0);
         self.delay_torque.fill(0.0);
         self.out = ModelState {
@@ -362,8 +363,9 @@ impl Model {
         } else {
             self.s.sw_prev
         };
-        let sw_rate = (sw - self.s.sw_prev) / DT;
-        let sw_acc = (sw_rate - self.s.sw_rate_prev) / DT;
+        // Not finite differences: a repeated or skipped wheel sample (or a physics stall) would
+        // make J·θ̈ hundreds of N·m for one tick (steering::ColumnKinematics).
+        let (sw_rate, sw_acc) = self.s.sw_kin.update(sw, DT);
         let (throttle, brake_bar) = match inputs.drive {
             Drive::ClosedLoop(c) => {
                 let n = self.setup.powertrain.ratios.len();
@@ -388,7 +390,6 @@ impl Model {
             self.substep(sw_k, sw_rate, sw_acc, throttle, brake_bar, inputs, road);
         }
         self.s.sw_prev = sw;
-        self.s.sw_rate_prev = sw_rate;
         self.s.t += DT;
         let o = &self.setup.options;
         self.out.t = self.s.t;
