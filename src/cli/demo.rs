@@ -70,7 +70,9 @@ pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
         vec!["--track".into(), t, "--mode".into(), "lap".into(), "--vehicle".into(), v.clone(), "--pedal-topic".into(), PEDAL_DEMAND.into()],
     ));
     nodes.push(node("inputs", vec!["--follow".into(), PEDAL_DEMAND.into(), "--calibration".into(), "nodes/inputs/pedals.example.toml".into()]));
-    nodes.push(node("ffb", vec!["--mock".into()]));
+    // The FFB gain calibrated for this car (`rigsim ffb calibrate` on a demo session; the file
+    // says which), so the demo's clip share is the calibrated one, not gain 1.0's.
+    nodes.push(node("ffb", vec!["--mock".into(), "--config".into(), format!("{v}/ffb.toml")]));
     LaunchFile { rig: a.bus.rig.clone(), bus: Default::default(), nodes }
 }
 
