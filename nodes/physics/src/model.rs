@@ -14,17 +14,25 @@
 //! * Tyres: Magic Formula (rigsim-tyre) with the load from the tyre's vertical stiffness and
 //!   damping at the wheel centre's height over the road, slips from the contact-point velocity in
 //!   the steered wheel frame (optionally relaxed), camber = K&C camber + body roll.
+//! * Contact frame: each tyre works in its road-plane axes (ISO-W): x along the wheel's heading
+//!   projected on the road, z the road normal there (finite differences of the road height),
+//!   y = z × x. Slips come from the contact-point velocity in these axes, camber is measured to
+//!   the road normal, and the contact force Fx·x + Fy·y + Fz·z is a world vector: its vertical
+//!   part loads the wheel, its horizontal part moves the car (and acts on the body at the
+//!   contact point). So a body pitched or rolled on its springs pushes nothing along the
+//!   ground, while grade and banking do (through the normal's tilt).
 //! * Linkage reactions: a tyre force F at the contact point drives the wheel travel with the
 //!   generalised force `Q = F · d(contact)/d(travel)` (front-view swing-arm slope: roll centre;
 //!   side view: anti-dive / anti-squat), applied as an internal pair wheel (+Q) / body (−Q); the
-//!   horizontal tyre forces act on the body at the contact points.
+//!   horizontal contact forces act on the body at the contact points.
 //! * Aero: downforce front/rear from the ride-height map × dynamic pressure at each axle's centre
-//!   line, drag at the CG height (assumed) against the forward speed.
+//!   line, along the mean road normal; drag at the CG height (assumed) against the CG's velocity.
 //!
 //! Simplifications (stated): the unsprung masses move with the body horizontally and vertically in
-//! the world (small roll/pitch); horizontal dynamics use the total mass, the body's vertical,
-//! roll and pitch the sprung mass; wheel gyroscopic moments are not modelled; the road normal is
-//! taken as vertical. Integration: semi-implicit Euler at 1 ms / `substeps`.
+//! the world (small roll/pitch); horizontal (world x/y) dynamics use the total mass, the body's
+//! vertical (world z), roll and pitch the sprung mass — translation is integrated in the world
+//! frame, where these forces are; wheel gyroscopic moments are not modelled; the tyre's
+//! deflection is measured vertically. Integration: semi-implicit Euler at 1 ms / `substeps`.
 
 use crate::inputs::{Drive, Inputs};
 use crate::powertrain::{driveline, Gearbox};
@@ -433,8 +441,10 @@ impl Model {
         // --- corners
         let mut travel = [0.0; 4];
         let mut travel_rate = [0.0; 4];
-        let mut f_body = [0.0; 3]; // non-gravity forces on the car, body axes
-        let mut fz_body_sprung = 0.0; // vertical forces on the sprung mass
+        // Translation in the world frame (the contact forces' frame): the horizontal forces move
+        // the whole car (total mass), the vertical ones on the sprung mass move the body.
+        let mut f_horizontal = [0.0; 2]; // non-gravity horizontal forces on the car, world x/y
+        let mut fz_sprung = 0.0; // non-gravity vertical forces on the sprung mass, world z
         let mut m_body = [0.0; 3];
         let mut wheel_force = [0.0; 4]; // net vertical force on each unsprung mass (no gravity)
         let mut kp_total = KingpinParts::default();
@@ -443,6 +453,9 @@ impl Model {
         let mut vx_wheel = [0.0; 4];
         let mut re_w = [0.0; 4];
         let mut samples = [None; 4];
+        let mut r_cw = [[0.0; 3]; 4]; // CG → contact point, world axes
+        let mut road_h = [0.0; 4];
+        let mut normal = [[0.0; 3]; 4]; // road normal under each contact point, world
         for i in 0..4 {
             let r_wc = sub3(p.design_wc[i], p.cg);
             let wc_world = mul(&rot, r_wc);
@@ -456,6 +469,11 @@ impl Model {
                 .setup
                 .kc
                 .corner_kc(corner, travel[i], if i < 2 { rack } else { 0.0 });
+            // the road under the contact point
+            r_cw[i] = mul(&rot, sub3(v3(&kc.contact_point_m), p.cg));
+            let (x, y) = (s.pos[0] + r_cw[i][0], s.pos[1] + r_cw[i][1]);
+            road_h[i] = road.height(x, y);
+            normal[i] = road_normal(road, x, y, road_h[i]);
             samples[i] = Some(kc);
         }
         let mut corner_out = [CornerOut::default(); 4];
@@ -475,15 +493,21 @@ impl Model {
             let kc = samples[i].unwrap();
             let contact = v3(&kc.contact_point_m);
             let r_c = sub3(contact, p.cg);
-            let v_c = add3(s.vel, cross3(s.omega, r_c));
+            // contact-point velocity, world axes
+            let v_cw = mul(&rot, add3(s.vel, cross3(s.omega, r_c)));
             let delta = kc.steer_rad;
             let (sd, cd) = delta.sin_cos();
-            let vx = cd * v_c[0] + sd * v_c[1];
-            let vy = -sd * v_c[0] + cd * v_c[1];
+            // road-plane tyre axes (ISO-W): x along the wheel's heading projected on the road,
+            // y = n × x, z = the road normal n
+            let n = normal[i];
+            let heading = mul(&rot, [cd, sd, 0.0]);
+            let tx = unit(sub3(heading, scale3(n, dot3(heading, n))));
+            let ty = cross3(n, tx);
+            let vx = dot3(v_cw, tx);
+            let vy = dot3(v_cw, ty);
             vx_wheel[i] = vx;
             // tyre vertical: wheel centre height over the road under the contact point
-            let cw = add3(s.pos, mul(&rot, r_c));
-            let road_h = road.height(cw[0], cw[1]);
+            let road_h = road_h[i];
             let road_rate = (road_h - s.road_prev[i]) / h;
             s.road_prev[i] = road_h;
             let centre_h = s.zu[i] - road_h;
@@ -517,11 +541,18 @@ impl Model {
                 },
                 h,
             );
-            let gamma = (s.euler[0] - side(i) * kc.camber_rad) * opt.tyre.camber_sensitivity;
+            // inclination to the road: the body's roll relative to the road normal
+            let roll_to_road = dot3([rot[0][1], rot[1][1], rot[2][1]], n).clamp(-1.0, 1.0).asin();
+            let gamma = (roll_to_road - side(i) * kc.camber_rad) * opt.tyre.camber_sensitivity;
+            // The relaxed slip is κ = −Vsx/|Vx| (+ = driving, either way); the MF takes
+            // κ = −Vsx/Vx and flips Fx for Vx < 0 (MFeval; its ω estimate is (1+κ)·Vx/Re).
+            // Without the sign, a wheel turning forward while the car creeps backward was
+            // pushed further back by the tyre: a car parked in neutral ran away in reverse.
+            let kappa_mf = if vx < 0.0 { -slip.kappa } else { slip.kappa };
             let f = tyre.evaluate_forces(
                 &TyreInput {
                     fz_n: fz,
-                    kappa: slip.kappa,
+                    kappa: kappa_mf,
                     alpha_rad: slip.alpha_rad,
                     gamma_rad: gamma,
                     phit_per_m: 0.0,
@@ -546,8 +577,13 @@ impl Model {
             if f.kxk_n.is_finite() && f.kxk_n != 0.0 {
                 s.kxk[i] = f.kxk_n;
             }
-            let fxb = cd * fx - sd * fy;
-            let fyb = sd * fx + cd * fy;
+            // the contact force in the world: tyre forces in the road plane, load along n. Its
+            // vertical part loads the wheel (and through the suspension the body); its
+            // horizontal part moves the car and acts on the body at the contact point.
+            let f_contact = add3(add3(scale3(tx, fx), scale3(ty, fy)), scale3(n, fz));
+            let f_h = [f_contact[0], f_contact[1], 0.0];
+            let f_hb = mul_t(&rot, f_h);
+            let (fxb, fyb) = (f_hb[0], f_hb[1]);
             // suspension force at the wheel (+ pushes the body up)
             let spring = p.spring_rate[i]
                 * if p.rotational[i] {
@@ -575,18 +611,19 @@ impl Model {
                 kc.contact_forward_per_travel
             };
             let q = side(i) * kc.contact_lateral_per_travel * fyb + fwd * fxb;
-            wheel_force[i] = fz - f_susp + q;
-            fz_body_sprung += f_susp - q;
-            f_body[0] += fxb;
-            f_body[1] += fyb;
-            // moments on the body: horizontal tyre force at the contact point, vertical at the wheel
-            let r_ground = [r_c[0], r_c[1], -s.pos[2] + road_h.min(s.pos[2])];
-            let mh = cross3(r_ground, [fxb, fyb, 0.0]);
+            wheel_force[i] = f_contact[2] - f_susp + q;
+            fz_sprung += f_susp - q;
+            f_horizontal[0] += f_h[0];
+            f_horizontal[1] += f_h[1];
+            // moments on the body: horizontal contact force at the contact point (on the road),
+            // suspension force at the wheel, aligning moment about the road normal
+            let r_ground = [r_cw[i][0], r_cw[i][1], road_h.min(s.pos[2]) - s.pos[2]];
+            let mh = mul_t(&rot, cross3(r_ground, f_h));
             let mv = cross3(r_wc_xy(p.design_wc[i], p.cg), [0.0, 0.0, f_susp - q]);
+            let mzb = mul_t(&rot, scale3(n, mz));
             for k in 0..3 {
-                m_body[k] += mh[k] + mv[k];
+                m_body[k] += mh[k] + mv[k] + mzb[k];
             }
-            m_body[2] += mz;
             // steering: kingpin moment of the front tyres
             if i < 2 {
                 let e = v3(&kc.kingpin_axis);
@@ -663,34 +700,43 @@ impl Model {
             loads.rear_downforce_n * opt.rear_downforce_scale,
         ];
         let drag = loads.drag_n * opt.drag_scale * vfwd.signum();
-        f_body[0] -= drag;
-        fz_body_sprung -= df[0] + df[1];
+        // wind axes: drag against the CG's velocity through the (still) air, downforce along
+        // the mean road normal under the car
+        let v_w = mul(&rot, s.vel);
+        let v_mag = dot3(v_w, v_w).sqrt();
+        let f_drag = if v_mag > 0.0 {
+            scale3(v_w, -drag.abs() / v_mag)
+        } else {
+            [0.0; 3]
+        };
+        let n_mean = unit(add3(add3(normal[0], normal[1]), add3(normal[2], normal[3])));
+        let f_df = scale3(n_mean, -(df[0] + df[1]));
+        f_horizontal[0] += f_drag[0] + f_df[0];
+        f_horizontal[1] += f_drag[1] + f_df[1];
+        fz_sprung += f_drag[2] + f_df[2];
+        let df_dir_b = mul_t(&rot, scale3(n_mean, -1.0));
         for a in 0..2 {
             let r = [p.axle_x[a] - p.cg[0], 0.0, 0.0];
-            let m = cross3(r, [0.0, 0.0, -df[a]]);
+            let m = cross3(r, scale3(df_dir_b, df[a]));
             for k in 0..3 {
                 m_body[k] += m[k];
             }
         }
 
-        // --- body dynamics (semi-implicit Euler)
-        let g_b = mul_t(&rot, [0.0, 0.0, -G]);
-        let acc_spec = [
-            f_body[0] / p.m_total,
-            f_body[1] / p.m_total,
-            fz_body_sprung / p.m_sprung,
+        // --- body dynamics (semi-implicit Euler). Translation is integrated in the world
+        // frame, where the forces are (so a body attitude alone pushes nothing along the
+        // ground); the body-axis velocity is the new world velocity seen from the new attitude.
+        let a_w = [
+            f_horizontal[0] / p.m_total,
+            f_horizontal[1] / p.m_total,
+            fz_sprung / p.m_sprung - G,
         ];
-        let wxv = cross3(s.omega, s.vel);
-        let vdot = [
-            acc_spec[0] + g_b[0] - wxv[0],
-            acc_spec[1] + g_b[1] - wxv[1],
-            acc_spec[2] + g_b[2] - wxv[2],
-        ];
+        let acc_spec = mul_t(&rot, [a_w[0], a_w[1], a_w[2] + G]);
+        let v_w_new = add3(v_w, scale3(a_w, h));
         let i3 = p.inertia;
         let iw = [i3[0] * s.omega[0], i3[1] * s.omega[1], i3[2] * s.omega[2]];
         let gyro = cross3(s.omega, iw);
         for k in 0..3 {
-            s.vel[k] += h * vdot[k];
             s.omega[k] += h * (m_body[k] - gyro[k]) / i3[k];
         }
         for i in 0..4 {
@@ -705,9 +751,9 @@ impl Model {
         s.euler[1] += h * (q * cf - r * sf);
         s.euler[2] += h * (q * sf + r * cf) / ct;
         let rot2 = rotation(s.euler);
-        let vw = mul(&rot2, s.vel);
+        s.vel = mul_t(&rot2, v_w_new);
         for k in 0..3 {
-            s.pos[k] += h * vw[k];
+            s.pos[k] += h * v_w_new[k];
         }
 
         // --- prescribed motion: impose forward speed and wheel speeds
@@ -773,6 +819,35 @@ impl Model {
 
 fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+fn scale3(a: [f64; 3], k: f64) -> [f64; 3] {
+    [a[0] * k, a[1] * k, a[2] * k]
+}
+/// `a` normalised; +z if `a` is (numerically) zero.
+fn unit(a: [f64; 3]) -> [f64; 3] {
+    let n = dot3(a, a).sqrt();
+    if n > 1e-12 {
+        scale3(a, 1.0 / n)
+    } else {
+        [0.0, 0.0, 1.0]
+    }
+}
+
+/// Baseline of the road-normal finite differences [m]: about a quarter of the F312 tyre's
+/// contact-patch length (≈ 0.2 m), over which the footprint averages the surface anyway.
+const NORMAL_BASELINE_M: f64 = 0.05;
+
+/// Unit road normal (world, z > 0) at world (x, y) whose height is `h0`, from forward
+/// differences of the road height over [`NORMAL_BASELINE_M`]: grade, banking and crossfall
+/// tilt it, a level surface (flat road, the top of a kerb or plank) leaves it exactly +z.
+fn road_normal(road: &dyn Road, x: f64, y: f64, h0: f64) -> [f64; 3] {
+    let d = NORMAL_BASELINE_M;
+    let gx = (road.height(x + d, y) - h0) / d;
+    let gy = (road.height(x, y + d) - h0) / d;
+    if gx == 0.0 && gy == 0.0 {
+        return [0.0, 0.0, 1.0];
+    }
+    unit([-gx, -gy, 1.0])
 }
 fn r_wc_xy(wc: [f64; 3], cg: [f64; 3]) -> [f64; 3] {
     [wc[0] - cg[0], wc[1] - cg[1], 0.0]

@@ -1,0 +1,175 @@
+//! The contact forces act in the road frame, not along the tilted body axes.
+//!
+//! Physical law used throughout: the car's centre of mass accelerates, in the ground frame, by
+//! (sum of the external forces) / mass. The external forces are gravity (vertical), aero and,
+//! at each contact, the tyre's longitudinal / lateral force in the road plane (along / across the
+//! wheel's heading projected on the road) and its normal load along the road normal. None of
+//! these depends on how the sprung body is pitched or rolled on its springs, so a body attitude
+//! alone must not push the car along the ground. (A model that applies the tyre and suspension
+//! forces along body axes while resolving gravity into them gets an unbalanced g·sin(pitch)
+//! along x and g·sin(roll) along y.)
+use rigsim_physics::model::{DT, G};
+use rigsim_physics::*;
+use std::path::Path;
+
+fn setup() -> Setup {
+    Setup::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312")).unwrap()
+}
+
+/// Body → world rotation for ModelState::orientation (roll φ, pitch θ, yaw ψ; R = Rz·Ry·Rx,
+/// the convention ModelState documents).
+fn rotation(e: [f64; 3]) -> [[f64; 3]; 3] {
+    let (sf, cf) = e[0].sin_cos();
+    let (st, ct) = e[1].sin_cos();
+    let (sp, cp) = e[2].sin_cos();
+    [
+        [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
+        [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
+        [-st, ct * sf, ct * cf],
+    ]
+}
+
+fn mul(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    let d = |a: [f64; 3]| a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
+    [d(r[0]), d(r[1]), d(r[2])]
+}
+
+/// CG velocity in the world frame [m/s].
+fn world_velocity(s: &ModelState) -> [f64; 3] {
+    mul(&rotation(s.orientation), s.velocity)
+}
+
+/// Parked in neutral, brakes off, on level ground with one pair of wheels on a level 20 mm
+/// plank (its edge between the axles, so every contact patch is level): returns the body
+/// attitude [roll, pitch] after 3 s of settling and the mean ground-frame acceleration of the
+/// CG over the next 5 s (Δv / 5 s, world x/y) [m/s²].
+fn parked_on_a_plank(plank: impl Fn(f64, f64) -> f64) -> ([f64; 2], [f64; 2]) {
+    let mut m = Model::new(setup()).unwrap();
+    m.reset_at(0.0, 0);
+    let park = Inputs::closed(0.0, 0.0, 0.0);
+    for _ in 0..3000 {
+        m.step_on(&park, &plank);
+    }
+    let v0 = world_velocity(m.state());
+    for _ in 0..5000 {
+        m.step_on(&park, &plank);
+    }
+    let s = m.state();
+    let v1 = world_velocity(s);
+    (
+        [s.orientation[0], s.orientation[1]],
+        [(v1[0] - v0[0]) / 5.0, (v1[1] - v0[1]) / 5.0],
+    )
+}
+
+/// Front wheels on the plank: the body sits nose-up by ≈ 20 mm / 2.8 m wheelbase = 0.41° more
+/// than its static attitude, yet every external force is vertical, so the free car must not
+/// accelerate along the ground. Expected: 0 (what remains is the rolling-resistance decay of
+/// the settling bounce's leftover speed, < 1 cm/s, i.e. < 0.002 m/s² over the 5 s). Bound: a
+/// tenth of g·sin(pitch) — the push a body-axis gravity term would give (≈ 0.07 m/s² here).
+#[test]
+fn parked_nose_up_on_a_plank_does_not_creep() {
+    let ([_, pitch], a) = parked_on_a_plank(|x: f64, _y: f64| if x > 0.0 { 0.02 } else { 0.0 });
+    // The setup does what the test needs: the body is pitched nose-up (ISO pitch < 0).
+    assert!(pitch < -0.004, "pitch {pitch} rad: the plank should tilt the body nose-up");
+    let bound = 0.1 * G * pitch.sin().abs();
+    println!(
+        "plank under the front wheels: pitch {:.3}°, mean ground acceleration ({:+.2e}, {:+.2e}) m/s², bound {bound:.2e}",
+        pitch.to_degrees(),
+        a[0],
+        a[1]
+    );
+    assert!(
+        a[0].hypot(a[1]) < bound,
+        "pitched {:.3}° at rest on level ground, the car accelerates by {a:?} m/s²",
+        pitch.to_degrees()
+    );
+}
+
+/// Σ over the corners of the tyre force in the (flat, level) road plane, world x/y [N]: Fx
+/// along the wheel's heading projected on the road, Fy across it (ISO-W axes). `attitude` is
+/// the body orientation the forces were computed at.
+fn horizontal_contact_force(s: &ModelState, attitude: [f64; 3]) -> [f64; 2] {
+    let r = rotation(attitude);
+    let mut f = [0.0; 2];
+    for c in &s.corners {
+        let (sd, cd) = c.steer.sin_cos();
+        let w = mul(&r, [cd, sd, 0.0]);
+        let n = w[0].hypot(w[1]);
+        let tx = [w[0] / n, w[1] / n];
+        let ty = [-tx[1], tx[0]];
+        f[0] += c.fx * tx[0] + c.fy * ty[0];
+        f[1] += c.fx * tx[1] + c.fy * ty[1];
+    }
+    f
+}
+
+/// Newton's second law in the ground frame, tick by tick, while cornering at 150 km/h at
+/// ≈ 1.3 g with a 20 bar brake application in the turn (body rolled ≈ 0.4° and pitched up to
+/// ≈ 0.4° by the load transfer): the change of the CG's horizontal velocity over each 1 ms tick
+/// times the total mass equals the sum of the horizontal external forces of that tick — the
+/// tyre forces in the road plane (at the attitude the tick started from) and the aero drag
+/// against the CG's velocity (flat road: the normal loads and the downforce are vertical).
+/// Exact in the model's discrete dynamics up to rounding (≈ m·|v|·ε/dt ≈ 1e-8 N); bound
+/// 0.01 N, a millionth of the ≈ 7 kN acting. A body-axis term m·g·sin(roll) at 0.4° of roll
+/// would be ≈ 40 N.
+#[test]
+fn ground_frame_acceleration_is_the_contact_and_aero_forces_over_the_mass() {
+    let s = setup();
+    let mass = s.vehicle.masses.total_kg;
+    let mut m = Model::new(s).unwrap();
+    m.reset_at(150.0 / 3.6, 4);
+    let input = |k: usize| {
+        let t = k as f64 * DT;
+        // Turn in over 1 s, hold; brake 20 bar from 2 s to 2.5 s, part throttle otherwise.
+        let sw = 0.2 * (t / 1.0).min(1.0);
+        if (2.0..2.5).contains(&t) {
+            Inputs::closed(sw, 0.0, 20.0)
+        } else {
+            Inputs::closed(sw, 0.35, 0.0)
+        }
+    };
+    let mut k = 0;
+    while k < 1500 {
+        m.step(&input(k));
+        k += 1;
+    }
+    let (mut worst, mut worst_at, mut max_roll, mut max_pitch, mut max_ay) = (0.0f64, 0, 0.0f64, 0.0f64, 0.0f64);
+    let mut prev = *m.state();
+    while k < 3000 {
+        m.step(&input(k));
+        let now = *m.state();
+        let v0 = world_velocity(&prev);
+        let v1 = world_velocity(&now);
+        let accel = [(v1[0] - v0[0]) / DT, (v1[1] - v0[1]) / DT];
+        let tyres = horizontal_contact_force(&now, prev.orientation);
+        // Drag against the CG's velocity at the start of the tick (its horizontal part).
+        let vmag = (v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]).sqrt();
+        let drag = now.aero_n[2].abs();
+        let force = [tyres[0] - drag * v0[0] / vmag, tyres[1] - drag * v0[1] / vmag];
+        let err = (mass * accel[0] - force[0]).hypot(mass * accel[1] - force[1]);
+        if err > worst {
+            worst = err;
+            worst_at = k;
+        }
+        max_roll = max_roll.max(now.orientation[0].abs());
+        max_pitch = max_pitch.max(now.orientation[1].abs());
+        max_ay = max_ay.max(accel[1].hypot(accel[0]));
+        prev = now;
+        k += 1;
+    }
+    println!(
+        "worst |m·a − ΣF| {worst:.3e} N at tick {worst_at} (max roll {:.2}°, max pitch {:.2}°, max |a| {:.1} m/s²)",
+        max_roll.to_degrees(),
+        max_pitch.to_degrees(),
+        max_ay
+    );
+    // The manoeuvre does what the test needs: hard cornering (> 1.2 g) with the body rolled.
+    assert!(max_ay > 12.0 && max_roll > 0.005, "max |a| {max_ay}, max roll {max_roll}");
+    assert!(
+        worst < 0.01,
+        "m·a − ΣF reached {worst:.2} N at tick {worst_at} (max roll {:.2}°, pitch {:.2}°)",
+        max_roll.to_degrees(),
+        max_pitch.to_degrees()
+    );
+}
