@@ -72,9 +72,6 @@ const ENGINE_INERTIA: f64 = 0.08;
 const J_FRONT: f64 = 0.5617;
 const J_REAR: f64 = 0.6919;
 
-/// Standard gravity [m/s²] (the model's G).
-const G: f64 = 9.81;
-
 /// The hand-calculated deceleration from the forces [m/s², positive = slowing] in the state `s`
 /// with the brake line at `s.brake_bar` and the throttle closed:
 ///
@@ -102,18 +99,6 @@ fn hand_decel_from_forces(s: &VehicleState) -> f64 {
     let j = [J_FRONT, J_FRONT, j_rear, j_rear];
     let m_eff = MASS_KG + (0..4).map(|i| j[i] / (rl[i] * rl[i])).sum::<f64>();
     (brake_n + engine_n + drag_n + roll_n) / m_eff
-}
-
-/// The model's extra term [m/s², positive = slowing]: rigsim integrates the body in body axes
-/// (model.rs: v̇ = F/m + g_body − ω×v) with the tyre forces along the body's x axis and the
-/// suspension forces along its z axis, while gravity is resolved into the pitched body axes. So
-/// a body pitched by θ (ISO, positive nose down) feels G·sin θ along its x axis that the
-/// tilted support forces do not cancel; its ground speed changes by it. At the 0.1–0.4° nose-up
-/// attitude the aero gives here it is 0.02–0.07 m/s² (a real car's contact forces lie in the
-/// road plane and would have no such term: reported to the physics owner). Drop this term if
-/// the model resolves its contact forces in the road plane.
-fn pitch_term(s: &VehicleState) -> f64 {
-    -G * s.orientation_rad[1].sin()
 }
 
 /// Least-squares slope of speed [m/s] over sim time [s].
@@ -202,27 +187,30 @@ fn mock_pedal_steps_brake_the_car_as_the_pressure_asks() {
 
         let measured = -speed_slope(&window);
         let mean = |f: &dyn Fn(&VehicleState) -> f64| window.iter().map(|s| f(s)).sum::<f64>() / window.len() as f64;
-        let forces = mean(&hand_decel_from_forces);
-        let pitch = mean(&pitch_term);
-        let hand = forces + pitch;
+        // Forces only: the model's contact forces lie in the road plane and along its normal, so
+        // the body's aero-induced pitch (0.1–0.4° nose-up here) adds no g·sin(pitch) term.
+        let hand = mean(&hand_decel_from_forces);
         let v0 = window.first().unwrap().speed_mps * 3.6;
         let v1 = window.last().unwrap().speed_mps * 3.6;
         let worst_slip = window.iter().flat_map(|s| s.corners.iter().map(|c| c.slip_ratio)).fold(0.0f64, f64::min);
         println!(
-            "{level:>4} bar: measured {measured:.3} m/s², hand {hand:.3} m/s² = forces {forces:.3} + pitch {pitch:+.3} ({:+.2} %; forces only {:+.2} %), {v0:.1} → {v1:.1} km/h, gear {}, most negative slip ratio {worst_slip:.4}",
+            "{level:>4} bar: measured {measured:.3} m/s², hand calculation from the forces {hand:.3} m/s² ({:+.2} %), {v0:.1} → {v1:.1} km/h, gear {}, most negative slip ratio {worst_slip:.4}",
             100.0 * (measured - hand) / hand,
-            100.0 * (measured - forces) / forces,
             window[0].gear
         );
-        // Tolerance 1.5 %: what the hand calculation leaves out is worth < 0.5 % together (wheel
-        // inertia at a/rl instead of a/re, ≈ 0.2 %; the tyre damping share of the load in rl and
-        // slip/pitch still settling, far smaller after 0.5 s; the speed's curvature within the
-        // 1 s window, < 0.1 % with a linear fit against the window's mean prediction). A real
-        // error in the brake path is larger: no rear circuit ratio (rear torque +25 % → ≈ +9 %
-        // at 30 bar), one friction face instead of two (≈ −40 %), the brake torque acting at the
-        // unloaded radius (≈ −4 %), or the engine braking missing (≈ −9 % at 15 bar).
+        // Tolerance 0.5 %: what the hand calculation leaves out is worth < 0.5 % together (wheel
+        // inertia at a/rl instead of a/re, ≈ +0.2 % — the measured value is expected that much
+        // above the hand one, as it is: +0.15 … +0.21 %; the tyre damping share of the load in
+        // rl and slip/pitch still settling, far smaller after 0.5 s; the speed's curvature
+        // within the 1 s window, < 0.1 % with a linear fit against the window's mean
+        // prediction). A body-axis gravity term at the 0.1–0.4° aero pitch would add
+        // 0.02–0.07 m/s² (0.2–2.5 %; the model had one until its contact forces went to the road
+        // frame). A real error in the brake path is larger still: no rear circuit ratio (rear
+        // torque +25 % → ≈ +9 % at 30 bar), one friction face instead of two (≈ −40 %), the
+        // brake torque acting at the unloaded radius (≈ −4 %), or the engine braking missing
+        // (≈ −9 % at 15 bar).
         assert!(
-            (measured - hand).abs() <= 0.015 * hand,
+            (measured - hand).abs() <= 0.005 * hand,
             "{level} bar: measured {measured:.3} m/s², hand calculation {hand:.3} m/s²"
         );
 
