@@ -1,14 +1,24 @@
 //! `rigsim bench logger`: how fast the MCAP writer sustains messages, its CPU share at the rig's
-//! load and its write latency. The same code as `cargo bench -p rigsim-logger`
-//! ([`rigsim_logger::bench`], whose documentation says what each figure measures).
+//! load and its write latency. Parts 1-4 are the same code as `cargo bench -p rigsim-logger`
+//! ([`rigsim_logger::bench`], whose documentation says what each figure measures). Part 5 runs
+//! the real thing: a logger process (`rigsim node logger`) recording the rig's traffic from this
+//! process over the bus for `--bus-seconds`, and reports that process's CPU share (bus receive,
+//! queueing, decoding, writing: everything the node does) and whether every message arrived.
 
-use anyhow::Result;
-use rigsim_logger::bench::{run as run_bench, BenchOptions};
+use anyhow::{bail, Context, Result};
+use rigsim_bus::{BusArgs, Node, Publisher};
+use rigsim_logger::bench::{run as run_bench, BenchOptions, TARGET_CPU_PERCENT};
+use rigsim_logger::synthetic::{RigTraffic, MESSAGES_PER_SECOND};
 use rigsim_logger::ChunkCompression;
+use rigsim_schemas::{DriverInputs, FfbStatus, Message, NodeHealth, SteeringTorque, VehicleState, WheelState};
+use std::collections::HashMap;
+use std::io::{BufRead, BufReader};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 #[derive(clap::Args, Debug)]
 pub struct BenchLoggerArgs {
-    /// Length of the run at the rig's real load (4 101 messages/s) [s].
+    /// Length of the run at the rig's real load (4 101 messages/s), writer only [s].
     #[arg(long, default_value_t = 5.0)]
     pub rig_seconds: f64,
     /// Length of the paced zero-drop run at 80 % of the measured rate [s].
@@ -20,6 +30,9 @@ pub struct BenchLoggerArgs {
     /// Measure zstd only (the logger's default) instead of zstd, lz4 and none.
     #[arg(long)]
     pub zstd_only: bool,
+    /// Length of the run of a real logger process over the bus at rig load [s]; 0 skips it.
+    #[arg(long, default_value_t = 10.0)]
+    pub bus_seconds: f64,
 }
 
 pub fn run(a: BenchLoggerArgs) -> Result<()> {
@@ -31,5 +44,113 @@ pub fn run(a: BenchLoggerArgs) -> Result<()> {
         opts.compressions = vec![ChunkCompression::Zstd];
     }
     run_bench(&opts, &mut std::io::stdout())?;
+    if a.bus_seconds > 0.0 {
+        bus_run(a.bus_seconds)?;
+    }
+    Ok(())
+}
+
+/// CPU time (user + system) of process `pid` [s], from /proc/<pid>/stat.
+fn process_cpu_s(pid: u32) -> Result<f64> {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).with_context(|| format!("reading /proc/{pid}/stat"))?;
+    // Fields after the command name (which may contain spaces) start at field 3 (state);
+    // utime and stime are fields 14 and 15, in clock ticks.
+    let rest = stat.rsplit_once(')').context("malformed /proc stat")?.1;
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11).context("no utime")?.parse::<f64>()? + f.get(12).context("no stime")?.parse::<f64>()?;
+    // SAFETY: sysconf has no preconditions.
+    let hz = unsafe { libc::sysconf(libc::_SC_CLK_TCK) } as f64;
+    Ok(ticks / hz)
+}
+
+/// A raw publisher per topic of the rig traffic, each with its message type's delivery class.
+fn publishers(node: &Node) -> Result<HashMap<String, Box<dyn Fn(&[u8]) -> Result<()>>>> {
+    fn raw<T: Message>(p: Publisher<T>) -> Box<dyn Fn(&[u8]) -> Result<()>> {
+        Box::new(move |b| p.put_raw(b))
+    }
+    let t = node.topics();
+    Ok(HashMap::from([
+        (t.of::<VehicleState>(), raw(node.publisher::<VehicleState>()?)),
+        (t.of::<SteeringTorque>(), raw(node.publisher::<SteeringTorque>()?)),
+        (t.of::<WheelState>(), raw(node.publisher::<WheelState>()?)),
+        (t.of::<DriverInputs>(), raw(node.publisher::<DriverInputs>()?)),
+        (t.of::<FfbStatus>(), raw(node.publisher::<FfbStatus>()?)),
+        (t.health("physics"), raw(node.publisher_on::<NodeHealth>(t.health("physics"))?)),
+    ]))
+}
+
+fn bus_run(seconds: f64) -> Result<()> {
+    let rig = format!("benchlog{}", std::process::id());
+    // A fresh directory of our own (removed at the end), for the logger's file.
+    let dir = std::env::temp_dir().join(format!("rigsim-bench-logger-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let result = bus_run_in(seconds, &rig, &dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    result
+}
+
+fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path) -> Result<()> {
+    let rig = rig.to_string();
+    let node = Node::start("bench-rig", &BusArgs { rig: rig.clone(), connect: vec!["none".into()], listen: vec!["tcp/127.0.0.1:0".into()], ..Default::default() })?;
+    let mut cmd = Command::new(std::env::current_exe()?);
+    cmd.args(["node", "logger", "--out-dir"]).arg(dir).args(BusArgs::connecting_to(&rig, &node.locators()).to_cli_args());
+    let mut child = cmd.stdout(Stdio::piped()).spawn().context("starting the logger process")?;
+    let pid = child.id();
+    let mut lines = BufReader::new(child.stdout.take().context("no stdout")?).lines();
+    loop {
+        let Some(line) = lines.next() else { bail!("the logger exited before recording") };
+        if line?.starts_with("recording ") {
+            break;
+        }
+    }
+    let pubs = publishers(&node)?;
+    // Let the logger's subscription reach this session before the first message.
+    std::thread::sleep(Duration::from_secs(1));
+    let ticks = (seconds * 1000.0) as u64;
+    let mut gen = RigTraffic::new(&rig)?;
+    let mut recs = Vec::new();
+    let cpu0 = process_cpu_s(pid)?;
+    let t0 = Instant::now();
+    let mut published: HashMap<String, u64> = HashMap::new();
+    for tick in 0..ticks {
+        if let Some(w) = (t0 + Duration::from_millis(tick)).checked_duration_since(Instant::now()) {
+            std::thread::sleep(w);
+        }
+        recs.clear();
+        gen.tick(tick, rigsim_bus::mono_now_ns(), &mut recs);
+        for r in &recs {
+            pubs[&r.key](&r.payload)?;
+            *published.entry(r.key.clone()).or_default() += 1;
+        }
+    }
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu = process_cpu_s(pid)? - cpu0;
+    std::thread::sleep(Duration::from_secs(1));
+    // SAFETY: kill() with the pid of our own child and a standard signal.
+    unsafe { libc::kill(pid as i32, libc::SIGTERM) };
+    let mut path = None;
+    for line in lines {
+        if let Some(rest) = line?.strip_prefix("wrote ") {
+            path = Some(rest.split(" (").next().unwrap_or_default().to_string());
+        }
+    }
+    if !child.wait()?.success() {
+        bail!("the logger process failed");
+    }
+    let info = rigsim_logger::info::read_info(std::path::Path::new(&path.context("the logger named no file")?))?;
+    let (mut sent, mut written, mut gaps) = (0u64, 0u64, 0u64);
+    for (key, n) in &published {
+        sent += n;
+        written += info.topics.iter().find(|t| &t.topic == key).map_or(0, |t| t.count);
+        gaps += info.seq_gaps.get(key).copied().unwrap_or(0);
+    }
+    let dropped: u64 = info.dropped.values().sum();
+    let pct = 100.0 * cpu / wall;
+    println!(
+        "5. a logger process (rigsim node logger, this build) recording the rig's traffic ({MESSAGES_PER_SECOND} msg/s) from this process over the bus for {wall:.1} s:\n   \
+         logger process CPU {pct:.2} % of one core (bus receive, queues, decoding, writing); {written} of {sent} published messages written, {dropped} dropped by the logger, {gaps} lost on the bus\n   \
+         target < {TARGET_CPU_PERCENT} % of one core: {}",
+        if pct < TARGET_CPU_PERCENT && written == sent { "met" } else { "NOT met" }
+    );
     Ok(())
 }

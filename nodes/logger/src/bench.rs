@@ -8,8 +8,9 @@
 //!    per message (getrusage of the whole process over the run) gives the rate one core would
 //!    sustain if the machine were not shared.
 //! 2. **Sustained rate**: 300-byte probes paced at 80 % of the measured zstd probe rate with
-//!    the default queue, in 1 ms batches like the bus delivers them: the rate the writer
-//!    sustains *with zero drops* (the figure the ≥ 200 000 msg/s target is checked against).
+//!    the default queue, in 1 ms batches like the bus delivers them, then 60, 40, 20 % until a
+//!    run drops nothing: the rate the writer sustains *with zero drops* (the figure the
+//!    ≥ 200 000 msg/s target is checked against), to 20 % resolution.
 //! 3. **Rig load** (4 101 messages/s, real time): CPU share of one core, split into the writer
 //!    thread and the producing thread (which stands in for the bus callback), and the
 //!    **queue-to-file latency** of every record: from the push to the moment the writer handed
@@ -267,10 +268,9 @@ pub struct BenchReport {
     pub zstd_rig_msgs_per_s: f64,
     /// zstd 300-byte probe writer throughput [messages/s].
     pub zstd_probe_msgs_per_s: f64,
-    /// Rate of the paced run: 80 % of the probe throughput [messages/s].
-    pub paced_msgs_per_s: f64,
-    /// Drops in the paced run.
-    pub paced_dropped: u64,
+    /// Highest paced rate of 300-byte probes written with zero drops (80, 60, 40 or 20 % of
+    /// the probe throughput) [messages/s]; None if even 20 % dropped.
+    pub sustained_msgs_per_s: Option<f64>,
     /// Process CPU at rig load [% of one core].
     pub rig_cpu_percent: f64,
     /// Writer thread alone at rig load [% of one core].
@@ -342,14 +342,25 @@ pub fn run(opts: &BenchOptions, out: &mut dyn Write) -> Result<BenchReport> {
         ),
     };
 
-    let paced_rate = 0.8 * zp.msgs_per_s;
-    let n = (paced_rate * opts.paced_seconds) as usize;
-    let p80 = paced(probe_records(n), paced_rate, ChunkCompression::Zstd)?;
     writeln!(
         out,
-        "2. sustained: 300-byte probes paced at {paced_rate:.0} msg/s (80 % of the zstd probe rate) in 1 ms batches, default queue of {DEFAULT_QUEUE_CAPACITY}, for {:.1} s (written and closed after {:.1} s): {} dropped",
-        p80.paced_s, p80.elapsed_s, p80.dropped
+        "2. sustained: 300-byte probes paced in 1 ms batches, default queue of {DEFAULT_QUEUE_CAPACITY}, stepping down from 80 % of the zstd probe rate until nothing drops"
     )?;
+    let mut sustained = None;
+    for percent in [80.0, 60.0, 40.0, 20.0] {
+        let rate = percent / 100.0 * zp.msgs_per_s;
+        let n = (rate * opts.paced_seconds) as usize;
+        let p = paced(probe_records(n), rate, ChunkCompression::Zstd)?;
+        writeln!(
+            out,
+            "   {percent:.0} % = {rate:.0} msg/s for {:.1} s (written and closed after {:.1} s): {} dropped",
+            p.paced_s, p.elapsed_s, p.dropped
+        )?;
+        if p.dropped == 0 {
+            sustained = Some(rate);
+            break;
+        }
+    }
 
     let recs = rig_records((opts.rig_seconds * 1000.0) as u64)?;
     let rl = paced(recs, MESSAGES_PER_SECOND as f64, ChunkCompression::Zstd)?;
@@ -384,8 +395,7 @@ pub fn run(opts: &BenchOptions, out: &mut dyn Write) -> Result<BenchReport> {
     let report = BenchReport {
         zstd_rig_msgs_per_s: zr.msgs_per_s,
         zstd_probe_msgs_per_s: zp.msgs_per_s,
-        paced_msgs_per_s: paced_rate,
-        paced_dropped: p80.dropped,
+        sustained_msgs_per_s: sustained,
         rig_cpu_percent: cpu_pct,
         rig_writer_cpu_percent: writer_pct,
         rig_dropped: rl.dropped,
@@ -397,11 +407,10 @@ pub fn run(opts: &BenchOptions, out: &mut dyn Write) -> Result<BenchReport> {
     let verdict = |ok: bool| if ok { "met" } else { "NOT met" };
     writeln!(
         out,
-        "targets (issue 9): >= {TARGET_MSGS_PER_S:.0} msg/s of 300-byte messages sustained with zero drops: {:.0} msg/s with {} dropped, {}; \
-         < {TARGET_CPU_PERCENT} % of one core at rig load: {cpu_pct:.2} %, {}",
-        report.paced_msgs_per_s,
-        report.paced_dropped,
-        verdict(report.paced_msgs_per_s >= TARGET_MSGS_PER_S && report.paced_dropped == 0),
+        "targets (issue 9): >= {TARGET_MSGS_PER_S:.0} msg/s of 300-byte messages sustained with zero drops: {}, {}; \
+         < {TARGET_CPU_PERCENT} % of one core at rig load (this process: writer + the 1 kHz producer): {cpu_pct:.2} %, {}",
+        sustained.map_or("none of the rates tried".to_string(), |r| format!("{r:.0} msg/s")),
+        verdict(sustained.is_some_and(|r| r >= TARGET_MSGS_PER_S)),
         verdict(cpu_pct < TARGET_CPU_PERCENT && report.rig_dropped == 0),
     )?;
     writeln!(out, "(load average after the run: {})", load_average())?;
