@@ -38,7 +38,9 @@ use crate::inputs::{Drive, Inputs};
 use crate::powertrain::{driveline, Gearbox};
 use crate::road::Road;
 use crate::setup::Setup;
-use crate::steering::{kingpin_moment, ColumnKinematics, KingpinParts, WheelLoads, COLUMN_KINEMATICS_HZ};
+use crate::steering::{
+    kingpin_moment, ColumnKinematics, KingpinParts, WheelLoads, COLUMN_KINEMATICS_HZ,
+};
 use rigsim_tyre::relax::{RelaxationParams, SlipKinematics, SlipRelaxation};
 use rigsim_tyre::{Mode, TyreInput};
 use rigsim_vehicle::{Axle, Corner, Spring, Vehicle};
@@ -542,7 +544,9 @@ impl Model {
                 h,
             );
             // inclination to the road: the body's roll relative to the road normal
-            let roll_to_road = dot3([rot[0][1], rot[1][1], rot[2][1]], n).clamp(-1.0, 1.0).asin();
+            let roll_to_road = dot3([rot[0][1], rot[1][1], rot[2][1]], n)
+                .clamp(-1.0, 1.0)
+                .asin();
             let gamma = (roll_to_road - side(i) * kc.camber_rad) * opt.tyre.camber_sensitivity;
             // The relaxed slip is κ = −Vsx/|Vx| (+ = driving, either way); the MF takes
             // κ = −Vsx/Vx and flips Fx for Vx < 0 (MFeval; its ω estimate is (1+κ)·Vx/Re).

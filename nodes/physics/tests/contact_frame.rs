@@ -71,7 +71,10 @@ fn parked_on_a_plank(plank: impl Fn(f64, f64) -> f64) -> ([f64; 2], [f64; 2]) {
 fn parked_nose_up_on_a_plank_does_not_creep() {
     let ([_, pitch], a) = parked_on_a_plank(|x: f64, _y: f64| if x > 0.0 { 0.02 } else { 0.0 });
     // The setup does what the test needs: the body is pitched nose-up (ISO pitch < 0).
-    assert!(pitch < -0.004, "pitch {pitch} rad: the plank should tilt the body nose-up");
+    assert!(
+        pitch < -0.004,
+        "pitch {pitch} rad: the plank should tilt the body nose-up"
+    );
     let bound = 0.1 * G * pitch.sin().abs();
     println!(
         "plank under the front wheels: pitch {:.3}°, mean ground acceleration ({:+.2e}, {:+.2e}) m/s², bound {bound:.2e}",
@@ -134,7 +137,8 @@ fn ground_frame_acceleration_is_the_contact_and_aero_forces_over_the_mass() {
         m.step(&input(k));
         k += 1;
     }
-    let (mut worst, mut worst_at, mut max_roll, mut max_pitch, mut max_ay) = (0.0f64, 0, 0.0f64, 0.0f64, 0.0f64);
+    let (mut worst, mut worst_at, mut max_roll, mut max_pitch, mut max_ay) =
+        (0.0f64, 0, 0.0f64, 0.0f64, 0.0f64);
     let mut prev = *m.state();
     while k < 3000 {
         m.step(&input(k));
@@ -146,7 +150,10 @@ fn ground_frame_acceleration_is_the_contact_and_aero_forces_over_the_mass() {
         // Drag against the CG's velocity at the start of the tick (its horizontal part).
         let vmag = (v0[0] * v0[0] + v0[1] * v0[1] + v0[2] * v0[2]).sqrt();
         let drag = now.aero_n[2].abs();
-        let force = [tyres[0] - drag * v0[0] / vmag, tyres[1] - drag * v0[1] / vmag];
+        let force = [
+            tyres[0] - drag * v0[0] / vmag,
+            tyres[1] - drag * v0[1] / vmag,
+        ];
         let err = (mass * accel[0] - force[0]).hypot(mass * accel[1] - force[1]);
         if err > worst {
             worst = err;
@@ -165,11 +172,100 @@ fn ground_frame_acceleration_is_the_contact_and_aero_forces_over_the_mass() {
         max_ay
     );
     // The manoeuvre does what the test needs: hard cornering (> 1.2 g) with the body rolled.
-    assert!(max_ay > 12.0 && max_roll > 0.005, "max |a| {max_ay}, max roll {max_roll}");
+    assert!(
+        max_ay > 12.0 && max_roll > 0.005,
+        "max |a| {max_ay}, max roll {max_roll}"
+    );
     assert!(
         worst < 0.01,
         "m·a − ΣF reached {worst:.2} N at tick {worst_at} (max roll {:.2}°, pitch {:.2}°)",
         max_roll.to_degrees(),
         max_pitch.to_degrees()
     );
+}
+
+/// Coasting in neutral from 30 m/s on a uniform grade (after a smooth 30 m transition from the
+/// flat): the deceleration along the road is the hand calculation from the forces,
+///
+/// d · (m + Σ J_i / (re_i · rl_i)) = ½ ρ CxA v² + Σ |My_i| / rl_i + m g sin α,
+///
+/// (each wheel: J ω̇ = −Fx·rl − |My| with ω̇ = −d / re; the car: m d = −ΣFx + drag + m g sin α),
+/// with α = atan(grade), My from the tyre file at each wheel's load, camber and speed,
+/// rl = R0 − Fz/Kz, CxA and ρ from aero.toml, J from masses.toml. The grade acts only through
+/// the tilted road normals (the contact forces) — without them an uphill would cost nothing.
+/// Measured: least-squares slope of speed over the 1 s window; hand: its mean over the window.
+/// Tolerance: 0.5 % of the force budget (drag + rolling + |grade| over the effective mass) —
+/// what the calculation leaves out (tyre damping in rl, slip relaxation, the speed's curvature
+/// within the window) is far smaller; a grade term missing or on the wrong mass is > 5 %.
+#[test]
+fn coasting_on_a_grade_decelerates_by_the_forces() {
+    use rigsim_tyre::{Mode, TyreInput};
+    let s = setup();
+    let mass = s.vehicle.masses.total_kg;
+    let aero = &s.vehicle.aero;
+    let half_rho_cxa = 0.5 * aero.air_density_kg_per_m3 * aero.drag_area_m2;
+    let j = [
+        s.vehicle.masses.front_corner.wheel_spin_inertia_kg_m2,
+        s.vehicle.masses.rear_corner.wheel_spin_inertia_kg_m2,
+    ];
+    for grade in [0.0, 0.05, -0.05] {
+        // Flat to x0, a parabolic blend over L, then the grade: continuous height and slope.
+        let (x0, l) = (5.0, 30.0);
+        let road = move |x: f64, _y: f64| {
+            if x < x0 {
+                0.0
+            } else if x < x0 + l {
+                grade * (x - x0) * (x - x0) / (2.0 * l)
+            } else {
+                grade * (x - x0 - 0.5 * l)
+            }
+        };
+        let mut m = Model::new(s.clone()).unwrap();
+        m.reset_at(30.0, 0);
+        let coast = Inputs::closed(0.0, 0.0, 0.0);
+        let mut window = Vec::new();
+        for k in 0..3500 {
+            m.step_on(&coast, &road);
+            if k >= 2500 {
+                window.push(*m.state());
+            }
+        }
+        assert!(
+            window[0].position[0] > x0 + l + 20.0,
+            "on the grade by the window"
+        );
+        let n = window.len() as f64;
+        let tm = window.iter().map(|w| w.t).sum::<f64>() / n;
+        let vm = window.iter().map(|w| w.speed).sum::<f64>() / n;
+        let sxy: f64 = window.iter().map(|w| (w.t - tm) * (w.speed - vm)).sum();
+        let sxx: f64 = window.iter().map(|w| (w.t - tm) * (w.t - tm)).sum();
+        let measured = -sxy / sxx;
+        let sin_a = grade / (1.0f64 + grade * grade).sqrt();
+        let mut hand = 0.0;
+        let mut budget = 0.0;
+        for w in &window {
+            let v = w.velocity[0];
+            let drag = half_rho_cxa * v * v;
+            let (mut roll, mut m_eff) = (0.0, mass);
+            for (i, c) in w.corners.iter().enumerate() {
+                let t = &s.tyres[i / 2];
+                let rl = t.p.UNLOADED_RADIUS - c.fz / t.p.VERTICAL_STIFFNESS;
+                let f =
+                    t.evaluate_forces(&TyreInput::new(c.fz, 0.0, 0.0, c.gamma, 0.0, v), Mode::M121);
+                roll += f.my.abs() / rl;
+                m_eff += j[i / 2] / (c.rolling_radius * rl);
+            }
+            hand += (drag + roll + mass * G * sin_a) / m_eff / n;
+            budget += (drag + roll + mass * G * sin_a.abs()) / m_eff / n;
+        }
+        println!(
+            "grade {:+.0} %: measured {measured:.4} m/s², hand calculation {hand:.4} m/s² ({:+.3} % of the {budget:.3} m/s² budget)",
+            grade * 100.0,
+            100.0 * (measured - hand) / budget
+        );
+        assert!(
+            (measured - hand).abs() <= 0.005 * budget,
+            "grade {grade}: measured {measured:.4} m/s², hand {hand:.4} m/s²"
+        );
+    }
 }

@@ -17,7 +17,10 @@ fn step_cost_median() {
         &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tracks/straight.toml"),
     )
     .unwrap();
-    timed("straight.toml track road", &TrackRoad::new(&track, Anchor::grid(&track)));
+    timed(
+        "straight.toml track road",
+        &TrackRoad::new(&track, Anchor::grid(&track)),
+    );
 }
 
 fn timed(name: &str, road: &dyn Road) {
@@ -26,8 +29,13 @@ fn timed(name: &str, road: &dyn Road) {
     let mut m = Model::new(setup).unwrap();
     m.reset_at(210.0 / 3.6, 5);
     // The bench's inputs: 0.15 rad weave at 0.5 Hz, 70 % throttle.
-    let inputs =
-        |k: usize| Inputs::closed(0.15 * (std::f64::consts::PI * k as f64 * 1e-3).sin(), 0.7, 0.0);
+    let inputs = |k: usize| {
+        Inputs::closed(
+            0.15 * (std::f64::consts::PI * k as f64 * 1e-3).sin(),
+            0.7,
+            0.0,
+        )
+    };
     for k in 0..2000 {
         m.step_on(&inputs(k), road);
     }
@@ -47,5 +55,9 @@ fn timed(name: &str, road: &dyn Road) {
     );
     let s = m.state();
     assert!(s.speed.is_finite() && s.speed > 30.0, "speed {}", s.speed);
-    assert!(s.corners.iter().all(|c| c.fz.is_finite() && c.fz > 0.0), "{:?}", s.corners);
+    assert!(
+        s.corners.iter().all(|c| c.fz.is_finite() && c.fz > 0.0),
+        "{:?}",
+        s.corners
+    );
 }
