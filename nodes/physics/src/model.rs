@@ -99,7 +99,9 @@ pub struct ModelState {
     pub velocity: [f64; 3],
     /// Body rates p, q, r [rad/s].
     pub angular_velocity: [f64; 3],
-    /// Specific force at the CG in body axes (what an accelerometer reads, without gravity) [m/s²].
+    /// Specific force at the CG in body axes [m/s²]: the non-gravitational force per unit mass
+    /// (horizontal over the total mass, vertical over the sprung mass), i.e. what a body-fixed
+    /// accelerometer reads — a body tilted by θ at rest reads g·sin θ along the tilt.
     pub acceleration: [f64; 3],
     pub speed: f64,
     pub steering_wheel_rad: f64,
