@@ -550,10 +550,11 @@ impl Model {
                 .clamp(-1.0, 1.0)
                 .asin();
             let gamma = (roll_to_road - side(i) * kc.camber_rad) * opt.tyre.camber_sensitivity;
-            // The relaxed slip is κ = −Vsx/|Vx| (+ = driving, either way); the MF takes
-            // κ = −Vsx/Vx and flips Fx for Vx < 0 (MFeval; its ω estimate is (1+κ)·Vx/Re).
-            // Without the sign, a wheel turning forward while the car creeps backward was
-            // pushed further back by the tyre: a car parked in neutral ran away in reverse.
+            // The relaxed slip is κ = −Vsx/|Vx|: Fx = F(κ) opposes the sliding in either
+            // direction (what the TBC tyre takes). The MF takes κ = −Vsx/Vx and flips Fx for
+            // Vx < 0 (MFeval; its ω estimate is (1+κ)·Vx/Re). Without the sign, a wheel turning
+            // forward while the car crept backward was pushed further back by the tyre: a car
+            // parked in neutral on a flat road ran away in reverse (80 m/s after 5 s).
             let kappa_mf = if vx < 0.0 { -slip.kappa } else { slip.kappa };
             let f = tyre.evaluate_forces(
                 &TyreInput {
