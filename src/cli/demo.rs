@@ -20,9 +20,13 @@ use std::time::{Duration, Instant};
 
 #[derive(clap::Args, Debug)]
 pub struct DemoArgs {
-    /// How long to run [s] (wall time).
-    #[arg(long, default_value_t = 90.0)]
+    /// Longest run [s] (wall time). On a machine that stalls the physics (skipped ticks let
+    /// sim time slip behind wall time) a lap takes longer than its lap time.
+    #[arg(long, default_value_t = 150.0)]
     pub seconds: f64,
+    /// Stop 3 s after this many laps are complete (0 = run the full `--seconds`).
+    #[arg(long, default_value_t = 1)]
+    pub laps: u32,
     /// Where the logger writes its MCAP file.
     #[arg(long, default_value = "logs")]
     pub log_dir: PathBuf,
@@ -42,6 +46,9 @@ pub struct DemoArgs {
     #[command(flatten)]
     pub bus: BusArgs,
 }
+
+/// How long the demo goes on after the last lap asked for [wall time].
+const LAP_RUN_OUT: Duration = Duration::from_secs(3);
 
 /// Topic suffix of the driver's pedal demand (read by the simulated pedal box).
 const PEDAL_DEMAND: &str = "driver/pedal-demand";
@@ -104,8 +111,10 @@ pub fn run(a: DemoArgs) -> Result<()> {
     let states = rig.hub.queue::<VehicleState>(20_000)?;
     let ffb = rig.hub.latest::<FfbStatus>()?;
     let health = rig.hub.queue_on::<NodeHealth>(rig.hub.topics().health("physics"), 100)?;
-    say(format!("demo running for {:.0} s (Ctrl-C stops early); watch it live with: rigsim tap --rig {} vehicle/state --rates", a.seconds, file.rig));
-    let until = Instant::now() + Duration::from_secs_f64(a.seconds);
+    let plan = if a.laps > 0 { format!("until {} lap(s) are complete, at most {:.0} s", a.laps, a.seconds) } else { format!("for {:.0} s", a.seconds) };
+    say(format!("demo running {plan} (Ctrl-C stops early); watch it live with: rigsim tap --rig {} vehicle/state --rates", file.rig));
+    let mut until = Instant::now() + Duration::from_secs_f64(a.seconds);
+    let mut laps_done = false;
     let mut s = Summary::default();
     let mut last_report = Instant::now();
     while !stop.load(std::sync::atomic::Ordering::Relaxed) && Instant::now() < until {
@@ -120,6 +129,11 @@ pub fn run(a: DemoArgs) -> Result<()> {
                 say(format!("lap {} in {:.2} s", v.lap, v.last_lap_time_s));
             }
             s.laps = s.laps.max(v.lap);
+            if a.laps > 0 && s.laps >= a.laps && !laps_done {
+                // A little past the line, so the log holds the lap's end.
+                laps_done = true;
+                until = until.min(Instant::now() + LAP_RUN_OUT);
+            }
             s.lap_distance_m = v.lap_distance_m;
             if last_report.elapsed() > Duration::from_secs(10) {
                 say(format!("t = {:.0} s, {:.0} km/h, lap distance {:.0} m, gear {}", v.header.sim_time_ns as f64 / 1e9, v.speed_mps * 3.6, v.lap_distance_m, v.gear));
