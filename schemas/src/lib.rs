@@ -29,8 +29,8 @@ use serde::{de::DeserializeOwned, Serialize};
 /// How a message type is delivered on the bus.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Delivery {
-    /// 1 kHz data plane: express, real-time priority, dropped (never queued) on congestion — a late
-    /// sample is worth less than the next one.
+    /// 1 kHz data plane: real-time priority, batched only while a link is held up (not express),
+    /// dropped (never waited for) on congestion — a late sample is worth less than the next one.
     RealTime,
     /// Control and status: reliable, blocking on congestion — a lost "stop" is not acceptable.
     Reliable,
