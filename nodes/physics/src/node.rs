@@ -170,7 +170,6 @@ pub fn run(args: NodeArgs) -> Result<()> {
             }
         }
 
-        let wheel_state = wheel.get().map(|r| r.msg);
         let (step_now, age_ns, tick_info) = if let Some(fifo) = &input_fifo {
             while let Some(r) = fifo.try_recv() {
                 if lock.offer_inputs(r.msg.header.tick, sim.tick()) {
@@ -182,7 +181,7 @@ pub fn run(args: NodeArgs) -> Result<()> {
             let go = running && lock.take();
             if !go {
                 if last_publish.elapsed() > LOCKSTEP_IDLE {
-                    publish(&sim, running, &wheel_state)?;
+                    publish(&sim, running, &wheel.get().map(|r| r.msg))?;
                     last_publish = Instant::now();
                 }
                 // Wait for the next message without spinning a core.
@@ -204,6 +203,9 @@ pub fn run(args: NodeArgs) -> Result<()> {
             (running, age, Some(tick))
         };
 
+        // The wheel's newest angle, read after the tick's wait (read before it, it would be up
+        // to a whole period old: the WheelState → SteeringTorque latency would gain 1 ms).
+        let wheel_state = wheel.get().map(|r| r.msg);
         let t0 = Instant::now();
         let chosen = policy.choose(last_inputs.as_ref().zip(age_ns), wheel_state.as_ref().map(|w| w.angle_rad));
         if step_now {
