@@ -16,22 +16,15 @@ fn setup() -> Setup {
     Setup::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312")).unwrap()
 }
 
-/// Body → world rotation for ModelState::orientation (roll φ, pitch θ, yaw ψ; R = Rz·Ry·Rx,
-/// the convention ModelState documents).
-fn rotation(e: [f64; 3]) -> [[f64; 3]; 3] {
-    let (sf, cf) = e[0].sin_cos();
-    let (st, ct) = e[1].sin_cos();
-    let (sp, cp) = e[2].sin_cos();
-    [
-        [cp * ct, cp * st * sf - sp * cf, cp * st * cf + sp * sf],
-        [sp * ct, sp * st * sf + cp * cf, sp * st * cf - cp * sf],
-        [-st, ct * sf, ct * cf],
-    ]
+/// Body → world rotation for ModelState::orientation (roll φ, pitch θ, yaw ψ), from nalgebra —
+/// not the model's own code: `from_euler_angles` applies roll, then pitch, then yaw
+/// (R = Rz·Ry·Rx, the convention ModelState documents).
+fn rotation(e: [f64; 3]) -> nalgebra::Rotation3<f64> {
+    nalgebra::Rotation3::from_euler_angles(e[0], e[1], e[2])
 }
 
-fn mul(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
-    let d = |a: [f64; 3]| a[0] * v[0] + a[1] * v[1] + a[2] * v[2];
-    [d(r[0]), d(r[1]), d(r[2])]
+fn mul(r: &nalgebra::Rotation3<f64>, v: [f64; 3]) -> [f64; 3] {
+    (r * nalgebra::Vector3::from(v)).into()
 }
 
 /// CG velocity in the world frame [m/s].

@@ -125,7 +125,8 @@ pub struct PedalProcessor {
     gear_down_mask: u32,
 }
 
-fn button_mask(n: u8) -> u32 {
+/// Bit of board button `n` (1..=32) in the buttons word; 0 for no / an impossible button.
+pub(crate) fn button_mask(n: u8) -> u32 {
     if (1..=32).contains(&n) {
         1 << (n - 1)
     } else {

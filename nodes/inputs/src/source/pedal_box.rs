@@ -15,6 +15,7 @@ use crate::hid::hex::parse_hex;
 use crate::hid::{AxisId, FieldMap, RawInputs, ReportDescriptor};
 use crate::processing::pressure::{Adc, PressureSensor};
 use crate::processing::shaping::Shaping;
+use crate::processing::pedals::button_mask;
 use crate::processing::PedalReading;
 use rigsim_schemas::DriverInputs;
 
@@ -43,14 +44,6 @@ pub struct PedalBox {
     /// Logical minimum of each axis field: raw value = counts + this.
     throttle_min: i32,
     brake_min: i32,
-}
-
-fn button_mask(n: u8) -> u32 {
-    if (1..=32).contains(&n) {
-        1 << (n - 1)
-    } else {
-        0
-    }
 }
 
 /// The smallest travel `u` in 0..1 with `shaping.apply(u) >= want` (the shaping is
