@@ -18,6 +18,10 @@ pub struct Tick {
     pub skipped: u64,
     /// True when the tick started more than half a period late (but was not skipped).
     pub late: bool,
+    /// When the wait ended: the instant the ticker measured the error from and, after a stall,
+    /// schedules the next deadline from (a caller's own `Instant::now()` after `wait` returns can
+    /// be later by a stall of its own).
+    pub woke: Instant,
 }
 
 /// Absolute-deadline periodic clock with sleep-then-spin waiting.
@@ -54,7 +58,7 @@ impl Ticker {
         }
         let woke = Instant::now();
         let lateness = woke - self.next;
-        let mut tick = Tick { period_error_us: lateness.as_secs_f64() * 1e6, skipped: 0, late: false };
+        let mut tick = Tick { period_error_us: lateness.as_secs_f64() * 1e6, skipped: 0, late: false, woke };
         if lateness >= self.period {
             // Stalled: skip the missed deadlines instead of bursting through them.
             tick.skipped = (lateness.as_nanos() / self.period.as_nanos()) as u64;

@@ -46,7 +46,9 @@ fn run(seconds: f64, mut work: impl FnMut()) -> LoopFigures {
     let mut after_stall = false;
     while Instant::now() < end {
         let tick = ticker.wait();
-        let woke = Instant::now();
+        // The ticker's own wake-up instant: a timestamp taken here could land after a stall of
+        // its own and make the next (correctly spaced) tick look like a burst.
+        let woke = tick.woke;
         if let Some(p) = prev {
             if after_stall && woke - p < half {
                 f.bursts += 1;
