@@ -29,7 +29,7 @@ pub enum ReplayError {
 }
 
 /// A loaded pedal recording.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Replay {
     t_s: Vec<f64>,
     throttle: Vec<f64>,
@@ -102,13 +102,7 @@ impl Replay {
         let ibr = col("brake_pressure", &["bar"], true)?.unwrap();
         let igear = col("gear", &["", "-"], false)?;
 
-        let mut r = Replay {
-            t_s: vec![],
-            throttle: vec![],
-            brake_bar: vec![],
-            up_at_s: vec![],
-            down_at_s: vec![],
-        };
+        let mut r = Replay::default();
         let mut last_gear: Option<i64> = None;
         for rec in rows {
             let rec = rec.map_err(|e| fmt(e.position().map_or(0, |p| p.line()), e.to_string()))?;
@@ -192,13 +186,7 @@ impl Replay {
         };
         let stream = mcap::MessageStream::new(bytes)
             .map_err(|e| fmt(0, format!("not an MCAP file: {e}")))?;
-        let mut r = Replay {
-            t_s: vec![],
-            throttle: vec![],
-            brake_bar: vec![],
-            up_at_s: vec![],
-            down_at_s: vec![],
-        };
+        let mut r = Replay::default();
         let (mut up, mut down) = (false, false);
         let mut n = 0u64;
         let mut topics = std::collections::BTreeSet::new();
