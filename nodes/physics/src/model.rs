@@ -350,10 +350,22 @@ impl Model {
         s.sw_kin.reset();
         self.delay_steer.fill(0.0);
         self.delay_torque.fill(0.0);
+        // The engine speed of the reset state (clutch engaged, free-rolling rear wheels): a
+        // driver reading the state before the first step must not see 0 rpm (the manoeuvre
+        // driver downshifted on it: 2nd -> 1st at 120 km/h, drive cut for two shifts).
+        let engine_w = driveline(
+            &self.setup.powertrain,
+            &s.gearbox,
+            0.0,
+            s.spin[2],
+            s.spin[3],
+        )
+        .engine_w;
         self.out = ModelState {
             t: 0.0,
             speed: speed_mps,
             gear,
+            engine_rpm: engine_w * 30.0 / std::f64::consts::PI,
             ..ModelState::default()
         };
     }

@@ -87,3 +87,79 @@ fn messages_mirror_the_state() {
         + st.column_part_nm;
     assert!((sum - st.column_torque_nm).abs() < 1e-9);
 }
+
+/// Every manoeuvre of `rigsim sim` runs, with the speed-holding driver: after the first second
+/// the speed stays within 3 km/h of the target without a gear change (at 120 km/h the engine sits
+/// between the driver's 4000 / 6500 rpm shift points in 2nd), and each steering script does what
+/// its definition says (checked on the `steer_angle` channel against the script's formula, and on
+/// the car's answer for constant radius: yaw rate → V/R, the controller's target).
+#[test]
+fn every_manoeuvre_runs_and_holds_speed_and_gear() {
+    let dir = tempfile::tempdir().unwrap();
+    let kinds = [
+        ManoeuvreKind::Weave,
+        ManoeuvreKind::RampSteer,
+        ManoeuvreKind::StepSteer,
+        ManoeuvreKind::ConstantRadius,
+        ManoeuvreKind::SineSweep,
+    ];
+    for kind in kinds {
+        let out = dir.path().join(format!("{kind:?}.csv"));
+        let mut a = args(out.clone());
+        a.manoeuvre = kind;
+        a.speed = 120.0;
+        a.amplitude = 6.0;
+        a.freq = if kind == ManoeuvreKind::RampSteer {
+            3.0
+        } else {
+            0.5
+        };
+        a.radius = 80.0;
+        a.duration = 12.0;
+        run_sim(&a).unwrap();
+        let ch = Channels::read(&out).unwrap();
+        let col = |n: &str| ch.column(n).unwrap().to_vec();
+        let (t, speed, gear, sw) = (col("t"), col("speed"), col("gear"), col("steer_angle"));
+        assert!(gear.iter().all(|g| *g == gear[0]), "{kind:?}: gear changed");
+        for i in (0..t.len()).filter(|&i| t[i] >= 1.0) {
+            assert!(
+                (speed[i] - 120.0).abs() < 3.0,
+                "{kind:?}: {} km/h at {} s",
+                speed[i],
+                t[i]
+            );
+        }
+        let at = |s: f64| sw[t.iter().position(|v| *v >= s).unwrap()];
+        match kind {
+            // 6 deg · sin(2π · 0.5 Hz · (t − 1)): +6 at t = 1.5 s, −6 at 2.5 s
+            ManoeuvreKind::Weave => {
+                assert!((at(1.5) - 6.0).abs() < 0.01 && (at(2.5) + 6.0).abs() < 0.01)
+            }
+            // 3 deg/s from t = 1 s: 3 deg at 2 s, held at 6 deg from 3 s
+            ManoeuvreKind::RampSteer => {
+                assert!((at(2.0) - 3.0).abs() < 0.01 && (at(8.0) - 6.0).abs() < 1e-9)
+            }
+            // 0 before 1 s, 6 deg from 1.05 s
+            ManoeuvreKind::StepSteer => assert!(at(0.9) == 0.0 && (at(2.0) - 6.0).abs() < 1e-9),
+            // yaw rate V/R = 33.33 m/s / 80 m = 23.87 deg/s at the end, within 1 %
+            ManoeuvreKind::ConstantRadius => {
+                let r = col("yaw_rate");
+                let want = (120.0 / 3.6 / 80.0f64).to_degrees();
+                assert!(
+                    (r[r.len() - 1] / want - 1.0).abs() < 0.01,
+                    "{} vs {want}",
+                    r[r.len() - 1]
+                );
+            }
+            // chirp 0.1 → 0.5 Hz: more sign changes in the last 4 s than in the first 4 s
+            ManoeuvreKind::SineSweep => {
+                let changes = |a: f64, b: f64| {
+                    (1..t.len())
+                        .filter(|&i| t[i] > a && t[i] <= b && sw[i].signum() != sw[i - 1].signum())
+                        .count()
+                };
+                assert!(changes(8.0, 12.0) > changes(1.0, 5.0), "{kind:?}");
+            }
+        }
+    }
+}
