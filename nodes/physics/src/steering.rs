@@ -264,6 +264,48 @@ mod tests {
         assert!((p.scrub - s * 1000.0).abs() < 1e-9);
     }
 
+    /// The split is exact: for a general load (all six components), a steered wheel and a
+    /// tilted axis, the four parts add up to the whole moment e · ((C − A) × F + M) computed
+    /// from the full force and moment vectors (F = Fx·x_w + Fy·y_w + Fz·z, M = Mx·x_w + My·y_w
+    /// + Mz·z, x_w/y_w the wheel heading axes) — linearity of the moment, checked numerically.
+    #[test]
+    fn parts_sum_to_the_moment_of_the_full_force_and_moment() {
+        let loads = WheelLoads {
+            fx: -850.0,
+            fy: 2300.0,
+            fz: 3100.0,
+            mx: 40.0,
+            my: -25.0,
+            mz: 55.0,
+        };
+        let steer = 0.12;
+        let (c, a) = ([0.02, 0.74, -0.005], [0.045, 0.70, 0.0]);
+        let e = {
+            let v = [-0.12, -0.21, 1.0];
+            let n = dot(v, v).sqrt();
+            [v[0] / n, v[1] / n, v[2] / n]
+        };
+        let (sn, cs) = f64::sin_cos(steer);
+        let (xw, yw) = ([cs, sn, 0.0], [-sn, cs, 0.0]);
+        let f: Vec<f64> = (0..3)
+            .map(|k| loads.fx * xw[k] + loads.fy * yw[k] + if k == 2 { loads.fz } else { 0.0 })
+            .collect();
+        let m: Vec<f64> = (0..3)
+            .map(|k| loads.mx * xw[k] + loads.my * yw[k] + if k == 2 { loads.mz } else { 0.0 })
+            .collect();
+        let r = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let whole = dot(e, cross(r, [f[0], f[1], f[2]])) + dot(e, [m[0], m[1], m[2]]);
+        let p = kingpin_moment(&loads, steer, c, a, e);
+        assert!(
+            (p.total() - whole).abs() < 1e-9 * whole.abs(),
+            "{p:?} vs {whole}"
+        );
+        // every part is really there (none is zero for this load)
+        for v in [p.aligning, p.trail, p.jacking, p.scrub] {
+            assert!(v.abs() > 0.1, "{p:?}");
+        }
+    }
+
     const DT: f64 = 1e-3;
 
     /// Ramp θ = ω·t: a critically damped tracking filter has zero steady-state rate error (a

@@ -123,8 +123,9 @@ fn low_speed_on_centre_torque_is_about_zero() {
 }
 
 /// Steady left cornering: the column pushes the driver's hands back to the right (restoring,
-/// negative), and right cornering the other way. The parts (aligning, trail, jacking, scrub,
-/// column) sum to the total exactly.
+/// negative), and right cornering the other way. In steady state (wheel held still) the column's
+/// own terms vanish, so the tyre parts (aligning, trail, jacking, scrub) are the whole torque, and
+/// they equal the separately accumulated rack force times the pinion radius (7.80 mm).
 #[test]
 fn steady_cornering_torque_is_restoring_and_decomposes() {
     for sign in [1.0, -1.0] {
@@ -141,15 +142,63 @@ fn steady_cornering_torque_is_restoring_and_decomposes() {
             "column torque {} for steer sign {sign}",
             st.column_torque_nm
         );
-        let sum = st.parts_nm.aligning
-            + st.parts_nm.trail
-            + st.parts_nm.jacking
-            + st.parts_nm.scrub
-            + st.column_part_nm;
-        assert!((sum - st.column_torque_nm).abs() < 1e-9 * st.column_torque_nm.abs().max(1.0));
+        let tyres =
+            st.parts_nm.aligning + st.parts_nm.trail + st.parts_nm.jacking + st.parts_nm.scrub;
+        // the wheel has been still for 3.9 s: friction, damping and inertia terms are ~0
+        assert!(
+            st.column_part_nm.abs() < 1e-6,
+            "column part {}",
+            st.column_part_nm
+        );
+        assert!(
+            (tyres - st.column_torque_nm).abs() < 1e-6,
+            "{tyres} vs {}",
+            st.column_torque_nm
+        );
+        let r_pinion = m.setup().vehicle.steering.pinion_radius_m();
+        assert!((r_pinion - 7.80e-3).abs() < 1e-12);
+        assert!((st.rack_force_n * r_pinion - tyres).abs() < 1e-9 * tyres.abs());
         // In steady state the driver's measured torque equals −column torque (no sensor options).
         assert!((s.measured_steer_torque_nm + st.column_torque_nm).abs() < 1e-3);
     }
+}
+
+/// While the wheel moves, the column part of the decomposition is exactly the column's own
+/// terms, −J·θ̈ − c·θ̇ − F·tanh(θ̇/v_F) (rigid column, options.toml values), with θ̇ and θ̈ from an
+/// independent `ColumnKinematics` filter fed the same angles; the rest is the tyre parts. So the
+/// parts sum to the total because each is computed, not because one is the remainder.
+#[test]
+fn moving_wheel_column_part_is_friction_damping_and_inertia() {
+    use rigsim_physics::steering::{ColumnKinematics, COLUMN_KINEMATICS_HZ};
+    let s = setup();
+    let c = s.options.steering.clone();
+    assert!(!c.column_compliance);
+    let mut m = Model::new(s).unwrap();
+    m.reset_at(30.0, 3);
+    let mut kin = ColumnKinematics::new(COLUMN_KINEMATICS_HZ);
+    let mut worst: f64 = 0.0;
+    let mut largest: f64 = 0.0;
+    for k in 0..4000 {
+        let sw = 0.15 * (std::f64::consts::TAU * 1.5 * k as f64 * 1e-3).sin();
+        let (rate, acc) = kin.update(sw, DT);
+        m.step(&Inputs::prescribed(sw, 30.0));
+        let st = m.state().steering;
+        let own = -c.column_inertia * acc
+            - c.column_damping * rate
+            - c.column_friction * (rate / c.friction_velocity).tanh();
+        worst = worst.max((st.column_part_nm - own).abs());
+        largest = largest.max(own.abs());
+        let tyres =
+            st.parts_nm.aligning + st.parts_nm.trail + st.parts_nm.jacking + st.parts_nm.scrub;
+        assert!(
+            (tyres + own - st.column_torque_nm).abs() < 1e-9 * st.column_torque_nm.abs().max(1.0)
+        );
+    }
+    assert!(
+        largest > 0.2,
+        "the column terms were exercised: {largest} N·m"
+    );
+    assert!(worst < 1e-9, "column part vs its terms: {worst} N·m");
 }
 
 /// A bad options file is refused by Setup::load with the file and key named.
