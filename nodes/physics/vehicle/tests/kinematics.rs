@@ -263,16 +263,17 @@ fn kc_table_interpolates_camber_and_toe_within_0_01_deg() {
     let v = vehicle();
     let tables = v.build_kc_tables().unwrap();
     let mut worst: f64 = 0.0;
+    let mut cells = 0;
     for c in Corner::ALL {
         let t = &tables.corners[c.index()];
         let g = v.corner_geometry(c);
         let (zmin, dz, nz) = t.travel_grid();
         let (smin, ds, ns) = t.rack_grid();
         let mut guess = CornerPose::design();
-        // Cell centres (worst case of bilinear interpolation) of every other cell.
-        for i in (0..nz - 1).step_by(2) {
+        // The centre of every cell (the worst place for bilinear interpolation).
+        for i in 0..nz - 1 {
             let cols: Vec<usize> = if ns > 1 {
-                (0..ns - 1).step_by(2).collect()
+                (0..ns - 1).collect()
             } else {
                 vec![0]
             };
@@ -290,6 +291,7 @@ fn kc_table_interpolates_camber_and_toe_within_0_01_deg() {
                     .max((look.toe_in_rad - direct.toe_in_rad).abs())
                     / DEG;
                 worst = worst.max(e);
+                cells += 1;
                 assert!(e < 0.01, "{c:?} z={z} s={s}: interpolation error {e} deg");
                 // Exact at the nodes.
                 let node = tables.corner_kc(c, zmin + i as f64 * dz, smin + j as f64 * ds);
@@ -346,7 +348,7 @@ fn kc_table_interpolates_camber_and_toe_within_0_01_deg() {
             }
         }
     }
-    println!("worst camber/toe interpolation error at cell centres: {worst:.5} deg");
+    println!("worst camber/toe interpolation error at the {cells} cell centres: {worst:.5} deg");
 }
 
 #[test]
@@ -401,4 +403,16 @@ fn rocker_arms_match_the_thesis_damper_and_spring_arms() {
             assert!(cos.abs() < 0.5f64.to_radians().sin(), "{c:?}: cos {cos}");
         }
     }
+    // Thesis §5.1.4 builds the REAR rocker axis as the normal of the plane of the pushrod and the
+    // coil-over (cross product of the two directions). Our axis is P13 -> P16 (a role assumed in
+    // hardpoints.toml); the two agree within 0.5 deg (0.43 deg measured), which supports that role.
+    let g = v.corner_geometry(Corner::RL);
+    let normal = (g.rocker_pushrod_m - g.pushrod_outer_m)
+        .cross(&(g.rocker_strut_m - g.strut_chassis_m))
+        .normalize();
+    let angle_deg = g.rocker_axis.dot(&normal).abs().min(1.0).acos() / DEG;
+    assert!(
+        angle_deg < 0.5,
+        "rear rocker axis {angle_deg} deg off the thesis construction"
+    );
 }
