@@ -10,7 +10,8 @@
 //! relative error ≤ 1e-6, or absolute error ≤ 1e-6 of the column's largest |ref| in that file.
 //!
 //! Excluded (MFeval 4.0 defects documented in the reference README, not copied):
-//! * turn-slip modes (x x 2) with phit = 0: `Mz`, `Mzr` are NaN in MFeval (acos(0/0));
+//! * turn-slip modes (x x 2) with phit = 0: `Mz`, `Mzr` are NaN in MFeval (acos(0/0)); ours are
+//!   the finite phit -> 0 limit (tests/mf_hand_checks.rs checks the continuity);
 //! * FITTYP ≠ 61 rows whose MFeval `Rl` exceeds `UNLOADED_RADIUS` (second, non-physical root of
 //!   its fminsearch): `rho`, `Rl`, `Cz`;
 //! * files with `Q_FZ2 = 0` on the MF 6.1 path: MFeval divides 0 by 0 and reports rho = 0,
@@ -222,7 +223,7 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
                 "MFeval fminsearch: tol 2e-6 m"
             }
         } else if mode.turn_slip && matches!(cname, "Mz" | "Mzr") {
-            "phit = 0 rows excluded (MFeval NaN)"
+            "phit = 0 rows excluded (MFeval NaN; ours = limit)"
         } else if cname == "iKya" {
             "forward difference of our Fy over the sweep"
         } else {

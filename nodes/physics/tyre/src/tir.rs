@@ -126,6 +126,8 @@ impl Tyre {
     pub fn parse(text: &str, source: &str) -> Result<Tyre, TirError> {
         let mut p = MfCoefficients::default();
         let mut seen: Vec<&'static str> = Vec::new();
+        // 1-based line of each key in `seen` (same index), for errors found after the loop.
+        let mut seen_line: Vec<usize> = Vec::new();
         let mut strings = Vec::new();
         let mut unknown = Vec::new();
         let mut section = String::new();
@@ -234,8 +236,12 @@ impl Tyre {
                 return Err(bad(line_no, &key, format!("value '{value}' is not finite")));
             }
             p.set(known, v);
-            if !seen.contains(&known) {
-                seen.push(known);
+            match seen.iter().position(|k| *k == known) {
+                Some(i) => seen_line[i] = line_no,
+                None => {
+                    seen.push(known);
+                    seen_line.push(line_no);
+                }
             }
         }
         for key in REQUIRED_KEYS {
@@ -247,14 +253,31 @@ impl Tyre {
                 });
             }
         }
-        let version = match p.FITTYP as i64 {
+        // Line of a key's (last) value; 0 when it was not in the file (readTIR default).
+        let line_of = |key: &str| {
+            seen.iter()
+                .position(|k| *k == key)
+                .map(|i| seen_line[i])
+                .unwrap_or(0)
+        };
+        let fittyp = if p.FITTYP.fract() == 0.0 {
+            p.FITTYP as i64
+        } else {
+            -1
+        };
+        let version = match fittyp {
             6 | 52 => MfVersion::Mf52,
             61 => MfVersion::Mf61,
             62 => MfVersion::Mf62,
-            other => {
-                return Err(TirError::Bad { file: source.to_string(), line: 0, key: "FITTYP".into(),
-                    msg: format!("FITTYP {other} not supported (expected 6 or 52 = MF5.2, 61 = MF6.1, 62 = MF6.2)") })
-            }
+            _ => return Err(TirError::Bad {
+                file: source.to_string(),
+                line: line_of("FITTYP"),
+                key: "FITTYP".into(),
+                msg: format!(
+                    "FITTYP {} not supported (expected 6 or 52 = MF5.2, 61 = MF6.1, 62 = MF6.2)",
+                    p.FITTYP
+                ),
+            }),
         };
         // MFeval only tests FITTYP == 6 for its MF5.2 branches: normalise 52 to 6.
         if version == MfVersion::Mf52 {
@@ -271,7 +294,7 @@ impl Tyre {
             if v <= 0.0 {
                 return Err(TirError::Bad {
                     file: source.to_string(),
-                    line: 0,
+                    line: line_of(k),
                     key: k.into(),
                     msg: format!("must be > 0, found {v}"),
                 });

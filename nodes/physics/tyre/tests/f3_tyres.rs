@@ -77,6 +77,16 @@ fn lateral_load_sensitivity() {
         0.816,
         "front grip multiplier 8000 N",
     );
+    // thesis §4.2.3 / App. B.3: the decrease is linear in load, so in between the multiplier
+    // lies on the straight line from 1.0 at the reference load to 0.816 at 8000 N.
+    for fz in [1000.0, 2500.0, 4000.0, 6000.0] {
+        let line = 1.0 - (1.0 - 0.816) * (fz - 100.0) / (8000.0 - 100.0);
+        within(
+            grip_multiplier_lateral(&tyre("front"), fz, 100.0, M),
+            line,
+            &format!("front grip multiplier {fz} N (linear)"),
+        );
+    }
 }
 
 #[test]

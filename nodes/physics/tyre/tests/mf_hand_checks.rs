@@ -82,7 +82,7 @@ fn forces_only_path_gives_identical_numbers() {
             };
             let full = t.evaluate(&i, mode);
             let f = t.evaluate_forces(&i, mode);
-            // Bit-identical (NaN included: turn slip with zero Kzgr0 gives MFeval's NaN Mz).
+            // Bit-identical (FSAE in mode 222 has Kzgr0 = 0: exercises the Dr = 0 branch).
             let a = [
                 f.fx,
                 f.fy,
@@ -115,5 +115,139 @@ fn forces_only_path_gives_identical_numbers() {
                 "{mode:?} {k} {al} {g}"
             );
         }
+    }
+}
+
+fn mf61() -> Tyre {
+    Tyre::from_file(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/reference/MagicFormula61_Paramerters.tir"),
+    )
+    .unwrap()
+}
+
+#[test]
+fn turn_slip_mz_at_zero_phit_is_the_limit_not_nan() {
+    // MFeval 4.0 returns NaN Mz/Mzr at phit = 0 in the turn-slip modes (acos(0/0), reference
+    // README). The equations are continuous in phit (Mzp90 and Drp both vanish linearly), so
+    // the value at phit = 0 must be the limit from either side: Mz(±h) - Mz(0) shrinks in
+    // proportion to h (first order) — checked at h = 1e-5 and 1e-7 1/m, off the reference grid.
+    let t = mf61();
+    for mode in [122, 222] {
+        let mode = Mode::from_mfeval(mode).unwrap();
+        for &(fz, k, a, g) in &[
+            (3100.0, 0.0, 0.03, 0.0),
+            (5700.0, -0.04, -0.11, 0.025),
+            (8800.0, 0.07, 0.2, -0.05),
+        ] {
+            let mz = |phit: f64| {
+                let o = t.evaluate(&TyreInput::new(fz, k, a, g, phit, 21.0), mode);
+                (o.mz, o.mzr)
+            };
+            let (m0, r0) = mz(0.0);
+            assert!(
+                m0.is_finite() && r0.is_finite(),
+                "{mode:?} Fz {fz}: Mz {m0} Mzr {r0}"
+            );
+            for sgn in [1.0, -1.0] {
+                let d5 = (mz(sgn * 1e-5).0 - m0).abs();
+                let d7 = (mz(sgn * 1e-7).0 - m0).abs();
+                println!("{mode:?} Fz {fz} phit {sgn:+}: Mz(0) = {m0:.6} N·m, |dMz| {d5:.3e} (1e-5) {d7:.3e} (1e-7)");
+                // First order: 100x smaller h gives ~100x smaller change (allow 50x + rounding).
+                // (A jump at 0, as a wrong limit would give, keeps d7 ≈ d5.)
+                assert!(d7 <= d5 / 50.0 + 1e-9 * m0.abs().max(1.0), "{d5} {d7}");
+            }
+        }
+    }
+}
+
+#[test]
+fn turn_slip_without_residual_torque_reduces_to_plain_mode_at_zero_spin() {
+    // The F3 front file has no residual torque (QDZ6..QDZ11 = 0, so Dr = 0 and Kzgr0 = 0).
+    // MFeval 4.0 gives Mz = 0·Inf = NaN for every row in mode 122 with such a file. With
+    // phit = 0 and gamma = 0 the spin is zero, every zeta factor is 1 (book 4.E-turn-slip
+    // definitions) and Mzr = 0, so Mz must equal the mode-121 value.
+    let t = Tyre::from_file(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../vehicles/f312/tyres/front.tir"),
+    )
+    .unwrap();
+    for &(fz, k, a) in &[(1177.2, 0.0, 0.04), (2600.0, 0.05, -0.08)] {
+        let i = TyreInput::new(fz, k, a, 0.0, 0.0, 30.0);
+        let plain = t.evaluate(&i, Mode::M121);
+        let ts = t.evaluate(&i, Mode::from_mfeval(122).unwrap());
+        assert_eq!(ts.mzr, 0.0);
+        assert!(
+            (ts.mz - plain.mz).abs() <= 1e-9 * plain.mz.abs(),
+            "{} vs {}",
+            ts.mz,
+            plain.mz
+        );
+        assert!((ts.fy - plain.fy).abs() <= 1e-9 * plain.fy.abs());
+        // With turn slip on, Mz stays finite too (not MFeval's NaN).
+        let turning = t.evaluate(
+            &TyreInput {
+                phit_per_m: 0.2,
+                ..i
+            },
+            Mode::from_mfeval(122).unwrap(),
+        );
+        assert!(turning.mz.is_finite(), "{turning:?}");
+    }
+}
+
+#[test]
+fn inflation_pressure_terms_hand_calculation() {
+    // Every reference file runs at INFLPRES = NOMPRES (dpi = 0), so the pressure terms are
+    // checked here instead: book eqs. 4.E13, 4.E15, 4.E17, 4.E22, 4.E25 (Pacejka 2012), paper
+    // eq. A48 (My) and eq. 9 (contact length), written out by hand at 2.2 and 3.1 bar.
+    let t = mf61();
+    let p = &t.p;
+    let fz = 4321.0;
+    let vx = 12.0;
+    for pr in [220000.0, 310000.0] {
+        let i = TyreInput {
+            pressure_pa: Some(pr),
+            ..TyreInput::new(fz, 0.0, 0.0, 0.0, 0.0, vx)
+        };
+        let o = t.evaluate(&i, Mode::M111);
+        let dpi = (pr - p.NOMPRES) / p.NOMPRES;
+        let fz0 = p.FNOMIN; // LFZO = 1
+        let dfz = (fz - fz0) / fz0;
+        let mux = (p.PDX1 + p.PDX2 * dfz) * (1.0 + p.PPX3 * dpi + p.PPX4 * dpi * dpi);
+        let muy = (p.PDY1 + p.PDY2 * dfz) * (1.0 + p.PPY3 * dpi + p.PPY4 * dpi * dpi);
+        let kxk = fz
+            * (p.PKX1 + p.PKX2 * dfz)
+            * (p.PKX3 * dfz).exp()
+            * (1.0 + p.PPX1 * dpi + p.PPX2 * dpi * dpi);
+        let kya = p.PKY1
+            * fz0
+            * (1.0 + p.PPY1 * dpi)
+            * (p.PKY4 * (fz / (fz0 * p.PKY2 * (1.0 + p.PPY2 * dpi))).atan()).sin();
+        // Rolling resistance at kappa = 0 (no low-speed reduction: |Vx| > VXLOW), given Fx.
+        let v = vx / p.LONGVL;
+        let my = -p.UNLOADED_RADIUS
+            * fz0
+            * (p.QSY1 + p.QSY2 * o.fx / fz0 + p.QSY3 * v.abs() + p.QSY4 * v.powi(4))
+            * (fz / fz0).powf(p.QSY7)
+            * (pr / p.NOMPRES).powf(p.QSY8);
+        // Contact length 2a with the pressure-dependent vertical stiffness Cz(1 + PFZ1 dpi).
+        let q = fz / (p.VERTICAL_STIFFNESS * (1.0 + p.PFZ1 * dpi) * p.UNLOADED_RADIUS);
+        let a2 = 2.0 * p.UNLOADED_RADIUS * (p.Q_RA2 * q + p.Q_RA1 * q.sqrt());
+        for (what, ours, hand) in [
+            ("mux", o.mux, mux),
+            ("muy", o.muy, muy),
+            ("Kxk", o.kxk_n, kxk),
+            ("Kya", o.kya_nprad, kya),
+            ("My", o.my, my),
+            ("2a", o.contact_length_m, a2),
+        ] {
+            assert!(
+                (ours - hand).abs() <= 1e-12 * hand.abs(),
+                "{pr} Pa {what}: {ours} vs hand {hand}"
+            );
+        }
+        // And the pressure really acts (the terms are not all zero in this file).
+        let nominal = t.evaluate(&TyreInput::new(fz, 0.0, 0.0, 0.0, 0.0, vx), Mode::M111);
+        assert!((o.kya_nprad / nominal.kya_nprad - 1.0).abs() > 0.01);
     }
 }

@@ -106,3 +106,52 @@ fn non_si_units_and_bad_lines_are_rejected() {
         "{err}"
     );
 }
+
+#[test]
+fn checks_after_parsing_name_the_line_of_the_key() {
+    // FITTYP and positivity are checked once the whole file is read; the error still points
+    // at the line holding the offending value.
+    let base = text("MagicFormula61_Paramerters.tir");
+    let line_of = |s: &str, key: &str| s.lines().position(|l| l.starts_with(key)).unwrap() + 1;
+    let s = base.replacen("= 61 ", "= 63 ", 1);
+    assert!(
+        s.lines()
+            .any(|l| l.starts_with("FITTYP") && l.contains("= 63")),
+        "edit applied"
+    );
+    match Tyre::parse(&s, "f63.tir").unwrap_err() {
+        TirError::Bad {
+            file,
+            line,
+            key,
+            msg,
+        } => {
+            assert_eq!(
+                (file.as_str(), line, key.as_str()),
+                ("f63.tir", line_of(&s, "FITTYP"), "FITTYP")
+            );
+            assert!(msg.contains("63") && msg.contains("61 = MF6.1"), "{msg}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+    let s = base.replacen("= 61 ", "= 61.5 ", 1);
+    assert!(Tyre::parse(&s, "x")
+        .unwrap_err()
+        .to_string()
+        .contains("FITTYP 61.5"));
+    let vs = base
+        .lines()
+        .find(|l| l.starts_with("VERTICAL_STIFFNESS"))
+        .unwrap();
+    let s = base.replace(vs, "VERTICAL_STIFFNESS = -1 $bad");
+    match Tyre::parse(&s, "neg.tir").unwrap_err() {
+        TirError::Bad { line, key, msg, .. } => {
+            assert_eq!(
+                (line, key.as_str()),
+                (line_of(&s, "VERTICAL_STIFFNESS"), "VERTICAL_STIFFNESS")
+            );
+            assert!(msg.contains("> 0"), "{msg}");
+        }
+        other => panic!("unexpected {other:?}"),
+    }
+}

@@ -683,12 +683,20 @@ fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
         let drp = ddrp * (cdrp * (bdrp * r0 * s.phit).atan()).sin();
         let (_, gyk, _) = fy_combined(&wy, s, f0.zeta2, f0.fy0, f0.muy);
         let mzp90 = mzp_inf * (2.0 / PI) * (p.QCRP2 * r0 * s.phit.abs()).atan() * gyk;
-        let x = mzp90 / drp.abs();
+        // x = Mzp90/|Drp|. At phit = 0 both are 0 and MFeval 4.0 returns NaN (acos(0/0));
+        // the limit phit -> 0 is finite (both grow linearly in |phit|):
+        //   Mzp90 ~ Mzp_inf·(2/pi)·QCRP2·R0·|phit|·Gyk,  |Drp| ~ |Ddrp·Cdrp·Bdrp|·R0·|phit|,
+        // so we use that ratio there instead of copying MFeval's NaN.
+        let x = if s.phit == 0.0 {
+            mzp_inf * (2.0 / PI) * p.QCRP2 * gyk / (ddrp * cdrp * bdrp).abs()
+        } else {
+            mzp90 / drp.abs()
+        };
         if x > 1.0 {
             cr = (2.0 / PI) * x.acosh();
             cr_imag = true;
         } else {
-            cr = (2.0 / PI) * x.acos(); // NaN when phit = 0 (0/0), as in MFeval
+            cr = (2.0 / PI) * x.acos();
         }
         zeta8 = 1.0 + drp;
     } else {
@@ -724,12 +732,18 @@ fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
     let alphat_eq = (alphat.tan().powi(2) + kk).sqrt().atan() * sign(alphat);
     let sarm = r0 * (p.SSZ1 + p.SSZ2 * (fy / p.FNOMIN) + (p.SSZ3 + p.SSZ4 * dfz) * gamma) * p.LS;
     let arg = (br * alphar_eq).atan();
-    let mut mzr = dr
-        * if cr_imag {
+    // A residual torque with zero peak Dr is zero. Needed with turn slip when the file has no
+    // camber/turn-slip residual stiffness (Kzgr0 = 0, e.g. QDZ8..QDZ11 = 0): then Drp = 0,
+    // Cr = (2/pi)·acosh(Mzp90/0) is infinite and MFeval 4.0 returns 0·Inf = NaN.
+    let mut mzr = if dr == 0.0 {
+        0.0
+    } else {
+        dr * if cr_imag {
             (cr * arg).cosh()
         } else {
             (cr * arg).cos()
-        };
+        }
+    };
     // Fy0 and Gyk without camber (MFeval keeps turn slip on here and uses gamma* in Gyk).
     let f0_sub = if s.gamma_star == 0.0 {
         f0
