@@ -97,17 +97,27 @@ fn understeer_gradient_is_positive() {
     );
 }
 
-/// Lateral load transfer per axle (Milliken eq. 18.4, steady state, rigid axles ignored):
-/// ΔFz_axle = m·ay/t · [ (h − h_rc_axis)·K_axle/(K_f+K_r) + (axle weight share)·h_rc_axle ],
-/// with K = springs (wheel rate k·ratio², × t²/2) + anti-roll bar, and roll centres from the
-/// K&C front-view swing-arm slope (h_rc = t/2 · slope). Front share of the total within 10 %
-/// (unsprung masses and aero pitch are outside this formula).
+/// Lateral load transfer per axle in steady state: Milliken (RCVD) eq. 18.4 —
+/// ΔFz_axle·t = m·ay·[(h − h_rc_axis)·K_axle/(K_f+K_r) + (axle weight share)·h_rc_axle] — with
+/// K = springs (wheel rate k·ratio², × t²/2) + anti-roll bar, roll centres from the K&C
+/// front-view swing-arm slope (h_rc = t/2 · slope), extended by the tyres' vertical compliance
+/// in series per axle (the model has it, and the F312's tyres are about as stiff in roll as its
+/// suspension: K_t = kz·t²/2 ≈ 2.1e5 N·m/rad front vs K_s ≈ 2.5e5). Rigid chassis, small
+/// angles; per axle i with tyre roll φ_i and chassis roll φ:
+///   ΔFz_i·t_i = K_t,i·φ_i = K_s,i·(φ − φ_i) + G_i,   G_i = m·ay·share_i·h_rc,i (geometric part),
+///   Σ K_s,i·(φ − φ_i) = m·ay·(h − h_rc_axis)          (elastic part carries the rest),
+/// a linear system solved below. Whole-car mass at the CG height: the model's own simplification
+/// (its unsprung masses move with the body, module doc of model.rs). ay is the ground-plane
+/// lateral acceleration vx·r of the steady turn. Front share and total within 10 % (what the
+/// formula leaves out: roll-centre migration with travel, the per-wheel jacking force with
+/// unequal left/right Fy, the CG's lateral shift with roll).
 #[test]
 fn lateral_load_transfer_follows_roll_stiffness_split() {
     let s = setup();
     let st = steady(&s, 25.0, 8f64.to_radians(), 4.0);
     let v = &s.vehicle;
-    let mut k_roll = [0.0; 2];
+    let mut k_susp = [0.0; 2];
+    let mut k_tyre = [0.0; 2];
     let mut h_rc = [0.0; 2];
     let mut track = [0.0; 2];
     for (ax, c) in [(0, Corner::FL), (1, Corner::RL)] {
@@ -116,7 +126,8 @@ fn lateral_load_transfer_follows_roll_stiffness_split() {
         track[ax] = t;
         let kw = v.spring_rate_si(c) * kc.spring_ratio * kc.spring_ratio;
         let arb = v.arb_roll_stiffness_n_m_per_rad(c.axle());
-        k_roll[ax] = kw * t * t / 2.0 + arb;
+        k_susp[ax] = kw * t * t / 2.0 + arb;
+        k_tyre[ax] = s.tyres[ax].p.VERTICAL_STIFFNESS * t * t / 2.0;
         h_rc[ax] = t / 2.0 * kc.contact_lateral_per_travel;
     }
     let m = v.masses.total_kg;
@@ -124,26 +135,53 @@ fn lateral_load_transfer_follows_roll_stiffness_split() {
     let a = v.masses.cg_behind_front_axle_m();
     let h = v.masses.cg_height_m;
     let h_axis = h_rc[0] + (h_rc[1] - h_rc[0]) * a / l;
-    let ay = st.acceleration[1];
+    let ay = st.velocity[0] * st.angular_velocity[2];
     let share = [(l - a) / l, a / l];
+    // φ_i = (K_s,i·φ + G_i)/(K_s,i + K_t,i); the elastic balance then gives φ.
+    let g: Vec<f64> = (0..2).map(|i| m * ay * share[i] * h_rc[i]).collect();
+    let k_ser: Vec<f64> = (0..2)
+        .map(|i| k_susp[i] * k_tyre[i] / (k_susp[i] + k_tyre[i]))
+        .collect();
+    let phi = (m * ay * (h - h_axis)
+        + (0..2)
+            .map(|i| k_susp[i] * g[i] / (k_susp[i] + k_tyre[i]))
+            .sum::<f64>())
+        / (k_ser[0] + k_ser[1]);
     let pred: Vec<f64> = (0..2)
         .map(|i| {
+            let phi_i = (k_susp[i] * phi + g[i]) / (k_susp[i] + k_tyre[i]);
+            k_tyre[i] * phi_i / track[i]
+        })
+        .collect();
+    // the same formula with rigid tyres (Milliken as printed), for the record
+    let rigid: Vec<f64> = (0..2)
+        .map(|i| {
             m * ay / track[i]
-                * ((h - h_axis) * k_roll[i] / (k_roll[0] + k_roll[1]) + share[i] * h_rc[i])
+                * ((h - h_axis) * k_susp[i] / (k_susp[0] + k_susp[1]) + share[i] * h_rc[i])
         })
         .collect();
     let c = &st.corners;
     let got = [(c[1].fz - c[0].fz) / 2.0, (c[3].fz - c[2].fz) / 2.0];
-    let frac_pred = pred[0] / (pred[0] + pred[1]);
-    let frac_got = got[0] / (got[0] + got[1]);
+    let frac = |x: &[f64]| x[0] / (x[0] + x[1]);
     println!(
-        "front share of load transfer {frac_got:.3} vs {frac_pred:.3}; pred {pred:?} got {got:?}"
+        "front share of load transfer {:.3} vs {:.3} (rigid tyres: {:.3}); total {:.1} vs {:.1} N (ay {ay:.3} m/s²)",
+        frac(&got),
+        frac(&pred),
+        frac(&rigid),
+        got[0] + got[1],
+        pred[0] + pred[1]
     );
     assert!(
-        (frac_got / frac_pred - 1.0).abs() < 0.10,
-        "front share of load transfer {frac_got:.3} vs {frac_pred:.3} (pred {pred:?}, got {got:?})"
+        (frac(&got) / frac(&pred) - 1.0).abs() < 0.10,
+        "front share of load transfer {:.3} vs {:.3} (pred {pred:?}, got {got:?})",
+        frac(&got),
+        frac(&pred)
     );
-    assert!((got[0] + got[1]) / (pred[0] + pred[1]) - 1.0 < 0.10);
+    let total = (got[0] + got[1]) / (pred[0] + pred[1]);
+    assert!(
+        (total - 1.0).abs() < 0.10,
+        "total load transfer ratio {total}"
+    );
 }
 
 /// Coast-down in neutral from 50 m/s: deceleration = (drag + rolling resistance) / (m + ΣJ/R²)
