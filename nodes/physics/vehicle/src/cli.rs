@@ -1,11 +1,12 @@
-//! `rigsim vehicle ...` commands. The lead wires `VehicleCommand` into the root CLI; until then
-//! `cargo run -p rigsim-vehicle --example vehicle -- info vehicles/f312` runs the same code.
+//! `rigsim vehicle ...` commands (wired into the root `rigsim` binary; the crate's `vehicle` example
+//! runs the same code). [`run_to`] writes to any `Write`, so tests read the real output.
 
 use crate::rfactor_pm;
 use crate::summary::Summary;
 use crate::Vehicle;
 use anyhow::Context;
 use std::fmt::Write as _;
+use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -30,8 +31,23 @@ pub enum VehicleCommand {
     },
 }
 
-/// Runs a command, printing to stdout.
+/// Runs a command, printing to stdout. A closed pipe (`rigsim vehicle info ... | head`) ends the
+/// output quietly instead of panicking in `println!`.
 pub fn run(cmd: VehicleCommand) -> anyhow::Result<()> {
+    let stdout = std::io::stdout();
+    match run_to(cmd, &mut stdout.lock()) {
+        Err(e)
+            if e.downcast_ref::<std::io::Error>()
+                .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe) =>
+        {
+            Ok(())
+        }
+        r => r,
+    }
+}
+
+/// Runs a command, writing its output to `out`.
+pub fn run_to(cmd: VehicleCommand, out: &mut dyn Write) -> anyhow::Result<()> {
     match cmd {
         VehicleCommand::Info { dir, json } => {
             let v = Vehicle::load(&dir)?;
@@ -44,21 +60,23 @@ pub fn run(cmd: VehicleCommand) -> anyhow::Result<()> {
             if json {
                 let mut value = serde_json::to_value(&summary)?;
                 value["kc_table"] = serde_json::json!({ "nodes": nodes, "build_time_s": secs });
-                println!("{}", serde_json::to_string_pretty(&value)?);
+                writeln!(out, "{}", serde_json::to_string_pretty(&value)?)?;
             } else {
-                print!("{}", render_text(&summary));
-                println!(
+                write!(out, "{}", render_text(&summary))?;
+                writeln!(
+                    out,
                     "K&C tables: {nodes} grid nodes over 4 corners solved in {:.1} ms",
                     secs * 1e3
-                );
+                )?;
             }
             Ok(())
         }
-        VehicleCommand::ExportPm { dir, out } => {
+        VehicleCommand::ExportPm { dir, out: path } => {
             let v = Vehicle::load(&dir)?;
             let text = rfactor_pm::export_pm(&v)?;
-            write_atomically(&out, &text).with_context(|| format!("writing {}", out.display()))?;
-            println!("wrote {} ({} bytes)", out.display(), text.len());
+            write_atomically(&path, &text)
+                .with_context(|| format!("writing {}", path.display()))?;
+            writeln!(out, "wrote {} ({} bytes)", path.display(), text.len())?;
             Ok(())
         }
     }
