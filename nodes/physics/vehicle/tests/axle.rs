@@ -99,3 +99,32 @@ fn roll_centres_and_anti_geometry_agree_with_the_wishbone_plane_construction() {
     assert!((s.anti_dive_percent - anti_dive).abs() < 3.0);
     assert!((s.anti_squat_percent - anti_squat).abs() < 3.0);
 }
+
+#[test]
+fn ackermann_percent_is_100_for_ideal_and_0_for_parallel_steer() {
+    // Definition (hand): ideal Ackermann steers the inner wheel so that cot(outer) - cot(inner) =
+    // track / wheelbase (both wheels' axes meet on the rear axle line); parallel steer is 0 %.
+    use rigsim_vehicle::kinematics::axle::ackermann_percent;
+    use rigsim_vehicle::Corner;
+    let v = Vehicle::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../vehicles/f312"))
+        .unwrap();
+    let wb = 2.8;
+    let mut l = v.corner_sample(Corner::FL, 0.0, 0.010).unwrap();
+    let mut r = v.corner_sample(Corner::FR, 0.0, 0.010).unwrap();
+    let track = l.contact_point_m.y - r.contact_point_m.y;
+    let outer = 5f64.to_radians();
+    let inner = (1.0 / (1.0 / outer.tan() - track / wb)).atan();
+    // Left turn: the left wheel is the inner one.
+    (l.steer_rad, r.steer_rad) = (inner, outer);
+    assert!((ackermann_percent(&l, &r, wb).unwrap() - 100.0).abs() < 1e-9);
+    (l.steer_rad, r.steer_rad) = (outer, outer);
+    assert!(ackermann_percent(&l, &r, wb).unwrap().abs() < 1e-9);
+    // Right turn: the right wheel is the inner one; same percentages.
+    (l.steer_rad, r.steer_rad) = (-outer, -inner);
+    assert!((ackermann_percent(&l, &r, wb).unwrap() - 100.0).abs() < 1e-9);
+    // Halfway between parallel and ideal is 50 %; straight ahead has none.
+    (l.steer_rad, r.steer_rad) = (0.5 * (inner + outer), outer);
+    assert!((ackermann_percent(&l, &r, wb).unwrap() - 50.0).abs() < 1e-9);
+    (l.steer_rad, r.steer_rad) = (0.0, 0.0);
+    assert!(ackermann_percent(&l, &r, wb).is_none());
+}
