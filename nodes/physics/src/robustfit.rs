@@ -247,6 +247,39 @@ mod tests {
         }
     }
 
+    /// Reference: the MATLAB documentation example of `robustfit` ("Compare Robust and
+    /// Least-Squares Regression", Statistics and Machine Learning Toolbox):
+    /// `x = (1:10)'; rng default; y = 10 - 2*x + randn(10,1); y(10) = 0;` prints
+    /// `bls = regress(y,[ones(10,1) x])` = [7.8518; −1.3644] and `brob = robustfit(x,y)` =
+    /// [8.4504; −1.5278]. The noise is MATLAB's first ten `randn` values after `rng default`,
+    /// as published to 4 decimals (0.5377 1.8339 −2.2588 0.8622 0.3188 −1.3077 −0.4336 0.3426
+    /// 3.5784 2.7694); the OLS line reproduces the printed `bls`, which checks the data. The
+    /// 4-decimal rounding of the noise moves the fit by ~1e-4 and the print is to ±5e-5, so the
+    /// match is to 3e-4 — tight enough to tell the details apart: without the leverage
+    /// adjustment the fit is [8.2822; −1.4803], with `madsigma` dropping p instead of p − 1
+    /// smallest residuals [8.4492; −1.5275] (both computed with this algorithm so altered).
+    #[test]
+    fn matches_the_matlab_documentation_example() {
+        let e = [
+            0.5377, 1.8339, -2.2588, 0.8622, 0.3188, -1.3077, -0.4336, 0.3426, 3.5784, 2.7694,
+        ];
+        let x: Vec<f64> = (1..=10).map(|i| i as f64).collect();
+        let mut y: Vec<f64> = x.iter().zip(e).map(|(x, e)| 10.0 - 2.0 * x + e).collect();
+        y[9] = 0.0;
+        let ols = wls(&x, &y, &[1.0; 10]).unwrap();
+        assert!(
+            (ols[0] - 7.8518).abs() < 1e-3 && (ols[1] + 1.3644).abs() < 1e-3,
+            "{ols:?}"
+        );
+        let f = robustfit(&x, &y).unwrap();
+        println!("robustfit of the MATLAB example: {f:?}");
+        assert!(f.converged);
+        assert!(
+            (f.offset - 8.4504).abs() < 3e-4 && (f.gradient + 1.5278).abs() < 3e-4,
+            "{f:?} vs MATLAB [8.4504; -1.5278]"
+        );
+    }
+
     #[test]
     fn constant_x_is_refused() {
         assert_eq!(
