@@ -1,4 +1,5 @@
-//! Runs the `rigsim vehicle` commands of this crate until the root CLI wires them in:
+//! Runs the `rigsim vehicle` commands of this crate without the root binary (same code as
+//! `rigsim vehicle ...`):
 //! `cargo run -p rigsim-vehicle --example vehicle -- info vehicles/f312 [--json]`.
 
 use clap::Parser;

@@ -33,7 +33,7 @@
 //!
 //! # Export and commands
 //! [`rfactor_pm::export_pm`] writes the rFactor suspension (.pm) file; [`cli`] holds the
-//! `rigsim vehicle info|export-pm` commands ([`cli::VehicleCommand`], [`cli::run`]).
+//! `rigsim vehicle info|export-pm` commands ([`cli::VehicleCommand`], [`cli::run`], [`cli::run_to`]).
 //!
 //! # Public API at a glance (all SI, vehicle axes)
 //! * [`Vehicle::load`]`(dir) -> Result<Vehicle, LoadError>`; fields `setup` (files, static setup:
@@ -46,8 +46,8 @@
 //!   [`Vehicle::spring_rate_si`] (N*m/rad front torsion spring, N/m rear coil),
 //!   [`Vehicle::damper_coefficient_n_s_per_m`], [`Vehicle::arb_roll_stiffness_n_m_per_rad`],
 //!   [`Vehicle::static_wheel_load_n`], [`Vehicle::frame_refs`].
-//! * Tables: [`Vehicle::build_kc_tables`]` -> KcTables` (about 1 800 grid nodes, 2 mm x 2.5 mm, some
-//!   30 ms), [`KcTables::corner_kc`]`(Corner, wheel_travel_m, rack_travel_m) -> KcSample`.
+//! * Tables: [`Vehicle::build_kc_tables`]` -> KcTables` (1 804 grid nodes, 2 mm x 2.5 mm; 8-20 ms
+//!   in release on the 2-core VM, printed by `rigsim vehicle info`), [`KcTables::corner_kc`]`(Corner, wheel_travel_m, rack_travel_m) -> KcSample`.
 //! * [`KcSample`] fields: `camber_rad`, `toe_in_rad`, `steer_rad`, `caster_rad`, `kpi_rad`,
 //!   `wheel_centre_m`, `contact_point_m`, `spin_axis`, `kingpin_axis`, `kingpin_ground_point_m`,
 //!   `mechanical_trail_m`, `scrub_radius_m`, `kingpin_offset_at_wheel_centre_m`,

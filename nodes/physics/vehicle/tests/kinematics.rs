@@ -246,6 +246,42 @@ fn damper_ratio_is_rocker_rate_times_the_damper_lever() {
 }
 
 #[test]
+fn rocker_rate_is_the_pushrod_velocity_over_the_rocker_lever() {
+    // Chain rule, independent of the rocker's own Newton solve: the pushrod is rigid, so both ends
+    // have the same velocity component along it: v(P11) . u = dtheta/dz x (a x (P12 - P13)) . u.
+    // v(P11) is a central difference of the solved upright poses only.
+    let v = vehicle();
+    for c in Corner::ALL {
+        let g = v.corner_geometry(c);
+        for z in [-0.02, 0.0, 0.015] {
+            let (s, p) = g.sample(z, 0.0, &CornerPose::design()).unwrap();
+            let h = 1e-5;
+            let up = g.solve(z + h, 0.0, &p).unwrap();
+            let dn = g.solve(z - h, 0.0, &p).unwrap();
+            let v11 = (up.upright_point(&g.pushrod_outer_m) - dn.upright_point(&g.pushrod_outer_m))
+                / (2.0 * h);
+            let p11 = p.upright_point(&g.pushrod_outer_m);
+            let p12 = g.rocker_point(&g.rocker_pushrod_m, p.rocker_rad);
+            let u = (p12 - p11).normalize();
+            let lever = g.rocker_axis.cross(&(p12 - g.rocker_pivot_m)).dot(&u);
+            let want = v11.dot(&u) / lever;
+            assert!(
+                (s.arb_ratio_rad_per_m / want - 1.0).abs() < 1e-6,
+                "{c:?} z={z}: rocker rate {} vs chain rule {want} rad/m",
+                s.arb_ratio_rad_per_m
+            );
+            // Front: the torsion spring sits on the rocker axis (ratio in rad/m); rear: the spring
+            // is in the coil-over with the damper (same m/m ratio).
+            let spring_want = match c.axle() {
+                rigsim_vehicle::Axle::Front => s.arb_ratio_rad_per_m,
+                rigsim_vehicle::Axle::Rear => s.damper_ratio,
+            };
+            assert_eq!(s.spring_ratio, spring_want, "{c:?}");
+        }
+    }
+}
+
+#[test]
 fn roll_stiffness_distribution_matches_the_thesis_63_percent() {
     // Thesis §5.1.5: with the Barcelona springs (17.0 N*m/deg front, 800 lbf/in rear) the bars
     // 184.6 / 74 kg*m/deg give 63 % front roll stiffness. Our wheel rates come from the solved motion
