@@ -115,6 +115,14 @@ pub fn mf_to_tbc(tyre: &Tyre, s: &ConversionSettings, name: &str) -> Result<TbcC
         .iter()
         .cloned()
         .fold((0.0, f64::MIN), |b, p| if p.1 > b.1 { p } else { b });
+    if fl_lat >= 100.0 * n as f64 {
+        // The thesis's FL is where the peak slip stops rising; here it is still rising at
+        // the end of the search, so FL is only the search limit.
+        tracing::warn!(
+            "{name}: LatPeak: peak slip still rising at the search limit {fl_lat} N; \
+             FL = that limit (ConversionSettings::lat_peak_max_load_n)"
+        );
+    }
     let lat_peak = (p0, p1, fl_lat);
     let long_peak = (
         peak_longitudinal(tyre, s.reference_load_n, 0.0, m).0.abs(),
