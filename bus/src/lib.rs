@@ -18,6 +18,7 @@ mod counters;
 mod logging;
 mod node;
 mod pubsub;
+mod runtime;
 pub mod ticker;
 
 pub use clock::mono_now_ns;
@@ -27,6 +28,7 @@ pub use logging::init_logging;
 pub use node::{live_nodes, Node, HEALTH_PERIOD};
 pub use ticker::{Tick, Ticker};
 pub use pubsub::{Latest, Publisher, Queue, RawQueue, RawSample, Received};
+pub use runtime::{zenoh_receive_on_one_thread, ONE_RECEIVE_THREAD};
 
 /// zenoh itself, for the few tools (tap, launcher) that need the raw session.
 pub use zenoh;

@@ -21,7 +21,14 @@ pub struct Publisher<T: Message> {
 
 impl<T: Message> Publisher<T> {
     pub(crate) fn declare(session: &zenoh::Session, key: String, counter: Arc<TopicCounter>) -> Result<Self> {
-        let builder = session.declare_publisher(key.clone());
+        // A declared key expression travels as a numeric id and gives every receiver a resource
+        // whose data route it computes once; an undeclared one is sent as a string suffix that
+        // each receiver re-matches against its subscriptions for every message.
+        let declared = session
+            .declare_keyexpr(key.clone())
+            .wait()
+            .map_err(|e| anyhow!("declaring key expression {key}: {e}"))?;
+        let builder = session.declare_publisher(declared);
         let builder = match T::DELIVERY {
             // A late 1 kHz sample is worth less than the next one: the publisher never waits more
             // than zenoh's `wait_before_drop` (1 ms) for queue space, then drops.
