@@ -6,8 +6,9 @@
 //! read from the CSV; reference outputs are used for the comparison and nothing else (except
 //! `Rl` to recognise the MF 6.2 rows MFeval solved onto its non-physical root, see below).
 //!
-//! Pass criterion per value: |ours − ref| ≤ 1e-6 · max(|ref|, column scale near zero), i.e.
-//! relative error ≤ 1e-6, or absolute error ≤ 1e-6 of the column's largest |ref| in that file.
+//! Pass criterion per value: relative error ≤ 1e-6, or, where the value is near zero
+//! (|ref| < 1e-3 · the column's largest |ref| in that file, its scale), absolute error
+//! ≤ 1e-6 · scale.
 //!
 //! Excluded (MFeval 4.0 defects documented in the reference README, not copied):
 //! * turn-slip modes (x x 2) with phit = 0: `Mz`, `Mzr` are NaN in MFeval (acos(0/0)); ours are
@@ -33,6 +34,8 @@ use std::path::Path;
 
 /// Relative tolerance of the comparison.
 pub const REL_TOL: f64 = 1e-6;
+/// A value is "near zero" below this fraction of its column's scale (largest |ref|).
+pub const NEAR_ZERO: f64 = 1e-3;
 /// Absolute tolerance on MFeval's fminsearch-solved loaded radius and deflection [m].
 pub const SOLVER_TOL_M: f64 = 2e-6;
 
@@ -283,7 +286,7 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
                 continue;
             }
             st.max_abs = st.max_abs.max(d);
-            if refv.abs() >= 1e-3 * st.scale && refv != 0.0 {
+            if refv.abs() >= NEAR_ZERO * st.scale && refv != 0.0 {
                 st.max_rel = st.max_rel.max(d / refv.abs());
             }
             let tol = if solver {
@@ -293,7 +296,13 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
                     SOLVER_TOL_M
                 }
             } else {
-                REL_TOL * refv.abs().max(st.scale)
+                // Relative where the value is not near zero (|ref| ≥ 1e-3·scale, the same
+                // rows `max_rel` is taken over), absolute 1e-6·scale near zero.
+                if refv.abs() >= NEAR_ZERO * st.scale {
+                    REL_TOL * refv.abs()
+                } else {
+                    REL_TOL * st.scale
+                }
             };
             if d > tol {
                 st.failures += 1;

@@ -52,3 +52,27 @@ fn exclusions_are_exactly_the_documented_mfeval_defects() {
         }
     }
 }
+
+#[test]
+fn the_check_detects_a_one_in_ten_thousand_coefficient_change() {
+    // The comparison is not vacuous: PDY1 of the MF 6.1 file changed by 1e-4 relative
+    // (1.0184 -> 1.0185) must make Fy fail in both of that file's non-turn-slip modes.
+    let tmp = tempfile::tempdir().unwrap();
+    for name in [
+        "MagicFormula61_Paramerters.tir",
+        "mfeval_MagicFormula61_Paramerters_mode111.csv",
+        "mfeval_MagicFormula61_Paramerters_mode121.csv",
+    ] {
+        std::fs::copy(dir().join(name), tmp.path().join(name)).unwrap();
+    }
+    let tir = tmp.path().join("MagicFormula61_Paramerters.tir");
+    let text = std::fs::read_to_string(&tir).unwrap();
+    assert!(text.contains("= 1.0184 "));
+    std::fs::write(&tir, text.replace("= 1.0184 ", "= 1.0185 ")).unwrap();
+    let report = check_reference(tmp.path()).unwrap();
+    assert_eq!(report.files.len(), 2);
+    for f in &report.files {
+        let fy = f.columns.iter().find(|c| c.name == "Fy").unwrap();
+        assert!(fy.failures > 0, "{}: Fy max_rel {}", f.file, fy.max_rel);
+    }
+}
