@@ -15,8 +15,8 @@
 //!   damping at the wheel centre's height over the road, slips from the contact-point velocity in
 //!   the steered wheel frame (optionally relaxed), camber = K&C camber + body roll.
 //! * Contact frame: each tyre works in its road-plane axes (ISO-W): x along the wheel's heading
-//!   projected on the road, z the road normal there (finite differences of the road height),
-//!   y = z × x. Slips come from the contact-point velocity in these axes, camber is measured to
+//!   projected on the road, z the road normal there (`Road::sample`: the road's own normal, or
+//!   finite differences of its height), y = z × x. Slips come from the contact-point velocity in these axes, camber is measured to
 //!   the road normal, and the contact force Fx·x + Fy·y + Fz·z is a world vector: its vertical
 //!   part loads the wheel, its horizontal part moves the car (and acts on the body at the
 //!   contact point). So a body pitched or rolled on its springs pushes nothing along the
@@ -488,8 +488,7 @@ impl Model {
             // the road under the contact point
             r_cw[i] = mul(&rot, sub3(v3(&kc.contact_point_m), p.cg));
             let (x, y) = (s.pos[0] + r_cw[i][0], s.pos[1] + r_cw[i][1]);
-            road_h[i] = road.height(x, y);
-            normal[i] = road_normal(road, x, y, road_h[i]);
+            (road_h[i], normal[i]) = road.sample(x, y);
             samples[i] = Some(kc);
         }
         let mut corner_out = [CornerOut::default(); 4];
@@ -852,22 +851,6 @@ fn unit(a: [f64; 3]) -> [f64; 3] {
     }
 }
 
-/// Baseline of the road-normal finite differences [m]: about a quarter of the F312 tyre's
-/// contact-patch length (≈ 0.2 m), over which the footprint averages the surface anyway.
-const NORMAL_BASELINE_M: f64 = 0.05;
-
-/// Unit road normal (world, z > 0) at world (x, y) whose height is `h0`, from forward
-/// differences of the road height over [`NORMAL_BASELINE_M`]: grade, banking and crossfall
-/// tilt it, a level surface (flat road, the top of a kerb or plank) leaves it exactly +z.
-fn road_normal(road: &dyn Road, x: f64, y: f64, h0: f64) -> [f64; 3] {
-    let d = NORMAL_BASELINE_M;
-    let gx = (road.height(x + d, y) - h0) / d;
-    let gy = (road.height(x, y + d) - h0) / d;
-    if gx == 0.0 && gy == 0.0 {
-        return [0.0, 0.0, 1.0];
-    }
-    unit([-gx, -gy, 1.0])
-}
 fn r_wc_xy(wc: [f64; 3], cg: [f64; 3]) -> [f64; 3] {
     [wc[0] - cg[0], wc[1] - cg[1], 0.0]
 }
