@@ -251,3 +251,54 @@ fn inflation_pressure_terms_hand_calculation() {
         assert!((o.kya_nprad / nominal.kya_nprad - 1.0).abs() > 0.01);
     }
 }
+
+#[test]
+fn pure_fy_mz_mx_hand_calculation_on_the_f3_file() {
+    // A file not in the reference folder (F3 front: no shifts, PKY4 = 2, constant Ey, no
+    // residual torque, Et = 0), mode 111 (alpha, not tan alpha), gamma = kappa = 0, off-grid
+    // point. Book eqs. 4.E19–4.E30 (Fy), 4.E31–4.E43 (trail), Besselink 2010 eq. 49 (Mx).
+    let t = Tyre::from_file(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../vehicles/f312/tyres/front.tir"),
+    )
+    .unwrap();
+    let p = &t.p;
+    assert_eq!(
+        (p.PHY1, p.PVY1, p.PEY3, p.QEZ1, p.QHZ1, p.QDZ6, p.QSX1, p.QSX4),
+        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        "the hand formulas below assume these are zero"
+    );
+    let (fz0, r0) = (p.FNOMIN, p.UNLOADED_RADIUS);
+    for &(fz, alpha, vx) in &[(1777.0, 0.0731, 23.0), (3350.0, -0.151, 41.0)] {
+        let dfz = (fz - fz0) / fz0;
+        let kya = p.PKY1 * fz0 * (2.0 * (fz / (p.PKY2 * fz0)).atan()).sin();
+        let dy = (p.PDY1 + p.PDY2 * dfz) * fz;
+        let (cy, ey) = (p.PCY1, p.PEY1 + p.PEY2 * dfz);
+        let by = kya / (cy * dy);
+        let ba = by * alpha;
+        let fy = dy * (cy * (ba - ey * (ba - ba.atan())).atan()).sin();
+        let dt = p.QDZ1 * fz * r0 / fz0;
+        let trail = dt * (p.QCZ1 * (p.QBZ1 * alpha).atan()).cos() * alpha.cos();
+        let mz = -trail * fy;
+        let mx = r0 * fz * p.QSX3 * fy / fz0;
+        let o = t.evaluate(&TyreInput::new(fz, 0.0, alpha, 0.0, 0.0, vx), Mode::M111);
+        // 1e-7: the model's eps guards (1e-6 added to C·D and to the speed) are not in the
+        // hand formulas.
+        for (what, ours, hand) in [
+            ("Fy", o.fy, fy),
+            ("t", o.trail_m, trail),
+            ("Mz", o.mz, mz),
+            ("Mx", o.mx, mx),
+        ] {
+            assert!(
+                (ours - hand).abs() <= 1e-7 * hand.abs(),
+                "Fz {fz} alpha {alpha}: {what} {ours} vs hand {hand}"
+            );
+        }
+        // ISO-W: Fy opposes alpha; Mz is self-aligning while the trail is positive (the F3
+        // trail crosses zero near 8 deg, so the 8.7 deg point has a small reversed Mz).
+        assert!(
+            o.fy * alpha < 0.0 && (trail <= 0.0 || o.mz * alpha > 0.0),
+            "ISO-W signs"
+        );
+    }
+}
