@@ -395,3 +395,68 @@ fn replace_setup_swaps_in_a_validated_setup() {
         "front/rear load-transfer ratio {before} -> {after}"
     );
 }
+
+/// Tyre relaxation only delays the slips (first-order lag towards the kinematic slip), so with
+/// it switched off in the setup the steady-state turn is the same: lateral acceleration and
+/// column torque within 0.5 % after 4 s at a fixed steering angle (prescribed 30 m/s).
+#[test]
+fn relaxation_off_gives_the_same_steady_turn() {
+    let on = setup();
+    assert!(on.options.tyre.relaxation);
+    let mut off = on.clone();
+    off.options.tyre.relaxation = false;
+    let run = |s: Setup| {
+        let mut m = Model::new(s).unwrap();
+        m.reset_at(30.0, 3);
+        for _ in 0..4000 {
+            m.step(&Inputs::prescribed(10f64.to_radians(), 30.0));
+        }
+        (
+            m.state().acceleration[1],
+            m.state().steering.column_torque_nm,
+        )
+    };
+    let (a, b) = (run(on), run(off));
+    println!("relaxation on {a:?}, off {b:?}");
+    assert!((a.0 / b.0 - 1.0).abs() < 0.005, "ay {a:?} vs {b:?}");
+    assert!(
+        (a.1 / b.1 - 1.0).abs() < 0.005,
+        "column torque {a:?} vs {b:?}"
+    );
+}
+
+/// The sensor options act on the measured channels only, by their definition:
+/// measured = gain · true(t − delay) + offset, here 2·θ(t − 10 ms) + 0.5° for the angle and
+/// −1.5·(−T)(t − 5 ms) + 0.2 N·m for the driver-torque sensor; the physics is untouched.
+#[test]
+fn sensor_gain_offset_delay_apply_to_the_measured_channels() {
+    let plain = setup();
+    let mut sensed = plain.clone();
+    sensed.options.steer_angle_sensor.gain = 2.0;
+    sensed.options.steer_angle_sensor.offset = 0.5f64.to_radians();
+    sensed.options.steer_angle_sensor.delay_s = 0.010;
+    sensed.options.steer_torque_sensor.gain = -1.5;
+    sensed.options.steer_torque_sensor.offset = 0.2;
+    sensed.options.steer_torque_sensor.delay_s = 0.005;
+    let (mut a, mut b) = (Model::new(plain).unwrap(), Model::new(sensed).unwrap());
+    a.reset_at(30.0, 3);
+    b.reset_at(30.0, 3);
+    let (mut angle, mut torque) = (Vec::new(), Vec::new());
+    for k in 0..2000 {
+        let sw = 0.1 * (std::f64::consts::TAU * 0.8 * k as f64 * 1e-3).sin();
+        a.step(&Inputs::prescribed(sw, 30.0));
+        b.step(&Inputs::prescribed(sw, 30.0));
+        assert_eq!(
+            format!("{:?}", a.state().corners),
+            format!("{:?}", b.state().corners)
+        );
+        angle.push(sw);
+        torque.push(-a.state().steering.column_torque_nm);
+        if k >= 10 {
+            let want = 2.0 * angle[k - 10] + 0.5f64.to_radians();
+            assert!((b.state().measured_steer_rad - want).abs() < 1e-12);
+            let want = -1.5 * torque[k - 5] + 0.2;
+            assert!((b.state().measured_steer_torque_nm - want).abs() < 1e-9);
+        }
+    }
+}
