@@ -59,9 +59,10 @@ fn frequency_response_matches_first_order_phase_at_two_speeds() {
     for (v, f) in [(10.0, 4.0), (40.0, 8.0)] {
         let (lag, law) = phase_lag(&t, v, f);
         println!(
-            "V = {v} m/s, f = {f} Hz: phase lag {:.3}°, first-order law atan(ωσ/V) = {:.3}°",
+            "V = {v} m/s, f = {f} Hz: phase lag {:.3}°, first-order law atan(ωσ/V) = {:.3}°, error {:.1e}°",
             lag.to_degrees(),
-            law.to_degrees()
+            law.to_degrees(),
+            (lag - law).to_degrees()
         );
         assert!(law.to_degrees() > 10.0, "test must excite a visible lag");
         assert!((lag - law).abs().to_degrees() < 2.0);
