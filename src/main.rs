@@ -94,6 +94,8 @@ enum BenchCommand {
 }
 
 fn main() -> Result<()> {
+    // Before any zenoh session (and any thread) starts: see the function.
+    rigsim_bus::zenoh_receive_on_one_thread();
     rigsim_bus::init_logging();
     match Cli::parse().command {
         Command::Launch { file, check, seconds, bus } => launch::supervisor::launch(&file, &bus, check, seconds),
@@ -112,11 +114,7 @@ fn main() -> Result<()> {
         Command::Node(NodeCommand::Driver(a)) => cli::driver_node::run(a),
         Command::Node(NodeCommand::Ffb(a)) => rigsim_ffb::node::run(a),
         Command::Node(NodeCommand::Inputs(a)) => rigsim_inputs::node::run(a),
-        Command::Node(NodeCommand::Logger(a)) => {
-            // Before the node's zenoh session (and any thread) starts: see the function.
-            rigsim_bus::zenoh_receive_on_one_thread();
-            rigsim_logger::node::run(a)
-        }
+        Command::Node(NodeCommand::Logger(a)) => rigsim_logger::node::run(a),
         Command::Bench(BenchCommand::Bus(a)) => cli::bench_bus::run(a),
         Command::Bench(BenchCommand::Loop(a)) => cli::bench_loop::run(a),
         Command::Bench(BenchCommand::Logger(a)) => cli::bench_logger::run(a),

@@ -9,10 +9,13 @@ const ZENOH_RUNTIME: &str = "ZENOH_RUNTIME";
 /// expensive context switch).
 pub const ONE_RECEIVE_THREAD: &str = "(rx: (handover: net), acc: (handover: net), app: (handover: net))";
 
-/// Runs zenoh's receive path on one thread ([`ONE_RECEIVE_THREAD`]) — for a process that only
-/// records what it receives and does not care about a few hundred microseconds of latency (the
-/// logger). At the rig's load (4 101 messages/s) the logger process used 14.6 % of a core with
-/// zenoh's default runtimes and 8.3 % with this (`rigsim bench logger`, this 2-core VM).
+/// Runs zenoh's receive path on one thread ([`ONE_RECEIVE_THREAD`]); every rigsim binary calls it.
+/// A rigsim process's zenoh callbacks only copy a payload into a queue or a slot, so one thread
+/// is plenty, and each hand-off it saves is a wake-up of another thread. Measured on this 2-core
+/// VM (load 2-3): one bus hop p50 ratio to raw UDP 4.5-6.3 with zenoh's default runtimes, 1.5-3.4
+/// with this (`rigsim bench bus`, 4 interleaved runs); the logger process at the rig's load
+/// (4 101 messages/s) 14.6 % of a core before, 8.3 % after (`rigsim bench logger`).
+/// zenoh's transmit runtime is left as it is: a publisher never waits for a receive.
 ///
 /// A value the user has already set is kept. Call it first thing in `main`, before any other
 /// thread exists (it sets an environment variable) and before the first zenoh session opens

@@ -11,6 +11,8 @@ struct Cli {
 }
 
 fn main() -> anyhow::Result<()> {
+    // Before the node's zenoh session (and any thread) starts: see the function.
+    rigsim_bus::zenoh_receive_on_one_thread();
     rigsim_bus::init_logging();
     rigsim_inputs::node::run(Cli::parse().args)
 }
