@@ -9,7 +9,8 @@ fn data(p: &str) -> PathBuf {
 
 #[test]
 fn eval_reproduces_mfeval_rows_and_writes_its_columns() {
-    // First 30 rows of an MFeval reference file: inputs in, compare Fx/Fy/Mz/iKya/Kxk out.
+    // The first alpha sweep (11 rows) of an MFeval reference file: its six inputs in, every
+    // output column compared with MFeval's (same header, same order).
     let refcsv = std::fs::read_to_string(data(
         "tests/data/reference/mfeval_MagicFormula61_Paramerters_mode111.csv",
     ))
