@@ -6,7 +6,9 @@ fn setup() -> Setup {
     Setup::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312")).unwrap()
 }
 
-/// Same inputs → bit-identical state over 60 s (closed loop, throttle, brake, gears, steering).
+/// Same inputs → bit-identical state over 60 s (closed loop, throttle, brake, gears, steering):
+/// every tick's full state (its Debug text, which prints each f64 exactly) is folded into a
+/// checksum, and the per-second samples and the final state are compared field by field.
 #[test]
 fn deterministic_over_60_s() {
     let s = setup();
@@ -14,6 +16,7 @@ fn deterministic_over_60_s() {
         let mut m = Model::new(s.clone()).unwrap();
         m.reset_at(30.0, 3);
         let mut trace = Vec::new();
+        let mut digest: u64 = 0xcbf2_9ce4_8422_2325;
         for k in 0..60_000 {
             let t = k as f64 * 1e-3;
             let mut i = Inputs::closed(
@@ -26,6 +29,10 @@ fn deterministic_over_60_s() {
                 c.gear_down = (t % 11.0) < 0.1 && t > 1.0;
             }
             m.step(&i);
+            // every tick: fold the bits of the whole state's Debug text into a checksum (FNV-1a)
+            for b in format!("{:?}", m.state()).bytes() {
+                digest = (digest ^ b as u64).wrapping_mul(0x100_0000_01b3);
+            }
             if k % 1000 == 0 {
                 let st = m.state();
                 trace.push((
@@ -36,10 +43,11 @@ fn deterministic_over_60_s() {
                 ));
             }
         }
-        (trace, *m.state())
+        (trace, *m.state(), digest)
     };
-    let (a, sa) = run();
-    let (b, sb) = run();
+    let (a, sa, da) = run();
+    let (b, sb, db) = run();
+    assert_eq!(da, db, "some tick's state differs between the runs");
     assert_eq!(a.len(), b.len());
     for (x, y) in a.iter().zip(&b) {
         assert_eq!(x.0.map(f64::to_bits), y.0.map(f64::to_bits));
