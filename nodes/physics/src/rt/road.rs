@@ -73,8 +73,9 @@ impl<'a> TrackRoad<'a> {
     }
 }
 
-impl Road for TrackRoad<'_> {
-    fn height(&self, x: f64, y: f64) -> f64 {
+impl TrackRoad<'_> {
+    /// The track's sample under model (x, y), through the nearest remembered lap distance.
+    fn sample_track(&self, x: f64, y: f64) -> rigsim_track::RoadSample {
         let (tx, ty) = self.anchor.to_track(x, y);
         let mut slots = self.slots.get();
         let nearest = slots
@@ -94,7 +95,22 @@ impl Road for TrackRoad<'_> {
         let (sample, pos) = self.track.road_at_hinted(tx, ty, hint);
         slots[slot] = Some((tx, ty, pos.s_m));
         self.slots.set(slots);
-        sample.height_m - self.anchor.z_m
+        sample
+    }
+}
+
+impl Road for TrackRoad<'_> {
+    fn height(&self, x: f64, y: f64) -> f64 {
+        self.sample_track(x, y).height_m - self.anchor.z_m
+    }
+
+    /// Height and the track crate's analytic normal (one query instead of the default's three),
+    /// turned from the track's frame into the model's (rotation by −anchor heading).
+    fn sample(&self, x: f64, y: f64) -> (f64, [f64; 3]) {
+        let r = self.sample_track(x, y);
+        let (s, c) = self.anchor.heading_rad.sin_cos();
+        let n = r.normal;
+        (r.height_m - self.anchor.z_m, [c * n[0] + s * n[1], -s * n[0] + c * n[1], n[2]])
     }
 }
 
@@ -135,6 +151,45 @@ mod tests {
         }
         // At the anchor itself the model's road is at z = 0 by construction.
         assert!(road.height(0.0, 0.0).abs() < 1e-9);
+    }
+
+    /// The track's analytic normal, turned into the model's frame, is the surface's normal: it
+    /// agrees with central differences of the same road's heights (an independent estimate,
+    /// error O(d²) on the smooth surface) and is a unit vector — checked all round the lap and for
+    /// three anchor headings, so the model and track frames differ by every angle.
+    #[test]
+    fn analytic_normal_matches_the_heights_in_the_model_frame() {
+        let t = track();
+        for heading in [0.0, 1.0, -2.5] {
+            let mut anchor = Anchor::grid(&t);
+            anchor.heading_rad = heading;
+            let road = TrackRoad::new(&t, anchor);
+            let mut worst: f64 = 0.0;
+            for k in 0..400 {
+                let s = (k as f64 + 0.5) / 400.0 * t.length_m();
+                let (tx, ty, _) = t.point_at(s, 1.2);
+                // The model point that the anchor maps onto this track point.
+                let (dx, dy) = (tx - anchor.x_m, ty - anchor.y_m);
+                let (sn, c) = heading.sin_cos();
+                let (x, y) = (c * dx + sn * dy, -sn * dx + c * dy);
+                let (h, n) = road.sample(x, y);
+                assert!((h - road.height(x, y)).abs() < 1e-12);
+                let norm = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+                assert!((norm - 1.0).abs() < 1e-12, "unit normal, got |n| = {norm}");
+                let d = 0.05;
+                let gx = (road.height(x + d, y) - road.height(x - d, y)) / (2.0 * d);
+                let gy = (road.height(x, y + d) - road.height(x, y - d)) / (2.0 * d);
+                let k = 1.0 / (gx * gx + gy * gy + 1.0).sqrt();
+                let fd = [-gx * k, -gy * k, k];
+                let err = (0..3).map(|i| (n[i] - fd[i]).abs()).fold(0.0, f64::max);
+                worst = worst.max(err);
+            }
+            // Seen: 5.6e-5 at worst (the differences' own O(d²) error). A normal turned the wrong
+            // way round (by +heading instead of −heading) is off by about twice the road's slope,
+            // ~1e-3 on this track, so 1e-4 catches it. Points avoid s = 0: the lap seam of
+            // tracks/default.toml has a ~3 mm height step that the differences see.
+            assert!(worst < 1e-4, "heading {heading}: analytic vs differenced normal differ by {worst}");
+        }
     }
 }
 
