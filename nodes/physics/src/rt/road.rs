@@ -166,7 +166,7 @@ mod tests {
             let road = TrackRoad::new(&t, anchor);
             let mut worst: f64 = 0.0;
             for k in 0..400 {
-                let s = (k as f64 + 0.5) / 400.0 * t.length_m();
+                let s = k as f64 / 400.0 * t.length_m();
                 let (tx, ty, _) = t.point_at(s, 1.2);
                 // The model point that the anchor maps onto this track point.
                 let (dx, dy) = (tx - anchor.x_m, ty - anchor.y_m);
@@ -186,8 +186,7 @@ mod tests {
             }
             // Seen: 5.6e-5 at worst (the differences' own O(d²) error). A normal turned the wrong
             // way round (by +heading instead of −heading) is off by about twice the road's slope,
-            // ~1e-3 on this track, so 1e-4 catches it. Points avoid s = 0: the lap seam of
-            // tracks/default.toml has a ~3 mm height step that the differences see.
+            // ~1e-3 on this track, so 1e-4 catches it.
             assert!(worst < 1e-4, "heading {heading}: analytic vs differenced normal differ by {worst}");
         }
     }

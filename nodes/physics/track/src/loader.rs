@@ -690,6 +690,7 @@ fn build(raw: TrackFile, file: &Path) -> Result<Track, TrackError> {
                 r.wavelength_min_m,
                 r.wavelength_max_m,
                 r.components,
+                raw.closed.then_some(length),
             ))
         }
     };

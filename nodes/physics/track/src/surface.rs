@@ -31,7 +31,19 @@ fn unit(state: &mut u64) -> f64 {
 }
 
 impl Roughness {
-    pub fn new(seed: u64, rms_m: f64, wl_min_m: f64, wl_max_m: f64, components: u32) -> Self {
+    /// `period_m`: the lap length of a circuit. Each wave's wavenumber along s is then rounded
+    /// to a whole number of waves per lap, so the texture meets itself at the start/finish line
+    /// (without it, the incommensurate waves left a height step of a few mm there, a bump every
+    /// lap). The rounding moves a wavelength by at most half a wave per lap (< 0.5 % for 20 m
+    /// waves on a 2 km lap) and leaves amplitudes and the RMS unchanged.
+    pub fn new(
+        seed: u64,
+        rms_m: f64,
+        wl_min_m: f64,
+        wl_max_m: f64,
+        components: u32,
+        period_m: Option<f64>,
+    ) -> Self {
         let mut st = seed;
         let n = components.max(1) as usize;
         let mut waves = Vec::with_capacity(n);
@@ -46,9 +58,14 @@ impl Roughness {
             let wl = wl_min_m * (wl_max_m / wl_min_m).powf((frac + jitter).clamp(0.0, 1.0));
             let k = 2.0 * std::f64::consts::PI / wl;
             let dir = (unit(&mut st) - 0.5) * std::f64::consts::FRAC_PI_3; // ±30°
+            let mut ks = k * dir.cos();
+            if let Some(lap) = period_m {
+                let turns = (ks * lap / std::f64::consts::TAU).round().max(1.0);
+                ks = turns * std::f64::consts::TAU / lap;
+            }
             waves.push(Wave {
                 amplitude_m: wl, // ∝ wavelength, scaled below
-                ks_radpm: k * dir.cos(),
+                ks_radpm: ks,
                 kd_radpm: k * dir.sin(),
                 phase_rad: unit(&mut st) * 2.0 * std::f64::consts::PI,
             });

@@ -187,3 +187,31 @@ fn default_circuit_road_is_continuous_along_a_wheel_path() {
         k += 0.037;
     }
 }
+
+#[test]
+fn default_circuit_road_meets_itself_at_the_start_line() {
+    // 1 mm either side of s = 0, at several lateral offsets. Grade (< 4 %) plus roughness slope
+    // (< 5 %) change the height by < 0.2 mm over those 2 mm, and the normal by far less than
+    // 1e-3; a texture that does not repeat with the lap left a step of ~3 mm here.
+    let t = default_track();
+    let l = t.length_m();
+    for d in [-4.0, -1.0, 0.0, 2.5, 4.0] {
+        let (xa, ya, _) = t.point_at(l - 1e-3, d);
+        let (xb, yb, _) = t.point_at(1e-3, d);
+        let (a, b) = (t.road_at(xa, ya), t.road_at(xb, yb));
+        assert!(
+            (a.height_m - b.height_m).abs() < 2e-4,
+            "offset {d} m: height {} m before the line, {} m after",
+            a.height_m,
+            b.height_m
+        );
+        for i in 0..3 {
+            assert!(
+                (a.normal[i] - b.normal[i]).abs() < 1e-3,
+                "offset {d} m: normal {:?} before the line, {:?} after",
+                a.normal,
+                b.normal
+            );
+        }
+    }
+}
