@@ -18,9 +18,10 @@
 //! * files with `Q_FZ2 = 0` on the MF 6.1 path: MFeval divides 0 by 0 and reports rho = 0,
 //!   Cz = Inf; we solve the then-linear deflection equation: `rho`, `Rl`, `Cz`.
 //!
-//! `iKya` is MFeval's forward difference of Fy over the alpha sweep of one call; we compute the
-//! same difference from our own Fy over the same rows (one sweep = consecutive rows with equal
-//! Fz, kappa, gamma, phit, Vx), with MFeval's last-value repetition.
+//! * `iKya` in every file: MFeval's forward difference of Fy over the alpha sweep of one call,
+//!   not a model quantity (the README says so), so it is not compared. `rigsim tyre eval` still
+//!   writes the column the same way (the same difference of our own Fy over consecutive rows
+//!   with equal Fz, kappa, gamma, phit, Vx), so its output lines up with MFeval's.
 //!
 //! `rho`, `Rl`, `Cz` of FITTYP ≠ 61 files come from MFeval's fminsearch (TolX = 1e-6 m); they
 //! are compared against a solver tolerance of 2e-6 m on `Rl`/`rho` (and the implied relative
@@ -205,7 +206,6 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
             tyre.evaluate(&TyreInput::new(fz, kappa, alpha, gamma, phit, vx), mode)
         })
         .collect();
-    let ikya = instantaneous_kya(&tyre, &rows, &outs, mode);
 
     let col = |n: &str| header.iter().position(|h| h == n);
     let rl_col = col("Rl");
@@ -228,7 +228,7 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
         } else if mode.turn_slip && matches!(cname, "Mz" | "Mzr") {
             "phit = 0 rows excluded (MFeval NaN; ours = limit)"
         } else if cname == "iKya" {
-            "forward difference of our Fy over the sweep"
+            "excluded: not a model quantity (MFeval's diff(Fy)./diff(alpha))"
         } else {
             "rel 1e-6 / abs 1e-6*scale"
         };
@@ -244,7 +244,7 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
         };
         let excluded = |ri: usize| -> bool {
             let r = &rows[ri];
-            if qfz2_zero {
+            if qfz2_zero || cname == "iKya" {
                 return true;
             }
             if mode.turn_slip && matches!(cname, "Mz" | "Mzr") && r.input[4] == 0.0 {
@@ -270,10 +270,8 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
                 st.excluded += 1;
                 continue;
             }
-            let ours = match oi {
-                Some(k) => outs[ri].values()[k],
-                None => ikya[ri],
-            };
+            // Only model columns get here: iKya rows are all excluded above.
+            let ours = outs[ri].values()[oi.expect("a model output column")];
             let refv = r.reference[ci];
             st.compared += 1;
             if refv.is_nan() && ours.is_nan() || (refv.is_infinite() && ours == refv) {
@@ -316,48 +314,6 @@ fn check_file(dir: &Path, name: &str) -> Result<FileReport> {
         rows: rows.len(),
         columns,
     })
-}
-
-/// MFeval's `iKya`: diff(Fy)./diff(alpha) along one call (here: one sweep of consecutive rows
-/// sharing Fz, kappa, gamma, phit, Vx), last value repeated; alpha is the processed alpha.
-fn instantaneous_kya(tyre: &Tyre, rows: &[Row], outs: &[TyreOutput], mode: Mode) -> Vec<f64> {
-    let mut res = vec![0.0; rows.len()];
-    let processed_alpha = |r: &Row| {
-        let mut a = r.input[2];
-        if mode.limit_checks {
-            let p = &tyre.p;
-            let vx = r.input[5];
-            let speed_sum = vx.abs() + (a.tan() * vx).abs();
-            if speed_sum < p.VXLOW {
-                a *= speed_sum / p.VXLOW;
-            }
-            a = a.clamp(p.ALPMIN, p.ALPMAX);
-        }
-        a
-    };
-    let same = |a: &Row, b: &Row| {
-        a.input[0] == b.input[0]
-            && a.input[1] == b.input[1]
-            && a.input[3] == b.input[3]
-            && a.input[4] == b.input[4]
-            && a.input[5] == b.input[5]
-    };
-    let mut start = 0;
-    while start < rows.len() {
-        let mut end = start + 1;
-        while end < rows.len() && same(&rows[start], &rows[end]) {
-            end += 1;
-        }
-        if end - start > 1 {
-            for i in start..end - 1 {
-                res[i] = (outs[i + 1].fy - outs[i].fy)
-                    / (processed_alpha(&rows[i + 1]) - processed_alpha(&rows[i]));
-            }
-            res[end - 1] = res[end - 2];
-        }
-        start = end;
-    }
-    res
 }
 
 fn parse_val(s: &str) -> Result<f64> {

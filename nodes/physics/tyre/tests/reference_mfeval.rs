@@ -16,7 +16,7 @@ fn all_reference_columns_match_mfeval() {
     // 4 files × modes 111/121 + 3 turn-slip files.
     assert_eq!(report.files.len(), 11);
     for f in &report.files {
-        // Every MFeval output column is claimed (29 model outputs + iKya).
+        // Every MFeval output column is listed: 29 model outputs, compared, and iKya, excluded.
         assert_eq!(f.columns.len(), 30, "{}: columns compared", f.file);
         assert!(
             f.rows == 2475 || f.rows == 945,
@@ -46,6 +46,8 @@ fn exclusions_are_exactly_the_documented_mfeval_defects() {
                 (n, "rho" | "Rl" | "Cz") if n.contains("MagicFormula62") => 218,
                 // README: Q_FZ2 = 0 (FSAE) gives MFeval's 0/0 deflection in every row.
                 (n, "rho" | "Rl" | "Cz") if n.contains("FSAE") => 2475,
+                // README: iKya is a finite difference over MFeval's batch, not a model quantity.
+                (_, "iKya") => f.rows,
                 _ => 0,
             };
             assert_eq!(c.excluded, expected, "{} {}", f.file, c.name);
