@@ -7,5 +7,6 @@ pub mod filter;
 pub mod pedals;
 pub mod pressure;
 pub mod shaping;
+pub mod transfer;
 
 pub use pedals::{Binding, PedalOutput, PedalProcessor, PedalReading};

@@ -12,8 +12,7 @@
 use super::fallback::BrakeFallback;
 use super::fault::FaultDetector;
 use super::filter::LowPass;
-use super::pressure::{Adc, PressureSensor};
-use super::shaping::Shaping;
+use super::transfer::PedalTransfer;
 use crate::calibration::Calibration;
 use crate::hid::{AxisId, FieldMap, RawInputs};
 use rigsim_schemas::{DeviceStatus, DriverInputs};
@@ -109,13 +108,7 @@ impl PedalOutput {
 /// Calibrated processing of one pedal set.
 #[derive(Debug, Clone)]
 pub struct PedalProcessor {
-    adc: Adc,
-    sensor: PressureSensor,
-    released_counts: f64,
-    pressed_counts: f64,
-    max_bar: f64,
-    throttle_shaping: Shaping,
-    brake_shaping: Shaping,
+    transfer: PedalTransfer,
     throttle_filter: LowPass,
     brake_filter: LowPass,
     throttle_fault: FaultDetector,
@@ -139,13 +132,7 @@ impl PedalProcessor {
     pub fn new(cal: &Calibration, period_s: f64) -> Self {
         let f = &cal.fallback;
         PedalProcessor {
-            adc: cal.adc(),
-            sensor: cal.pressure_sensor(),
-            released_counts: cal.throttle.released_counts,
-            pressed_counts: cal.throttle.pressed_counts,
-            max_bar: cal.brake.max_bar,
-            throttle_shaping: cal.throttle_shaping(),
-            brake_shaping: cal.brake_shaping(),
+            transfer: PedalTransfer::new(cal),
             throttle_filter: LowPass::new(cal.throttle.filter_tau_ms * 1e-3, period_s),
             brake_filter: LowPass::new(cal.brake.filter_tau_ms * 1e-3, period_s),
             throttle_fault: FaultDetector::new(
@@ -164,12 +151,6 @@ impl PedalProcessor {
         }
     }
 
-    /// Throttle travel 0..1 before shaping for a counts value (inverted when pressed < released).
-    pub fn throttle_travel(&self, counts: f64) -> f64 {
-        ((counts - self.released_counts) / (self.pressed_counts - self.released_counts))
-            .clamp(0.0, 1.0)
-    }
-
     /// One tick at `now_ns` with this tick's reading, or `None` when the device is not connected.
     pub fn step(&mut self, now_ns: i64, reading: Option<&PedalReading>) -> PedalOutput {
         let Some(r) = reading else {
@@ -183,8 +164,8 @@ impl PedalProcessor {
                 ..Default::default()
             };
         };
-        let tv = self.adc.volts(r.throttle_counts as f64);
-        let bv = self.adc.volts(r.brake_counts as f64);
+        let tv = self.transfer.adc.volts(r.throttle_counts as f64);
+        let bv = self.transfer.adc.volts(r.brake_counts as f64);
         let throttle_fault = self.throttle_fault.update(now_ns, tv);
         let brake_fault = self.brake_fault.update(now_ns, bv);
 
@@ -212,7 +193,7 @@ impl PedalProcessor {
         } else {
             let c = self.throttle_filter.step(r.throttle_counts as f64);
             if !brake_fault {
-                out.throttle = self.throttle_shaping.apply(self.throttle_travel(c));
+                out.throttle = self.transfer.throttle(c);
             }
         }
         if brake_fault {
@@ -220,9 +201,9 @@ impl PedalProcessor {
             out.brake_bar = self.fallback.lost(now_ns);
         } else {
             let c = self.brake_filter.step(r.brake_counts as f64);
-            let bar = self.sensor.bar(self.adc.volts(c));
+            let bar = self.transfer.sensor_bar(c);
             out.brake_sensor_bar = Some(bar);
-            out.brake_bar = self.brake_shaping.apply(bar / self.max_bar) * self.max_bar;
+            out.brake_bar = self.transfer.brake_bar(bar);
             self.fallback.live(out.brake_bar);
         }
         out

@@ -13,9 +13,8 @@
 use crate::calibration::Calibration;
 use crate::hid::hex::parse_hex;
 use crate::hid::{AxisId, FieldMap, RawInputs, ReportDescriptor};
-use crate::processing::pressure::{Adc, PressureSensor};
-use crate::processing::shaping::Shaping;
 use crate::processing::pedals::button_mask;
+use crate::processing::transfer::PedalTransfer;
 use crate::processing::PedalReading;
 use rigsim_schemas::DriverInputs;
 
@@ -23,19 +22,10 @@ use rigsim_schemas::DriverInputs;
 /// 16-bit fields, 32 buttons, no report IDs) written out from the HID spec in the test data.
 pub const BOARD_DESCRIPTOR_HEX: &str = include_str!("../../tests/data/bu0836-joystick.desc.hex");
 
-/// Bisection steps when inverting a response curve (2^-50 of travel: far below one count).
-const INVERT_STEPS: u32 = 50;
-
 /// Demand → counts → report, for one pedal calibration.
 #[derive(Debug, Clone)]
 pub struct PedalBox {
-    adc: Adc,
-    sensor: PressureSensor,
-    released_counts: f64,
-    pressed_counts: f64,
-    max_bar: f64,
-    throttle_shaping: Shaping,
-    brake_shaping: Shaping,
+    transfer: PedalTransfer,
     gear_up_mask: u32,
     gear_down_mask: u32,
     map: FieldMap,
@@ -44,28 +34,6 @@ pub struct PedalBox {
     /// Logical minimum of each axis field: raw value = counts + this.
     throttle_min: i32,
     brake_min: i32,
-}
-
-/// The smallest travel `u` in 0..1 with `shaping.apply(u) >= want` (the shaping is
-/// non-decreasing: dead zones, then a validated monotonic curve). 0 for `want <= 0`: a
-/// released pedal rests at the start of its travel, not at the edge of the dead zone.
-pub fn invert_shaping(shaping: &Shaping, want: f64) -> f64 {
-    if want.is_nan() || want <= 0.0 {
-        return 0.0;
-    }
-    if want >= shaping.apply(1.0) {
-        return 1.0;
-    }
-    let (mut lo, mut hi) = (0.0, 1.0);
-    for _ in 0..INVERT_STEPS {
-        let mid = 0.5 * (lo + hi);
-        if shaping.apply(mid) < want {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    hi
 }
 
 impl PedalBox {
@@ -98,13 +66,7 @@ impl PedalBox {
             ));
         }
         Ok(PedalBox {
-            adc: cal.adc(),
-            sensor: cal.pressure_sensor(),
-            released_counts: cal.throttle.released_counts,
-            pressed_counts: cal.throttle.pressed_counts,
-            max_bar: cal.brake.max_bar,
-            throttle_shaping: cal.throttle_shaping(),
-            brake_shaping: cal.brake_shaping(),
+            transfer: PedalTransfer::new(cal),
             gear_up_mask: button_mask(b.gear_up),
             gear_down_mask: button_mask(b.gear_down),
             map,
@@ -117,30 +79,24 @@ impl PedalBox {
 
     /// Whole ADC codes for a sensor voltage [V], within the converter's range.
     fn code(&self, volts: f64) -> i32 {
-        let top = self.adc.full_scale_counts as f64 - 1.0;
-        self.adc.counts(volts).round().clamp(0.0, top) as i32
+        let adc = &self.transfer.adc;
+        let top = adc.full_scale_counts as f64 - 1.0;
+        adc.counts(volts).round().clamp(0.0, top) as i32
     }
 
     /// Throttle sensor counts for a demanded throttle 0..1 (the shaping inverted, then the
     /// travel between the released and pressed readings; an inverted sensor works the same).
     pub fn throttle_counts(&self, throttle: f64) -> i32 {
-        let travel = invert_shaping(&self.throttle_shaping, throttle);
-        let c = self.released_counts + travel * (self.pressed_counts - self.released_counts);
-        self.code(self.adc.volts(c))
+        let c = self.transfer.throttle_counts_for(throttle);
+        self.code(self.transfer.adc.volts(c))
     }
 
     /// Pressure sensor counts for a demanded line pressure [bar]: the shaping inverted on
     /// pressure / max_bar (a demand above max_bar is what the sensor sees; the processing
     /// publishes max_bar), then the transfer function, the output kept within the sensor's span.
     pub fn brake_counts(&self, brake_bar: f64) -> i32 {
-        let bar = if !brake_bar.is_finite() || brake_bar <= 0.0 {
-            0.0
-        } else if brake_bar >= self.max_bar {
-            brake_bar
-        } else {
-            invert_shaping(&self.brake_shaping, brake_bar / self.max_bar) * self.max_bar
-        };
-        let s = &self.sensor;
+        let bar = self.transfer.sensor_bar_for(brake_bar);
+        let s = &self.transfer.sensor;
         let volts = s.volts(bar).clamp(s.zero_v, s.zero_v + s.span_v);
         self.code(volts)
     }
@@ -186,7 +142,6 @@ impl PedalBox {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::processing::curve::Curve;
     use crate::processing::Binding;
 
     #[test]
@@ -227,21 +182,6 @@ mod tests {
             .reading(&b.field_map().decode(&b.report(&r)).unwrap())
             .unwrap();
         assert_eq!(back, r);
-    }
-
-    #[test]
-    fn inverse_of_a_curve() {
-        let sh = Shaping {
-            dead_zone_low_frac: 0.05,
-            dead_zone_high_frac: 0.1,
-            curve: Curve::Gamma(1.5),
-        };
-        for want in [0.01, 0.2, 0.5, 0.99] {
-            let u = invert_shaping(&sh, want);
-            assert!((sh.apply(u) - want).abs() < 1e-12, "{want}");
-        }
-        assert_eq!(invert_shaping(&sh, 0.0), 0.0);
-        assert_eq!(invert_shaping(&sh, 1.0), 1.0);
     }
 
     #[test]
