@@ -5,7 +5,7 @@
 //! No timing is asserted: the test waits (generously) for a health message whose counts have
 //! caught up, then checks them exactly.
 
-use rigsim_bus::{BusArgs, Node};
+mod common;
 use rigsim_logger::info::read_info;
 use rigsim_schemas::{NodeHealth, SimControl, SteeringTorque, VehicleState};
 use std::io::{BufRead, BufReader};
@@ -37,18 +37,7 @@ fn wait_health(
 fn undecodable_payloads_are_counted_per_topic_in_node_health_and_the_file() {
     let rig = format!("undec{}", std::process::id());
     let dir = tempfile::tempdir().unwrap();
-    let args = BusArgs {
-        rig: rig.clone(),
-        listen: vec!["tcp/127.0.0.1:0".into()],
-        connect: vec!["none".into()],
-        ..Default::default()
-    };
-    let node = Node::start("undecpub", &args).unwrap();
-    let endpoint = node
-        .locators()
-        .into_iter()
-        .find(|l| l.starts_with("tcp/"))
-        .expect("a tcp locator");
+    let (node, endpoint) = common::hub("undecpub", &rig);
     let topics = node.topics().clone();
     let health = node
         .queue_on::<NodeHealth>(topics.health("logger"), 256)

@@ -19,7 +19,7 @@
 //! Before the real-time topics were batched (express: one message per tx batch), the 60 s test
 //! lost 2.7 % of vehicle/state (6 457 messages over all topics) at load average 2-9.
 
-use rigsim_bus::{BusArgs, Node};
+mod common;
 use rigsim_logger::info::read_info;
 use rigsim_schemas::{DriverInputs, FfbStatus, SteeringTorque, VehicleState, WheelState};
 use std::io::{BufRead, BufReader};
@@ -29,18 +29,7 @@ use std::time::{Duration, Instant};
 fn run_load(seconds: u64, strict_end_to_end: bool) {
     let rig = format!("load{}", std::process::id());
     let dir = tempfile::tempdir().unwrap();
-    let args = BusArgs {
-        rig: rig.clone(),
-        listen: vec!["tcp/127.0.0.1:0".into()],
-        connect: vec!["none".into()],
-        ..Default::default()
-    };
-    let node = Node::start("loadpub", &args).unwrap();
-    let endpoint = node
-        .locators()
-        .into_iter()
-        .find(|l| l.starts_with("tcp/"))
-        .expect("a tcp locator");
+    let (node, endpoint) = common::hub("loadpub", &rig);
 
     let mut child = Command::new(env!("CARGO_BIN_EXE_rigsim-logger"))
         .args([

@@ -1,6 +1,7 @@
 //! `rigsim log replay`: a recording republished on the bus arrives, bit-exact, on the
 //! replaying node's rig.
 
+mod common;
 use rigsim_bus::{BusArgs, Node};
 use rigsim_logger::synthetic::RigTraffic;
 use rigsim_logger::*;
@@ -37,21 +38,7 @@ fn replay_republishes_raw_envelopes_on_the_target_rig() {
     let path = rec.finish().unwrap().files[0].path.clone();
 
     let rig = format!("replay{}", std::process::id());
-    let hub = Node::start(
-        "sink",
-        &BusArgs {
-            rig: rig.clone(),
-            listen: vec!["tcp/127.0.0.1:0".into()],
-            connect: vec!["none".into()],
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let endpoint = hub
-        .locators()
-        .into_iter()
-        .find(|l| l.starts_with("tcp/"))
-        .unwrap();
+    let (hub, endpoint) = common::hub("sink", &rig);
     // Subscribers on the target rig; a Queue keeps what arrives, in order.
     let q_st = hub.queue::<SteeringTorque>(4096).unwrap();
     let q_vs = hub.queue::<VehicleState>(4096).unwrap();
