@@ -45,9 +45,13 @@ pub struct CounterRegistry {
 }
 
 impl CounterRegistry {
-    /// The counter of `topic`, created on first use.
+    /// The counter of `topic`, created on first use. Called for every message of a raw
+    /// subscription, so a known topic costs a lookup, not a key allocation.
     pub fn topic(&self, topic: &str) -> Arc<TopicCounter> {
         let mut map = self.inner.lock().expect("counter registry poisoned");
+        if let Some(c) = map.get(topic) {
+            return c.clone();
+        }
         map.entry(topic.to_string()).or_default().clone()
     }
 

@@ -195,6 +195,9 @@ impl<T: Message> Queue<T> {
     }
 }
 
+/// How many distinct keys one [`RawQueue`] declares to zenoh at most.
+pub const RAW_QUEUE_MAX_DECLARED_KEYS: usize = 4096;
+
 /// One undecoded payload and where it came from.
 #[derive(Debug, Clone)]
 pub struct RawSample {
@@ -208,9 +211,19 @@ pub struct RawSample {
 
 /// Every payload on a key expression, undecoded, in a bounded FIFO (logger, tap). Overflow is
 /// dropped and counted per topic; the zenoh callback never blocks.
+///
+/// Each key seen for the first time is declared to zenoh as a key expression (from the thread
+/// that takes the samples out, never from the callback). A wildcard subscription matches keys
+/// that exist nowhere in the session's own routing tables, and for such a key zenoh computes the
+/// message's route and matches it against every subscriber again for every message; a declared
+/// key has a resource whose route and subscriber list zenoh computes once. Measured at the rig's
+/// load (`rigsim bench logger`, perf): that per-message work was 28 % of the logger's receive
+/// thread.
 pub struct RawQueue {
     rx: flume::Receiver<RawSample>,
     dropped: Arc<std::sync::atomic::AtomicU64>,
+    session: zenoh::Session,
+    declared: Mutex<std::collections::HashMap<String, zenoh::key_expr::KeyExpr<'static>>>,
     _sub: zenoh::pubsub::Subscriber<()>,
 }
 
@@ -239,15 +252,36 @@ impl RawQueue {
             })
             .wait()
             .map_err(|e| anyhow!("subscribing to {key_expr}: {e}"))?;
-        Ok(Self { rx, dropped, _sub: sub })
+        Ok(Self { rx, dropped, session: session.clone(), declared: Mutex::new(Default::default()), _sub: sub })
     }
 
     pub fn try_recv(&self) -> Option<RawSample> {
-        self.rx.try_recv().ok()
+        self.rx.try_recv().ok().inspect(|s| self.declare_key(&s.key))
     }
 
     pub fn recv_timeout(&self, d: Duration) -> Option<RawSample> {
-        self.rx.recv_timeout(d).ok()
+        self.rx.recv_timeout(d).ok().inspect(|s| self.declare_key(&s.key))
+    }
+
+    /// Keys declared so far (see the type's documentation).
+    pub fn declared_keys(&self) -> usize {
+        self.declared.lock().expect("declared keys poisoned").len()
+    }
+
+    /// Declares `key` once, up to [`RAW_QUEUE_MAX_DECLARED_KEYS`] keys: a publisher of endless
+    /// distinct keys then costs zenoh's slow path, not unbounded memory. A failed declaration only
+    /// loses the speed-up, so it is logged, not returned.
+    fn declare_key(&self, key: &str) {
+        let mut declared = self.declared.lock().expect("declared keys poisoned");
+        if declared.contains_key(key) || declared.len() >= RAW_QUEUE_MAX_DECLARED_KEYS {
+            return;
+        }
+        match self.session.declare_keyexpr(key.to_string()).wait() {
+            Ok(k) => {
+                declared.insert(key.to_string(), k);
+            }
+            Err(e) => tracing::debug!("declaring key expression {key}: {e}"),
+        }
     }
 
     /// Samples dropped because the queue was full, over all topics.

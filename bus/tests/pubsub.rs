@@ -83,3 +83,54 @@ fn nodes_are_listed_by_liveliness_and_publish_health() {
     drop(a);
     assert!(wait_until(Duration::from_secs(5), || !b.live_nodes().unwrap().contains(&"alpha".to_string())), "a closed node leaves the list");
 }
+
+/// A wildcard raw queue declares each key it sees so that zenoh caches the key's route; the
+/// declaration must not change what arrives: every message once, in order, before and after.
+#[test]
+fn raw_queue_declares_seen_keys_and_still_delivers_each_message_once() {
+    let (a, b) = pair("rawdecl");
+    let t = b.topics().clone();
+    let q = b.raw_queue(&t.all(), 10_000).unwrap();
+    let second = b.raw_queue(&t.all(), 10_000).unwrap();
+    let (pv, ps, pw) = (a.publisher::<VehicleState>().unwrap(), a.publisher::<SteeringTorque>().unwrap(), a.publisher::<WheelState>().unwrap());
+    let keys = [t.of::<VehicleState>(), t.of::<SteeringTorque>(), t.of::<WheelState>()];
+    std::thread::sleep(Duration::from_millis(500));
+    let publish_round = || {
+        pv.put(&mut VehicleState::default()).unwrap();
+        ps.put(&mut SteeringTorque::default()).unwrap();
+        pw.put(&mut WheelState::default()).unwrap();
+    };
+    // Seq numbers seen per key, for both queues.
+    let mut seen: [Vec<Vec<u64>>; 2] = [vec![vec![]; 3], vec![vec![]; 3]];
+    let drain = |seen: &mut [Vec<Vec<u64>>; 2]| {
+        for (i, queue) in [&q, &second].into_iter().enumerate() {
+            while let Some(s) = queue.try_recv() {
+                if let Some(k) = keys.iter().position(|k| *k == s.key) {
+                    let h = rigsim_schemas::registry::decode_any(&s.payload).expect("a rigsim envelope").header;
+                    seen[i][k].push(h.seq);
+                }
+            }
+        }
+    };
+    publish_round();
+    assert!(wait_until(Duration::from_secs(10), || {
+        drain(&mut seen);
+        seen.iter().all(|per_key| per_key.iter().all(|v| v.len() == 1))
+    }));
+    assert!(q.declared_keys() >= 3, "the three data keys are declared once seen ({} declared)", q.declared_keys());
+    for _ in 1..50 {
+        publish_round();
+    }
+    assert!(wait_until(Duration::from_secs(10), || {
+        drain(&mut seen);
+        seen.iter().all(|per_key| per_key.iter().all(|v| v.len() >= 50))
+    }));
+    std::thread::sleep(Duration::from_millis(300));
+    drain(&mut seen);
+    let expected: Vec<u64> = (0..50).collect();
+    for (i, per_key) in seen.iter().enumerate() {
+        for (k, seqs) in per_key.iter().enumerate() {
+            assert_eq!(seqs, &expected, "queue {i}, key {}: every message once and in order", keys[k]);
+        }
+    }
+}
