@@ -63,6 +63,56 @@ fn process_cpu_s(pid: u32) -> Result<f64> {
     Ok(ticks / hz)
 }
 
+/// Context switches (voluntary + involuntary) of all threads of process `pid` so far: each
+/// voluntary one is a thread going to sleep, and so one wake-up later.
+fn process_context_switches(pid: u32) -> Result<u64> {
+    let mut total = 0;
+    let dir = format!("/proc/{pid}/task");
+    for task in std::fs::read_dir(&dir).with_context(|| format!("reading {dir}"))? {
+        let status = std::fs::read_to_string(task?.path().join("status")).unwrap_or_default();
+        for line in status.lines() {
+            if let Some(v) = line.strip_prefix("voluntary_ctxt_switches:").or_else(|| line.strip_prefix("nonvoluntary_ctxt_switches:")) {
+                total += v.trim().parse::<u64>().unwrap_or(0);
+            }
+        }
+    }
+    Ok(total)
+}
+
+/// CPU share of one core [%] of a thread that does nothing but receive a UDP datagram sent to
+/// it every millisecond for `seconds`: the floor of any process that is woken by the rig's
+/// 1 kHz traffic on this machine (the sending thread's own cost is not counted).
+fn udp_wake_floor_percent(seconds: f64) -> Result<f64> {
+    let rx = std::net::UdpSocket::bind("127.0.0.1:0")?;
+    let tx = std::net::UdpSocket::bind("127.0.0.1:0")?;
+    tx.connect(rx.local_addr()?)?;
+    rx.set_read_timeout(Some(Duration::from_millis(500)))?;
+    let n = (seconds * 1000.0) as u64;
+    let receiver = std::thread::spawn(move || {
+        let thread_cpu_s = || {
+            let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+            // SAFETY: clock_gettime writes into the timespec we own.
+            unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
+            t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
+        };
+        let mut buf = [0u8; 512];
+        let (c0, t0) = (thread_cpu_s(), Instant::now());
+        let mut got = 0;
+        while got < n && rx.recv(&mut buf).is_ok() {
+            got += 1;
+        }
+        100.0 * (thread_cpu_s() - c0) / t0.elapsed().as_secs_f64()
+    });
+    let t0 = Instant::now();
+    for k in 0..n {
+        if let Some(w) = (t0 + Duration::from_millis(k)).checked_duration_since(Instant::now()) {
+            std::thread::sleep(w);
+        }
+        tx.send(&[0xA5; 300])?;
+    }
+    receiver.join().map_err(|_| anyhow::anyhow!("the UDP floor thread panicked"))
+}
+
 /// A raw publisher per topic of the rig traffic, each with its message type's delivery class.
 fn publishers(node: &Node) -> Result<HashMap<String, Box<dyn Fn(&[u8]) -> Result<()>>>> {
     fn raw<T: Message>(p: Publisher<T>) -> Box<dyn Fn(&[u8]) -> Result<()>> {
@@ -110,6 +160,7 @@ fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path) -> Result<()> {
     let mut gen = RigTraffic::new(&rig)?;
     let mut recs = Vec::new();
     let cpu0 = process_cpu_s(pid)?;
+    let switches0 = process_context_switches(pid)?;
     let t0 = Instant::now();
     let mut published: HashMap<String, u64> = HashMap::new();
     for tick in 0..ticks {
@@ -125,6 +176,7 @@ fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path) -> Result<()> {
     }
     let wall = t0.elapsed().as_secs_f64();
     let cpu = process_cpu_s(pid)? - cpu0;
+    let switches = process_context_switches(pid)? - switches0;
     std::thread::sleep(Duration::from_secs(1));
     // SAFETY: kill() with the pid of our own child and a standard signal.
     unsafe { libc::kill(pid as i32, libc::SIGTERM) };
@@ -146,10 +198,13 @@ fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path) -> Result<()> {
     }
     let dropped: u64 = info.dropped.values().sum();
     let pct = 100.0 * cpu / wall;
+    let floor = udp_wake_floor_percent(3.0)?;
     println!(
         "5. a logger process (rigsim node logger, this build) recording the rig's traffic ({MESSAGES_PER_SECOND} msg/s) from this process over the bus for {wall:.1} s:\n   \
          logger process CPU {pct:.2} % of one core (bus receive, queues, decoding, writing); {written} of {sent} published messages written, {dropped} dropped by the logger, {gaps} lost on the bus\n   \
+         the logger's threads slept and woke {:.0} times/s; the floor here: a thread woken by a 300-byte UDP datagram every 1 ms, doing nothing else, uses {floor:.2} % of a core\n   \
          target < {TARGET_CPU_PERCENT} % of one core: {}",
+        switches as f64 / wall,
         if pct < TARGET_CPU_PERCENT && written == sent { "met" } else { "NOT met" }
     );
     Ok(())

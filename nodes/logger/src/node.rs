@@ -2,7 +2,7 @@
 //!
 //! The bus subscription ([`rigsim_bus::RawQueue`]) never blocks zenoh: its callback queues the
 //! payload or counts a drop. The main thread moves what is queued into the [`Recorder`] (whose
-//! own queue never blocks either) every 5 ms, and once a second copies the drop counts of both
+//! own queue never blocks either) every 50 ms, and once a second copies the drop counts of both
 //! queues into the node's [`rigsim_schemas::NodeHealth`] counters and into the file, and the
 //! writer's per-topic counts of undecodable payloads into the health counters' `undecodable`
 //! (the raw subscription does not decode; the writer does, and writes what it refuses to
@@ -193,7 +193,9 @@ pub fn run(args: NodeArgs) -> anyhow::Result<()> {
         if stopping {
             break;
         }
-        std::thread::sleep(Duration::from_millis(5));
+        // 50 ms: 20 wake-ups a second (each costs this VM ~40 µs of CPU); the bus queue holds
+        // seconds of traffic.
+        std::thread::sleep(Duration::from_millis(50));
     }
     drop(queues);
     let summary = recorder.finish()?;
