@@ -362,22 +362,36 @@ fn calibrated_ffb_clips_under_1_percent_and_ramps_to_zero_when_physics_is_killed
     let i_zero = wheel.iter().rposition(|w| w.motor_torque_nm != 0.0).map_or(0, |i| i + 1);
     assert!(i_zero < wheel.len(), "commanded torque not zero at the end: {}", wheel.last().unwrap().motor_torque_nm);
     let zero_span_ms = (wheel.last().unwrap().header.sent_mono_ns - wheel[i_zero].header.sent_mono_ns) as f64 * 1e-6;
-    // The ramp: commands strictly between the held torque and zero. A stall of the FFB process
-    // longer than the 50 ms ramp legitimately jumps straight to zero (the watchdog then outputs
-    // zero at once: nodes/ffb/src/watchdog.rs), so no intermediate value is required only when
-    // the FFB's own send times show such a gap between the last held and the first zero command.
+    // The ramp: commands strictly between the held torque and zero. The watchdog
+    // (nodes/ffb/src/watchdog.rs) keeps the factor at 1 until the newest torque is `timeout` old,
+    // lowers it by 1/`ramp` per ms of age after that, and is at 0 once the torque is
+    // `timeout + ramp` old. A stall of the FFB process skips the part of the ramp it sleeps
+    // through, so a jump straight to zero is legitimate when the FFB's own send times show a gap
+    // covering what was left of the ramp when the held command went out. The newest torque
+    // reached the FFB no earlier than it was sent (`last_torque_ns`), so the remaining ramp is at
+    // least `timeout + ramp - (t_held - last_torque_ns)`, and at most `ramp`. A physics stall just
+    // before the kill can have started the ramp already (the FfbStatus at 100 Hz may miss that).
+    let cfg = FfbConfig::default();
     let ramp: Vec<f64> = wheel[i_peak..i_zero].iter().map(|w| w.motor_torque_nm).filter(|m| m.abs() < held.abs() - 1e-9).collect();
     let gap_ms = match i_zero {
         0 => 0.0,
         i => (wheel[i].header.sent_mono_ns - wheel[i - 1].header.sent_mono_ns) as f64 * 1e-6,
     };
+    let last_torque_ns = s2.torques.iter().map(|t| t.header.sent_mono_ns).max().expect("torques before the kill");
+    let held_age_ms = (wheel[i_zero.max(1) - 1].header.sent_mono_ns - last_torque_ns) as f64 * 1e-6;
+    let ramp_left_ms = (cfg.watchdog_timeout_ms + cfg.watchdog_ramp_ms - held_age_ms).min(cfg.watchdog_ramp_ms);
     eprintln!(
-        "after the kill: held {held:.3} Nm, {} ramp commands ({}), then 0 for {zero_span_ms:.0} ms; gap before the first zero {gap_ms:.1} ms",
+        "after the kill: held {held:.3} Nm, {} ramp commands ({}), then 0 for {zero_span_ms:.0} ms; gap before the first zero {gap_ms:.1} ms; \
+         the last command before it went out {held_age_ms:.1} ms after the newest torque was sent (ramp left at most {ramp_left_ms:.1} ms)",
         ramp.len(),
         ramp.iter().map(|m| format!("{m:.2}")).collect::<Vec<_>>().join(" "),
     );
     if held.abs() > 0.5 {
-        assert!(!ramp.is_empty() || gap_ms >= 50.0, "torque jumped from {held:.2} Nm to 0 with no ramp and no FFB stall ({gap_ms:.1} ms)");
+        // 2 ms: one FFB tick of timing slack either side.
+        assert!(
+            !ramp.is_empty() || gap_ms >= ramp_left_ms - 2.0,
+            "torque jumped from {held:.2} Nm to 0 with no ramp, in a {gap_ms:.1} ms gap that does not cover the {ramp_left_ms:.1} ms of ramp left"
+        );
     }
     eprintln!("test wall time {:.1} s", started.elapsed().as_secs_f64());
 }
