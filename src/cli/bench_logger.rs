@@ -7,7 +7,7 @@
 
 use anyhow::{bail, Context, Result};
 use rigsim_bus::{BusArgs, Node, Publisher};
-use rigsim_logger::bench::{run as run_bench, BenchOptions, TARGET_CPU_PERCENT};
+use rigsim_logger::bench::{run as run_bench, thread_cpu_s, BenchOptions, TARGET_CPU_PERCENT};
 use rigsim_logger::synthetic::{RigTraffic, MESSAGES_PER_SECOND};
 use rigsim_logger::ChunkCompression;
 use rigsim_schemas::{DriverInputs, FfbStatus, Message, NodeHealth, SteeringTorque, VehicleState, WheelState};
@@ -89,12 +89,6 @@ fn udp_wake_floor_percent(seconds: f64) -> Result<f64> {
     rx.set_read_timeout(Some(Duration::from_millis(500)))?;
     let n = (seconds * 1000.0) as u64;
     let receiver = std::thread::spawn(move || {
-        let thread_cpu_s = || {
-            let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
-            // SAFETY: clock_gettime writes into the timespec we own.
-            unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) };
-            t.tv_sec as f64 + t.tv_nsec as f64 * 1e-9
-        };
         let mut buf = [0u8; 512];
         let (c0, t0) = (thread_cpu_s(), Instant::now());
         let mut got = 0;
@@ -105,12 +99,17 @@ fn udp_wake_floor_percent(seconds: f64) -> Result<f64> {
     });
     let t0 = Instant::now();
     for k in 0..n {
-        if let Some(w) = (t0 + Duration::from_millis(k)).checked_duration_since(Instant::now()) {
-            std::thread::sleep(w);
-        }
+        sleep_until(t0 + Duration::from_millis(k));
         tx.send(&[0xA5; 300])?;
     }
     receiver.join().map_err(|_| anyhow::anyhow!("the UDP floor thread panicked"))
+}
+
+/// Sleeps until `due`; returns at once if it has passed (a late tick is not made up twice).
+fn sleep_until(due: Instant) {
+    if let Some(w) = due.checked_duration_since(Instant::now()) {
+        std::thread::sleep(w);
+    }
 }
 
 /// A raw publisher per topic of the rig traffic, each with its message type's delivery class.
@@ -164,9 +163,7 @@ fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path) -> Result<()> {
     let t0 = Instant::now();
     let mut published: HashMap<String, u64> = HashMap::new();
     for tick in 0..ticks {
-        if let Some(w) = (t0 + Duration::from_millis(tick)).checked_duration_since(Instant::now()) {
-            std::thread::sleep(w);
-        }
+        sleep_until(t0 + Duration::from_millis(tick));
         recs.clear();
         gen.tick(tick, rigsim_bus::mono_now_ns(), &mut recs);
         for r in &recs {
