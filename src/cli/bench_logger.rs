@@ -128,21 +128,55 @@ fn publishers(node: &Node) -> Result<HashMap<String, Box<dyn Fn(&[u8]) -> Result
     ]))
 }
 
-fn bus_run(seconds: f64) -> Result<()> {
-    let rig = format!("benchlog{}", std::process::id());
-    // A fresh directory of our own (removed at the end), for the logger's file.
-    let dir = std::env::temp_dir().join(format!("rigsim-bench-logger-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    let result = bus_run_in(seconds, &rig, &dir);
-    let _ = std::fs::remove_dir_all(&dir);
-    result
+/// What one run of a real logger process over the bus measured.
+struct BusRun {
+    wall_s: f64,
+    cpu_percent: f64,
+    wakes_per_s: f64,
+    sent: u64,
+    written: u64,
+    dropped: u64,
+    gaps: u64,
 }
 
-fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path) -> Result<()> {
+/// Part 5: the logger as it runs (receive coalescing on), then with `--no-coalesce`, each on a
+/// rig id and in a directory of its own.
+fn bus_run(seconds: f64) -> Result<()> {
+    let mut runs = Vec::new();
+    for (tag, extra) in [("a", None), ("b", Some("--no-coalesce"))] {
+        let rig = format!("benchlog{}{tag}", std::process::id());
+        // A fresh directory of our own (removed at the end), for the logger's file.
+        let dir = std::env::temp_dir().join(format!("rigsim-bench-logger-{}{tag}", std::process::id()));
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        let result = bus_run_in(seconds, &rig, &dir, extra);
+        let _ = std::fs::remove_dir_all(&dir);
+        runs.push(result?);
+    }
+    let floor = udp_wake_floor_percent(3.0)?;
+    let (on, off) = (&runs[0], &runs[1]);
+    println!("5. a logger process (rigsim node logger, this build) recording the rig's traffic ({MESSAGES_PER_SECOND} msg/s) from this process over the bus for {:.1} s:", on.wall_s);
+    for (name, r) in [("as it runs (receive coalescing)", on), ("with --no-coalesce", off)] {
+        println!(
+            "   {name:<32} logger process CPU {:.2} % of one core, its threads slept and woke {:.0} times/s; {} of {} published messages written, {} dropped by the logger, {} lost on the bus",
+            r.cpu_percent, r.wakes_per_s, r.written, r.sent, r.dropped, r.gaps
+        );
+    }
+    println!(
+        "   ratio coalescing / --no-coalesce: CPU {:.2}, wake-ups {:.2}\n   \
+         the floor here: a thread woken by a 300-byte UDP datagram every 1 ms, doing nothing else, uses {floor:.2} % of a core\n   \
+         target < {TARGET_CPU_PERCENT} % of one core (as it runs): {}",
+        on.cpu_percent / off.cpu_percent,
+        on.wakes_per_s / off.wakes_per_s,
+        if on.cpu_percent < TARGET_CPU_PERCENT && on.written == on.sent { "met" } else { "NOT met" }
+    );
+    Ok(())
+}
+
+fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path, extra_arg: Option<&str>) -> Result<BusRun> {
     let rig = rig.to_string();
     let node = Node::start("bench-rig", &BusArgs { rig: rig.clone(), connect: vec!["none".into()], listen: vec!["tcp/127.0.0.1:0".into()], ..Default::default() })?;
     let mut cmd = Command::new(std::env::current_exe()?);
-    cmd.args(["node", "logger", "--out-dir"]).arg(dir).args(BusArgs::connecting_to(&rig, &node.locators()).to_cli_args());
+    cmd.args(["node", "logger", "--out-dir"]).arg(dir).args(extra_arg).args(BusArgs::connecting_to(&rig, &node.locators()).to_cli_args());
     let mut child = cmd.stdout(Stdio::piped()).spawn().context("starting the logger process")?;
     let pid = child.id();
     let mut lines = BufReader::new(child.stdout.take().context("no stdout")?).lines();
@@ -194,15 +228,5 @@ fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path) -> Result<()> {
         gaps += info.seq_gaps.get(key).copied().unwrap_or(0);
     }
     let dropped: u64 = info.dropped.values().sum();
-    let pct = 100.0 * cpu / wall;
-    let floor = udp_wake_floor_percent(3.0)?;
-    println!(
-        "5. a logger process (rigsim node logger, this build) recording the rig's traffic ({MESSAGES_PER_SECOND} msg/s) from this process over the bus for {wall:.1} s:\n   \
-         logger process CPU {pct:.2} % of one core (bus receive, queues, decoding, writing); {written} of {sent} published messages written, {dropped} dropped by the logger, {gaps} lost on the bus\n   \
-         the logger's threads slept and woke {:.0} times/s; the floor here: a thread woken by a 300-byte UDP datagram every 1 ms, doing nothing else, uses {floor:.2} % of a core\n   \
-         target < {TARGET_CPU_PERCENT} % of one core: {}",
-        switches as f64 / wall,
-        if pct < TARGET_CPU_PERCENT && written == sent { "met" } else { "NOT met" }
-    );
-    Ok(())
+    Ok(BusRun { wall_s: wall, cpu_percent: 100.0 * cpu / wall, wakes_per_s: switches as f64 / wall, sent, written, dropped, gaps })
 }

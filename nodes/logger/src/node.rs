@@ -62,12 +62,22 @@ pub struct NodeArgs {
     /// Git commit of the build, written into the session metadata.
     #[arg(long, env = "RIGSIM_GIT_COMMIT", default_value = "unknown")]
     pub git_commit: String,
+    /// Read the bus as each message arrives instead of in batches (see `rx_coalesce`): exact
+    /// receive times (`log_time`), at the cost of one wake-up of the logger per incoming batch
+    /// (about 1 000 a second per publishing node).
+    #[arg(long)]
+    pub no_coalesce: bool,
     /// Stop by itself after this many seconds (tests, benchmarks); default: until SIGINT/SIGTERM.
     #[arg(long, value_name = "S")]
     pub duration_s: Option<f64>,
 }
 
 /// Runs the logger until shutdown; prints the files written and their per-topic counts.
+///
+/// Unless `--no-coalesce`, it manages the receive mark of every connected TCP socket of the
+/// process ([`crate::rx_coalesce`]), so it must run in a process of its own (as `rigsim node
+/// logger` and `rigsim-logger` do): another zenoh session in the same process would get its
+/// data up to 50 ms late.
 pub fn run(args: NodeArgs) -> anyhow::Result<()> {
     for (path, reason) in scan_dir(&args.out_dir)? {
         tracing::warn!(
@@ -131,16 +141,32 @@ pub fn run(args: NodeArgs) -> anyhow::Result<()> {
     // Undecodable payloads already added to the node's counters, per topic.
     let mut undecodable_reported: BTreeMap<String, u64> = BTreeMap::new();
     let mut next_report = Instant::now();
+    let mut coalescer = (!args.no_coalesce).then(crate::rx_coalesce::RxCoalescer::for_process);
     loop {
         let stopping = !node.running() || stop_at.is_some_and(|t| Instant::now() >= t);
-        for q in &queues {
-            while let Some(s) = q.try_recv() {
-                recorder.push(LogRecord {
-                    key: s.key,
-                    payload: s.payload,
-                    received_mono_ns: s.received_mono_ns,
-                });
+        if stopping {
+            // What the sockets still hold goes to the queues before the last drain.
+            if let Some(mut c) = coalescer.take() {
+                if !c.release(Duration::from_millis(500)) {
+                    tracing::warn!("logger: the bus sockets were still not read empty 500 ms after shutdown began");
+                }
             }
+        }
+        let drain = || {
+            for q in &queues {
+                while let Some(s) = q.try_recv() {
+                    recorder.push(LogRecord {
+                        key: s.key,
+                        payload: s.payload,
+                        received_mono_ns: s.received_mono_ns,
+                    });
+                }
+            }
+        };
+        // The bus's sockets are open to zenoh while the queue is drained (see `rx_coalesce`).
+        match &mut coalescer {
+            Some(c) => c.open_while(drain),
+            None => drain(),
         }
         if stopping || Instant::now() >= next_report {
             next_report += Duration::from_secs(1);

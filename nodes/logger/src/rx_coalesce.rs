@@ -1,0 +1,202 @@
+//! Fewer, larger reads of the bus: the logger's TCP sockets wake its receive thread a few times
+//! per poll period instead of once per incoming batch.
+//!
+//! Why: every rigsim publisher sends about one zenoh batch per millisecond (the data plane's
+//! latency needs it), and each batch arriving at an idle logger wakes the logger's zenoh receive
+//! thread. On a VM a wake-up costs tens of µs before any work, and with several publishers it
+//! was most of the logger's CPU (`rigsim bench logger`, part 5). The logger alone does not need
+//! its data within a millisecond: it writes chunks every 500 ms.
+//!
+//! How: Linux's `SO_RCVLOWAT` on a TCP socket keeps `epoll` from reporting it readable until that
+//! many bytes are queued. [`RxCoalescer`] sets a high mark on each connected TCP socket of this
+//! process (all of them zenoh links: the logger opens no other), and once per poll period opens
+//! them: it lowers the mark to 1 byte, which makes the kernel signal the queued data at once
+//! (`tcp_set_rcvlowat` calls `tcp_data_ready`), and raises it again when the logger's main loop
+//! has drained its queue (that work is the window in which zenoh reads). zenoh reads the bytes that are there on each wake-up whatever the mark
+//! (a non-blocking `recv` returns what is queued), so nothing is held back but the wake-up.
+//!
+//! Bounds, whatever happens to this thread:
+//! - a socket with [`HIGH_MARK_BYTES`] queued wakes zenoh by itself, so a stalled or dead
+//!   coalescer delays data by at most that much traffic, never loses it;
+//! - each managed socket gets a receive buffer of at least [`RCVBUF_BYTES`] (8× the mark, in the
+//!   kernel's accounting, which counts buffer overhead too; 6.5× where `net.core.rmem_max` is
+//!   Linux's default 212 992), so the bytes held back never close
+//!   the sender's TCP window and never hold up a publisher's transmit queue: without it the
+//!   kernel sized the buffer from the mark alone, and `nstat` counted a near-zero window
+//!   (`TCPWantZeroWindowAdv`) in a 10 s run of `rigsim bench logger`;
+//! - a closed or reset link is signalled regardless of the mark (`RCV_SHUTDOWN`).
+//!
+//! Cost: a message's `log_time` (receive time) is when zenoh read it, up to one poll period
+//! after it reached the socket, so `log_time − publish_time` is no longer the bus latency alone.
+//! `rigsim node logger --no-coalesce` turns it off.
+
+use std::os::fd::RawFd;
+use std::time::{Duration, Instant};
+
+/// The mark a socket has between openings [bytes]: about 80 ms of the rig's traffic from one
+/// publisher (~0.8 MB/s), well under the receive buffer the kernel then gives the socket.
+pub const HIGH_MARK_BYTES: i32 = 64 * 1024;
+
+/// Receive buffer each managed socket gets at least [bytes, as `getsockopt(SO_RCVBUF)` reports
+/// it: the kernel doubles the value asked for, and caps it at `net.core.rmem_max` × 2].
+pub const RCVBUF_BYTES: i32 = 8 * HIGH_MARK_BYTES;
+
+/// Sets and toggles `SO_RCVLOWAT` on TCP sockets.
+pub struct RxCoalescer {
+    fds: Vec<RawFd>,
+    /// `Some(time of the last scan)`: manages every connected TCP socket of the process, found
+    /// again once a second. `None`: manages the sockets it was given, nothing else.
+    last_scan: Option<Option<Instant>>,
+}
+
+impl RxCoalescer {
+    /// Manages every connected TCP socket of this process: for a process whose only TCP
+    /// sockets are its zenoh links (`rigsim node logger`).
+    pub fn for_process() -> Self {
+        Self { fds: Vec::new(), last_scan: Some(None) }
+    }
+
+    /// Manages exactly `fds` (connected TCP sockets the caller owns), and gives them the mark.
+    pub fn for_sockets(fds: &[RawFd]) -> Self {
+        for &fd in fds {
+            take(fd);
+        }
+        Self { fds: fds.to_vec(), last_scan: None }
+    }
+
+    /// Lets queued bytes through while `work` runs: lowers the mark (the kernel wakes zenoh's
+    /// receive thread for every socket with bytes queued), runs `work`, raises the mark again.
+    /// The caller's own work is the window, so an opening costs no extra wake-up or wait. A
+    /// socket zenoh has not read by the time the mark is raised keeps its bytes for the next
+    /// opening (or until [`HIGH_MARK_BYTES`] have queued): later, never lost. Re-scans the
+    /// process's sockets once a second (new peers connect, links close).
+    pub fn open_while<R>(&mut self, work: impl FnOnce() -> R) -> R {
+        if let Some(last) = self.last_scan {
+            if last.is_none_or(|t| t.elapsed() >= Duration::from_secs(1)) {
+                self.rescan();
+            }
+        }
+        for &fd in &self.fds {
+            set_rcvlowat(fd, 1);
+        }
+        let r = work();
+        for &fd in &self.fds {
+            set_rcvlowat(fd, HIGH_MARK_BYTES);
+        }
+        r
+    }
+
+    /// Finds the connected TCP sockets of this process and gives new ones the high mark.
+    fn rescan(&mut self) {
+        self.last_scan = Some(Some(Instant::now()));
+        let mut now = Vec::new();
+        if let Ok(dir) = std::fs::read_dir("/proc/self/fd") {
+            for e in dir.flatten() {
+                if let Some(fd) = e.file_name().to_str().and_then(|s| s.parse::<RawFd>().ok()) {
+                    if is_connected_tcp(fd) {
+                        now.push(fd);
+                    }
+                }
+            }
+        }
+        for &fd in &now {
+            if !self.fds.contains(&fd) {
+                take(fd);
+            }
+        }
+        self.fds = now;
+    }
+
+    /// Back to the kernel's default mark (1 byte) on every managed socket, then waits (at most
+    /// `wait_max`) until zenoh has read what they held, so what reached this PC before a
+    /// shutdown is handed to the subscribers before the caller's last drain. Returns whether
+    /// every socket was read empty in time.
+    pub fn release(&mut self, wait_max: Duration) -> bool {
+        for &fd in &self.fds {
+            set_rcvlowat(fd, 1);
+        }
+        let until = Instant::now() + wait_max;
+        let mut empty = false;
+        while !empty && Instant::now() < until {
+            std::thread::sleep(Duration::from_millis(1));
+            empty = self.fds.iter().all(|&fd| queued_bytes(fd) == 0);
+        }
+        // The last batch read is still being routed to the subscribers (microseconds).
+        std::thread::sleep(Duration::from_millis(2));
+        self.fds.clear();
+        empty
+    }
+}
+
+impl Drop for RxCoalescer {
+    fn drop(&mut self) {
+        for &fd in &self.fds {
+            set_rcvlowat(fd, 1);
+        }
+    }
+}
+
+fn getsockopt_int(fd: RawFd, level: i32, name: i32) -> Option<i32> {
+    let mut v: libc::c_int = 0;
+    let mut len = std::mem::size_of::<libc::c_int>() as libc::socklen_t;
+    // SAFETY: v and len are valid for writes of the sizes given; an fd that is not a socket
+    // gives ENOTSOCK, not undefined behaviour.
+    let r = unsafe { libc::getsockopt(fd, level, name, (&mut v as *mut libc::c_int).cast(), &mut len) };
+    (r == 0).then_some(v)
+}
+
+/// Not Linux: no socket is found, so the coalescer does nothing (the `SO_RCVLOWAT` behaviour
+/// it relies on is Linux's).
+#[cfg(not(target_os = "linux"))]
+pub fn is_connected_tcp(_fd: RawFd) -> bool {
+    false
+}
+
+/// A connected TCP socket (IPv4 or IPv6): not a listener, a UDP socket, a pipe or a file.
+#[cfg(target_os = "linux")]
+pub fn is_connected_tcp(fd: RawFd) -> bool {
+    let stream = getsockopt_int(fd, libc::SOL_SOCKET, libc::SO_TYPE) == Some(libc::SOCK_STREAM);
+    let inet = matches!(getsockopt_int(fd, libc::SOL_SOCKET, libc::SO_DOMAIN), Some(libc::AF_INET) | Some(libc::AF_INET6));
+    if !(stream && inet) {
+        return false;
+    }
+    let mut addr: libc::sockaddr_storage = unsafe { std::mem::zeroed() };
+    let mut len = std::mem::size_of::<libc::sockaddr_storage>() as libc::socklen_t;
+    // SAFETY: addr and len describe a writable sockaddr_storage.
+    unsafe { libc::getpeername(fd, (&mut addr as *mut libc::sockaddr_storage).cast(), &mut len) == 0 }
+}
+
+/// A socket's first mark, after making sure its receive buffer is at least [`RCVBUF_BYTES`]
+/// (never shrinking one the kernel has already grown).
+fn take(fd: RawFd) {
+    if rcvbuf(fd).is_some_and(|b| b < RCVBUF_BYTES) {
+        let ask: libc::c_int = RCVBUF_BYTES / 2;
+        // SAFETY: ask is a valid c_int for the duration of the call.
+        unsafe {
+            libc::setsockopt(fd, libc::SOL_SOCKET, libc::SO_RCVBUF, (&ask as *const libc::c_int).cast(), std::mem::size_of::<libc::c_int>() as libc::socklen_t);
+        }
+    }
+    set_rcvlowat(fd, HIGH_MARK_BYTES);
+}
+
+/// A socket's receive buffer as the kernel reports it [bytes].
+pub fn rcvbuf(fd: RawFd) -> Option<i32> {
+    getsockopt_int(fd, libc::SOL_SOCKET, libc::SO_RCVBUF)
+}
+
+fn set_rcvlowat(fd: RawFd, bytes: i32) {
+    let v: libc::c_int = bytes;
+    // SAFETY: v is a valid c_int for the duration of the call; a stale fd gives an error, which
+    // is ignored (the next rescan drops it).
+    unsafe {
+        libc::setsockopt(fd, libc::SOL_SOCKET, libc::SO_RCVLOWAT, (&v as *const libc::c_int).cast(), std::mem::size_of::<libc::c_int>() as libc::socklen_t);
+    }
+}
+
+/// Bytes queued for reading on a socket (`FIONREAD`); 0 for an fd that is no longer a socket.
+fn queued_bytes(fd: RawFd) -> i32 {
+    let mut n: libc::c_int = 0;
+    // SAFETY: FIONREAD writes one c_int.
+    let r = unsafe { libc::ioctl(fd, libc::FIONREAD, &mut n) };
+    if r == 0 { n } else { 0 }
+}
