@@ -18,7 +18,7 @@
 //!   [`rigsim_schemas::registry`]; channel metadata `rigsim_schema_id`, `rigsim_schema_version`.
 //!   `log_time` = receive time, `publish_time` = `header.sent_mono_ns`, both CLOCK_MONOTONIC
 //!   [ns] (so `log_time − publish_time` is the bus latency, plus, in `rigsim node logger`, up to
-//!   one 50 ms poll of receive coalescing: see [`rx_coalesce`]); `sequence` = low 32 bits of
+//!   one 100 ms drain of receive coalescing: see [`rx_coalesce`]); `sequence` = low 32 bits of
 //!   `header.seq`.
 //! - With `raw_channels`: a second channel per topic, topic `raw/<key>`, message encoding
 //!   [`MESSAGE_ENCODING_RAW`] (`rigsim-bincode`): the envelope exactly as received (magic,

@@ -2,7 +2,7 @@
 //!
 //! The bus subscription ([`rigsim_bus::RawQueue`]) never blocks zenoh: its callback queues the
 //! payload or counts a drop. The main thread moves what is queued into the [`Recorder`] (whose
-//! own queue never blocks either) every 50 ms, and once a second copies the drop counts of both
+//! own queue never blocks either) every [`DRAIN_PERIOD`], and once a second copies the drop counts of both
 //! queues into the node's [`rigsim_schemas::NodeHealth`] counters and into the file, and the
 //! writer's per-topic counts of undecodable payloads into the health counters' `undecodable`
 //! (the raw subscription does not decode; the writer does, and writes what it refuses to
@@ -18,6 +18,13 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::atomic::Ordering::Relaxed;
 use std::time::{Duration, Instant};
+
+/// How often the main loop drains the bus queues into the recorder, and opens the coalesced
+/// sockets ([`crate::rx_coalesce`]): 10 wake-ups a second (each costs this VM ~40 µs of CPU).
+/// The bus queues hold seconds of traffic. A message reaches the file at most about
+/// this + the writer's poll (100 ms) + the chunk flush (500 ms) after it reached the PC, which
+/// keeps what a crash loses under 1 s.
+pub const DRAIN_PERIOD: Duration = Duration::from_millis(100);
 
 /// Options of `rigsim-logger` / `rigsim node logger`.
 #[derive(clap::Args, Clone, Debug)]
@@ -77,7 +84,7 @@ pub struct NodeArgs {
 /// Unless `--no-coalesce`, it manages the receive mark of every connected TCP socket of the
 /// process ([`crate::rx_coalesce`]), so it must run in a process of its own (as `rigsim node
 /// logger` and `rigsim-logger` do): another zenoh session in the same process would get its
-/// data up to 50 ms late.
+/// data up to [`DRAIN_PERIOD`] late.
 pub fn run(args: NodeArgs) -> anyhow::Result<()> {
     for (path, reason) in scan_dir(&args.out_dir)? {
         tracing::warn!(
@@ -219,9 +226,7 @@ pub fn run(args: NodeArgs) -> anyhow::Result<()> {
         if stopping {
             break;
         }
-        // 50 ms: 20 wake-ups a second (each costs this VM ~40 µs of CPU); the bus queue holds
-        // seconds of traffic.
-        std::thread::sleep(Duration::from_millis(50));
+        std::thread::sleep(DRAIN_PERIOD);
     }
     drop(queues);
     let summary = recorder.finish()?;

@@ -31,11 +31,13 @@ pub struct RecorderConfig {
     /// End the current chunk and flush at least this often. 500 ms bounds the data a crash
     /// loses to well under 1 s.
     pub flush_interval: Duration,
-    /// Sleep between queue polls when the queue was empty. At 4 000 messages/s, 50 ms means
-    /// about 200 records per wake-up, and a queue of [`DEFAULT_QUEUE_CAPACITY`] covers 160 polls.
+    /// Sleep between queue polls when the queue was empty. At 4 000 messages/s, 100 ms means
+    /// about 400 records per wake-up, and a queue of [`DEFAULT_QUEUE_CAPACITY`] covers 80 polls.
     /// Every wake-up of a sleeping thread costs this VM some 40 µs of CPU (a bare 1 kHz sleep
     /// loop uses 4 % of a core), so the poll interval is set by the CPU target, not by latency:
-    /// the file only sees a record at the next chunk flush anyway.
+    /// the file only sees a record at the next chunk flush anyway. Measured at the rig's load
+    /// (`rigsim bench logger` part 5, 3 interleaved runs each): the logger process used a median
+    /// 4.8 % of a core with 50 ms here and in the node's drain loop, 3.1 % with 100 ms.
     pub poll_interval: Duration,
     /// Write a [`crate::LoggerStats`] record at least this often.
     pub stats_interval: Duration,
@@ -56,7 +58,7 @@ impl RecorderConfig {
             out_dir: out_dir.into(),
             queue_capacity: DEFAULT_QUEUE_CAPACITY,
             flush_interval: Duration::from_millis(500),
-            poll_interval: Duration::from_millis(50),
+            poll_interval: Duration::from_millis(100),
             stats_interval: Duration::from_secs(1),
             rotate_bytes: None,
             rotate_after: None,

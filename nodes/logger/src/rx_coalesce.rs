@@ -19,7 +19,7 @@
 //! - a socket with [`HIGH_MARK_BYTES`] queued wakes zenoh by itself, so a stalled or dead
 //!   coalescer delays data by at most that much traffic, never loses it;
 //! - each managed socket gets a receive buffer of at least [`RCVBUF_BYTES`] (8× the mark, in the
-//!   kernel's accounting, which counts buffer overhead too; 6.5× where `net.core.rmem_max` is
+//!   kernel's accounting, which counts buffer overhead too; 3.25× where `net.core.rmem_max` is
 //!   Linux's default 212 992), so the bytes held back never close
 //!   the sender's TCP window and never hold up a publisher's transmit queue: without it the
 //!   kernel sized the buffer from the mark alone, and `nstat` counted a near-zero window
@@ -33,9 +33,10 @@
 use std::os::fd::RawFd;
 use std::time::{Duration, Instant};
 
-/// The mark a socket has between openings [bytes]: about 80 ms of the rig's traffic from one
-/// publisher (~0.8 MB/s), well under the receive buffer the kernel then gives the socket.
-pub const HIGH_MARK_BYTES: i32 = 64 * 1024;
+/// The mark a socket has between openings [bytes]: about 160 ms of the rig's traffic from one
+/// publisher (~0.8 MB/s), more than one [`crate::node::DRAIN_PERIOD`], and well under the
+/// receive buffer each socket is given ([`RCVBUF_BYTES`]).
+pub const HIGH_MARK_BYTES: i32 = 128 * 1024;
 
 /// Receive buffer each managed socket gets at least [bytes, as `getsockopt(SO_RCVBUF)` reports
 /// it: the kernel doubles the value asked for, and caps it at `net.core.rmem_max` × 2].
