@@ -409,10 +409,10 @@ pub fn run(opts: &BenchOptions, out: &mut dyn Write) -> Result<BenchReport> {
     writeln!(
         out,
         "targets (issue 9): >= {TARGET_MSGS_PER_S:.0} msg/s of 300-byte messages sustained with zero drops: {}, {}; \
-         < {TARGET_CPU_PERCENT} % of one core at rig load (this process: writer + the 1 kHz producer): {cpu_pct:.2} %, {}",
+         < {TARGET_CPU_PERCENT} % of one core at rig load: the writer thread alone {writer_pct:.2} %, {} (the whole logger process, bus receive included, is part 5 of `rigsim bench logger`; this process's 1 kHz stand-in producer is not part of a logger)",
         sustained.map_or("none of the rates tried".to_string(), |r| format!("{r:.0} msg/s")),
         verdict(sustained.is_some_and(|r| r >= TARGET_MSGS_PER_S)),
-        verdict(cpu_pct < TARGET_CPU_PERCENT && report.rig_dropped == 0),
+        verdict(writer_pct < TARGET_CPU_PERCENT && report.rig_dropped == 0),
     )?;
     writeln!(out, "(load average after the run: {})", load_average())?;
     Ok(report)

@@ -31,7 +31,8 @@ pub struct RecorderConfig {
     /// End the current chunk and flush at least this often. 500 ms bounds the data a crash
     /// loses to well under 1 s.
     pub flush_interval: Duration,
-    /// Sleep between queue polls when the queue was empty. At 4 000 messages/s, 100 ms means
+    /// Sleep between queue polls when the queue was empty; a push that finds the queue a quarter
+    /// full wakes the writer early, so a fast producer is not limited to one queue per poll. At 4 000 messages/s, 100 ms means
     /// about 400 records per wake-up, and a queue of [`DEFAULT_QUEUE_CAPACITY`] covers 80 polls.
     /// Every wake-up of a sleeping thread costs this VM some 40 µs of CPU (a bare 1 kHz sleep
     /// loop uses 4 % of a core), so the poll interval is set by the CPU target, not by latency:
@@ -154,6 +155,11 @@ pub struct Recorder {
     tx: Option<SyncSender<LogRecord>>,
     shared: Arc<Shared>,
     thread: Option<JoinHandle<Result<RecorderSummary, RecorderError>>>,
+    /// The writer, to wake it early ([`Recorder::push`]).
+    writer: std::thread::Thread,
+    /// Queued records at which a push wakes the writer instead of waiting for its next poll:
+    /// a quarter of the queue.
+    wake_writer_at: u64,
 }
 
 /// Per-topic difference `now − base`, leaving out zeros.
@@ -201,6 +207,7 @@ impl Recorder {
         })?;
         let attachments = load_attachments(&session)?;
         let (tx, rx) = sync_channel(config.queue_capacity.max(1));
+        let wake_writer_at = (config.queue_capacity as u64 / 4).max(1);
         let shared = Arc::new(Shared::default());
         let mut opener = Opener {
             config,
@@ -228,7 +235,9 @@ impl Recorder {
         Ok(Recorder {
             tx: Some(tx),
             shared,
+            writer: thread.thread().clone(),
             thread: Some(thread),
+            wake_writer_at,
         })
     }
 
@@ -238,7 +247,13 @@ impl Recorder {
         let Some(tx) = &self.tx else { return false };
         match tx.try_send(rec) {
             Ok(()) => {
-                self.shared.pushed.fetch_add(1, Ordering::Relaxed);
+                let pushed = self.shared.pushed.fetch_add(1, Ordering::Relaxed) + 1;
+                // A fast producer fills the queue within one poll interval: wake the writer at a
+                // quarter full (`written` lags by < 64 records). At the rig's load the queue
+                // never gets there, so the writer keeps sleeping its whole poll.
+                if pushed.saturating_sub(self.shared.written.load(Ordering::Relaxed)) >= self.wake_writer_at {
+                    self.writer.unpark();
+                }
                 true
             }
             Err(TrySendError::Full(rec)) | Err(TrySendError::Disconnected(rec)) => {
@@ -308,6 +323,8 @@ impl Recorder {
     /// Writes everything still queued, closes the file (summary, footer) and returns totals.
     pub fn finish(mut self) -> Result<RecorderSummary, RecorderError> {
         self.tx = None;
+        // Don't wait out the writer's poll: it sees the closed queue when it wakes.
+        self.writer.unpark();
         let thread = self.thread.take().expect("finish runs once");
         thread.join().map_err(|_| RecorderError::Panicked)?
     }
@@ -316,6 +333,7 @@ impl Recorder {
 impl Drop for Recorder {
     fn drop(&mut self) {
         self.tx = None;
+        self.writer.unpark();
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
@@ -403,7 +421,8 @@ fn writer_loop(
             let wait = cfg
                 .poll_interval
                 .min(next_flush.saturating_duration_since(Instant::now()));
-            std::thread::sleep(wait);
+            // Woken early by `Recorder::push` when the queue is a quarter full.
+            std::thread::park_timeout(wait);
         }
     }
     let dropped_now = shared.dropped_snapshot();

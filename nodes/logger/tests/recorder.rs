@@ -397,3 +397,31 @@ fn latency_recording_keeps_one_sample_per_record_from_its_receive_time() {
         summary.latencies_ns
     );
 }
+
+#[test]
+fn a_filling_queue_wakes_the_writer_before_its_poll() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cfg = RecorderConfig::new(dir.path().join("logs"));
+    // A writer that would otherwise sleep a minute between passes.
+    cfg.poll_interval = Duration::from_secs(60);
+    cfg.flush_interval = Duration::from_secs(60);
+    cfg.stats_interval = Duration::from_secs(60);
+    cfg.queue_capacity = 400;
+    let rec = Recorder::start(cfg, session(dir.path())).unwrap();
+    // Let the writer finish its first (empty) pass and go to sleep.
+    std::thread::sleep(Duration::from_millis(300));
+    let records = traffic(200);
+    // Past a quarter of the queue (100 records) the writer is woken at once. 20 s is far longer
+    // than any stall of this VM and far shorter than the 60 s poll, so only the wake-up can get
+    // the records written in time.
+    for r in &records[..120] {
+        assert!(rec.push(r.clone()));
+    }
+    let until = std::time::Instant::now() + Duration::from_secs(20);
+    while rec.counters().written < 120 && std::time::Instant::now() < until {
+        std::thread::sleep(Duration::from_millis(10));
+    }
+    assert_eq!(rec.counters().written, 120, "the writer was not woken by a quarter-full queue");
+    assert_eq!(rec.counters().dropped, 0);
+    rec.finish().unwrap();
+}
