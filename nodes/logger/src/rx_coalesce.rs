@@ -45,6 +45,8 @@ pub const RCVBUF_BYTES: i32 = 8 * HIGH_MARK_BYTES;
 /// Sets and toggles `SO_RCVLOWAT` on TCP sockets.
 pub struct RxCoalescer {
     fds: Vec<RawFd>,
+    /// The inode of each of `fds` when it was taken (tells a reused descriptor number apart).
+    inodes: Vec<Option<u64>>,
     /// `Some(time of the last scan)`: manages every connected TCP socket of the process, found
     /// again once a second. `None`: manages the sockets it was given, nothing else.
     last_scan: Option<Option<Instant>>,
@@ -54,7 +56,7 @@ impl RxCoalescer {
     /// Manages every connected TCP socket of this process: for a process whose only TCP
     /// sockets are its zenoh links (`rigsim node logger`).
     pub fn for_process() -> Self {
-        Self { fds: Vec::new(), last_scan: Some(None) }
+        Self { fds: Vec::new(), inodes: Vec::new(), last_scan: Some(None) }
     }
 
     /// Manages exactly `fds` (connected TCP sockets the caller owns), and gives them the mark.
@@ -62,7 +64,7 @@ impl RxCoalescer {
         for &fd in fds {
             take(fd);
         }
-        Self { fds: fds.to_vec(), last_scan: None }
+        Self { fds: fds.to_vec(), inodes: fds.iter().map(|&fd| inode(fd)).collect(), last_scan: None }
     }
 
     /// Lets queued bytes through while `work` runs: lowers the mark (the kernel wakes zenoh's
@@ -100,12 +102,19 @@ impl RxCoalescer {
                 }
             }
         }
+        // A socket is new if its descriptor is, or if a closed link's descriptor number now
+        // belongs to another socket (a different inode): both get their buffer and mark.
+        let seen: Vec<(RawFd, Option<u64>)> = self.fds.iter().copied().zip(self.inodes.iter().copied()).collect();
+        let mut inodes = Vec::with_capacity(now.len());
         for &fd in &now {
-            if !self.fds.contains(&fd) {
+            let ino = inode(fd);
+            if !seen.contains(&(fd, ino)) {
                 take(fd);
             }
+            inodes.push(ino);
         }
         self.fds = now;
+        self.inodes = inodes;
     }
 
     /// Back to the kernel's default mark (1 byte) on every managed socket, then waits (at most
@@ -125,6 +134,7 @@ impl RxCoalescer {
         // The last batch read is still being routed to the subscribers (microseconds).
         std::thread::sleep(Duration::from_millis(2));
         self.fds.clear();
+        self.inodes.clear();
         empty
     }
 }
@@ -178,6 +188,13 @@ fn take(fd: RawFd) {
         }
     }
     set_rcvlowat(fd, HIGH_MARK_BYTES);
+}
+
+/// The inode behind a descriptor (`fstat`), `None` for a closed one.
+fn inode(fd: RawFd) -> Option<u64> {
+    let mut st: libc::stat = unsafe { std::mem::zeroed() };
+    // SAFETY: st is a writable stat buffer.
+    (unsafe { libc::fstat(fd, &mut st) } == 0).then_some(st.st_ino as u64)
 }
 
 /// A socket's receive buffer as the kernel reports it [bytes].
