@@ -181,6 +181,7 @@ impl Drop for Node {
     fn drop(&mut self) {
         self.shared.stop_health.store(true, Ordering::Relaxed);
         if let Some(t) = self.health_thread.take() {
+            t.thread().unpark();
             let _ = t.join();
         }
     }
@@ -235,6 +236,9 @@ fn health_loop(name: &str, started: Instant, publisher: &Publisher<NodeHealth>, 
                 next = Instant::now() + HEALTH_PERIOD;
             }
         }
-        std::thread::sleep(Duration::from_millis(50));
+        // Sleeps until the next health message; `Node::drop` wakes it to stop. (It used to poll
+        // the stop flag every 50 ms: 20 wake-ups a second in every process, each ~40 µs of CPU
+        // on this VM.)
+        std::thread::park_timeout(next.saturating_duration_since(Instant::now()));
     }
 }
