@@ -32,13 +32,14 @@ pub struct RecorderConfig {
     /// loses to well under 1 s.
     pub flush_interval: Duration,
     /// Sleep between queue polls when the queue was empty; a push that finds the queue a quarter
-    /// full wakes the writer early, so a fast producer is not limited to one queue per poll. At 4 000 messages/s, 100 ms means
-    /// about 400 records per wake-up, and a queue of [`DEFAULT_QUEUE_CAPACITY`] covers 80 polls.
-    /// Every wake-up of a sleeping thread costs this VM some 40 µs of CPU (a bare 1 kHz sleep
-    /// loop uses 4 % of a core), so the poll interval is set by the CPU target, not by latency:
-    /// the file only sees a record at the next chunk flush anyway. Measured at the rig's load
-    /// (`rigsim bench logger` part 5, 3 interleaved runs each): the logger process used a median
-    /// 4.8 % of a core with 50 ms here and in the node's drain loop, 3.1 % with 100 ms.
+    /// full wakes the writer early, so a fast producer is not limited to one queue per poll. At
+    /// 4 000 messages/s, 100 ms means about 400 records per wake-up, and a queue of
+    /// [`DEFAULT_QUEUE_CAPACITY`] covers 80 polls. Every wake-up of a sleeping thread costs this
+    /// VM some 40 µs of CPU (a bare 1 kHz sleep loop uses 4 % of a core), so the poll interval is
+    /// set by the CPU target, not by latency: the file only sees a record at the next chunk flush
+    /// anyway. Measured at the rig's load (`rigsim bench logger` part 5, 3 interleaved 10 s runs
+    /// each, ±1 point of run-to-run noise): the logger process used a median 4.8 % of a core with
+    /// 50 ms here and in the node's drain loop, 3.1 % with 100 ms.
     pub poll_interval: Duration,
     /// Write a [`crate::LoggerStats`] record at least this often.
     pub stats_interval: Duration,

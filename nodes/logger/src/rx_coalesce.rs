@@ -9,24 +9,25 @@
 //!
 //! How: Linux's `SO_RCVLOWAT` on a TCP socket keeps `epoll` from reporting it readable until that
 //! many bytes are queued. [`RxCoalescer`] sets a high mark on each connected TCP socket of this
-//! process (all of them zenoh links: the logger opens no other), and once per poll period opens
-//! them: it lowers the mark to 1 byte, which makes the kernel signal the queued data at once
-//! (`tcp_set_rcvlowat` calls `tcp_data_ready`), and raises it again when the logger's main loop
-//! has drained its queue (that work is the window in which zenoh reads). zenoh reads the bytes that are there on each wake-up whatever the mark
-//! (a non-blocking `recv` returns what is queued), so nothing is held back but the wake-up.
+//! process (all of them zenoh links: the logger opens no other), and once per drain period
+//! opens them: it lowers the mark to 1 byte, which makes the kernel signal the queued data at
+//! once (`tcp_set_rcvlowat` calls `tcp_data_ready`), and raises it again when the logger's main
+//! loop has drained its queue (that work is the window in which zenoh reads). zenoh reads the
+//! bytes that are there on each wake-up whatever the mark (a non-blocking `recv` returns what is
+//! queued), so nothing is held back but the wake-up.
 //!
 //! Bounds, whatever happens to this thread:
 //! - a socket with [`HIGH_MARK_BYTES`] queued wakes zenoh by itself, so a stalled or dead
 //!   coalescer delays data by at most that much traffic, never loses it;
 //! - each managed socket gets a receive buffer of at least [`RCVBUF_BYTES`] (8× the mark, in the
 //!   kernel's accounting, which counts buffer overhead too; 3.25× where `net.core.rmem_max` is
-//!   Linux's default 212 992), so the bytes held back never close
-//!   the sender's TCP window and never hold up a publisher's transmit queue: without it the
-//!   kernel sized the buffer from the mark alone, and `nstat` counted a near-zero window
-//!   (`TCPWantZeroWindowAdv`) in a 10 s run of `rigsim bench logger`;
+//!   Linux's default 212 992), so the bytes held back never close the sender's TCP window and
+//!   never hold up a publisher's transmit queue: without it the kernel sized the buffer from the
+//!   mark alone, and `nstat` counted a near-zero window (`TCPWantZeroWindowAdv`) in a 10 s run
+//!   of `rigsim bench logger`;
 //! - a closed or reset link is signalled regardless of the mark (`RCV_SHUTDOWN`).
 //!
-//! Cost: a message's `log_time` (receive time) is when zenoh read it, up to one poll period
+//! Cost: a message's `log_time` (receive time) is when zenoh read it, up to one drain period
 //! after it reached the socket, so `log_time − publish_time` is no longer the bus latency alone.
 //! `rigsim node logger --no-coalesce` turns it off.
 
@@ -181,11 +182,7 @@ pub fn is_connected_tcp(fd: RawFd) -> bool {
 /// (never shrinking one the kernel has already grown).
 fn take(fd: RawFd) {
     if rcvbuf(fd).is_some_and(|b| b < RCVBUF_BYTES) {
-        let ask: libc::c_int = RCVBUF_BYTES / 2;
-        // SAFETY: ask is a valid c_int for the duration of the call.
-        unsafe {
-            libc::setsockopt(fd, libc::SOL_SOCKET, libc::SO_RCVBUF, (&ask as *const libc::c_int).cast(), std::mem::size_of::<libc::c_int>() as libc::socklen_t);
-        }
+        setsockopt_int(fd, libc::SO_RCVBUF, RCVBUF_BYTES / 2);
     }
     set_rcvlowat(fd, HIGH_MARK_BYTES);
 }
@@ -203,11 +200,16 @@ pub fn rcvbuf(fd: RawFd) -> Option<i32> {
 }
 
 fn set_rcvlowat(fd: RawFd, bytes: i32) {
-    let v: libc::c_int = bytes;
-    // SAFETY: v is a valid c_int for the duration of the call; a stale fd gives an error, which
-    // is ignored (the next rescan drops it).
+    setsockopt_int(fd, libc::SO_RCVLOWAT, bytes);
+}
+
+/// Sets a `SOL_SOCKET` option. A stale fd gives an error, which is ignored: the next rescan
+/// drops it.
+fn setsockopt_int(fd: RawFd, name: i32, value: i32) {
+    let v: libc::c_int = value;
+    // SAFETY: v is a valid c_int for the duration of the call.
     unsafe {
-        libc::setsockopt(fd, libc::SOL_SOCKET, libc::SO_RCVLOWAT, (&v as *const libc::c_int).cast(), std::mem::size_of::<libc::c_int>() as libc::socklen_t);
+        libc::setsockopt(fd, libc::SOL_SOCKET, name, (&v as *const libc::c_int).cast(), std::mem::size_of::<libc::c_int>() as libc::socklen_t);
     }
 }
 
