@@ -100,32 +100,41 @@ fn rusage(who: libc::c_int) -> f64 {
 
 /// `ticks` ms of the rig's traffic (every topic at its real rate).
 pub fn rig_records(ticks: u64) -> Result<Vec<LogRecord>> {
+    Ok(rig_stream(ticks)?.collect())
+}
+
+/// The records of [`rig_records`], made one tick at a time as they are taken.
+pub fn rig_stream(ticks: u64) -> Result<impl Iterator<Item = LogRecord>> {
     let mut gen = RigTraffic::new("desk")?;
     let mut out = Vec::new();
-    for tick in 0..ticks {
+    Ok((0..ticks).flat_map(move |tick| {
+        out.clear();
         gen.tick(tick, 1_000_000_000 + tick as i64 * 1_000_000, &mut out);
-    }
-    Ok(out)
+        std::mem::take(&mut out)
+    }))
 }
 
 /// `n` `BenchProbe` envelopes of 300 bytes on one topic.
 pub fn probe_records(n: usize) -> Vec<LogRecord> {
+    probe_stream(n).collect()
+}
+
+/// The records of [`probe_records`], each made as it is taken.
+pub fn probe_stream(n: usize) -> impl Iterator<Item = LogRecord> {
     // 300 bytes: the envelope (10) + header varints + length varint + 279 bytes of padding.
     let mut probe = rigsim_schemas::BenchProbe {
         padding: vec![0xa5; 279],
         ..Default::default()
     };
-    (0..n)
-        .map(|i| {
-            probe.header.seq = i as u64;
-            probe.header.sent_mono_ns = 1_000_000_000 + i as i64 * 1000;
-            LogRecord {
-                key: "rigsim/desk/bench/probe".into(),
-                payload: rigsim_schemas::encode(&probe),
-                received_mono_ns: 1_000_000_000 + i as i64 * 1000,
-            }
-        })
-        .collect()
+    (0..n).map(move |i| {
+        probe.header.seq = i as u64;
+        probe.header.sent_mono_ns = 1_000_000_000 + i as i64 * 1000;
+        LogRecord {
+            key: "rigsim/desk/bench/probe".into(),
+            payload: rigsim_schemas::encode(&probe),
+            received_mono_ns: 1_000_000_000 + i as i64 * 1000,
+        }
+    })
 }
 
 fn session() -> SessionInfo {
@@ -180,6 +189,8 @@ pub fn throughput(records: Vec<LogRecord>, compression: ChunkCompression) -> Res
 /// One paced run.
 #[derive(Debug, Clone)]
 pub struct Paced {
+    /// Records pushed.
+    pub pushed: u64,
     /// Records dropped (queue full).
     pub dropped: u64,
     /// Length of the pacing loop [s] (longer than asked when the machine held the producer up).
@@ -188,27 +199,44 @@ pub struct Paced {
     pub elapsed_s: f64,
     /// CPU time of the whole process over the run [s].
     pub process_cpu_s: f64,
-    /// CPU time of the producing thread (pacing loop and push calls) [s].
+    /// CPU time of the producing thread (making the records, pacing loop, push calls) [s].
     pub producer_cpu_s: f64,
     /// Per record: push to handed to the MCAP writer [ns].
     pub latencies_ns: Vec<i64>,
 }
 
+impl Paced {
+    /// Rate actually pushed [messages/s]: below the one asked for if the producer fell behind.
+    pub fn achieved_msgs_per_s(&self) -> f64 {
+        self.pushed as f64 / self.paced_s
+    }
+}
+
 /// Pushes `records` at `rate` [messages/s] in 1 ms batches with the default queue, each stamped
 /// `received_mono_ns` = its push time.
-pub fn paced(records: Vec<LogRecord>, rate: f64, compression: ChunkCompression) -> Result<Paced> {
+///
+/// The records are made as they are pushed (pass a lazy iterator), as the bus callback makes
+/// them: records made all at once beforehand are cold in the cache by the time the writer
+/// reads and frees them, which measured the writer thread at 4.0 % of a core at rig load
+/// against 1.5 % in a real logger process (perf: a quarter of its time in `free`).
+pub fn paced(
+    records: impl Iterator<Item = LogRecord>,
+    rate: f64,
+    compression: ChunkCompression,
+) -> Result<Paced> {
     let dir = tempfile::tempdir()?;
     let mut cfg = config(dir.path(), compression, DEFAULT_QUEUE_CAPACITY);
     cfg.record_latency = true;
     let rec = Recorder::start(cfg, session())?;
     let per_ms = (rate / 1000.0).max(1.0);
-    let mut it = records.into_iter();
+    let mut it = records.peekable();
     let cpu0 = process_cpu_s();
     let own0 = thread_cpu_s();
     let t0 = Instant::now();
     let mut credit = 0.0f64;
+    let mut pushed = 0u64;
     for ms in 1u64.. {
-        if it.len() == 0 {
+        if it.peek().is_none() {
             break;
         }
         credit += per_ms;
@@ -216,6 +244,7 @@ pub fn paced(records: Vec<LogRecord>, rate: f64, compression: ChunkCompression) 
             let Some(mut r) = it.next() else { break };
             r.received_mono_ns = rigsim_bus::mono_now_ns();
             rec.push(r);
+            pushed += 1;
             credit -= 1.0;
         }
         let due = t0 + Duration::from_millis(ms);
@@ -227,6 +256,7 @@ pub fn paced(records: Vec<LogRecord>, rate: f64, compression: ChunkCompression) 
     let paced_s = t0.elapsed().as_secs_f64();
     let summary = rec.finish()?;
     Ok(Paced {
+        pushed,
         dropped: summary.dropped.values().sum(),
         paced_s,
         elapsed_s: t0.elapsed().as_secs_f64(),
@@ -268,8 +298,8 @@ pub struct BenchReport {
     pub zstd_rig_msgs_per_s: f64,
     /// zstd 300-byte probe writer throughput [messages/s].
     pub zstd_probe_msgs_per_s: f64,
-    /// Highest paced rate of 300-byte probes written with zero drops (80, 60, 40 or 20 % of
-    /// the probe throughput) [messages/s]; None if even 20 % dropped.
+    /// Highest rate of 300-byte probes pushed with zero drops (paced at 80, 60, 40 or 20 % of
+    /// the probe throughput; the rate actually pushed) [messages/s]; None if even 20 % dropped.
     pub sustained_msgs_per_s: Option<f64>,
     /// Process CPU at rig load [% of one core].
     pub rig_cpu_percent: f64,
@@ -350,19 +380,21 @@ pub fn run(opts: &BenchOptions, out: &mut dyn Write) -> Result<BenchReport> {
     for percent in [80.0, 60.0, 40.0, 20.0] {
         let rate = percent / 100.0 * zp.msgs_per_s;
         let n = (rate * opts.paced_seconds) as usize;
-        let p = paced(probe_records(n), rate, ChunkCompression::Zstd)?;
+        let p = paced(probe_stream(n), rate, ChunkCompression::Zstd)?;
+        // What was pushed, not what was asked: a producer held up by the machine pushes less.
+        let achieved = p.achieved_msgs_per_s().min(rate);
         writeln!(
             out,
-            "   {percent:.0} % = {rate:.0} msg/s for {:.1} s (written and closed after {:.1} s): {} dropped",
+            "   {percent:.0} % = {rate:.0} msg/s asked, {achieved:.0} msg/s pushed for {:.1} s (written and closed after {:.1} s): {} dropped",
             p.paced_s, p.elapsed_s, p.dropped
         )?;
         if p.dropped == 0 {
-            sustained = Some(rate);
+            sustained = Some(achieved);
             break;
         }
     }
 
-    let recs = rig_records((opts.rig_seconds * 1000.0) as u64)?;
+    let recs = rig_stream((opts.rig_seconds * 1000.0) as u64)?;
     let rl = paced(recs, MESSAGES_PER_SECOND as f64, ChunkCompression::Zstd)?;
     let lat_us: Vec<f64> = rl.latencies_ns.iter().map(|&n| n as f64 / 1e3).collect();
     let cpu_pct = 100.0 * rl.process_cpu_s / rl.elapsed_s;
@@ -370,7 +402,7 @@ pub fn run(opts: &BenchOptions, out: &mut dyn Write) -> Result<BenchReport> {
     writeln!(
         out,
         "3. rig load {MESSAGES_PER_SECOND} msg/s (zstd) for {:.1} s (CPU window until closed: {:.1} s): {} dropped\n   \
-         CPU {cpu_pct:.2} % of one core = writer thread {writer_pct:.2} % + producing thread (1 ms pacing loop and push calls, stands in for the bus callback) {:.2} %\n   \
+         CPU {cpu_pct:.2} % of one core = writer thread {writer_pct:.2} % + producing thread (makes each record as it pushes it, 1 ms pacing loop; stands in for the bus callback) {:.2} %\n   \
          queue-to-file latency (push → handed to the MCAP writer): p50 {:.0} µs, p99 {:.0} µs, max {:.0} µs over {} records (writer polls every {} ms; chunks reach the disk every 500 ms)",
         rl.paced_s,
         rl.elapsed_s,
