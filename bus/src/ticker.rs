@@ -163,11 +163,15 @@ mod tests {
         std::thread::sleep(Duration::from_millis(30));
         let tick = t.wait();
         assert!(tick.skipped >= 28, "skipped {}", tick.skipped);
-        // The next deadline is one period after the wake-up, not in the past: no burst.
-        let before = Instant::now();
+        // The next deadline is one period after the wake-up, not in the past: no burst. Checked
+        // on the ticker's own wake-up instants, so it holds even if the VM pauses this test
+        // again (that tick is then later still, and reports skips of its own).
         let next = t.wait();
-        assert_eq!(next.skipped, 0);
-        assert!(Instant::now() - before >= Duration::from_micros(500), "the tick after a stall came at once");
+        assert!(
+            next.woke >= tick.woke + Duration::from_millis(1),
+            "the tick after a stall came {:?} after it, less than one period",
+            next.woke - tick.woke
+        );
     }
 }
 
