@@ -220,7 +220,9 @@ pub struct RawSample {
 /// load (`rigsim bench logger`, perf): that per-message work was 28 % of the logger's receive
 /// thread.
 pub struct RawQueue {
-    rx: flume::Receiver<RawSample>,
+    /// Samples, each with whether it is the first of its key to get through (its key is then
+    /// declared by the taking thread; the others need no look-up there).
+    rx: flume::Receiver<(RawSample, bool)>,
     dropped: Arc<std::sync::atomic::AtomicU64>,
     session: zenoh::Session,
     declared: Mutex<std::collections::HashMap<String, zenoh::key_expr::KeyExpr<'static>>>,
@@ -237,17 +239,30 @@ impl RawQueue {
         let (tx, rx) = flume::bounded(capacity.max(1));
         let dropped = Arc::new(std::sync::atomic::AtomicU64::new(0));
         let d = dropped.clone();
+        // Per key: its counter, and whether a sample of it has got through to the queue yet.
+        let seen: Mutex<std::collections::HashMap<String, (Arc<TopicCounter>, bool)>> = Mutex::default();
         let sub = session
             .declare_subscriber(key_expr.clone())
             .callback(move |sample| {
-                let key = sample.key_expr().as_str().to_string();
-                let counter = counters.topic(&key);
-                let payload = sample.payload().to_bytes().into_owned();
-                if tx.try_send(RawSample { key, payload, received_mono_ns: mono_now_ns() }).is_err() {
+                let key = sample.key_expr().as_str();
+                let mut seen = seen.lock().unwrap_or_else(|p| p.into_inner());
+                let (counter, first) = match seen.get(key) {
+                    Some((c, got_through)) => (c.clone(), !got_through),
+                    None => {
+                        let c = counters.topic(key);
+                        seen.insert(key.to_string(), (c.clone(), false));
+                        (c, true)
+                    }
+                };
+                let sample = RawSample { key: key.to_string(), payload: sample.payload().to_bytes().into_owned(), received_mono_ns: mono_now_ns() };
+                if tx.try_send((sample, first)).is_err() {
                     counter.dropped.fetch_add(1, Relaxed);
                     d.fetch_add(1, Relaxed);
                 } else {
                     counter.received.fetch_add(1, Relaxed);
+                    if first {
+                        seen.get_mut(key).expect("inserted above").1 = true;
+                    }
                 }
             })
             .wait()
@@ -256,11 +271,18 @@ impl RawQueue {
     }
 
     pub fn try_recv(&self) -> Option<RawSample> {
-        self.rx.try_recv().ok().inspect(|s| self.declare_key(&s.key))
+        self.rx.try_recv().ok().map(|s| self.taken(s))
     }
 
     pub fn recv_timeout(&self, d: Duration) -> Option<RawSample> {
-        self.rx.recv_timeout(d).ok().inspect(|s| self.declare_key(&s.key))
+        self.rx.recv_timeout(d).ok().map(|s| self.taken(s))
+    }
+
+    fn taken(&self, (sample, first_of_key): (RawSample, bool)) -> RawSample {
+        if first_of_key {
+            self.declare_key(&sample.key);
+        }
+        sample
     }
 
     /// Keys declared so far (see the type's documentation).

@@ -134,3 +134,29 @@ fn raw_queue_declares_seen_keys_and_still_delivers_each_message_once() {
         }
     }
 }
+
+/// The declaration happens for the first sample of a key that gets through to the queue: a key
+/// whose first sample was dropped (queue full) is declared when a later one gets through.
+#[test]
+fn raw_queue_declares_a_key_whose_first_sample_was_dropped() {
+    let (a, b) = pair("rawdrop");
+    let t = b.topics().clone();
+    // `*/state` (vehicle/state, wheel/state): not the nodes' health messages, which would take
+    // the queue's one place.
+    let q = b.raw_queue(&t.user_selector("*/state"), 1).unwrap();
+    let (pv, ps) = (a.publisher::<VehicleState>().unwrap(), a.publisher::<WheelState>().unwrap());
+    std::thread::sleep(Duration::from_millis(500));
+    let (cv, cs) = (b.counters().topic(&t.of::<VehicleState>()), b.counters().topic(&t.of::<WheelState>()));
+    pv.put(&mut VehicleState::default()).unwrap();
+    assert!(wait_until(Duration::from_secs(10), || cv.received.load(Relaxed) == 1));
+    // The queue of one is full: this one is dropped.
+    ps.put(&mut WheelState::default()).unwrap();
+    assert!(wait_until(Duration::from_secs(10), || cs.dropped.load(Relaxed) == 1));
+    assert_eq!(q.declared_keys(), 0, "nothing is declared before it is taken");
+    assert_eq!(q.try_recv().unwrap().key, t.of::<VehicleState>());
+    assert_eq!(q.declared_keys(), 1);
+    ps.put(&mut WheelState::default()).unwrap();
+    assert!(wait_until(Duration::from_secs(10), || cs.received.load(Relaxed) == 1));
+    assert_eq!(q.try_recv().unwrap().key, t.of::<WheelState>());
+    assert_eq!(q.declared_keys(), 2, "the key whose first sample was dropped is declared with its first delivered one");
+}
