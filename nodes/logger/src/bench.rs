@@ -14,8 +14,8 @@
 //! 3. **Rig load** (4 101 messages/s, real time): CPU share of one core, split into the writer
 //!    thread and the producing thread (which stands in for the bus callback), and the
 //!    **queue-to-file latency** of every record: from the push to the moment the writer handed
-//!    it to the MCAP writer (in a chunk buffer; the chunk reaches the disk at the next 500 ms
-//!    flush). Its median is about half the writer's poll interval by design.
+//!    it to the MCAP writer (the writer then ends the chunk and hands it to the OS in the same
+//!    pass). Its median is about half the writer's poll interval by design.
 //! 4. **Per-message write cost**: the duration of each [`LogFile::write`] call (JSON encoding,
 //!    chunk buffering, and for the call that closes a chunk, its compression), p50/p99/max.
 //!
@@ -403,7 +403,7 @@ pub fn run(opts: &BenchOptions, out: &mut dyn Write) -> Result<BenchReport> {
         out,
         "3. rig load {MESSAGES_PER_SECOND} msg/s (zstd) for {:.1} s (CPU window until closed: {:.1} s): {} dropped\n   \
          CPU {cpu_pct:.2} % of one core = writer thread {writer_pct:.2} % + producing thread (makes each record as it pushes it, 1 ms pacing loop; stands in for the bus callback) {:.2} %\n   \
-         queue-to-file latency (push → handed to the MCAP writer): p50 {:.0} µs, p99 {:.0} µs, max {:.0} µs over {} records (writer polls every {} ms; chunks reach the disk every 500 ms)",
+         queue-to-file latency (push → handed to the MCAP writer): p50 {:.0} µs, p99 {:.0} µs, max {:.0} µs over {} records (writer polls every {} ms and ends a chunk every 500 ms)",
         rl.paced_s,
         rl.elapsed_s,
         rl.dropped,

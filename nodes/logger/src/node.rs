@@ -21,9 +21,10 @@ use std::time::{Duration, Instant};
 
 /// How often the main loop drains the bus queues into the recorder, and opens the coalesced
 /// sockets ([`crate::rx_coalesce`]): 10 wake-ups a second (each costs this VM ~40 µs of CPU).
-/// The bus queues hold seconds of traffic. A message reaches the file at most about
-/// this + the writer's poll (100 ms) + the chunk flush (500 ms) after it reached the PC, which
-/// keeps what a crash loses under 1 s.
+/// The bus queues hold seconds of traffic. A message reaches the recorder's queue at most about
+/// twice this after it reached the PC (held in the socket until an opening, then queued until
+/// the next drain), and the disk at most one writer poll later (500 ms, when the writer also
+/// ends the chunk): about 0.7 s, which keeps what a crash loses under 1 s.
 pub const DRAIN_PERIOD: Duration = Duration::from_millis(100);
 
 /// Options of `rigsim-logger` / `rigsim node logger`.

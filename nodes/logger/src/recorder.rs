@@ -31,15 +31,17 @@ pub struct RecorderConfig {
     /// End the current chunk and flush at least this often. 500 ms bounds the data a crash
     /// loses to well under 1 s.
     pub flush_interval: Duration,
-    /// Sleep between queue polls when the queue was empty; a push that finds the queue a quarter
-    /// full wakes the writer early, so a fast producer is not limited to one queue per poll. At
-    /// 4 000 messages/s, 100 ms means about 400 records per wake-up, and a queue of
-    /// [`DEFAULT_QUEUE_CAPACITY`] covers 80 polls. Every wake-up of a sleeping thread costs this
-    /// VM some 40 µs of CPU (a bare 1 kHz sleep loop uses 4 % of a core), so the poll interval is
-    /// set by the CPU target, not by latency: the file only sees a record at the next chunk flush
-    /// anyway. Measured at the rig's load (`rigsim bench logger` part 5, 3 interleaved 10 s runs
-    /// each, ±1 point of run-to-run noise): the logger process used a median 4.8 % of a core with
-    /// 50 ms here and in the node's drain loop, 3.1 % with 100 ms.
+    /// Sleep between queue polls when the queue was empty (cut short by the next flush); a
+    /// push that finds the queue a quarter full wakes the writer early, so a fast producer is
+    /// not limited to one queue per poll. The default equals the flush interval, so the writer
+    /// wakes twice a second, writes what has queued (about 2 000 records at the rig's 4 000
+    /// messages/s; a queue of [`DEFAULT_QUEUE_CAPACITY`] covers 16 polls) and ends the chunk at
+    /// once: a record reaches the disk at most one poll after it was queued, as it did with a
+    /// shorter poll and the same flush, since the file only sees a record at a flush anyway.
+    /// The poll is set by CPU, not latency: a thread that sleeps and wakes costs this VM some
+    /// 40 µs of CPU each time, and the writer's code and zstd tables are cold after a sleep.
+    /// Measured at the rig's load (`rigsim bench logger` part 3, the writer thread, 3
+    /// interleaved 20 s runs each): median 3.14 % of a core with 100 ms, 2.36 % with 500 ms.
     pub poll_interval: Duration,
     /// Write a [`crate::LoggerStats`] record at least this often.
     pub stats_interval: Duration,
@@ -60,7 +62,7 @@ impl RecorderConfig {
             out_dir: out_dir.into(),
             queue_capacity: DEFAULT_QUEUE_CAPACITY,
             flush_interval: Duration::from_millis(500),
-            poll_interval: Duration::from_millis(100),
+            poll_interval: Duration::from_millis(500),
             stats_interval: Duration::from_secs(1),
             rotate_bytes: None,
             rotate_after: None,
@@ -357,7 +359,8 @@ fn writer_loop(
     loop {
         // Poll rather than wake per record: at the rig's 4 000 messages/s a wake-up per message
         // costs more CPU than writing it. Everything queued is written, then the thread sleeps
-        // for `poll_interval` (or until the next flush); a full queue is emptied without sleeping.
+        // for `poll_interval` (or until the next flush, or a push wakes it at a quarter-full
+        // queue); a full queue is emptied without sleeping.
         let mut disconnected = false;
         let mut n = 0usize;
         loop {
