@@ -11,7 +11,7 @@ use rigsim_logger::bench::{run as run_bench, thread_cpu_s, BenchOptions, TARGET_
 use rigsim_logger::synthetic::{RigTraffic, MESSAGES_PER_SECOND};
 use rigsim_logger::ChunkCompression;
 use rigsim_schemas::{DriverInputs, FfbStatus, Message, NodeHealth, SteeringTorque, VehicleState, WheelState};
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -30,9 +30,13 @@ pub struct BenchLoggerArgs {
     /// Measure zstd only (the logger's default) instead of zstd, lz4 and none.
     #[arg(long)]
     pub zstd_only: bool,
-    /// Length of the run of a real logger process over the bus at rig load [s]; 0 skips it.
+    /// Length of each run of a real logger process over the bus at rig load [s]; 0 skips them.
     #[arg(long, default_value_t = 10.0)]
     pub bus_seconds: f64,
+    /// Rounds of part 5, each a run with receive coalescing and one without (alternating which
+    /// goes first); the verdict is on the median, since one run on a shared VM moves ±1 point.
+    #[arg(long, default_value_t = 3)]
+    pub bus_rounds: usize,
 }
 
 pub fn run(a: BenchLoggerArgs) -> Result<()> {
@@ -44,8 +48,8 @@ pub fn run(a: BenchLoggerArgs) -> Result<()> {
         opts.compressions = vec![ChunkCompression::Zstd];
     }
     run_bench(&opts, &mut std::io::stdout())?;
-    if a.bus_seconds > 0.0 {
-        bus_run(a.bus_seconds)?;
+    if a.bus_seconds > 0.0 && a.bus_rounds > 0 {
+        bus_runs(a.bus_seconds, a.bus_rounds)?;
     }
     Ok(())
 }
@@ -130,46 +134,106 @@ fn publishers(node: &Node) -> Result<HashMap<String, Box<dyn Fn(&[u8]) -> Result
 
 /// What one run of a real logger process over the bus measured.
 struct BusRun {
-    wall_s: f64,
     cpu_percent: f64,
     wakes_per_s: f64,
+    /// CPU share of each of the logger's threads, by thread name [% of one core].
+    threads: BTreeMap<String, f64>,
     sent: u64,
     written: u64,
     dropped: u64,
     gaps: u64,
 }
 
-/// Part 5: the logger as it runs (receive coalescing on), then with `--no-coalesce`, each on a
-/// rig id and in a directory of its own.
-fn bus_run(seconds: f64) -> Result<()> {
-    let mut runs = Vec::new();
-    for (tag, extra) in [("a", None), ("b", Some("--no-coalesce"))] {
-        let rig = format!("benchlog{}{tag}", std::process::id());
-        // A fresh directory of our own (removed at the end), for the logger's file.
-        let dir = std::env::temp_dir().join(format!("rigsim-bench-logger-{}{tag}", std::process::id()));
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        let result = bus_run_in(seconds, &rig, &dir, extra);
-        let _ = std::fs::remove_dir_all(&dir);
-        runs.push(result?);
+impl BusRun {
+    fn line(&self) -> String {
+        let threads: Vec<String> = self.threads.iter().filter(|(_, p)| **p >= 0.05).map(|(n, p)| format!("{n} {p:.2}")).collect();
+        format!(
+            "CPU {:.2} % of one core ({}), woke {:.0} times/s; {} of {} messages written, {} dropped by the logger, {} lost on the bus",
+            self.cpu_percent,
+            threads.join(", "),
+            self.wakes_per_s,
+            self.written,
+            self.sent,
+            self.dropped,
+            self.gaps
+        )
+    }
+}
+
+/// The median of `v` (mean of the middle two for an even count).
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Part 5: `rounds` × (the logger as it runs, with receive coalescing; and with
+/// `--no-coalesce`), alternating which goes first, each run on a rig id and in a directory of
+/// its own. Judged on the medians.
+fn bus_runs(seconds: f64, rounds: usize) -> Result<()> {
+    println!("5. a logger process (rigsim node logger, this build) recording the rig's traffic ({MESSAGES_PER_SECOND} msg/s) from this process over the bus, {rounds} × {seconds:.0} s each way (per-thread shares in brackets):");
+    let (mut on, mut off) = (Vec::new(), Vec::new());
+    for round in 0..rounds {
+        let order: [bool; 2] = if round % 2 == 0 { [true, false] } else { [false, true] };
+        for coalesce in order {
+            let tag = format!("{round}{}", if coalesce { "a" } else { "b" });
+            let rig = format!("benchlog{}{tag}", std::process::id());
+            // A fresh directory of our own (removed at the end), for the logger's file.
+            let dir = std::env::temp_dir().join(format!("rigsim-bench-logger-{}{tag}", std::process::id()));
+            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+            let result = bus_run_in(seconds, &rig, &dir, (!coalesce).then_some("--no-coalesce"));
+            let _ = std::fs::remove_dir_all(&dir);
+            let r = result?;
+            let name = if coalesce { "as it runs (coalescing)" } else { "with --no-coalesce" };
+            println!("   round {} {name:<24} {} (load {})", round + 1, r.line(), load_average());
+            if coalesce { on.push(r) } else { off.push(r) }
+        }
     }
     let floor = udp_wake_floor_percent(3.0)?;
-    let (on, off) = (&runs[0], &runs[1]);
-    println!("5. a logger process (rigsim node logger, this build) recording the rig's traffic ({MESSAGES_PER_SECOND} msg/s) from this process over the bus for {:.1} s:", on.wall_s);
-    for (name, r) in [("as it runs (receive coalescing)", on), ("with --no-coalesce", off)] {
-        println!(
-            "   {name:<32} logger process CPU {:.2} % of one core, its threads slept and woke {:.0} times/s; {} of {} published messages written, {} dropped by the logger, {} lost on the bus",
-            r.cpu_percent, r.wakes_per_s, r.written, r.sent, r.dropped, r.gaps
-        );
-    }
+    let med_on = median(on.iter().map(|r| r.cpu_percent).collect());
+    let med_off = median(off.iter().map(|r| r.cpu_percent).collect());
+    let range = |v: &[BusRun]| {
+        let c = v.iter().map(|r| r.cpu_percent);
+        (c.clone().fold(f64::INFINITY, f64::min), c.fold(0.0, f64::max))
+    };
+    let (lo_on, hi_on) = range(&on);
+    let (lo_off, hi_off) = range(&off);
+    let all_written = on.iter().chain(&off).all(|r| r.written == r.sent);
     println!(
-        "   ratio coalescing / --no-coalesce: CPU {:.2}, wake-ups {:.2}\n   \
+        "   median CPU: as it runs {med_on:.2} % (range {lo_on:.2}-{hi_on:.2}), with --no-coalesce {med_off:.2} % (range {lo_off:.2}-{hi_off:.2}); ratio of the medians {:.2}; median wake-ups/s {:.0} against {:.0}\n   \
          the floor here: a thread woken by a 300-byte UDP datagram every 1 ms, doing nothing else, uses {floor:.2} % of a core\n   \
-         target < {TARGET_CPU_PERCENT} % of one core (as it runs): {}",
-        on.cpu_percent / off.cpu_percent,
-        on.wakes_per_s / off.wakes_per_s,
-        if on.cpu_percent < TARGET_CPU_PERCENT && on.written == on.sent { "met" } else { "NOT met" }
+         target < {TARGET_CPU_PERCENT} % of one core (as it runs, median of {rounds}, every message written): {}",
+        med_on / med_off,
+        median(on.iter().map(|r| r.wakes_per_s).collect()),
+        median(off.iter().map(|r| r.wakes_per_s).collect()),
+        if med_on < TARGET_CPU_PERCENT && all_written { "met" } else { "NOT met" }
     );
     Ok(())
+}
+
+fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg").unwrap_or_default().split_whitespace().next().unwrap_or("?").to_string()
+}
+
+/// CPU time of each thread of process `pid` so far, summed by thread name [ns], from
+/// /proc/<pid>/task/*/schedstat (ns resolution; /proc/<pid>/stat counts 10 ms ticks). The
+/// main thread is named after the executable; it is reported as `main`.
+fn thread_cpu_ns(pid: u32) -> Result<BTreeMap<String, u64>> {
+    let exe = std::fs::read_to_string(format!("/proc/{pid}/comm")).unwrap_or_default().trim().to_string();
+    let mut out = BTreeMap::new();
+    let dir = format!("/proc/{pid}/task");
+    for task in std::fs::read_dir(&dir).with_context(|| format!("reading {dir}"))? {
+        let path = task?.path();
+        let name = std::fs::read_to_string(path.join("comm")).unwrap_or_default().trim().to_string();
+        let name = if name == exe { "main".to_string() } else { name };
+        let ns: u64 = std::fs::read_to_string(path.join("schedstat")).unwrap_or_default().split_whitespace().next().and_then(|v| v.parse().ok()).unwrap_or(0);
+        *out.entry(name).or_default() += ns;
+    }
+    Ok(out)
 }
 
 fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path, extra_arg: Option<&str>) -> Result<BusRun> {
@@ -193,6 +257,7 @@ fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path, extra_arg: Option<
     let mut gen = RigTraffic::new(&rig)?;
     let mut recs = Vec::new();
     let cpu0 = process_cpu_s(pid)?;
+    let threads0 = thread_cpu_ns(pid)?;
     let switches0 = process_context_switches(pid)?;
     let t0 = Instant::now();
     let mut published: HashMap<String, u64> = HashMap::new();
@@ -208,6 +273,13 @@ fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path, extra_arg: Option<
     let wall = t0.elapsed().as_secs_f64();
     let cpu = process_cpu_s(pid)? - cpu0;
     let switches = process_context_switches(pid)? - switches0;
+    let threads = thread_cpu_ns(pid)?
+        .into_iter()
+        .map(|(name, ns)| {
+            let before = threads0.get(&name).copied().unwrap_or(0);
+            (name, 100.0 * ns.saturating_sub(before) as f64 * 1e-9 / wall)
+        })
+        .collect();
     std::thread::sleep(Duration::from_secs(1));
     // SAFETY: kill() with the pid of our own child and a standard signal.
     unsafe { libc::kill(pid as i32, libc::SIGTERM) };
@@ -228,5 +300,5 @@ fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path, extra_arg: Option<
         gaps += info.seq_gaps.get(key).copied().unwrap_or(0);
     }
     let dropped: u64 = info.dropped.values().sum();
-    Ok(BusRun { wall_s: wall, cpu_percent: 100.0 * cpu / wall, wakes_per_s: switches as f64 / wall, sent, written, dropped, gaps })
+    Ok(BusRun { cpu_percent: 100.0 * cpu / wall, wakes_per_s: switches as f64 / wall, threads, sent, written, dropped, gaps })
 }
