@@ -4,6 +4,12 @@
 //! Rates (issue 9, the rig at full rate): vehicle state, steering torque, wheel state and
 //! driver inputs at 1 kHz; FFB status at 100 Hz; one node-health message per second. That is
 //! [`MESSAGES_PER_SECOND`] = 4 101 messages/s.
+//!
+//! Every float field a message leaves at zero is given a signal of its own
+//! ([`fill_unset_floats`]): a real rig sends every field with all its digits, changing every
+//! tick, and the logger's cost (JSON text, compression) depends on that. Measured against a
+//! `rigsim demo` recording: vehicle state 2 130 bytes of JSON, 183 bytes per message in the
+//! zstd file over the demo's mix; zeros left as zeros gave the synthetic mix 65.
 
 use crate::LogRecord;
 use rigsim_schemas::{
@@ -28,15 +34,16 @@ impl RigTraffic {
         })
     }
 
-    fn stamp<T: Message>(
+    fn stamp<T: Message + serde::de::DeserializeOwned>(
         &mut self,
         slot: usize,
         key: String,
-        mut msg: T,
+        msg: T,
         tick: u64,
         now_ns: i64,
         out: &mut Vec<LogRecord>,
     ) {
+        let mut msg = fill_unset_floats(msg, tick as f64 * 1e-3);
         let h = msg.header_mut();
         h.seq = self.seq[slot];
         h.tick = tick;
@@ -124,6 +131,65 @@ impl RigTraffic {
                 ..Default::default()
             };
             self.stamp(5, self.topics.health("physics"), nh, tick, now_ns, out);
+        }
+    }
+}
+
+/// `msg` with every float field outside its header that is exactly 0.0 set to a signal of its
+/// own at time `t` [s]: positive, smooth, a different frequency and magnitude per field, so that
+/// its decimal text has all its digits and changes every tick, as a real signal's does.
+pub fn fill_unset_floats<T: serde::Serialize + serde::de::DeserializeOwned>(msg: T, t: f64) -> T {
+    let mut v = serde_json::to_value(&msg).expect("a rigsim message converts to JSON");
+    let mut field = 0u32;
+    fill(&mut v, t, &mut field);
+    serde_json::from_value(v).expect("a message with its floats changed converts back")
+}
+
+fn fill(v: &mut serde_json::Value, t: f64, field: &mut u32) {
+    use serde_json::Value;
+    match v {
+        Value::Number(n) if n.is_f64() && n.as_f64() == Some(0.0) => {
+            *field += 1;
+            let k = f64::from(*field);
+            let magnitude = 10f64.powi((*field % 5) as i32 - 2);
+            let x = magnitude * (1.5 + (t * (0.3 + 0.17 * k) + 0.7 * k).sin());
+            *v = Value::from(x);
+        }
+        Value::Array(items) => items.iter_mut().for_each(|x| fill(x, t, field)),
+        Value::Object(fields) => fields
+            .iter_mut()
+            .filter(|(name, _)| name.as_str() != "header")
+            .for_each(|(_, x)| fill(x, t, field)),
+        _ => {}
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rigsim_schemas::registry::decode_any;
+
+    #[test]
+    fn unset_floats_get_signals_and_set_values_stay() {
+        let mut out = Vec::new();
+        let mut gen = RigTraffic::new("desk").unwrap();
+        gen.tick(0, 0, &mut out);
+        gen.tick(1, 1_000_000, &mut out);
+        let vs: Vec<VehicleState> = out
+            .iter()
+            .filter(|r| r.key.ends_with("vehicle/state"))
+            .map(|r| rigsim_schemas::codec::decode(&r.payload).unwrap())
+            .collect();
+        // Set by the generator: 40 + 5 sin(0) m/s at t = 0.
+        assert_eq!(vs[0].speed_mps, 40.0);
+        // Left at zero by the generator: now non-zero, and different one tick later.
+        assert!(vs[0].corners[0].mz_nm > 0.0);
+        assert_ne!(vs[0].corners[0].mz_nm, vs[1].corners[0].mz_nm);
+        assert!(vs[0].orientation_rad.iter().all(|&x| x > 0.0));
+        // Headers are not touched; every record still decodes as what it claims.
+        assert_eq!(vs[1].header.seq, 1);
+        for r in &out {
+            decode_any(&r.payload).unwrap();
         }
     }
 }
