@@ -52,7 +52,7 @@ pub struct NodeArgs {
     /// Start a new file after this many minutes.
     #[arg(long, value_name = "MIN")]
     pub rotate_minutes: Option<f64>,
-    /// Queue length between the bus and the writer [messages]; the default holds 8 s at rig rate.
+    /// Queue length between the bus and the writer [messages]; the default holds 32 s at rig rate.
     #[arg(long, default_value_t = DEFAULT_QUEUE_CAPACITY)]
     pub queue: usize,
     /// Vehicle setup file to attach (repeatable); the first one names the file.

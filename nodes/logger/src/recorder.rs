@@ -2,7 +2,7 @@
 //! [`LogFile`], flushes it periodically and rotates it by size or age.
 //!
 //! [`Recorder::push`] never blocks: when the queue is full the record is dropped and counted
-//! against its topic. The default queue holds [`DEFAULT_QUEUE_CAPACITY`] records, about 8 s of
+//! against its topic. The default queue holds [`DEFAULT_QUEUE_CAPACITY`] records, about 32 s of
 //! the rig's ~4 000 messages/s, so a writer paused by the virtual machine or a slow disk for a
 //! few seconds loses nothing.
 
@@ -18,8 +18,11 @@ use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant, SystemTime};
 
-/// Default queue length [records]: 8 s at 4 000 messages/s.
-pub const DEFAULT_QUEUE_CAPACITY: usize = 32_768;
+/// Default queue length [records]: 32 s at the rig's 4 000 messages/s, and 0.65 s at the
+/// 200 000 messages/s of the throughput target, so that a writer the VM pauses for a few hundred
+/// milliseconds at that rate loses nothing (32 768, 0.16 s there, dropped records in about one
+/// 3 s paced run in three). The queue's ring takes 9 MB (72 bytes a slot) from the start.
+pub const DEFAULT_QUEUE_CAPACITY: usize = 131_072;
 
 /// How the recorder writes.
 #[derive(Debug, Clone)]
@@ -35,7 +38,7 @@ pub struct RecorderConfig {
     /// push that finds the queue a quarter full wakes the writer early, so a fast producer is
     /// not limited to one queue per poll. The default equals the flush interval, so the writer
     /// wakes twice a second, writes what has queued (about 2 000 records at the rig's 4 000
-    /// messages/s; a queue of [`DEFAULT_QUEUE_CAPACITY`] covers 16 polls) and ends the chunk at
+    /// messages/s; a queue of [`DEFAULT_QUEUE_CAPACITY`] covers 64 polls) and ends the chunk at
     /// once: a record reaches the disk at most one poll after it was queued, as it did with a
     /// shorter poll and the same flush, since the file only sees a record at a flush anyway.
     /// The poll is set by CPU, not latency: a thread that sleeps and wakes costs this VM some
