@@ -9,6 +9,11 @@ use rigsim::{cli, launch};
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 
+/// The logger's messages are allocated on zenoh's receive thread and freed on its writer thread:
+/// see the README's "Allocator".
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(name = "rigsim", version, about = "rigsim: a real-time, driver-in-the-loop race-car simulator")]
 struct Cli {

@@ -240,7 +240,8 @@ impl RawQueue {
         let dropped = Arc::new(std::sync::atomic::AtomicU64::new(0));
         let d = dropped.clone();
         // Per key: its counter, and whether a sample of it has got through to the queue yet.
-        let seen: Mutex<std::collections::HashMap<String, (Arc<TopicCounter>, bool)>> = Mutex::default();
+        // A fast hash: this look-up runs for every message.
+        let seen: Mutex<rustc_hash::FxHashMap<String, (Arc<TopicCounter>, bool)>> = Mutex::default();
         let sub = session
             .declare_subscriber(key_expr.clone())
             .callback(move |sample| {

@@ -6,6 +6,10 @@
 
 use rigsim_logger::bench::{run, BenchOptions};
 
+/// The allocator the logger binaries use (README, "Allocator"), so the figures are theirs.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() {
     // `cargo bench` passes --bench; `cargo test --benches` does not: keep that a smoke run.
     let opts = if std::env::args().any(|a| a == "--bench") {

@@ -2,6 +2,11 @@
 
 use clap::Parser;
 
+/// Every message is allocated on zenoh's receive thread and freed on the writer thread: see
+/// the README's "Allocator".
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 #[derive(Parser)]
 #[command(name = "rigsim-logger", about = "Records every rigsim topic to MCAP")]
 struct Cli {
