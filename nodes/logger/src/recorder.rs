@@ -20,8 +20,8 @@ use std::time::{Duration, Instant, SystemTime};
 
 /// Default queue length [records]: 32 s at the rig's 4 000 messages/s, and 0.65 s at the
 /// 200 000 messages/s of the throughput target, so that a writer the VM pauses for a few hundred
-/// milliseconds at that rate loses nothing (32 768, 0.16 s there, dropped records in about one
-/// 3 s paced run in three). The queue's ring takes 9 MB (72 bytes a slot) from the start.
+/// milliseconds at that rate loses nothing (the earlier 32 768 held 0.16 s there). The queue's
+/// ring takes 8 MB (a 64-byte slot per record: the record and a sequence stamp) from the start.
 pub const DEFAULT_QUEUE_CAPACITY: usize = 131_072;
 
 /// How the recorder writes.
