@@ -413,15 +413,16 @@ fn a_filling_queue_wakes_the_writer_before_its_poll() {
     let records = traffic(200);
     // Past a quarter of the queue (100 records) the writer is woken at once. 20 s is far longer
     // than any stall of this VM and far shorter than the 60 s poll, so only the wake-up can get
-    // the records written in time.
+    // the records written in time. Only the first 100 are certain: if the writer empties the
+    // queue before the last 20 are pushed, those 20 (under a quarter) wait for its next poll.
     for r in &records[..120] {
         assert!(rec.push(r.clone()));
     }
     let until = std::time::Instant::now() + Duration::from_secs(20);
-    while rec.counters().written < 120 && std::time::Instant::now() < until {
+    while rec.counters().written < 100 && std::time::Instant::now() < until {
         std::thread::sleep(Duration::from_millis(10));
     }
-    assert_eq!(rec.counters().written, 120, "the writer was not woken by a quarter-full queue");
+    assert!(rec.counters().written >= 100, "the writer was not woken by a quarter-full queue: {} written", rec.counters().written);
     assert_eq!(rec.counters().dropped, 0);
     rec.finish().unwrap();
 }
