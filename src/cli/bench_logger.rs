@@ -6,8 +6,8 @@
 //! queueing, decoding, writing: everything the node does) and whether every message arrived.
 
 use anyhow::{bail, Context, Result};
-use rigsim_bus::{BusArgs, Node, Publisher};
-use rigsim_logger::bench::{run as run_bench, thread_cpu_s, BenchOptions, TARGET_CPU_PERCENT};
+use rigsim_bus::{ticker::percentile, BusArgs, Node, Publisher};
+use rigsim_logger::bench::{load_average, run as run_bench, thread_cpu_s, BenchOptions, TARGET_CPU_PERCENT};
 use rigsim_logger::synthetic::{RigTraffic, MESSAGES_PER_SECOND};
 use rigsim_logger::ChunkCompression;
 use rigsim_schemas::{DriverInputs, FfbStatus, Message, NodeHealth, SteeringTorque, VehicleState, WheelState};
@@ -160,15 +160,9 @@ impl BusRun {
     }
 }
 
-/// The median of `v` (mean of the middle two for an even count).
-fn median(mut v: Vec<f64>) -> f64 {
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
+/// The median of `v` (nearest rank: the middle one of an odd count, the lower middle of an even one).
+fn median(v: &[f64]) -> f64 {
+    percentile(v, 50.0)
 }
 
 /// Part 5: `rounds` × (the logger as it runs, with receive coalescing; and with
@@ -194,8 +188,8 @@ fn bus_runs(seconds: f64, rounds: usize) -> Result<()> {
         }
     }
     let floor = udp_wake_floor_percent(3.0)?;
-    let med_on = median(on.iter().map(|r| r.cpu_percent).collect());
-    let med_off = median(off.iter().map(|r| r.cpu_percent).collect());
+    let med_on = median(&on.iter().map(|r| r.cpu_percent).collect::<Vec<_>>());
+    let med_off = median(&off.iter().map(|r| r.cpu_percent).collect::<Vec<_>>());
     let range = |v: &[BusRun]| {
         let c = v.iter().map(|r| r.cpu_percent);
         (c.clone().fold(f64::INFINITY, f64::min), c.fold(0.0, f64::max))
@@ -208,15 +202,11 @@ fn bus_runs(seconds: f64, rounds: usize) -> Result<()> {
          the floor here: a thread woken by a 300-byte UDP datagram every 1 ms, doing nothing else, uses {floor:.2} % of a core\n   \
          target < {TARGET_CPU_PERCENT} % of one core (as it runs, median of {rounds}, every message written): {}",
         med_on / med_off,
-        median(on.iter().map(|r| r.wakes_per_s).collect()),
-        median(off.iter().map(|r| r.wakes_per_s).collect()),
+        median(&on.iter().map(|r| r.wakes_per_s).collect::<Vec<_>>()),
+        median(&off.iter().map(|r| r.wakes_per_s).collect::<Vec<_>>()),
         if med_on < TARGET_CPU_PERCENT && all_written { "met" } else { "NOT met" }
     );
     Ok(())
-}
-
-fn load_average() -> String {
-    std::fs::read_to_string("/proc/loadavg").unwrap_or_default().split_whitespace().next().unwrap_or("?").to_string()
 }
 
 /// CPU time of each thread of process `pid` so far, summed by thread name [ns], from

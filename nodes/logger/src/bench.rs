@@ -315,7 +315,8 @@ pub struct BenchReport {
     pub write_p99_us: f64,
 }
 
-fn load_average() -> String {
+/// The 1, 5 and 15 min load averages, as /proc/loadavg gives them.
+pub fn load_average() -> String {
     std::fs::read_to_string("/proc/loadavg")
         .unwrap_or_default()
         .split_whitespace()
