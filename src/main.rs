@@ -5,8 +5,8 @@
 //! start nodes that way.
 
 use anyhow::Result;
-use rigsim::{cli, launch};
 use clap::{Parser, Subcommand};
+use rigsim::{cli, launch};
 use std::path::PathBuf;
 
 /// The logger's messages are allocated on zenoh's receive thread and freed on its writer thread:
@@ -15,7 +15,11 @@ use std::path::PathBuf;
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 #[derive(Parser)]
-#[command(name = "rigsim", version, about = "rigsim: a real-time, driver-in-the-loop race-car simulator")]
+#[command(
+    name = "rigsim",
+    version,
+    about = "rigsim: a real-time, driver-in-the-loop race-car simulator"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -103,7 +107,12 @@ fn main() -> Result<()> {
     rigsim_bus::zenoh_receive_on_one_thread();
     rigsim_bus::init_logging();
     match Cli::parse().command {
-        Command::Launch { file, check, seconds, bus } => launch::supervisor::launch(&file, &bus, check, seconds),
+        Command::Launch {
+            file,
+            check,
+            seconds,
+            bus,
+        } => launch::supervisor::launch(&file, &bus, check, seconds),
         Command::Nodes(a) => cli::nodes::run(a),
         Command::Tyre(c) => rigsim_tyre::cli::run(c),
         Command::Vehicle(c) => rigsim_vehicle::cli::run(c),

@@ -79,7 +79,10 @@ fn gain_for_3x_limit() -> (f64, f64) {
         sim.step(&policy.choose(Some((&di, 0)), None).inputs);
         peak = peak.max(sim.steering_torque().column_torque_nm.abs());
     }
-    assert!(peak.is_finite() && peak > 1.0, "offline run: peak column torque {peak} Nm");
+    assert!(
+        peak.is_finite() && peak > 1.0,
+        "offline run: peak column torque {peak} Nm"
+    );
     (3.0 * LIMIT_NM / peak, peak)
 }
 
@@ -128,25 +131,43 @@ impl Queues {
 fn start_rig(hub: &Node, q: &Queues, rec: &mut Recording, config: &Path) -> Rig {
     let bus = child_bus_args(hub);
     let mut cmd = rigsim();
-    cmd.args(["node", "ffb", "--mock", "--config"]).arg(config).args(&bus);
+    cmd.args(["node", "ffb", "--mock", "--config"])
+        .arg(config)
+        .args(&bus);
     let ffb = Proc::spawn(cmd);
     let until = Instant::now() + Duration::from_secs(60);
     while rec.wheel.is_empty() {
-        assert!(Instant::now() < until, "no WheelState from the FFB node in 60 s");
+        assert!(
+            Instant::now() < until,
+            "no WheelState from the FFB node in 60 s"
+        );
         std::thread::sleep(Duration::from_millis(20));
         q.drain(rec);
     }
     let mut cmd = rigsim();
-    cmd.args(["node", "driver", "--mode", "lap", "--track"]).arg(root().join("tracks/default.toml")).args(&bus);
-    let driver = Proc::spawn(cmd);
-    let mut cmd = rigsim();
-    cmd.args(["node", "physics", "--no-realtime", "--start-speed", &START_KMH.to_string(), "--vehicle"])
-        .arg(root().join("vehicles/f312"))
-        .arg("--track")
+    cmd.args(["node", "driver", "--mode", "lap", "--track"])
         .arg(root().join("tracks/default.toml"))
         .args(&bus);
+    let driver = Proc::spawn(cmd);
+    let mut cmd = rigsim();
+    cmd.args([
+        "node",
+        "physics",
+        "--no-realtime",
+        "--start-speed",
+        &START_KMH.to_string(),
+        "--vehicle",
+    ])
+    .arg(root().join("vehicles/f312"))
+    .arg("--track")
+    .arg(root().join("tracks/default.toml"))
+    .args(&bus);
     let physics = Proc::spawn(cmd);
-    Rig { physics, driver, ffb }
+    Rig {
+        physics,
+        driver,
+        ffb,
+    }
 }
 
 /// Records until the physics' sim time reaches `SESSION_S` (or fails after the wall-time guard).
@@ -154,16 +175,26 @@ fn run_session(q: &Queues, rec: &mut Recording, rig: &mut Rig) {
     let until = Instant::now() + Duration::from_secs(SESSION_WALL_LIMIT_S);
     loop {
         q.drain(rec);
-        let t = rec.states.last().map_or(0.0, |s| s.header.sim_time_ns as f64 * 1e-9);
+        let t = rec
+            .states
+            .last()
+            .map_or(0.0, |s| s.header.sim_time_ns as f64 * 1e-9);
         if t >= SESSION_S {
             break;
         }
-        for (name, p) in [("physics", &mut rig.physics), ("driver", &mut rig.driver), ("ffb", &mut rig.ffb)] {
+        for (name, p) in [
+            ("physics", &mut rig.physics),
+            ("driver", &mut rig.driver),
+            ("ffb", &mut rig.ffb),
+        ] {
             if let Ok(Some(s)) = p.child.try_wait() {
                 panic!("{name} exited during the session: {s}");
             }
         }
-        assert!(Instant::now() < until, "physics reached only {t:.2} s of sim time in {SESSION_WALL_LIMIT_S} s");
+        assert!(
+            Instant::now() < until,
+            "physics reached only {t:.2} s of sim time in {SESSION_WALL_LIMIT_S} s"
+        );
         std::thread::sleep(Duration::from_millis(10));
     }
 }
@@ -171,7 +202,8 @@ fn run_session(q: &Queues, rec: &mut Recording, rig: &mut Rig) {
 /// SIGTERM, wait, and the lines the node printed on exit.
 fn stop(mut p: Proc) -> Vec<String> {
     p.signal(libc::SIGTERM);
-    p.wait_exit(Duration::from_secs(20)).expect("node did not exit on SIGTERM within 20 s");
+    p.wait_exit(Duration::from_secs(20))
+        .expect("node did not exit on SIGTERM within 20 s");
     let mut lines = Vec::new();
     while let Ok(l) = p.lines.recv_timeout(Duration::from_millis(200)) {
         if !l.starts_with("! ") {
@@ -185,7 +217,11 @@ fn stop(mut p: Proc) -> Vec<String> {
 /// `lap_distance` [m] (from the `VehicleState` of the same tick, when it arrived), in rigsim's
 /// channels CSV (row 1 names, row 2 units) that `rigsim ffb calibrate` reads.
 fn write_session_csv(path: &Path, rec: &Recording) -> usize {
-    let lap: BTreeMap<u64, f64> = rec.states.iter().map(|s| (s.header.tick, s.lap_distance_m)).collect();
+    let lap: BTreeMap<u64, f64> = rec
+        .states
+        .iter()
+        .map(|s| (s.header.tick, s.lap_distance_m))
+        .collect();
     let mut by_tick: BTreeMap<u64, &SteeringTorque> = BTreeMap::new();
     for t in &rec.torques {
         by_tick.entry(t.header.tick).or_insert(t);
@@ -194,7 +230,14 @@ fn write_session_csv(path: &Path, rec: &Recording) -> usize {
     let mut rows = 0;
     for (tick, t) in &by_tick {
         if let Some(s) = lap.get(tick) {
-            writeln!(text, "{},{},{}", t.header.sim_time_ns as f64 * 1e-9, t.column_torque_nm, s).unwrap();
+            writeln!(
+                text,
+                "{},{},{}",
+                t.header.sim_time_ns as f64 * 1e-9,
+                t.column_torque_nm,
+                s
+            )
+            .unwrap();
             rows += 1;
         }
     }
@@ -206,7 +249,11 @@ fn write_session_csv(path: &Path, rec: &Recording) -> usize {
 /// output never exceeds the limit and the limit is the configured one.
 fn check_status(status: &[FfbStatus], gain: f64) -> FfbStatus {
     for s in status {
-        assert!(s.output_nm.is_finite() && s.output_nm.abs() <= LIMIT_NM, "FFB output {} Nm beyond the {LIMIT_NM} Nm limit", s.output_nm);
+        assert!(
+            s.output_nm.is_finite() && s.output_nm.abs() <= LIMIT_NM,
+            "FFB output {} Nm beyond the {LIMIT_NM} Nm limit",
+            s.output_nm
+        );
         assert_eq!(s.limit_nm, LIMIT_NM);
         assert_eq!(s.gain, gain, "FFB runs another gain than its config");
     }
@@ -260,13 +307,24 @@ fn calibrated_ffb_clips_under_1_percent_and_ramps_to_zero_when_physics_is_killed
     );
     // The session is the hard case the issue asks for: requests well beyond the limit (at least
     // twice it), and clipping above irFFB's 2.5 % threshold, before calibration.
-    assert!(st1.peak_requested_nm >= 2.0 * LIMIT_NM, "session 1 requested at most {:.1} Nm", st1.peak_requested_nm);
-    assert!(st1.clip_share > 0.025, "session 1 clipped only {:.2} % at the uncalibrated gain", st1.clip_share * 100.0);
+    assert!(
+        st1.peak_requested_nm >= 2.0 * LIMIT_NM,
+        "session 1 requested at most {:.1} Nm",
+        st1.peak_requested_nm
+    );
+    assert!(
+        st1.clip_share > 0.025,
+        "session 1 clipped only {:.2} % at the uncalibrated gain",
+        st1.clip_share * 100.0
+    );
 
     // --- calibration: a process, as a user would run it
     let csv = dir.path().join("session1.csv");
     let rows = write_session_csv(&csv, &s1);
-    assert!(rows as f64 > 0.5 * SESSION_S * 1000.0, "only {rows} ticks with torque and state recorded");
+    assert!(
+        rows as f64 > 0.5 * SESSION_S * 1000.0,
+        "only {rows} ticks with torque and state recorded"
+    );
     let cfg2 = dir.path().join("ffb-calibrated.toml");
     std::fs::copy(&cfg1, &cfg2).unwrap();
     let out = rigsim()
@@ -280,7 +338,10 @@ fn calibrated_ffb_clips_under_1_percent_and_ramps_to_zero_when_physics_is_killed
     eprintln!("{text}{}", String::from_utf8_lossy(&out.stderr));
     assert!(out.status.success(), "rigsim ffb calibrate failed");
     let gain2 = FfbConfig::load(&cfg2).unwrap().gain;
-    assert!(gain2 > 0.0 && gain2 < gain1, "calibrated gain {gain2} not below the clipping gain {gain1}");
+    assert!(
+        gain2 > 0.0 && gain2 < gain1,
+        "calibrated gain {gain2} not below the clipping gain {gain1}"
+    );
 
     // --- session 2: the calibrated gain, then physics dies
     let q = Queues::new(&hub);
@@ -313,10 +374,17 @@ fn calibrated_ffb_clips_under_1_percent_and_ramps_to_zero_when_physics_is_killed
     let until = Instant::now() + Duration::from_secs(30);
     let mut tripped_at: Option<Instant> = None;
     while tripped_at.is_none_or(|t| t.elapsed() < Duration::from_millis(500)) {
-        assert!(Instant::now() < until, "FFB never reported Tripped with zero output after physics was killed");
+        assert!(
+            Instant::now() < until,
+            "FFB never reported Tripped with zero output after physics was killed"
+        );
         std::thread::sleep(Duration::from_millis(10));
         q.drain(&mut s2);
-        if tripped_at.is_none() && s2.status[n_status..].iter().any(|s| s.watchdog == WatchdogState::Tripped && s.output_nm == 0.0) {
+        if tripped_at.is_none()
+            && s2.status[n_status..]
+                .iter()
+                .any(|s| s.watchdog == WatchdogState::Tripped && s.output_nm == 0.0)
+        {
             tripped_at = Some(Instant::now());
         }
     }
@@ -329,14 +397,21 @@ fn calibrated_ffb_clips_under_1_percent_and_ramps_to_zero_when_physics_is_killed
     // recovered it) the watchdog goes through Fading (when a 100 Hz sample lands in the 50 ms
     // ramp) to Tripped and stays there, and the trip is counted.
     let after: Vec<&FfbStatus> = s2.status[n_status..].iter().collect();
-    let states: Vec<WatchdogState> = after.iter().map(|s| s.watchdog).fold(Vec::new(), |mut v, w| {
-        if v.last() != Some(&w) {
-            v.push(w);
-        }
-        v
-    });
+    let states: Vec<WatchdogState> =
+        after
+            .iter()
+            .map(|s| s.watchdog)
+            .fold(Vec::new(), |mut v, w| {
+                if v.last() != Some(&w) {
+                    v.push(w);
+                }
+                v
+            });
     eprintln!("FfbStatus watchdog states after the kill: {states:?}");
-    let tail = &states[states.iter().rposition(|w| *w == WatchdogState::Ok).map_or(0, |i| i + 1)..];
+    let tail = &states[states
+        .iter()
+        .rposition(|w| *w == WatchdogState::Ok)
+        .map_or(0, |i| i + 1)..];
     assert!(
         tail == [WatchdogState::Tripped] || tail == [WatchdogState::Fading, WatchdogState::Tripped],
         "after physics died the watchdog went {states:?}: expected its last Ok, then (Fading,) Tripped"
@@ -345,23 +420,53 @@ fn calibrated_ffb_clips_under_1_percent_and_ramps_to_zero_when_physics_is_killed
     assert!(after.last().unwrap().watchdog_trips >= st2.watchdog_trips);
 
     // WheelState (every FFB tick) sent after the kill: the commanded torque ramps to zero.
-    let wheel: Vec<&WheelState> = s2.wheel[n_wheel..].iter().filter(|w| w.header.sent_mono_ns > kill_ns).collect();
+    let wheel: Vec<&WheelState> = s2.wheel[n_wheel..]
+        .iter()
+        .filter(|w| w.header.sent_mono_ns > kill_ns)
+        .collect();
     assert!(!wheel.is_empty(), "no WheelState after the kill");
     for w in &wheel {
-        assert!(w.motor_torque_nm.is_finite() && w.motor_torque_nm.abs() <= LIMIT_NM, "commanded {} Nm", w.motor_torque_nm);
+        assert!(
+            w.motor_torque_nm.is_finite() && w.motor_torque_nm.abs() <= LIMIT_NM,
+            "commanded {} Nm",
+            w.motor_torque_nm
+        );
     }
     // From the largest command after the kill (the held last torque), |torque| never grows,
     // never changes sign, and ends at exactly zero for the last 0.5 s.
-    let i_peak = (0..wheel.len()).max_by(|&a, &b| wheel[a].motor_torque_nm.abs().total_cmp(&wheel[b].motor_torque_nm.abs())).unwrap();
+    let i_peak = (0..wheel.len())
+        .max_by(|&a, &b| {
+            wheel[a]
+                .motor_torque_nm
+                .abs()
+                .total_cmp(&wheel[b].motor_torque_nm.abs())
+        })
+        .unwrap();
     let held = wheel[i_peak].motor_torque_nm;
     for p in wheel[i_peak..].windows(2) {
         let (a, b) = (p[0].motor_torque_nm, p[1].motor_torque_nm);
-        assert!(b.abs() <= a.abs() + 1e-9, "torque grew from {a} to {b} Nm after the kill (seq {})", p[1].header.seq);
-        assert!(b * held >= 0.0, "torque changed sign ({a} -> {b} Nm) on the way to zero");
+        assert!(
+            b.abs() <= a.abs() + 1e-9,
+            "torque grew from {a} to {b} Nm after the kill (seq {})",
+            p[1].header.seq
+        );
+        assert!(
+            b * held >= 0.0,
+            "torque changed sign ({a} -> {b} Nm) on the way to zero"
+        );
     }
-    let i_zero = wheel.iter().rposition(|w| w.motor_torque_nm != 0.0).map_or(0, |i| i + 1);
-    assert!(i_zero < wheel.len(), "commanded torque not zero at the end: {}", wheel.last().unwrap().motor_torque_nm);
-    let zero_span_ms = (wheel.last().unwrap().header.sent_mono_ns - wheel[i_zero].header.sent_mono_ns) as f64 * 1e-6;
+    let i_zero = wheel
+        .iter()
+        .rposition(|w| w.motor_torque_nm != 0.0)
+        .map_or(0, |i| i + 1);
+    assert!(
+        i_zero < wheel.len(),
+        "commanded torque not zero at the end: {}",
+        wheel.last().unwrap().motor_torque_nm
+    );
+    let zero_span_ms = (wheel.last().unwrap().header.sent_mono_ns
+        - wheel[i_zero].header.sent_mono_ns) as f64
+        * 1e-6;
     // The ramp: commands strictly between the held torque and zero. The watchdog
     // (nodes/ffb/src/watchdog.rs) keeps the factor at 1 until the newest torque is `timeout` old,
     // lowers it by 1/`ramp` per ms of age after that, and is at 0 once the torque is
@@ -372,14 +477,24 @@ fn calibrated_ffb_clips_under_1_percent_and_ramps_to_zero_when_physics_is_killed
     // least `timeout + ramp - (t_held - last_torque_ns)`, and at most `ramp`. A physics stall just
     // before the kill can have started the ramp already (the FfbStatus at 100 Hz may miss that).
     let cfg = FfbConfig::default();
-    let ramp: Vec<f64> = wheel[i_peak..i_zero].iter().map(|w| w.motor_torque_nm).filter(|m| m.abs() < held.abs() - 1e-9).collect();
+    let ramp: Vec<f64> = wheel[i_peak..i_zero]
+        .iter()
+        .map(|w| w.motor_torque_nm)
+        .filter(|m| m.abs() < held.abs() - 1e-9)
+        .collect();
     let gap_ms = match i_zero {
         0 => 0.0,
         i => (wheel[i].header.sent_mono_ns - wheel[i - 1].header.sent_mono_ns) as f64 * 1e-6,
     };
-    let last_torque_ns = s2.torques.iter().map(|t| t.header.sent_mono_ns).max().expect("torques before the kill");
+    let last_torque_ns = s2
+        .torques
+        .iter()
+        .map(|t| t.header.sent_mono_ns)
+        .max()
+        .expect("torques before the kill");
     let held_age_ms = (wheel[i_zero.max(1) - 1].header.sent_mono_ns - last_torque_ns) as f64 * 1e-6;
-    let ramp_left_ms = (cfg.watchdog_timeout_ms + cfg.watchdog_ramp_ms - held_age_ms).min(cfg.watchdog_ramp_ms);
+    let ramp_left_ms =
+        (cfg.watchdog_timeout_ms + cfg.watchdog_ramp_ms - held_age_ms).min(cfg.watchdog_ramp_ms);
     eprintln!(
         "after the kill: held {held:.3} Nm, {} ramp commands ({}), then 0 for {zero_span_ms:.0} ms; gap before the first zero {gap_ms:.1} ms; \
          the last command before it went out {held_age_ms:.1} ms after the newest torque was sent (ramp left at most {ramp_left_ms:.1} ms)",

@@ -14,20 +14,42 @@ fn write_launch(dir: &std::path::Path, body: &str) -> std::path::PathBuf {
 }
 
 fn pid_in(line: &str) -> u32 {
-    line.split("(pid ").nth(1).and_then(|s| s.trim_end_matches(')').parse().ok()).expect("pid in line")
+    line.split("(pid ")
+        .nth(1)
+        .and_then(|s| s.trim_end_matches(')').parse().ok())
+        .expect("pid in line")
 }
 
 #[test]
 fn a_killed_node_is_restarted_and_publishes_again_within_2s() {
     let dir = tempfile::tempdir().unwrap();
     let rig = unique_rig("launch");
-    let file = write_launch(dir.path(), "[[node]]\nname = \"synth\"\nnode = \"synth\"\nargs = [\"--rate\", \"200\"]\n");
+    let file = write_launch(
+        dir.path(),
+        "[[node]]\nname = \"synth\"\nnode = \"synth\"\nargs = [\"--rate\", \"200\"]\n",
+    );
     let mut cmd = rigsim();
-    cmd.arg("launch").arg(&file).args(["--rig", &rig, "--listen", "tcp/127.0.0.1:0"]);
+    cmd.arg("launch")
+        .arg(&file)
+        .args(["--rig", &rig, "--listen", "tcp/127.0.0.1:0"]);
     let mut launcher = Proc::spawn(cmd);
-    let hub_line = launcher.wait_line(Duration::from_secs(20), |l| l.contains("hub listening on")).expect("hub line");
-    let locator = hub_line.rsplit("hub listening on ").next().unwrap().split(',').next().unwrap().trim().to_string();
-    let first = launcher.wait_line(Duration::from_secs(20), |l| l.contains("started synth (pid")).expect("node started");
+    let hub_line = launcher
+        .wait_line(Duration::from_secs(20), |l| l.contains("hub listening on"))
+        .expect("hub line");
+    let locator = hub_line
+        .rsplit("hub listening on ")
+        .next()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .trim()
+        .to_string();
+    let first = launcher
+        .wait_line(Duration::from_secs(20), |l| {
+            l.contains("started synth (pid")
+        })
+        .expect("node started");
     let pid = pid_in(&first);
 
     let me = Node::start("observer", &BusArgs::connecting_to(&rig, &[locator])).unwrap();
@@ -36,13 +58,22 @@ fn a_killed_node_is_restarted_and_publishes_again_within_2s() {
     let mut before = 0;
     let mut last_seq = 0;
     while before < 20 {
-        last_seq = states.recv_timeout(Duration::from_secs(20)).expect("node publishes before the kill").msg.header.seq;
+        last_seq = states
+            .recv_timeout(Duration::from_secs(20))
+            .expect("node publishes before the kill")
+            .msg
+            .header
+            .seq;
         before += 1;
     }
 
     unsafe { libc::kill(pid as i32, libc::SIGKILL) };
     let killed_at = Instant::now();
-    let restarted = launcher.wait_line(Duration::from_secs(10), |l| l.contains("started synth (pid")).expect("restarted");
+    let restarted = launcher
+        .wait_line(Duration::from_secs(10), |l| {
+            l.contains("started synth (pid")
+        })
+        .expect("restarted");
     assert_ne!(pid_in(&restarted), pid);
     // The new process numbers its messages from 0 again: the first message whose sequence
     // number goes backwards comes from the restarted node.
@@ -59,10 +90,15 @@ fn a_killed_node_is_restarted_and_publishes_again_within_2s() {
     let took = republished.expect("the restarted node publishes again");
     // The restart delay is 250 ms and a node starts in a few hundred ms; 2 s is the contract.
     // A VM stall can still push one run over: report it clearly.
-    assert!(took < Duration::from_secs(2), "restarted node published again only after {took:?}");
+    assert!(
+        took < Duration::from_secs(2),
+        "restarted node published again only after {took:?}"
+    );
 
     launcher.signal(libc::SIGINT);
-    let status = launcher.wait_exit(Duration::from_secs(15)).expect("launcher stops on SIGINT");
+    let status = launcher
+        .wait_exit(Duration::from_secs(15))
+        .expect("launcher stops on SIGINT");
     assert!(status.success(), "launcher exit: {status:?}");
 }
 
@@ -75,7 +111,14 @@ fn a_node_that_keeps_crashing_is_backed_off_and_reported() {
         "[[node]]\nname = \"crasher\"\nprogram = \"/bin/false\"\nbus_args = false\nrestart = \"always\"\n",
     );
     let mut cmd = rigsim();
-    cmd.arg("launch").arg(&file).args(["--rig", &rig, "--listen", "tcp/127.0.0.1:0", "--seconds", "6"]);
+    cmd.arg("launch").arg(&file).args([
+        "--rig",
+        &rig,
+        "--listen",
+        "tcp/127.0.0.1:0",
+        "--seconds",
+        "6",
+    ]);
     let mut launcher = Proc::spawn(cmd);
     let mut starts = 0;
     let mut reported = false;
@@ -92,15 +135,31 @@ fn a_node_that_keeps_crashing_is_backed_off_and_reported() {
     // Backoff 0.25, 0.5, 1, 2, 4 s...: within 6 s at most ~5 starts, where a hot loop would
     // make thousands.
     assert!((3..=7).contains(&starts), "{starts} starts in 6 s");
-    assert!(launcher.wait_exit(Duration::from_secs(10)).expect("launcher exits").success());
+    assert!(launcher
+        .wait_exit(Duration::from_secs(10))
+        .expect("launcher exits")
+        .success());
 }
 
 #[test]
 fn a_bad_launch_file_is_refused_with_file_line_and_field() {
     let dir = tempfile::tempdir().unwrap();
-    let file = write_launch(dir.path(), "[[node]]\nname = \"x\"\nnode = \"warp-drive\"\n");
-    let out = rigsim().arg("launch").arg(&file).arg("--check").output().unwrap();
+    let file = write_launch(
+        dir.path(),
+        "[[node]]\nname = \"x\"\nnode = \"warp-drive\"\n",
+    );
+    let out = rigsim()
+        .arg("launch")
+        .arg(&file)
+        .arg("--check")
+        .output()
+        .unwrap();
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("rig.toml, line 1: [[node]] #1 field `node`: unknown built-in node \"warp-drive\""), "{err}");
+    assert!(
+        err.contains(
+            "rig.toml, line 1: [[node]] #1 field `node`: unknown built-in node \"warp-drive\""
+        ),
+        "{err}"
+    );
 }

@@ -86,15 +86,26 @@ const J_REAR: f64 = 0.6919;
 /// ≈ 2 % too big: the forces-only value is low by ≈ 0.2 %.
 fn hand_decel_from_forces(s: &VehicleState) -> f64 {
     let p_pa = s.brake_bar * 1e5;
-    let rl: Vec<f64> = s.corners.iter().map(|c| R0_M - c.fz_n / KZ_N_PER_M).collect();
-    let torque = [FRONT_NM_PER_PA * p_pa, FRONT_NM_PER_PA * p_pa, REAR_NM_PER_PA * p_pa, REAR_NM_PER_PA * p_pa];
+    let rl: Vec<f64> = s
+        .corners
+        .iter()
+        .map(|c| R0_M - c.fz_n / KZ_N_PER_M)
+        .collect();
+    let torque = [
+        FRONT_NM_PER_PA * p_pa,
+        FRONT_NM_PER_PA * p_pa,
+        REAR_NM_PER_PA * p_pa,
+        REAR_NM_PER_PA * p_pa,
+    ];
     let brake_n: f64 = (0..4).map(|i| torque[i] / rl[i]).sum();
     let ratio = RATIOS[(s.gear - 1) as usize] * FINAL_DRIVE;
     let rl_rear = 0.5 * (rl[2] + rl[3]);
     let engine_n = (ENGINE_DRAG_NM + ENGINE_DRAG_NM_PER_RPM * s.engine_rpm) * ratio / rl_rear;
     let v = s.velocity_mps[0];
     let drag_n = HALF_RHO_CDA * v * v;
-    let roll_n: f64 = (0..4).map(|i| QSY1 * s.corners[i].fz_n * R0_M / rl[i]).sum();
+    let roll_n: f64 = (0..4)
+        .map(|i| QSY1 * s.corners[i].fz_n * R0_M / rl[i])
+        .sum();
     let j_rear = J_REAR + 0.5 * ENGINE_INERTIA * ratio * ratio;
     let j = [J_FRONT, J_FRONT, j_rear, j_rear];
     let m_eff = MASS_KG + (0..4).map(|i| j[i] / (rl[i] * rl[i])).sum::<f64>();
@@ -127,7 +138,13 @@ fn mock_pedal_steps_brake_the_car_as_the_pressure_asks() {
 
     let mut physics_cmd = rigsim();
     physics_cmd
-        .args(["node", "physics", "--lockstep", "--start-speed", &START_KMH.to_string()])
+        .args([
+            "node",
+            "physics",
+            "--lockstep",
+            "--start-speed",
+            &START_KMH.to_string(),
+        ])
         .args(["--seconds", &total_s.to_string()])
         .arg("--vehicle")
         .arg(root().join("vehicles/f312"))
@@ -137,9 +154,14 @@ fn mock_pedal_steps_brake_the_car_as_the_pressure_asks() {
     let mut physics = Proc::spawn(physics_cmd);
 
     let levels: Vec<String> = LEVELS_BAR.iter().map(|b| b.to_string()).collect();
-    let profile = format!("steps:throttle=0,brake_bar={},hold_s={HOLD_S}", levels.join("/"));
+    let profile = format!(
+        "steps:throttle=0,brake_bar={},hold_s={HOLD_S}",
+        levels.join("/")
+    );
     let mut inputs_cmd = rigsim();
-    inputs_cmd.args(["node", "inputs", "--lockstep", "--mock", &profile]).args(&bus);
+    inputs_cmd
+        .args(["node", "inputs", "--lockstep", "--mock", &profile])
+        .args(&bus);
     let _inputs = Proc::spawn(inputs_cmd);
 
     // Record until the physics exits after `total_s` of sim time (the deadline only guards a
@@ -168,31 +190,64 @@ fn mock_pedal_steps_brake_the_car_as_the_pressure_asks() {
     }
     let status = exited.expect("the physics did not finish its 4.5 s of sim time within 300 s");
     assert!(status.success(), "physics exited with {status}");
-    assert_eq!(by_tick.keys().next_back().copied(), Some(last_tick), "the run reached its last tick");
+    assert_eq!(
+        by_tick.keys().next_back().copied(),
+        Some(last_tick),
+        "the run reached its last tick"
+    );
     // The best-effort 1 kHz topic may drop a few samples to this recorder under load; the
     // regression below needs most, not all, of them.
-    assert!(by_tick.len() as u64 > last_tick * 9 / 10, "only {} of {last_tick} states recorded", by_tick.len());
+    assert!(
+        by_tick.len() as u64 > last_tick * 9 / 10,
+        "only {} of {last_tick} states recorded",
+        by_tick.len()
+    );
 
     let mut decel = Vec::new();
     for &level in &LEVELS_BAR {
         // The phase is where the physics applied this pressure (VehicleState.brake_bar), so the
         // test does not assume which tick the inputs node started at.
-        let phase: Vec<&VehicleState> = by_tick.values().filter(|s| s.header.tick > 0 && s.brake_bar == level).collect();
-        let first = phase.first().unwrap_or_else(|| panic!("no tick applied {level} bar")).header.tick;
+        let phase: Vec<&VehicleState> = by_tick
+            .values()
+            .filter(|s| s.header.tick > 0 && s.brake_bar == level)
+            .collect();
+        let first = phase
+            .first()
+            .unwrap_or_else(|| panic!("no tick applied {level} bar"))
+            .header
+            .tick;
         let last = phase.last().unwrap().header.tick;
-        assert!(last - first + 1 >= 1490, "{level} bar applied on ticks {first}..={last} only");
-        let window: Vec<&VehicleState> = phase.into_iter().filter(|s| s.header.tick >= first + SETTLE_TICKS).collect();
-        assert!(window.len() > 800, "{level} bar: {} states in the window", window.len());
-        assert!(window.iter().all(|s| s.throttle == 0.0 && s.gear >= 1), "throttle closed, in gear");
+        assert!(
+            last - first + 1 >= 1490,
+            "{level} bar applied on ticks {first}..={last} only"
+        );
+        let window: Vec<&VehicleState> = phase
+            .into_iter()
+            .filter(|s| s.header.tick >= first + SETTLE_TICKS)
+            .collect();
+        assert!(
+            window.len() > 800,
+            "{level} bar: {} states in the window",
+            window.len()
+        );
+        assert!(
+            window.iter().all(|s| s.throttle == 0.0 && s.gear >= 1),
+            "throttle closed, in gear"
+        );
 
         let measured = -speed_slope(&window);
-        let mean = |f: &dyn Fn(&VehicleState) -> f64| window.iter().map(|s| f(s)).sum::<f64>() / window.len() as f64;
+        let mean = |f: &dyn Fn(&VehicleState) -> f64| {
+            window.iter().map(|s| f(s)).sum::<f64>() / window.len() as f64
+        };
         // Forces only: the model's contact forces lie in the road plane and along its normal, so
         // the body's aero-induced pitch (0.1–0.4° nose-up here) adds no g·sin(pitch) term.
         let hand = mean(&hand_decel_from_forces);
         let v0 = window.first().unwrap().speed_mps * 3.6;
         let v1 = window.last().unwrap().speed_mps * 3.6;
-        let worst_slip = window.iter().flat_map(|s| s.corners.iter().map(|c| c.slip_ratio)).fold(0.0f64, f64::min);
+        let worst_slip = window
+            .iter()
+            .flat_map(|s| s.corners.iter().map(|c| c.slip_ratio))
+            .fold(0.0f64, f64::min);
         println!(
             "{level:>4} bar: measured {measured:.3} m/s², hand calculation from the forces {hand:.3} m/s² ({:+.2} %), {v0:.1} → {v1:.1} km/h, gear {}, most negative slip ratio {worst_slip:.4}",
             100.0 * (measured - hand) / hand,
@@ -228,7 +283,10 @@ fn mock_pedal_steps_brake_the_car_as_the_pressure_asks() {
         }
         decel.push(measured);
     }
-    assert!(decel[0] < decel[1] && decel[1] < decel[2], "deceleration rises with pressure: {decel:?}");
+    assert!(
+        decel[0] < decel[1] && decel[1] < decel[2],
+        "deceleration rises with pressure: {decel:?}"
+    );
 }
 
 /// Suffix of the driver's pedal demand in the chain test (the demo's).
@@ -248,14 +306,24 @@ fn driver_pedal_demand_through_the_pedal_box_drives_the_car() {
     let hub = hub(&rig);
     let states_q = hub.queue::<VehicleState>(100_000).unwrap();
     let official_q = hub.queue::<DriverInputs>(100_000).unwrap();
-    let demand_q = hub.queue_on::<DriverInputs>(hub.topics().key(DEMAND), 100_000).unwrap();
+    let demand_q = hub
+        .queue_on::<DriverInputs>(hub.topics().key(DEMAND), 100_000)
+        .unwrap();
     let bus = child_bus_args(&hub);
     let seconds = 30u64;
     let track = root().join("tracks/default.toml");
 
     let mut physics_cmd = rigsim();
     physics_cmd
-        .args(["node", "physics", "--lockstep", "--start-speed", "100", "--seconds", &seconds.to_string()])
+        .args([
+            "node",
+            "physics",
+            "--lockstep",
+            "--start-speed",
+            "100",
+            "--seconds",
+            &seconds.to_string(),
+        ])
         .arg("--vehicle")
         .arg(root().join("vehicles/f312"))
         .arg("--track")
@@ -263,14 +331,33 @@ fn driver_pedal_demand_through_the_pedal_box_drives_the_car() {
         .args(&bus);
     let mut physics = Proc::spawn(physics_cmd);
     let mut driver_cmd = rigsim();
-    driver_cmd.args(["node", "driver", "--lockstep", "--mode", "lap", "--pedal-topic", DEMAND]).arg("--track").arg(&track).args(&bus);
+    driver_cmd
+        .args([
+            "node",
+            "driver",
+            "--lockstep",
+            "--mode",
+            "lap",
+            "--pedal-topic",
+            DEMAND,
+        ])
+        .arg("--track")
+        .arg(&track)
+        .args(&bus);
     let _driver = Proc::spawn(driver_cmd);
     let mut inputs_cmd = rigsim();
-    inputs_cmd.args(["node", "inputs", "--lockstep", "--follow", DEMAND]).arg("--calibration").arg(root().join("nodes/inputs/pedals.example.toml")).args(&bus);
+    inputs_cmd
+        .args(["node", "inputs", "--lockstep", "--follow", DEMAND])
+        .arg("--calibration")
+        .arg(root().join("nodes/inputs/pedals.example.toml"))
+        .args(&bus);
     let _inputs = Proc::spawn(inputs_cmd);
 
-    let (mut states, mut official, mut demand) = (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
-    let drain = |states: &mut BTreeMap<u64, VehicleState>, official: &mut BTreeMap<u64, DriverInputs>, demand: &mut BTreeMap<u64, DriverInputs>| {
+    let (mut states, mut official, mut demand) =
+        (BTreeMap::new(), BTreeMap::new(), BTreeMap::new());
+    let drain = |states: &mut BTreeMap<u64, VehicleState>,
+                 official: &mut BTreeMap<u64, DriverInputs>,
+                 demand: &mut BTreeMap<u64, DriverInputs>| {
         while let Some(r) = states_q.try_recv() {
             states.insert(r.msg.header.tick, r.msg);
         }
@@ -294,8 +381,15 @@ fn driver_pedal_demand_through_the_pedal_box_drives_the_car() {
     drain(&mut states, &mut official, &mut demand);
     let last = seconds * 1000;
     assert_eq!(states.keys().next_back().copied(), Some(last));
-    for (name, n) in [("states", states.len()), ("pedal box outputs", official.len()), ("demands", demand.len())] {
-        assert!(n as u64 > last * 9 / 10, "only {n} {name} of {last} ticks recorded");
+    for (name, n) in [
+        ("states", states.len()),
+        ("pedal box outputs", official.len()),
+        ("demands", demand.len()),
+    ] {
+        assert!(
+            n as u64 > last * 9 / 10,
+            "only {n} {name} of {last} ticks recorded"
+        );
     }
 
     // The physics applied the pedal box's output of the same tick (its clamp to 0..110 bar is
@@ -303,7 +397,11 @@ fn driver_pedal_demand_through_the_pedal_box_drives_the_car() {
     let mut compared = 0;
     for (k, s) in &states {
         if let Some(o) = official.get(k) {
-            assert_eq!((s.throttle, s.brake_bar), (o.throttle, o.brake_bar), "tick {k}: applied vs pedal box");
+            assert_eq!(
+                (s.throttle, s.brake_bar),
+                (o.throttle, o.brake_bar),
+                "tick {k}: applied vs pedal box"
+            );
             compared += 1;
         }
     }
@@ -315,7 +413,9 @@ fn driver_pedal_demand_through_the_pedal_box_drives_the_car() {
     let cal = Calibration::default(); // = nodes/inputs/pedals.example.toml (tested in rigsim-inputs)
     let (mut replayed, mut worst_brake, mut worst_throttle) = (0, 0.0f64, 0.0f64);
     for (&k, o) in official.iter().filter(|(&k, _)| k > 60) {
-        let Some(history): Option<Vec<&DriverInputs>> = (k - 60..=k).map(|j| demand.get(&j)).collect() else {
+        let Some(history): Option<Vec<&DriverInputs>> =
+            (k - 60..=k).map(|j| demand.get(&j)).collect()
+        else {
             continue;
         };
         let mut f = Follower::new(&cal).unwrap();
@@ -323,23 +423,44 @@ fn driver_pedal_demand_through_the_pedal_box_drives_the_car() {
         for (n, d) in history.iter().enumerate() {
             m = f.step(n as i64 * 1_000_000, Some(d));
         }
-        assert!((m.throttle - o.throttle).abs() < 1e-9 && (m.brake_bar - o.brake_bar).abs() < 1e-9, "tick {k}: node {o:?} vs library {m:?}");
-        assert_eq!((o.gear_up, o.gear_down, o.steer_target_rad), (history[60].gear_up, history[60].gear_down, history[60].steer_target_rad), "tick {k}");
+        assert!(
+            (m.throttle - o.throttle).abs() < 1e-9 && (m.brake_bar - o.brake_bar).abs() < 1e-9,
+            "tick {k}: node {o:?} vs library {m:?}"
+        );
+        assert_eq!(
+            (o.gear_up, o.gear_down, o.steer_target_rad),
+            (
+                history[60].gear_up,
+                history[60].gear_down,
+                history[60].steer_target_rad
+            ),
+            "tick {k}"
+        );
         assert_eq!(o.device, rigsim_schemas::DeviceStatus::Mock);
         worst_brake = worst_brake.max((o.brake_bar - history[60].brake_bar.min(110.0)).abs());
-        worst_throttle = worst_throttle.max((o.throttle - history[60].throttle.clamp(0.0, 1.0)).abs());
+        worst_throttle =
+            worst_throttle.max((o.throttle - history[60].throttle.clamp(0.0, 1.0)).abs());
         replayed += 1;
     }
     assert!(replayed as u64 > last / 2, "{replayed} outputs replayed");
     println!("pedal box vs demand over {replayed} ticks: worst |Δbrake| {worst_brake:.2} bar, worst |Δthrottle| {worst_throttle:.3} (steps through the 1 ms low-pass)");
 
-    let (k_max, max_bar) = demand.iter().map(|(k, d)| (*k, d.brake_bar)).fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+    let (k_max, max_bar) = demand
+        .iter()
+        .map(|(k, d)| (*k, d.brake_bar))
+        .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
     println!("the driver's demand peaked at {max_bar:.1} bar (tick {k_max}), the pedal box's output at {:.1} bar", official.values().map(|o| o.brake_bar).fold(0.0, f64::max));
     // The run includes the first braking zone (the driver brakes from ≈ 23 s on), so the brake
     // path above carried real pressure, not only 0 bar.
-    assert!(max_bar > 10.0, "the driver never braked harder than {max_bar:.1} bar");
+    assert!(
+        max_bar > 10.0,
+        "the driver never braked harder than {max_bar:.1} bar"
+    );
     let (s0, s1) = (states[&0].lap_distance_m, states[&last].lap_distance_m);
     let covered = (s1 - s0).rem_euclid(Track::load(&track).unwrap().length_m());
     println!("covered {covered:.1} m in {seconds} s");
-    assert!(covered > 0.8 * seconds as f64 * 100.0 / 3.6, "covered only {covered:.1} m");
+    assert!(
+        covered > 0.8 * seconds as f64 * 100.0 / 3.6,
+        "covered only {covered:.1} m"
+    );
 }

@@ -16,7 +16,12 @@ fn root() -> PathBuf {
 }
 
 /// Waits (≤ `secs`) for a VehicleState satisfying `f`.
-fn wait_state(q: &Queue<VehicleState>, secs: u64, what: &str, f: impl Fn(&VehicleState) -> bool) -> VehicleState {
+fn wait_state(
+    q: &Queue<VehicleState>,
+    secs: u64,
+    what: &str,
+    f: impl Fn(&VehicleState) -> bool,
+) -> VehicleState {
     let until = Instant::now() + Duration::from_secs(secs);
     while Instant::now() < until {
         if let Some(r) = q.recv_timeout(Duration::from_millis(50)) {
@@ -29,7 +34,12 @@ fn wait_state(q: &Queue<VehicleState>, secs: u64, what: &str, f: impl Fn(&Vehicl
 }
 
 /// Waits (≤ `secs`) for a physics NodeHealth whose warnings satisfy `f`.
-fn wait_health(q: &Queue<NodeHealth>, secs: u64, what: &str, f: impl Fn(&[String]) -> bool) -> Vec<String> {
+fn wait_health(
+    q: &Queue<NodeHealth>,
+    secs: u64,
+    what: &str,
+    f: impl Fn(&[String]) -> bool,
+) -> Vec<String> {
     let until = Instant::now() + Duration::from_secs(secs);
     let mut last = None;
     while Instant::now() < until {
@@ -44,7 +54,11 @@ fn wait_health(q: &Queue<NodeHealth>, secs: u64, what: &str, f: impl Fn(&[String
 }
 
 fn control(p: &Publisher<SimControl>, command: SimCommand) {
-    p.put(&mut SimControl { header: Default::default(), command }).unwrap();
+    p.put(&mut SimControl {
+        header: Default::default(),
+        command,
+    })
+    .unwrap();
 }
 
 /// Publishes `inputs` about every millisecond for `d`, draining nothing.
@@ -65,7 +79,9 @@ fn physics_node_obeys_sim_control_and_the_stale_input_policy() {
     let rig = unique_rig("physctl");
     let hub = hub(&rig);
     let states = hub.queue::<VehicleState>(50_000).unwrap();
-    let health = hub.queue_on::<NodeHealth>(hub.topics().health("physics"), 100).unwrap();
+    let health = hub
+        .queue_on::<NodeHealth>(hub.topics().health("physics"), 100)
+        .unwrap();
     let ctl = hub.publisher::<SimControl>().unwrap();
     let inputs = hub.publisher::<DriverInputs>().unwrap();
 
@@ -83,44 +99,82 @@ fn physics_node_obeys_sim_control_and_the_stale_input_policy() {
     let grid_s_m = s.lap_distance_m;
     let held = wait_state(&states, 10, "the stale brake hold", |v| v.header.tick > 50);
     assert_eq!(held.throttle, 0.0);
-    assert!(held.brake_bar >= 20.0, "brake {} bar while no inputs", held.brake_bar);
-    wait_health(&health, 10, "a 'no driver inputs' warning", |w| w.iter().any(|x| x.contains("no driver inputs")));
+    assert!(
+        held.brake_bar >= 20.0,
+        "brake {} bar while no inputs",
+        held.brake_bar
+    );
+    wait_health(&health, 10, "a 'no driver inputs' warning", |w| {
+        w.iter().any(|x| x.contains("no driver inputs"))
+    });
 
     // 2. Live inputs are used as sent; when they stop (> 100 ms), throttle 0 and the brake is
     //    held again.
-    let live = DriverInputs { throttle: 0.3, brake_bar: 0.0, ..Default::default() };
+    let live = DriverInputs {
+        throttle: 0.3,
+        brake_bar: 0.0,
+        ..Default::default()
+    };
     drive_for(&inputs, &live, Duration::from_millis(500));
     drain(&states);
     drive_for(&inputs, &live, Duration::from_millis(300));
     let used = wait_state(&states, 5, "the live inputs", |v| v.throttle == 0.3);
     assert_eq!(used.brake_bar, 0.0);
-    let stale = wait_state(&states, 10, "the stale policy after inputs stopped", |v| v.throttle == 0.0);
-    assert!(stale.brake_bar >= 20.0, "brake {} bar after inputs went stale", stale.brake_bar);
-    wait_health(&health, 10, "a stale-inputs warning", |w| w.iter().any(|x| x.contains("stale")));
+    let stale = wait_state(&states, 10, "the stale policy after inputs stopped", |v| {
+        v.throttle == 0.0
+    });
+    assert!(
+        stale.brake_bar >= 20.0,
+        "brake {} bar after inputs went stale",
+        stale.brake_bar
+    );
+    wait_health(&health, 10, "a stale-inputs warning", |w| {
+        w.iter().any(|x| x.contains("stale"))
+    });
 
     // 3. Stop freezes sim time (the node keeps publishing the same tick); Start resumes it.
     control(&ctl, SimCommand::Stop);
-    wait_health(&health, 10, "the 'stopped' warning", |w| w.iter().any(|x| x.contains("stopped")));
+    wait_health(&health, 10, "the 'stopped' warning", |w| {
+        w.iter().any(|x| x.contains("stopped"))
+    });
     drain(&states);
     let a = wait_state(&states, 5, "a state while stopped", |_| true);
     std::thread::sleep(Duration::from_millis(300));
     let mut frozen = 0;
     while let Some(r) = states.try_recv() {
-        assert_eq!(r.msg.header.tick, a.header.tick, "sim time advanced while stopped");
+        assert_eq!(
+            r.msg.header.tick, a.header.tick,
+            "sim time advanced while stopped"
+        );
         frozen += 1;
     }
     assert!(frozen > 0, "no states published while stopped");
     control(&ctl, SimCommand::Start);
-    wait_state(&states, 10, "ticks advancing after Start", |v| v.header.tick > a.header.tick + 10);
+    wait_state(&states, 10, "ticks advancing after Start", |v| {
+        v.header.tick > a.header.tick + 10
+    });
 
     // 4. Reset: back to the grid at rest; ticks stay monotonic. The car rolled from 60 km/h,
     //    so it is well away from the grid before.
     let before = wait_state(&states, 5, "a state before reset", |_| true);
-    assert!(before.lap_distance_m - grid_s_m > 5.0, "car did not move from the grid: {:.1} m", before.lap_distance_m - grid_s_m);
+    assert!(
+        before.lap_distance_m - grid_s_m > 5.0,
+        "car did not move from the grid: {:.1} m",
+        before.lap_distance_m - grid_s_m
+    );
     control(&ctl, SimCommand::Reset);
-    let after = wait_state(&states, 10, "the car back on the grid", |v| (v.lap_distance_m - grid_s_m).abs() < 0.5);
-    assert!(after.header.tick > before.header.tick, "tick went backwards on reset");
-    assert!(after.speed_mps < 0.5, "car not at rest after reset: {} m/s", after.speed_mps);
+    let after = wait_state(&states, 10, "the car back on the grid", |v| {
+        (v.lap_distance_m - grid_s_m).abs() < 0.5
+    });
+    assert!(
+        after.header.tick > before.header.tick,
+        "tick went backwards on reset"
+    );
+    assert!(
+        after.speed_mps < 0.5,
+        "car not at rest after reset: {} m/s",
+        after.speed_mps
+    );
 
     // 5. LoadSetup: a broken vehicle directory is refused with the file named, the node keeps
     //    stepping the running setup; a good one is loaded and the warning clears.
@@ -138,15 +192,40 @@ fn physics_node_obeys_sim_control_and_the_stale_input_policy() {
     let broken = brakes.replacen("unit = \"", "unit = \"furlong", 1);
     assert_ne!(broken, brakes, "brakes.toml has no unit to break");
     std::fs::write(bad.join("brakes.toml"), broken).unwrap();
-    control(&ctl, SimCommand::LoadSetup { path: bad.display().to_string() });
-    let w = wait_health(&health, 20, "the rejected-setup warning", |w| w.iter().any(|x| x.contains("rejected")));
+    control(
+        &ctl,
+        SimCommand::LoadSetup {
+            path: bad.display().to_string(),
+        },
+    );
+    let w = wait_health(&health, 20, "the rejected-setup warning", |w| {
+        w.iter().any(|x| x.contains("rejected"))
+    });
     let msg = w.iter().find(|x| x.contains("rejected")).unwrap();
-    assert!(msg.contains("brakes.toml"), "the rejection names the file: {msg}");
-    let t = wait_state(&states, 5, "a state after the rejection", |_| true).header.tick;
-    wait_state(&states, 10, "ticks advancing on the running setup", |v| v.header.tick > t + 100);
+    assert!(
+        msg.contains("brakes.toml"),
+        "the rejection names the file: {msg}"
+    );
+    let t = wait_state(&states, 5, "a state after the rejection", |_| true)
+        .header
+        .tick;
+    wait_state(&states, 10, "ticks advancing on the running setup", |v| {
+        v.header.tick > t + 100
+    });
 
     let good = root().join("vehicles/f312");
-    control(&ctl, SimCommand::LoadSetup { path: good.display().to_string() });
-    physics.wait_line(Duration::from_secs(30), |l| l.contains("loaded") && l.contains("f312")).expect("the good setup is loaded");
-    wait_health(&health, 10, "warnings without the rejection", |w| !w.iter().any(|x| x.contains("rejected")));
+    control(
+        &ctl,
+        SimCommand::LoadSetup {
+            path: good.display().to_string(),
+        },
+    );
+    physics
+        .wait_line(Duration::from_secs(30), |l| {
+            l.contains("loaded") && l.contains("f312")
+        })
+        .expect("the good setup is loaded");
+    wait_health(&health, 10, "warnings without the rejection", |w| {
+        !w.iter().any(|x| x.contains("rejected"))
+    });
 }

@@ -15,21 +15,38 @@ fn tap_receives_1khz_messages_intact_and_in_order() {
     const N: usize = 2000;
 
     let mut tap = rigsim();
-    tap.args(["tap", "vehicle/state", "--json", "--count", &N.to_string(), "--seconds", "60"]).args(&bus);
+    tap.args([
+        "tap",
+        "vehicle/state",
+        "--json",
+        "--count",
+        &N.to_string(),
+        "--seconds",
+        "60",
+    ])
+    .args(&bus);
     let mut tap = Proc::spawn(tap);
     // Let the tap's subscription reach the hub before the publisher starts.
     std::thread::sleep(Duration::from_millis(1500));
 
     let mut synth = rigsim();
-    synth.args(["node", "synth", "--rate", "1000", "--count", "20000", "--topics", "vehicle"]).args(&bus);
+    synth
+        .args([
+            "node", "synth", "--rate", "1000", "--count", "20000", "--topics", "vehicle",
+        ])
+        .args(&bus);
     let _synth = Proc::spawn(synth);
 
     let mut msgs: Vec<serde_json::Value> = Vec::new();
     while msgs.len() < N {
-        let line = tap.next_stdout(Duration::from_secs(30)).expect("tap stopped printing");
+        let line = tap
+            .next_stdout(Duration::from_secs(30))
+            .expect("tap stopped printing");
         msgs.push(serde_json::from_str(&line).expect("tap --json prints one JSON object per line"));
     }
-    let status = tap.wait_exit(Duration::from_secs(10)).expect("tap exits after --count");
+    let status = tap
+        .wait_exit(Duration::from_secs(10))
+        .expect("tap exits after --count");
     assert!(status.success());
 
     let mut gaps = 0;
@@ -41,7 +58,10 @@ fn tap_receives_1khz_messages_intact_and_in_order() {
         // Intact: every field equals what the publisher generated for that tick.
         let mut want = vehicle_state_at(got.header.tick, 1000.0);
         want.header = got.header;
-        assert_eq!(serde_json::to_value(&got).unwrap(), serde_json::to_value(&want).unwrap());
+        assert_eq!(
+            serde_json::to_value(&got).unwrap(),
+            serde_json::to_value(&want).unwrap()
+        );
         // In order: sequence numbers strictly increase.
         let seq = got.header.seq;
         if let Some(p) = prev_seq {
@@ -61,7 +81,16 @@ fn tap_counts_and_skips_foreign_and_wrong_schema_payloads() {
     let hub = hub(&rig);
     let bus = child_bus_args(&hub);
     let mut tap = rigsim();
-    tap.args(["tap", "vehicle/state", "--json", "--count", "3", "--seconds", "30"]).args(&bus);
+    tap.args([
+        "tap",
+        "vehicle/state",
+        "--json",
+        "--count",
+        "3",
+        "--seconds",
+        "30",
+    ])
+    .args(&bus);
     let mut tap = Proc::spawn(tap);
     std::thread::sleep(Duration::from_millis(1500));
 
@@ -85,7 +114,15 @@ fn tap_counts_and_skips_foreign_and_wrong_schema_payloads() {
         }
     }
     assert_eq!(n, 3, "the three valid messages after the bad ones arrive");
-    let summary = tap.wait_line(Duration::from_secs(10), |l| l.contains("undecodable,")).expect("tap prints a summary");
-    assert!(summary.contains("3 message(s) decoded, 2 undecodable"), "{summary}");
-    assert!(tap.wait_exit(Duration::from_secs(10)).expect("tap exits").success());
+    let summary = tap
+        .wait_line(Duration::from_secs(10), |l| l.contains("undecodable,"))
+        .expect("tap prints a summary");
+    assert!(
+        summary.contains("3 message(s) decoded, 2 undecodable"),
+        "{summary}"
+    );
+    assert!(tap
+        .wait_exit(Duration::from_secs(10))
+        .expect("tap exits")
+        .success());
 }

@@ -23,14 +23,17 @@ fn names_of_a_running_node(zenoh_runtime: Option<&str>) -> Vec<String> {
     let hub = hub(&rig);
     let states = hub.queue::<VehicleState>(1000).unwrap();
     let mut cmd = rigsim();
-    cmd.args(["node", "synth", "--rate", "200"]).args(child_bus_args(&hub));
+    cmd.args(["node", "synth", "--rate", "200"])
+        .args(child_bus_args(&hub));
     cmd.env_remove("ZENOH_RUNTIME");
     if let Some(v) = zenoh_runtime {
         cmd.env("ZENOH_RUNTIME", v);
     }
     let node = Proc::spawn(cmd);
     for _ in 0..20 {
-        states.recv_timeout(Duration::from_secs(30)).expect("the synth node publishes");
+        states
+            .recv_timeout(Duration::from_secs(30))
+            .expect("the synth node publishes");
     }
     thread_names(node.child.id())
 }
@@ -41,7 +44,10 @@ fn zenoh_receives_on_its_net_thread_only_unless_the_user_says_otherwise() {
     let is = |prefix: &str| names.iter().any(|n| n.starts_with(prefix));
     assert!(is("net-"), "zenoh's net runtime runs: {names:?}");
     for handed_over in ["rx-", "acc-", "app-"] {
-        assert!(!is(handed_over), "no {handed_over}* thread (handed over to net): {names:?}");
+        assert!(
+            !is(handed_over),
+            "no {handed_over}* thread (handed over to net): {names:?}"
+        );
     }
 
     // The user's own setting wins: zenoh's default receive runtime has 2 threads.

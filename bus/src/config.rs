@@ -19,18 +19,32 @@ pub struct BusArgs {
     pub zenoh_config: Option<PathBuf>,
     /// Endpoint(s) to connect to, e.g. `tcp/10.0.0.2:7447`. Default (without a config file): the
     /// local hub `tcp/127.0.0.1:7447`. `none` connects nowhere (the hub itself).
-    #[arg(long, value_name = "ENDPOINT", env = "RIGSIM_CONNECT", value_delimiter = ',')]
+    #[arg(
+        long,
+        value_name = "ENDPOINT",
+        env = "RIGSIM_CONNECT",
+        value_delimiter = ','
+    )]
     pub connect: Vec<String>,
     /// Endpoint(s) to listen on. Default (without a config file): `tcp/127.0.0.1:0`, a free port
     /// on loopback that other peers learn by gossip.
-    #[arg(long, value_name = "ENDPOINT", env = "RIGSIM_LISTEN", value_delimiter = ',')]
+    #[arg(
+        long,
+        value_name = "ENDPOINT",
+        env = "RIGSIM_LISTEN",
+        value_delimiter = ','
+    )]
     pub listen: Vec<String>,
 }
 
 impl BusArgs {
     /// Options for a process that connects to `endpoints` (tests pass the real locator here).
     pub fn connecting_to(rig: &str, endpoints: &[String]) -> Self {
-        Self { rig: rig.to_string(), connect: endpoints.to_vec(), ..Self::default() }
+        Self {
+            rig: rig.to_string(),
+            connect: endpoints.to_vec(),
+            ..Self::default()
+        }
     }
 
     /// The same options as command-line arguments, to pass on to a child process.
@@ -55,8 +69,12 @@ impl BusArgs {
     pub fn zenoh_config(&self) -> Result<zenoh::Config> {
         validate_name("rig id", &self.rig).map_err(|e| anyhow::anyhow!("--rig: {e}"))?;
         let mut config = match &self.zenoh_config {
-            Some(path) => zenoh::Config::from_file(path)
-                .map_err(|e| anyhow::anyhow!("{}: not a valid zenoh json5 configuration: {e}", path.display()))?,
+            Some(path) => zenoh::Config::from_file(path).map_err(|e| {
+                anyhow::anyhow!(
+                    "{}: not a valid zenoh json5 configuration: {e}",
+                    path.display()
+                )
+            })?,
             None => {
                 let mut c = zenoh::Config::default();
                 set(&mut c, "mode", "\"peer\"")?;
@@ -72,20 +90,36 @@ impl BusArgs {
             }
         };
         let defaults = self.zenoh_config.is_none();
-        let listen = if self.listen.is_empty() && defaults { vec!["tcp/127.0.0.1:0".to_string()] } else { self.listen.clone() };
+        let listen = if self.listen.is_empty() && defaults {
+            vec!["tcp/127.0.0.1:0".to_string()]
+        } else {
+            self.listen.clone()
+        };
         let connect: Vec<String> = if self.connect.is_empty() && defaults {
             vec![DEFAULT_HUB.to_string()]
         } else {
-            self.connect.iter().filter(|e| e.as_str() != "none").cloned().collect()
+            self.connect
+                .iter()
+                .filter(|e| e.as_str() != "none")
+                .cloned()
+                .collect()
         };
         for e in listen.iter().chain(connect.iter()) {
             check_endpoint(e)?;
         }
         if !listen.is_empty() || defaults {
-            set(&mut config, "listen/endpoints", &serde_json::to_string(&listen)?)?;
+            set(
+                &mut config,
+                "listen/endpoints",
+                &serde_json::to_string(&listen)?,
+            )?;
         }
         if !connect.is_empty() || defaults || self.connect.iter().any(|e| e == "none") {
-            set(&mut config, "connect/endpoints", &serde_json::to_string(&connect)?)?;
+            set(
+                &mut config,
+                "connect/endpoints",
+                &serde_json::to_string(&connect)?,
+            )?;
         }
         Ok(config)
     }
@@ -117,21 +151,42 @@ mod tests {
 
     #[test]
     fn bad_options_are_named() {
-        let mut a = BusArgs { rig: "desk".into(), ..Default::default() };
+        let mut a = BusArgs {
+            rig: "desk".into(),
+            ..Default::default()
+        };
         a.connect = vec!["127.0.0.1:7447".into()];
         let e = a.zenoh_config().unwrap_err().to_string();
         assert!(e.contains("expected <protocol>/<address>:<port>"), "{e}");
         a.connect = vec!["quic/127.0.0.1:7447".into()];
-        assert!(a.zenoh_config().unwrap_err().to_string().contains("tcp and udp"));
-        let b = BusArgs { rig: "a/b".into(), ..Default::default() };
+        assert!(a
+            .zenoh_config()
+            .unwrap_err()
+            .to_string()
+            .contains("tcp and udp"));
+        let b = BusArgs {
+            rig: "a/b".into(),
+            ..Default::default()
+        };
         assert!(b.zenoh_config().unwrap_err().to_string().contains("--rig"));
-        let c = BusArgs { rig: "x".into(), zenoh_config: Some("/nonexistent.json5".into()), ..Default::default() };
-        assert!(c.zenoh_config().unwrap_err().to_string().contains("/nonexistent.json5"));
+        let c = BusArgs {
+            rig: "x".into(),
+            zenoh_config: Some("/nonexistent.json5".into()),
+            ..Default::default()
+        };
+        assert!(c
+            .zenoh_config()
+            .unwrap_err()
+            .to_string()
+            .contains("/nonexistent.json5"));
     }
 
     #[test]
     fn defaults_are_loopback_peer_without_multicast() {
-        let a = BusArgs { rig: "desk".into(), ..Default::default() };
+        let a = BusArgs {
+            rig: "desk".into(),
+            ..Default::default()
+        };
         let c = a.zenoh_config().unwrap();
         let json = format!("{c}");
         assert!(json.contains("tcp/127.0.0.1:7447"), "{json}");
@@ -140,7 +195,14 @@ mod tests {
 
     #[test]
     fn args_round_trip_to_a_child_command_line() {
-        let a = BusArgs { rig: "r1".into(), connect: vec!["tcp/127.0.0.1:5000".into()], ..Default::default() };
-        assert_eq!(a.to_cli_args(), ["--rig", "r1", "--connect", "tcp/127.0.0.1:5000"]);
+        let a = BusArgs {
+            rig: "r1".into(),
+            connect: vec!["tcp/127.0.0.1:5000".into()],
+            ..Default::default()
+        };
+        assert_eq!(
+            a.to_cli_args(),
+            ["--rig", "r1", "--connect", "tcp/127.0.0.1:5000"]
+        );
     }
 }

@@ -26,9 +26,9 @@ pub use config::{BusArgs, DEFAULT_HUB};
 pub use counters::{CounterRegistry, TopicCounter};
 pub use logging::init_logging;
 pub use node::{live_nodes, Node, HEALTH_PERIOD};
-pub use ticker::{Tick, Ticker};
 pub use pubsub::{Latest, Publisher, Queue, RawQueue, RawSample, Received};
 pub use runtime::{zenoh_receive_on_one_thread, ONE_RECEIVE_THREAD};
+pub use ticker::{Tick, Ticker};
 
 /// zenoh itself, for the few tools (tap, launcher) that need the raw session.
 pub use zenoh;

@@ -56,7 +56,8 @@ impl Node {
             // A second signal while shutting down exits at once.
             signal_hook::flag::register_conditional_shutdown(sig, 130, shutdown.clone())
                 .context("installing signal handlers")?;
-            signal_hook::flag::register(sig, shutdown.clone()).context("installing signal handlers")?;
+            signal_hook::flag::register(sig, shutdown.clone())
+                .context("installing signal handlers")?;
         }
 
         let shared = Arc::new(Shared {
@@ -65,8 +66,11 @@ impl Node {
             stop_health: AtomicBool::new(false),
         });
         let counters = CounterRegistry::default();
-        let health_pub: Publisher<NodeHealth> =
-            Publisher::declare(&session, topics.health(name), counters.topic(&topics.health(name)))?;
+        let health_pub: Publisher<NodeHealth> = Publisher::declare(
+            &session,
+            topics.health(name),
+            counters.topic(&topics.health(name)),
+        )?;
         let health_thread = {
             let shared = shared.clone();
             let counters = counters.clone();
@@ -78,7 +82,11 @@ impl Node {
                 .context("starting the health thread")?
         };
         let locators = session_locators(&session);
-        tracing::info!("node {name} on rig {} listening on {}", topics.rig(), locators.join(", "));
+        tracing::info!(
+            "node {name} on rig {} listening on {}",
+            topics.rig(),
+            locators.join(", ")
+        );
         Ok(Node {
             name: name.to_string(),
             session,
@@ -145,7 +153,12 @@ impl Node {
 
     /// Every payload on `key_expr` (may contain `*` and `**`), undecoded.
     pub fn raw_queue(&self, key_expr: &str, capacity: usize) -> Result<RawQueue> {
-        RawQueue::declare(&self.session, key_expr.to_string(), capacity, self.counters.clone())
+        RawQueue::declare(
+            &self.session,
+            key_expr.to_string(),
+            capacity,
+            self.counters.clone(),
+        )
     }
 
     /// False once SIGINT or SIGTERM arrived (or [`Node::request_shutdown`] was called).
@@ -209,10 +222,22 @@ pub fn live_nodes(session: &zenoh::Session, topics: &Topics) -> Result<Vec<Strin
 }
 
 fn session_locators(session: &zenoh::Session) -> Vec<String> {
-    session.info().locators().wait().iter().map(|l| l.to_string()).collect()
+    session
+        .info()
+        .locators()
+        .wait()
+        .iter()
+        .map(|l| l.to_string())
+        .collect()
 }
 
-fn health_loop(name: &str, started: Instant, publisher: &Publisher<NodeHealth>, shared: &Shared, counters: &CounterRegistry) {
+fn health_loop(
+    name: &str,
+    started: Instant,
+    publisher: &Publisher<NodeHealth>,
+    shared: &Shared,
+    counters: &CounterRegistry,
+) {
     let pid = std::process::id();
     let mut next = Instant::now();
     while !shared.stop_health.load(Ordering::Relaxed) {

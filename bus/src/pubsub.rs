@@ -20,7 +20,11 @@ pub struct Publisher<T: Message> {
 }
 
 impl<T: Message> Publisher<T> {
-    pub(crate) fn declare(session: &zenoh::Session, key: String, counter: Arc<TopicCounter>) -> Result<Self> {
+    pub(crate) fn declare(
+        session: &zenoh::Session,
+        key: String,
+        counter: Arc<TopicCounter>,
+    ) -> Result<Self> {
         // A declared key expression travels as a numeric id and gives every receiver a resource
         // whose data route it computes once; an undeclared one is sent as a string suffix that
         // each receiver re-matches against its subscriptions for every message.
@@ -51,8 +55,15 @@ impl<T: Message> Publisher<T> {
                 .priority(Priority::InteractiveHigh)
                 .reliability(Reliability::Reliable),
         };
-        let inner = builder.wait().map_err(|e| anyhow!("declaring publisher on {key}: {e}"))?;
-        Ok(Self { inner, counter, seq: Mutex::new((0, Vec::with_capacity(512))), _t: PhantomData })
+        let inner = builder
+            .wait()
+            .map_err(|e| anyhow!("declaring publisher on {key}: {e}"))?;
+        Ok(Self {
+            inner,
+            counter,
+            seq: Mutex::new((0, Vec::with_capacity(512))),
+            _t: PhantomData,
+        })
     }
 
     /// Stamps `msg.header().seq` and `sent_mono_ns`, encodes and publishes.
@@ -74,7 +85,10 @@ impl<T: Message> Publisher<T> {
 
     /// Publishes raw bytes as they are (tests of the decoder's error path, replay).
     pub fn put_raw(&self, bytes: &[u8]) -> Result<()> {
-        self.inner.put(bytes).wait().map_err(|e| anyhow!("publishing raw bytes: {e}"))?;
+        self.inner
+            .put(bytes)
+            .wait()
+            .map_err(|e| anyhow!("publishing raw bytes: {e}"))?;
         self.counter.sent.fetch_add(1, Relaxed);
         Ok(())
     }
@@ -117,7 +131,11 @@ pub struct Latest<T: Message> {
 }
 
 impl<T: Message> Latest<T> {
-    pub(crate) fn declare(session: &zenoh::Session, key: String, counter: Arc<TopicCounter>) -> Result<Self> {
+    pub(crate) fn declare(
+        session: &zenoh::Session,
+        key: String,
+        counter: Arc<TopicCounter>,
+    ) -> Result<Self> {
         let slot: Arc<Mutex<(Option<Received<T>>, bool)>> = Arc::new(Mutex::new((None, false)));
         let s = slot.clone();
         let k = key.clone();
@@ -126,7 +144,10 @@ impl<T: Message> Latest<T> {
             .callback(move |sample| {
                 let bytes = sample.payload().to_bytes();
                 if let Some(msg) = decode_counted::<T>(&bytes, &k, &counter) {
-                    let r = Received { msg, received_mono_ns: mono_now_ns() };
+                    let r = Received {
+                        msg,
+                        received_mono_ns: mono_now_ns(),
+                    };
                     *s.lock().expect("latest slot poisoned") = (Some(r), true);
                 }
             })
@@ -160,7 +181,12 @@ pub struct Queue<T: Message> {
 }
 
 impl<T: Message> Queue<T> {
-    pub(crate) fn declare(session: &zenoh::Session, key: String, capacity: usize, counter: Arc<TopicCounter>) -> Result<Self> {
+    pub(crate) fn declare(
+        session: &zenoh::Session,
+        key: String,
+        capacity: usize,
+        counter: Arc<TopicCounter>,
+    ) -> Result<Self> {
         let (tx, rx) = flume::bounded(capacity.max(1));
         let k = key.clone();
         let sub = session
@@ -168,7 +194,13 @@ impl<T: Message> Queue<T> {
             .callback(move |sample| {
                 let bytes = sample.payload().to_bytes();
                 if let Some(msg) = decode_counted::<T>(&bytes, &k, &counter) {
-                    if tx.try_send(Received { msg, received_mono_ns: mono_now_ns() }).is_err() {
+                    if tx
+                        .try_send(Received {
+                            msg,
+                            received_mono_ns: mono_now_ns(),
+                        })
+                        .is_err()
+                    {
                         counter.dropped.fetch_add(1, Relaxed);
                     }
                 }
@@ -241,7 +273,8 @@ impl RawQueue {
         let d = dropped.clone();
         // Per key: its counter, and whether a sample of it has got through to the queue yet.
         // A fast hash: this look-up runs for every message.
-        let seen: Mutex<rustc_hash::FxHashMap<String, (Arc<TopicCounter>, bool)>> = Mutex::default();
+        let seen: Mutex<rustc_hash::FxHashMap<String, (Arc<TopicCounter>, bool)>> =
+            Mutex::default();
         let sub = session
             .declare_subscriber(key_expr.clone())
             .callback(move |sample| {
@@ -255,7 +288,11 @@ impl RawQueue {
                         (c, true)
                     }
                 };
-                let sample = RawSample { key: key.to_string(), payload: sample.payload().to_bytes().into_owned(), received_mono_ns: mono_now_ns() };
+                let sample = RawSample {
+                    key: key.to_string(),
+                    payload: sample.payload().to_bytes().into_owned(),
+                    received_mono_ns: mono_now_ns(),
+                };
                 if tx.try_send((sample, first)).is_err() {
                     counter.dropped.fetch_add(1, Relaxed);
                     d.fetch_add(1, Relaxed);
@@ -268,7 +305,13 @@ impl RawQueue {
             })
             .wait()
             .map_err(|e| anyhow!("subscribing to {key_expr}: {e}"))?;
-        Ok(Self { rx, dropped, session: session.clone(), declared: Mutex::new(Default::default()), _sub: sub })
+        Ok(Self {
+            rx,
+            dropped,
+            session: session.clone(),
+            declared: Mutex::new(Default::default()),
+            _sub: sub,
+        })
     }
 
     pub fn try_recv(&self) -> Option<RawSample> {

@@ -7,7 +7,8 @@ const ZENOH_RUNTIME: &str = "ZENOH_RUNTIME";
 /// thread, so a received message is read, routed and given to the subscriber callback on one
 /// thread instead of being passed between three (each pass a futex wake and, on a VM, an
 /// expensive context switch).
-pub const ONE_RECEIVE_THREAD: &str = "(rx: (handover: net), acc: (handover: net), app: (handover: net))";
+pub const ONE_RECEIVE_THREAD: &str =
+    "(rx: (handover: net), acc: (handover: net), app: (handover: net))";
 
 /// Runs zenoh's receive path on one thread ([`ONE_RECEIVE_THREAD`]); every rigsim binary calls it.
 /// A rigsim process's zenoh callbacks only copy a payload into a queue or a slot, so one thread

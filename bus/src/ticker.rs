@@ -35,7 +35,11 @@ impl Ticker {
     /// `period`: loop period. `spin`: how long before the deadline to stop sleeping and spin.
     pub fn new(period: Duration, spin: Duration) -> Self {
         reduce_timer_slack();
-        Self { period, next: Instant::now() + period, spin }
+        Self {
+            period,
+            next: Instant::now() + period,
+            spin,
+        }
     }
 
     /// A 1 kHz ticker with a 100 µs spin margin.
@@ -58,7 +62,12 @@ impl Ticker {
         }
         let woke = Instant::now();
         let lateness = woke - self.next;
-        let mut tick = Tick { period_error_us: lateness.as_secs_f64() * 1e6, skipped: 0, late: false, woke };
+        let mut tick = Tick {
+            period_error_us: lateness.as_secs_f64() * 1e6,
+            skipped: 0,
+            late: false,
+            woke,
+        };
         if lateness >= self.period {
             // Stalled: skip the missed deadlines instead of bursting through them.
             tick.skipped = (lateness.as_nanos() / self.period.as_nanos()) as u64;
@@ -91,7 +100,12 @@ pub struct Window {
 
 impl Window {
     pub fn new(capacity: usize) -> Self {
-        Self { samples: Vec::with_capacity(capacity), capacity: capacity.max(1), pos: 0, max_ever: 0.0 }
+        Self {
+            samples: Vec::with_capacity(capacity),
+            capacity: capacity.max(1),
+            pos: 0,
+            max_ever: 0.0,
+        }
     }
 
     pub fn push(&mut self, v: f64) {
@@ -177,7 +191,13 @@ mod tests {
 
 /// The [`rigsim_schemas::LoopStats`] of a 1 kHz loop from its windows of period errors and step
 /// costs [µs], shared by every node with a periodic loop.
-pub fn loop_stats(period_err: &Window, cost: &Window, missed_ticks: u64, late_ticks: u64, input_age_ms: f64) -> rigsim_schemas::LoopStats {
+pub fn loop_stats(
+    period_err: &Window,
+    cost: &Window,
+    missed_ticks: u64,
+    late_ticks: u64,
+    input_age_ms: f64,
+) -> rigsim_schemas::LoopStats {
     rigsim_schemas::LoopStats {
         period_us: 1000.0,
         period_error_p50_us: period_err.percentile(50.0),

@@ -12,7 +12,16 @@ fn rig(tag: &str) -> String {
 
 fn pair(tag: &str) -> (Node, Node) {
     let r = rig(tag);
-    let a = Node::start("alpha", &BusArgs { rig: r.clone(), connect: vec!["none".into()], listen: vec!["tcp/127.0.0.1:0".into()], zenoh_config: None }).unwrap();
+    let a = Node::start(
+        "alpha",
+        &BusArgs {
+            rig: r.clone(),
+            connect: vec!["none".into()],
+            listen: vec!["tcp/127.0.0.1:0".into()],
+            zenoh_config: None,
+        },
+    )
+    .unwrap();
     let b = Node::start("beta", &BusArgs::connecting_to(&r, &a.locators())).unwrap();
     (a, b)
 }
@@ -37,14 +46,25 @@ fn typed_messages_arrive_and_bad_payloads_are_counted_not_decoded() {
 
     p.put_raw(b"garbage").unwrap();
     p.put_raw(&encode(&WheelState::default())).unwrap(); // another schema on this topic
-    let mut v = VehicleState { speed_mps: 42.0, ..Default::default() };
+    let mut v = VehicleState {
+        speed_mps: 42.0,
+        ..Default::default()
+    };
     p.put(&mut v).unwrap();
-    let got = q.recv_timeout(Duration::from_secs(10)).expect("valid message after the bad ones");
+    let got = q
+        .recv_timeout(Duration::from_secs(10))
+        .expect("valid message after the bad ones");
     assert_eq!(got.msg.speed_mps, 42.0);
-    assert_eq!(got.msg.header.seq, 0, "the publisher numbers its typed messages from 0");
+    assert_eq!(
+        got.msg.header.seq, 0,
+        "the publisher numbers its typed messages from 0"
+    );
     assert!(got.received_mono_ns >= got.msg.header.sent_mono_ns);
     let c = b.counters().topic(&b.topics().of::<VehicleState>());
-    assert!(wait_until(Duration::from_secs(2), || c.undecodable.load(Relaxed) == 2));
+    assert!(wait_until(Duration::from_secs(2), || c
+        .undecodable
+        .load(Relaxed)
+        == 2));
     assert_eq!(c.received.load(Relaxed), 1);
 }
 
@@ -57,31 +77,58 @@ fn latest_keeps_only_the_newest_and_queue_counts_overflow() {
     std::thread::sleep(Duration::from_millis(500));
     assert!(latest.take_new().is_none());
     for i in 0..10 {
-        p.put(&mut SteeringTorque { column_torque_nm: i as f64, ..Default::default() }).unwrap();
+        p.put(&mut SteeringTorque {
+            column_torque_nm: i as f64,
+            ..Default::default()
+        })
+        .unwrap();
     }
-    assert!(wait_until(Duration::from_secs(5), || latest.get().is_some_and(|m| m.msg.column_torque_nm == 9.0)));
+    assert!(wait_until(Duration::from_secs(5), || latest
+        .get()
+        .is_some_and(|m| m.msg.column_torque_nm == 9.0)));
     assert_eq!(latest.take_new().unwrap().msg.column_torque_nm, 9.0);
-    assert!(latest.take_new().is_none(), "take_new returns each message once");
-    assert_eq!(latest.get().unwrap().msg.column_torque_nm, 9.0, "get keeps returning the newest");
+    assert!(
+        latest.take_new().is_none(),
+        "take_new returns each message once"
+    );
+    assert_eq!(
+        latest.get().unwrap().msg.column_torque_nm,
+        9.0,
+        "get keeps returning the newest"
+    );
     // A FIFO of 2 that nobody reads keeps the first 2 and counts the other 8 as dropped.
     let c = b.counters().topic(&b.topics().of::<SteeringTorque>());
-    assert!(wait_until(Duration::from_secs(2), || c.dropped.load(Relaxed) == 8), "dropped {}", c.dropped.load(Relaxed));
+    assert!(
+        wait_until(Duration::from_secs(2), || c.dropped.load(Relaxed) == 8),
+        "dropped {}",
+        c.dropped.load(Relaxed)
+    );
     assert_eq!(small.try_recv().unwrap().msg.column_torque_nm, 0.0);
 }
 
 #[test]
 fn nodes_are_listed_by_liveliness_and_publish_health() {
     let (a, b) = pair("alive");
-    let health = b.queue_on::<NodeHealth>(b.topics().health("alpha"), 10).unwrap();
+    let health = b
+        .queue_on::<NodeHealth>(b.topics().health("alpha"), 10)
+        .unwrap();
     assert!(wait_until(Duration::from_secs(5), || {
         let n = b.live_nodes().unwrap();
         n.contains(&"alpha".to_string()) && n.contains(&"beta".to_string())
     }));
-    let h = health.recv_timeout(Duration::from_secs(5)).expect("health within its 1 s period");
+    let h = health
+        .recv_timeout(Duration::from_secs(5))
+        .expect("health within its 1 s period");
     assert_eq!(h.msg.node, "alpha");
     assert_eq!(h.msg.pid, std::process::id());
     drop(a);
-    assert!(wait_until(Duration::from_secs(5), || !b.live_nodes().unwrap().contains(&"alpha".to_string())), "a closed node leaves the list");
+    assert!(
+        wait_until(Duration::from_secs(5), || !b
+            .live_nodes()
+            .unwrap()
+            .contains(&"alpha".to_string())),
+        "a closed node leaves the list"
+    );
 }
 
 /// A wildcard raw queue declares each key it sees so that zenoh caches the key's route; the
@@ -92,8 +139,16 @@ fn raw_queue_declares_seen_keys_and_still_delivers_each_message_once() {
     let t = b.topics().clone();
     let q = b.raw_queue(&t.all(), 10_000).unwrap();
     let second = b.raw_queue(&t.all(), 10_000).unwrap();
-    let (pv, ps, pw) = (a.publisher::<VehicleState>().unwrap(), a.publisher::<SteeringTorque>().unwrap(), a.publisher::<WheelState>().unwrap());
-    let keys = [t.of::<VehicleState>(), t.of::<SteeringTorque>(), t.of::<WheelState>()];
+    let (pv, ps, pw) = (
+        a.publisher::<VehicleState>().unwrap(),
+        a.publisher::<SteeringTorque>().unwrap(),
+        a.publisher::<WheelState>().unwrap(),
+    );
+    let keys = [
+        t.of::<VehicleState>(),
+        t.of::<SteeringTorque>(),
+        t.of::<WheelState>(),
+    ];
     std::thread::sleep(Duration::from_millis(500));
     let publish_round = || {
         pv.put(&mut VehicleState::default()).unwrap();
@@ -106,7 +161,9 @@ fn raw_queue_declares_seen_keys_and_still_delivers_each_message_once() {
         for (i, queue) in [&q, &second].into_iter().enumerate() {
             while let Some(s) = queue.try_recv() {
                 if let Some(k) = keys.iter().position(|k| *k == s.key) {
-                    let h = rigsim_schemas::registry::decode_any(&s.payload).expect("a rigsim envelope").header;
+                    let h = rigsim_schemas::registry::decode_any(&s.payload)
+                        .expect("a rigsim envelope")
+                        .header;
                     seen[i][k].push(h.seq);
                 }
             }
@@ -115,22 +172,32 @@ fn raw_queue_declares_seen_keys_and_still_delivers_each_message_once() {
     publish_round();
     assert!(wait_until(Duration::from_secs(10), || {
         drain(&mut seen);
-        seen.iter().all(|per_key| per_key.iter().all(|v| v.len() == 1))
+        seen.iter()
+            .all(|per_key| per_key.iter().all(|v| v.len() == 1))
     }));
-    assert!(q.declared_keys() >= 3, "the three data keys are declared once seen ({} declared)", q.declared_keys());
+    assert!(
+        q.declared_keys() >= 3,
+        "the three data keys are declared once seen ({} declared)",
+        q.declared_keys()
+    );
     for _ in 1..50 {
         publish_round();
     }
     assert!(wait_until(Duration::from_secs(10), || {
         drain(&mut seen);
-        seen.iter().all(|per_key| per_key.iter().all(|v| v.len() >= 50))
+        seen.iter()
+            .all(|per_key| per_key.iter().all(|v| v.len() >= 50))
     }));
     std::thread::sleep(Duration::from_millis(300));
     drain(&mut seen);
     let expected: Vec<u64> = (0..50).collect();
     for (i, per_key) in seen.iter().enumerate() {
         for (k, seqs) in per_key.iter().enumerate() {
-            assert_eq!(seqs, &expected, "queue {i}, key {}: every message once and in order", keys[k]);
+            assert_eq!(
+                seqs, &expected,
+                "queue {i}, key {}: every message once and in order",
+                keys[k]
+            );
         }
     }
 }
@@ -144,19 +211,42 @@ fn raw_queue_declares_a_key_whose_first_sample_was_dropped() {
     // `*/state` (vehicle/state, wheel/state): not the nodes' health messages, which would take
     // the queue's one place.
     let q = b.raw_queue(&t.user_selector("*/state"), 1).unwrap();
-    let (pv, ps) = (a.publisher::<VehicleState>().unwrap(), a.publisher::<WheelState>().unwrap());
+    let (pv, ps) = (
+        a.publisher::<VehicleState>().unwrap(),
+        a.publisher::<WheelState>().unwrap(),
+    );
     std::thread::sleep(Duration::from_millis(500));
-    let (cv, cs) = (b.counters().topic(&t.of::<VehicleState>()), b.counters().topic(&t.of::<WheelState>()));
+    let (cv, cs) = (
+        b.counters().topic(&t.of::<VehicleState>()),
+        b.counters().topic(&t.of::<WheelState>()),
+    );
     pv.put(&mut VehicleState::default()).unwrap();
-    assert!(wait_until(Duration::from_secs(10), || cv.received.load(Relaxed) == 1));
+    assert!(wait_until(Duration::from_secs(10), || cv
+        .received
+        .load(Relaxed)
+        == 1));
     // The queue of one is full: this one is dropped.
     ps.put(&mut WheelState::default()).unwrap();
-    assert!(wait_until(Duration::from_secs(10), || cs.dropped.load(Relaxed) == 1));
-    assert_eq!(q.declared_keys(), 0, "nothing is declared before it is taken");
+    assert!(wait_until(Duration::from_secs(10), || cs
+        .dropped
+        .load(Relaxed)
+        == 1));
+    assert_eq!(
+        q.declared_keys(),
+        0,
+        "nothing is declared before it is taken"
+    );
     assert_eq!(q.try_recv().unwrap().key, t.of::<VehicleState>());
     assert_eq!(q.declared_keys(), 1);
     ps.put(&mut WheelState::default()).unwrap();
-    assert!(wait_until(Duration::from_secs(10), || cs.received.load(Relaxed) == 1));
+    assert!(wait_until(Duration::from_secs(10), || cs
+        .received
+        .load(Relaxed)
+        == 1));
     assert_eq!(q.try_recv().unwrap().key, t.of::<WheelState>());
-    assert_eq!(q.declared_keys(), 2, "the key whose first sample was dropped is declared with its first delivered one");
+    assert_eq!(
+        q.declared_keys(),
+        2,
+        "the key whose first sample was dropped is declared with its first delivered one"
+    );
 }

@@ -37,9 +37,17 @@ pub enum DecodeError {
     #[error("payload does not start with the rigsim magic \"RS\" (found {found:02x?})")]
     BadMagic { found: [u8; 2] },
     #[error("expected a {expected} (schema id {expected_id}), got schema id {found_id}")]
-    WrongSchema { expected: &'static str, expected_id: u16, found_id: u16 },
+    WrongSchema {
+        expected: &'static str,
+        expected_id: u16,
+        found_id: u16,
+    },
     #[error("{name}: expected schema version {expected}, got {found}")]
-    WrongVersion { name: &'static str, expected: u16, found: u16 },
+    WrongVersion {
+        name: &'static str,
+        expected: u16,
+        found: u16,
+    },
     #[error("{name}: checksum mismatch (corrupted payload)")]
     BadChecksum { name: &'static str },
     #[error("{name}: malformed body: {reason}")]
@@ -61,7 +69,9 @@ pub fn peek_schema(bytes: &[u8]) -> Result<EnvelopeInfo, DecodeError> {
         return Err(DecodeError::TooShort { len: bytes.len() });
     }
     if bytes[0..2] != MAGIC {
-        return Err(DecodeError::BadMagic { found: [bytes[0], bytes[1]] });
+        return Err(DecodeError::BadMagic {
+            found: [bytes[0], bytes[1]],
+        });
     }
     Ok(EnvelopeInfo {
         schema_id: u16::from_le_bytes([bytes[2], bytes[3]]),
@@ -113,10 +123,16 @@ pub fn decode<T: Message>(bytes: &[u8]) -> Result<T, DecodeError> {
     if crc32fast::hash(body) != crc {
         return Err(DecodeError::BadChecksum { name: T::NAME });
     }
-    let (msg, used): (T, usize) = bincode::serde::decode_from_slice(body, config())
-        .map_err(|e| DecodeError::Malformed { name: T::NAME, reason: e.to_string() })?;
+    let (msg, used): (T, usize) =
+        bincode::serde::decode_from_slice(body, config()).map_err(|e| DecodeError::Malformed {
+            name: T::NAME,
+            reason: e.to_string(),
+        })?;
     if used != body.len() {
-        return Err(DecodeError::TrailingBytes { name: T::NAME, extra: body.len() - used });
+        return Err(DecodeError::TrailingBytes {
+            name: T::NAME,
+            extra: body.len() - used,
+        });
     }
     Ok(msg)
 }

@@ -38,7 +38,14 @@ pub enum Delivery {
 
 /// A message type that can travel on the bus.
 pub trait Message:
-    Serialize + DeserializeOwned + schemars::JsonSchema + Clone + Send + Sync + std::fmt::Debug + 'static
+    Serialize
+    + DeserializeOwned
+    + schemars::JsonSchema
+    + Clone
+    + Send
+    + Sync
+    + std::fmt::Debug
+    + 'static
 {
     /// Stable numeric id written into every envelope. Never reuse an id for another type.
     const SCHEMA_ID: u16;

@@ -28,18 +28,25 @@ pub struct InvalidName {
 pub fn validate_name(what: &'static str, value: &str) -> Result<(), InvalidName> {
     let ok = !value.is_empty()
         && value.len() <= 64
-        && value.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+        && value
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
     if ok {
         Ok(())
     } else {
-        Err(InvalidName { what, value: value.to_string() })
+        Err(InvalidName {
+            what,
+            value: value.to_string(),
+        })
     }
 }
 
 impl Topics {
     pub fn new(rig: &str) -> Result<Self, InvalidName> {
         validate_name("rig id", rig)?;
-        Ok(Self { rig: rig.to_string() })
+        Ok(Self {
+            rig: rig.to_string(),
+        })
     }
 
     pub fn rig(&self) -> &str {
@@ -121,7 +128,10 @@ mod tests {
     fn bad_names_are_refused_with_the_reason() {
         for bad in ["", "a/b", "x*", "@n", "sp ace", &"x".repeat(65)] {
             let err = Topics::new(bad).unwrap_err();
-            assert!(err.to_string().contains("expected 1-64 characters"), "{err}");
+            assert!(
+                err.to_string().contains("expected 1-64 characters"),
+                "{err}"
+            );
         }
     }
 }

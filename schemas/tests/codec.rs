@@ -6,7 +6,12 @@ use rigsim_schemas::*;
 
 fn sample_vehicle_state() -> VehicleState {
     let mut v = VehicleState::default();
-    v.header = Header { seq: 7, tick: 1234, sim_time_ns: 1_234_000_000, sent_mono_ns: 99 };
+    v.header = Header {
+        seq: 7,
+        tick: 1234,
+        sim_time_ns: 1_234_000_000,
+        sent_mono_ns: 99,
+    };
     v.speed_mps = 61.3;
     v.corners[2].fz_n = 1520.5;
     v.gear = 4;
@@ -15,14 +20,40 @@ fn sample_vehicle_state() -> VehicleState {
 
 fn samples() -> Vec<Vec<u8>> {
     vec![
-        encode(&DriverInputs { throttle: 0.5, brake_bar: 42.0, steer_target_rad: Some(0.1), ..Default::default() }),
-        encode(&WheelState { angle_rad: -0.3, ..Default::default() }),
+        encode(&DriverInputs {
+            throttle: 0.5,
+            brake_bar: 42.0,
+            steer_target_rad: Some(0.1),
+            ..Default::default()
+        }),
+        encode(&WheelState {
+            angle_rad: -0.3,
+            ..Default::default()
+        }),
         encode(&sample_vehicle_state()),
-        encode(&SteeringTorque { column_torque_nm: 12.5, ..Default::default() }),
-        encode(&FfbStatus { suggested_gain: Some(0.4), ..Default::default() }),
-        encode(&SimControl { header: Header::default(), command: SimCommand::LoadSetup { path: "x.toml".into() } }),
-        encode(&NodeHealth { node: "physics".into(), topics: vec![TopicCounters::default()], ..Default::default() }),
-        encode(&BenchProbe { padding: vec![1; 200], ..Default::default() }),
+        encode(&SteeringTorque {
+            column_torque_nm: 12.5,
+            ..Default::default()
+        }),
+        encode(&FfbStatus {
+            suggested_gain: Some(0.4),
+            ..Default::default()
+        }),
+        encode(&SimControl {
+            header: Header::default(),
+            command: SimCommand::LoadSetup {
+                path: "x.toml".into(),
+            },
+        }),
+        encode(&NodeHealth {
+            node: "physics".into(),
+            topics: vec![TopicCounters::default()],
+            ..Default::default()
+        }),
+        encode(&BenchProbe {
+            padding: vec![1; 200],
+            ..Default::default()
+        }),
     ]
 }
 
@@ -56,19 +87,45 @@ fn every_type_round_trips() {
 fn wrong_type_and_version_are_refused_by_name() {
     let bytes = encode(&WheelState::default());
     let err = decode::<VehicleState>(&bytes).unwrap_err();
-    assert!(matches!(err, DecodeError::WrongSchema { expected: "rigsim.VehicleState", found_id: 2, .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            DecodeError::WrongSchema {
+                expected: "rigsim.VehicleState",
+                found_id: 2,
+                ..
+            }
+        ),
+        "{err}"
+    );
 
     let mut other_version = bytes.clone();
     other_version[4] = other_version[4].wrapping_add(1);
     let err = decode::<WheelState>(&other_version).unwrap_err();
-    assert!(matches!(err, DecodeError::WrongVersion { expected: 1, found: 2, .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            DecodeError::WrongVersion {
+                expected: 1,
+                found: 2,
+                ..
+            }
+        ),
+        "{err}"
+    );
 
     let mut trailing = bytes.clone();
     trailing.push(0);
     assert!(decode::<WheelState>(&trailing).is_err());
 
-    assert!(matches!(decode::<WheelState>(b"{\"json\":1}"), Err(DecodeError::BadMagic { .. })));
-    assert!(matches!(decode::<WheelState>(b"RS"), Err(DecodeError::TooShort { len: 2 })));
+    assert!(matches!(
+        decode::<WheelState>(b"{\"json\":1}"),
+        Err(DecodeError::BadMagic { .. })
+    ));
+    assert!(matches!(
+        decode::<WheelState>(b"RS"),
+        Err(DecodeError::TooShort { len: 2 })
+    ));
 }
 
 #[test]
@@ -82,7 +139,11 @@ fn every_schema_exports_json_schema() {
     for s in &all {
         let v: serde_json::Value = serde_json::from_str(&s.json_schema).unwrap();
         assert_eq!(v["type"], "object", "{}", s.name);
-        assert!(v["properties"]["header"].is_object(), "{} has no header", s.name);
+        assert!(
+            v["properties"]["header"].is_object(),
+            "{} has no header",
+            s.name
+        );
     }
 }
 

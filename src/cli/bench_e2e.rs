@@ -37,13 +37,23 @@ pub fn measure(seconds: f64, vehicle: &Path, track: &Path) -> Result<E2eFigures>
             name: "physics".into(),
             node: Some("physics".into()),
             program: None,
-            args: vec!["--vehicle".into(), vehicle.display().to_string(), "--track".into(), track.display().to_string()],
+            args: vec![
+                "--vehicle".into(),
+                vehicle.display().to_string(),
+                "--track".into(),
+                track.display().to_string(),
+            ],
             restart: Restart::Never,
             bus_args: true,
         }],
     };
     // No `connect`: this process is the hub, on a free loopback port, and the node connects to it.
-    let bus = BusArgs { rig: rig_id, listen: vec!["tcp/127.0.0.1:0".into()], connect: vec![], ..Default::default() };
+    let bus = BusArgs {
+        rig: rig_id,
+        listen: vec!["tcp/127.0.0.1:0".into()],
+        connect: vec![],
+        ..Default::default()
+    };
     let mut rig = Rig::start(&file, &bus)?;
     let result = play_wheel(&mut rig, seconds);
     rig.stop();
@@ -58,7 +68,10 @@ fn play_wheel(rig: &mut Rig, seconds: f64) -> Result<E2eFigures> {
     loop {
         rig.supervise_once();
         wheel.put(&mut WheelState::default())?;
-        if torques.recv_timeout(Duration::from_millis(5)).is_some_and(|r| r.msg.wheel_state_sent_mono_ns > 0) {
+        if torques
+            .recv_timeout(Duration::from_millis(5))
+            .is_some_and(|r| r.msg.wheel_state_sent_mono_ns > 0)
+        {
             break;
         }
         if Instant::now() > ready_by {

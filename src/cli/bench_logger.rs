@@ -7,10 +7,14 @@
 
 use anyhow::{bail, Context, Result};
 use rigsim_bus::{ticker::percentile, BusArgs, Node, Publisher};
-use rigsim_logger::bench::{load_average, run as run_bench, thread_cpu_s, BenchOptions, TARGET_CPU_PERCENT};
+use rigsim_logger::bench::{
+    load_average, run as run_bench, thread_cpu_s, BenchOptions, TARGET_CPU_PERCENT,
+};
 use rigsim_logger::synthetic::{RigTraffic, MESSAGES_PER_SECOND};
 use rigsim_logger::ChunkCompression;
-use rigsim_schemas::{DriverInputs, FfbStatus, Message, NodeHealth, SteeringTorque, VehicleState, WheelState};
+use rigsim_schemas::{
+    DriverInputs, FfbStatus, Message, NodeHealth, SteeringTorque, VehicleState, WheelState,
+};
 use std::collections::{BTreeMap, HashMap};
 use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
@@ -56,12 +60,14 @@ pub fn run(a: BenchLoggerArgs) -> Result<()> {
 
 /// CPU time (user + system) of process `pid` [s], from /proc/<pid>/stat.
 fn process_cpu_s(pid: u32) -> Result<f64> {
-    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).with_context(|| format!("reading /proc/{pid}/stat"))?;
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .with_context(|| format!("reading /proc/{pid}/stat"))?;
     // Fields after the command name (which may contain spaces) start at field 3 (state);
     // utime and stime are fields 14 and 15, in clock ticks.
     let rest = stat.rsplit_once(')').context("malformed /proc stat")?.1;
     let f: Vec<&str> = rest.split_whitespace().collect();
-    let ticks: f64 = f.get(11).context("no utime")?.parse::<f64>()? + f.get(12).context("no stime")?.parse::<f64>()?;
+    let ticks: f64 = f.get(11).context("no utime")?.parse::<f64>()?
+        + f.get(12).context("no stime")?.parse::<f64>()?;
     // SAFETY: sysconf has no preconditions.
     let hz = unsafe { libc::sysconf(libc::_SC_CLK_TCK) } as f64;
     Ok(ticks / hz)
@@ -75,7 +81,10 @@ fn process_context_switches(pid: u32) -> Result<u64> {
     for task in std::fs::read_dir(&dir).with_context(|| format!("reading {dir}"))? {
         let status = std::fs::read_to_string(task?.path().join("status")).unwrap_or_default();
         for line in status.lines() {
-            if let Some(v) = line.strip_prefix("voluntary_ctxt_switches:").or_else(|| line.strip_prefix("nonvoluntary_ctxt_switches:")) {
+            if let Some(v) = line
+                .strip_prefix("voluntary_ctxt_switches:")
+                .or_else(|| line.strip_prefix("nonvoluntary_ctxt_switches:"))
+            {
                 total += v.trim().parse::<u64>().unwrap_or(0);
             }
         }
@@ -106,7 +115,9 @@ fn udp_wake_floor_percent(seconds: f64) -> Result<f64> {
         sleep_until(t0 + Duration::from_millis(k));
         tx.send(&[0xA5; 300])?;
     }
-    receiver.join().map_err(|_| anyhow::anyhow!("the UDP floor thread panicked"))
+    receiver
+        .join()
+        .map_err(|_| anyhow::anyhow!("the UDP floor thread panicked"))
 }
 
 /// Sleeps until `due`; returns at once if it has passed (a late tick is not made up twice).
@@ -123,12 +134,24 @@ fn publishers(node: &Node) -> Result<HashMap<String, Box<dyn Fn(&[u8]) -> Result
     }
     let t = node.topics();
     Ok(HashMap::from([
-        (t.of::<VehicleState>(), raw(node.publisher::<VehicleState>()?)),
-        (t.of::<SteeringTorque>(), raw(node.publisher::<SteeringTorque>()?)),
+        (
+            t.of::<VehicleState>(),
+            raw(node.publisher::<VehicleState>()?),
+        ),
+        (
+            t.of::<SteeringTorque>(),
+            raw(node.publisher::<SteeringTorque>()?),
+        ),
         (t.of::<WheelState>(), raw(node.publisher::<WheelState>()?)),
-        (t.of::<DriverInputs>(), raw(node.publisher::<DriverInputs>()?)),
+        (
+            t.of::<DriverInputs>(),
+            raw(node.publisher::<DriverInputs>()?),
+        ),
         (t.of::<FfbStatus>(), raw(node.publisher::<FfbStatus>()?)),
-        (t.health("physics"), raw(node.publisher_on::<NodeHealth>(t.health("physics"))?)),
+        (
+            t.health("physics"),
+            raw(node.publisher_on::<NodeHealth>(t.health("physics"))?),
+        ),
     ]))
 }
 
@@ -146,7 +169,12 @@ struct BusRun {
 
 impl BusRun {
     fn line(&self) -> String {
-        let threads: Vec<String> = self.threads.iter().filter(|(_, p)| **p >= 0.05).map(|(n, p)| format!("{n} {p:.2}")).collect();
+        let threads: Vec<String> = self
+            .threads
+            .iter()
+            .filter(|(_, p)| **p >= 0.05)
+            .map(|(n, p)| format!("{n} {p:.2}"))
+            .collect();
         format!(
             "CPU {:.2} % of one core ({}), woke {:.0} times/s; {} of {} messages written, {} dropped by the logger, {} lost on the bus",
             self.cpu_percent,
@@ -172,19 +200,37 @@ fn bus_runs(seconds: f64, rounds: usize) -> Result<()> {
     println!("5. a logger process (rigsim node logger, this build) recording the rig's traffic ({MESSAGES_PER_SECOND} msg/s) from this process over the bus, {rounds} × {seconds:.0} s each way (per-thread shares in brackets):");
     let (mut on, mut off) = (Vec::new(), Vec::new());
     for round in 0..rounds {
-        let order: [bool; 2] = if round % 2 == 0 { [true, false] } else { [false, true] };
+        let order: [bool; 2] = if round % 2 == 0 {
+            [true, false]
+        } else {
+            [false, true]
+        };
         for coalesce in order {
             let tag = format!("{round}{}", if coalesce { "a" } else { "b" });
             let rig = format!("benchlog{}{tag}", std::process::id());
             // A fresh directory of our own (removed at the end), for the logger's file.
-            let dir = std::env::temp_dir().join(format!("rigsim-bench-logger-{}{tag}", std::process::id()));
+            let dir = std::env::temp_dir()
+                .join(format!("rigsim-bench-logger-{}{tag}", std::process::id()));
             std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
             let result = bus_run_in(seconds, &rig, &dir, (!coalesce).then_some("--no-coalesce"));
             let _ = std::fs::remove_dir_all(&dir);
             let r = result?;
-            let name = if coalesce { "as it runs (coalescing)" } else { "with --no-coalesce" };
-            println!("   round {} {name:<24} {} (load {})", round + 1, r.line(), load_average());
-            if coalesce { on.push(r) } else { off.push(r) }
+            let name = if coalesce {
+                "as it runs (coalescing)"
+            } else {
+                "with --no-coalesce"
+            };
+            println!(
+                "   round {} {name:<24} {} (load {})",
+                round + 1,
+                r.line(),
+                load_average()
+            );
+            if coalesce {
+                on.push(r)
+            } else {
+                off.push(r)
+            }
         }
     }
     let floor = udp_wake_floor_percent(3.0)?;
@@ -192,7 +238,10 @@ fn bus_runs(seconds: f64, rounds: usize) -> Result<()> {
     let med_off = median(&off.iter().map(|r| r.cpu_percent).collect::<Vec<_>>());
     let range = |v: &[BusRun]| {
         let c = v.iter().map(|r| r.cpu_percent);
-        (c.clone().fold(f64::INFINITY, f64::min), c.fold(0.0, f64::max))
+        (
+            c.clone().fold(f64::INFINITY, f64::min),
+            c.fold(0.0, f64::max),
+        )
     };
     let (lo_on, hi_on) = range(&on);
     let (lo_off, hi_off) = range(&off);
@@ -213,29 +262,65 @@ fn bus_runs(seconds: f64, rounds: usize) -> Result<()> {
 /// /proc/<pid>/task/*/schedstat (ns resolution; /proc/<pid>/stat counts 10 ms ticks). The
 /// main thread is named after the executable; it is reported as `main`.
 fn thread_cpu_ns(pid: u32) -> Result<BTreeMap<String, u64>> {
-    let exe = std::fs::read_to_string(format!("/proc/{pid}/comm")).unwrap_or_default().trim().to_string();
+    let exe = std::fs::read_to_string(format!("/proc/{pid}/comm"))
+        .unwrap_or_default()
+        .trim()
+        .to_string();
     let mut out = BTreeMap::new();
     let dir = format!("/proc/{pid}/task");
     for task in std::fs::read_dir(&dir).with_context(|| format!("reading {dir}"))? {
         let path = task?.path();
-        let name = std::fs::read_to_string(path.join("comm")).unwrap_or_default().trim().to_string();
-        let name = if name == exe { "main".to_string() } else { name };
-        let ns: u64 = std::fs::read_to_string(path.join("schedstat")).unwrap_or_default().split_whitespace().next().and_then(|v| v.parse().ok()).unwrap_or(0);
+        let name = std::fs::read_to_string(path.join("comm"))
+            .unwrap_or_default()
+            .trim()
+            .to_string();
+        let name = if name == exe {
+            "main".to_string()
+        } else {
+            name
+        };
+        let ns: u64 = std::fs::read_to_string(path.join("schedstat"))
+            .unwrap_or_default()
+            .split_whitespace()
+            .next()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0);
         *out.entry(name).or_default() += ns;
     }
     Ok(out)
 }
 
-fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path, extra_arg: Option<&str>) -> Result<BusRun> {
+fn bus_run_in(
+    seconds: f64,
+    rig: &str,
+    dir: &std::path::Path,
+    extra_arg: Option<&str>,
+) -> Result<BusRun> {
     let rig = rig.to_string();
-    let node = Node::start("bench-rig", &BusArgs { rig: rig.clone(), connect: vec!["none".into()], listen: vec!["tcp/127.0.0.1:0".into()], ..Default::default() })?;
+    let node = Node::start(
+        "bench-rig",
+        &BusArgs {
+            rig: rig.clone(),
+            connect: vec!["none".into()],
+            listen: vec!["tcp/127.0.0.1:0".into()],
+            ..Default::default()
+        },
+    )?;
     let mut cmd = Command::new(std::env::current_exe()?);
-    cmd.args(["node", "logger", "--out-dir"]).arg(dir).args(extra_arg).args(BusArgs::connecting_to(&rig, &node.locators()).to_cli_args());
-    let mut child = cmd.stdout(Stdio::piped()).spawn().context("starting the logger process")?;
+    cmd.args(["node", "logger", "--out-dir"])
+        .arg(dir)
+        .args(extra_arg)
+        .args(BusArgs::connecting_to(&rig, &node.locators()).to_cli_args());
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .spawn()
+        .context("starting the logger process")?;
     let pid = child.id();
     let mut lines = BufReader::new(child.stdout.take().context("no stdout")?).lines();
     loop {
-        let Some(line) = lines.next() else { bail!("the logger exited before recording") };
+        let Some(line) = lines.next() else {
+            bail!("the logger exited before recording")
+        };
         if line?.starts_with("recording ") {
             break;
         }
@@ -282,13 +367,27 @@ fn bus_run_in(seconds: f64, rig: &str, dir: &std::path::Path, extra_arg: Option<
     if !child.wait()?.success() {
         bail!("the logger process failed");
     }
-    let info = rigsim_logger::info::read_info(std::path::Path::new(&path.context("the logger named no file")?))?;
+    let info = rigsim_logger::info::read_info(std::path::Path::new(
+        &path.context("the logger named no file")?,
+    ))?;
     let (mut sent, mut written, mut gaps) = (0u64, 0u64, 0u64);
     for (key, n) in &published {
         sent += n;
-        written += info.topics.iter().find(|t| &t.topic == key).map_or(0, |t| t.count);
+        written += info
+            .topics
+            .iter()
+            .find(|t| &t.topic == key)
+            .map_or(0, |t| t.count);
         gaps += info.seq_gaps.get(key).copied().unwrap_or(0);
     }
     let dropped: u64 = info.dropped.values().sum();
-    Ok(BusRun { cpu_percent: 100.0 * cpu / wall, wakes_per_s: switches as f64 / wall, threads, sent, written, dropped, gaps })
+    Ok(BusRun {
+        cpu_percent: 100.0 * cpu / wall,
+        wakes_per_s: switches as f64 / wall,
+        threads,
+        sent,
+        written,
+        dropped,
+        gaps,
+    })
 }

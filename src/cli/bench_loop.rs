@@ -22,21 +22,43 @@ pub struct BenchLoopArgs {
 fn row(name: &str, f: &LoopFigures) {
     println!(
         "{name:<12} {:>8} {:>8.1} {:>8.1} {:>9.1} {:>9.1} {:>8} {:>7} {:>7} {:>9.2} {:>9.2}",
-        f.ticks, f.period_error_p50_us, f.period_error_p99_us, f.period_error_p999_us, f.period_error_max_us,
-        f.skipped_ticks, f.stalls, f.bursts, f.step_cost_p50_us, f.step_cost_p99_us
+        f.ticks,
+        f.period_error_p50_us,
+        f.period_error_p99_us,
+        f.period_error_p999_us,
+        f.period_error_max_us,
+        f.skipped_ticks,
+        f.stalls,
+        f.bursts,
+        f.step_cost_p50_us,
+        f.step_cost_p99_us
     );
 }
 
 pub fn run(a: BenchLoopArgs) -> Result<()> {
-    let setup = rigsim_physics::Setup::load(&a.vehicle).with_context(|| format!("loading {}", a.vehicle.display()))?;
+    let setup = rigsim_physics::Setup::load(&a.vehicle)
+        .with_context(|| format!("loading {}", a.vehicle.display()))?;
     let model = rigsim_physics::Model::new(setup)?;
     let track = rigsim_track::Track::load(&a.track)?;
     let mut sim = rigsim_physics::rt::sim::Sim::new(model, &track, 20.0);
-    println!("1 kHz loop for {} s each: the physics model, then a bare sleep-then-spin loop", a.seconds);
+    println!(
+        "1 kHz loop for {} s each: the physics model, then a bare sleep-then-spin loop",
+        a.seconds
+    );
     let r = run_loop_bench(a.seconds, &mut sim);
     println!(
         "{:<12} {:>8} {:>8} {:>8} {:>9} {:>9} {:>8} {:>7} {:>7} {:>9} {:>9}",
-        "loop", "ticks", "p50 µs", "p99 µs", "p99.9 µs", "max µs", "skipped", "stalls", "bursts", "step p50", "step p99"
+        "loop",
+        "ticks",
+        "p50 µs",
+        "p99 µs",
+        "p99.9 µs",
+        "max µs",
+        "skipped",
+        "stalls",
+        "bursts",
+        "step p50",
+        "step p99"
     );
     row("physics", &r.model);
     row("bare", &r.bare);

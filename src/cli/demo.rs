@@ -54,7 +54,14 @@ const LAP_RUN_OUT: Duration = Duration::from_secs(3);
 const PEDAL_DEMAND: &str = "driver/pedal-demand";
 
 fn node(name: &str, args: Vec<String>) -> NodeSpec {
-    NodeSpec { name: name.into(), node: Some(name.into()), program: None, args, restart: Restart::OnFailure, bus_args: true }
+    NodeSpec {
+        name: name.into(),
+        node: Some(name.into()),
+        program: None,
+        args,
+        restart: Restart::OnFailure,
+        bus_args: true,
+    }
 }
 
 /// The demo's rig, as a launch file would describe it.
@@ -65,22 +72,65 @@ pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
     if !a.no_log {
         nodes.push(node(
             "logger",
-            vec!["--out-dir".into(), a.log_dir.display().to_string(), "--setup".into(), format!("{v}/setup.toml"), "--tyre".into(), format!("{v}/tyres/front.tir"), "--tyre".into(), format!("{v}/tyres/rear.tir")],
+            vec![
+                "--out-dir".into(),
+                a.log_dir.display().to_string(),
+                "--setup".into(),
+                format!("{v}/setup.toml"),
+                "--tyre".into(),
+                format!("{v}/tyres/front.tir"),
+                "--tyre".into(),
+                format!("{v}/tyres/rear.tir"),
+            ],
         ));
     }
-    nodes.push(node("physics", vec!["--vehicle".into(), v.clone(), "--track".into(), t.clone(), "--start-speed".into(), a.start_speed.to_string()]));
+    nodes.push(node(
+        "physics",
+        vec![
+            "--vehicle".into(),
+            v.clone(),
+            "--track".into(),
+            t.clone(),
+            "--start-speed".into(),
+            a.start_speed.to_string(),
+        ],
+    ));
     // The driver's feet press a simulated pedal box: its demand goes to `driver/pedal-demand`,
     // the inputs node turns it into 12-bit board reports and publishes the official
     // DriverInputs through the same decode/calibration/filter path as real pedals.
     nodes.push(node(
         "driver",
-        vec!["--track".into(), t, "--mode".into(), "lap".into(), "--vehicle".into(), v.clone(), "--pedal-topic".into(), PEDAL_DEMAND.into()],
+        vec![
+            "--track".into(),
+            t,
+            "--mode".into(),
+            "lap".into(),
+            "--vehicle".into(),
+            v.clone(),
+            "--pedal-topic".into(),
+            PEDAL_DEMAND.into(),
+        ],
     ));
-    nodes.push(node("inputs", vec!["--follow".into(), PEDAL_DEMAND.into(), "--calibration".into(), "nodes/inputs/pedals.example.toml".into()]));
+    nodes.push(node(
+        "inputs",
+        vec![
+            "--follow".into(),
+            PEDAL_DEMAND.into(),
+            "--calibration".into(),
+            "nodes/inputs/pedals.example.toml".into(),
+        ],
+    ));
     // The FFB gain calibrated for this car (`rigsim ffb calibrate` on a demo session; the file
     // says which), so the demo's clip share is the calibrated one, not gain 1.0's.
-    nodes.push(node("ffb", vec!["--mock".into(), "--config".into(), format!("{v}/ffb.toml")]));
-    LaunchFile { rig: a.bus.rig.clone(), bus: Default::default(), nodes }
+    nodes.push(node(
+        "ffb",
+        vec!["--mock".into(), "--config".into(), format!("{v}/ffb.toml")],
+    ));
+    LaunchFile {
+        rig: a.bus.rig.clone(),
+        bus: Default::default(),
+        nodes,
+    }
 }
 
 #[derive(Default)]
@@ -110,8 +160,17 @@ pub fn run(a: DemoArgs) -> Result<()> {
     let mut rig = Rig::start(&file, &a.bus)?;
     let states = rig.hub.queue::<VehicleState>(20_000)?;
     let ffb = rig.hub.latest::<FfbStatus>()?;
-    let health = rig.hub.queue_on::<NodeHealth>(rig.hub.topics().health("physics"), 100)?;
-    let plan = if a.laps > 0 { format!("until {} lap(s) are complete, at most {:.0} s", a.laps, a.seconds) } else { format!("for {:.0} s", a.seconds) };
+    let health = rig
+        .hub
+        .queue_on::<NodeHealth>(rig.hub.topics().health("physics"), 100)?;
+    let plan = if a.laps > 0 {
+        format!(
+            "until {} lap(s) are complete, at most {:.0} s",
+            a.laps, a.seconds
+        )
+    } else {
+        format!("for {:.0} s", a.seconds)
+    };
     say(format!("demo running {plan} (Ctrl-C stops early); watch it live with: rigsim tap --rig {} vehicle/state --rates", file.rig));
     let mut until = Instant::now() + Duration::from_secs_f64(a.seconds);
     let mut laps_done = false;
@@ -125,7 +184,10 @@ pub fn run(a: DemoArgs) -> Result<()> {
             s.max_ay_g = s.max_ay_g.max(v.acceleration_mps2[1].abs() / 9.80665);
             s.max_speed_kmh = s.max_speed_kmh.max(v.speed_mps * 3.6);
             if v.lap > s.laps && v.last_lap_time_s > 0.0 {
-                s.best_lap_s = Some(s.best_lap_s.map_or(v.last_lap_time_s, |b: f64| b.min(v.last_lap_time_s)));
+                s.best_lap_s = Some(
+                    s.best_lap_s
+                        .map_or(v.last_lap_time_s, |b: f64| b.min(v.last_lap_time_s)),
+                );
                 say(format!("lap {} in {:.2} s", v.lap, v.last_lap_time_s));
             }
             s.laps = s.laps.max(v.lap);
@@ -136,7 +198,13 @@ pub fn run(a: DemoArgs) -> Result<()> {
             }
             s.lap_distance_m = v.lap_distance_m;
             if last_report.elapsed() > Duration::from_secs(10) {
-                say(format!("t = {:.0} s, {:.0} km/h, lap distance {:.0} m, gear {}", v.header.sim_time_ns as f64 / 1e9, v.speed_mps * 3.6, v.lap_distance_m, v.gear));
+                say(format!(
+                    "t = {:.0} s, {:.0} km/h, lap distance {:.0} m, gear {}",
+                    v.header.sim_time_ns as f64 / 1e9,
+                    v.speed_mps * 3.6,
+                    v.lap_distance_m,
+                    v.gear
+                ));
                 last_report = Instant::now();
             }
         }
@@ -156,12 +224,18 @@ pub fn run(a: DemoArgs) -> Result<()> {
     println!("vehicle states received   {}", s.states);
     match s.best_lap_s {
         Some(t) => println!("laps completed            {} (best {t:.2} s)", s.laps),
-        None => println!("laps completed            0 (lap distance reached {:.0} m)", s.lap_distance_m),
+        None => println!(
+            "laps completed            0 (lap distance reached {:.0} m)",
+            s.lap_distance_m
+        ),
     }
     println!("max lateral acceleration  {:.2} g", s.max_ay_g);
     println!("max speed                 {:.0} km/h", s.max_speed_kmh);
     match s.physics_p99_us {
-        Some(p) => println!("physics loop period error p99 {p:.0} µs, {} tick(s) skipped after stalls", s.physics_missed),
+        Some(p) => println!(
+            "physics loop period error p99 {p:.0} µs, {} tick(s) skipped after stalls",
+            s.physics_missed
+        ),
         None => println!("physics loop timing       (no health message received)"),
     }
     match &s.ffb {
@@ -180,13 +254,19 @@ pub fn run(a: DemoArgs) -> Result<()> {
                 match rigsim_logger::info::read_info(&path) {
                     Ok(info) => {
                         for t in &info.topics {
-                            println!("  {:<40} {:>8} messages  {:>7.1} Hz", t.topic, t.count, t.rate_hz);
+                            println!(
+                                "  {:<40} {:>8} messages  {:>7.1} Hz",
+                                t.topic, t.count, t.rate_hz
+                            );
                         }
                     }
                     Err(e) => println!("  (could not read it: {e:#})"),
                 }
             }
-            None => println!("log file                  (none found in {})", a.log_dir.display()),
+            None => println!(
+                "log file                  (none found in {})",
+                a.log_dir.display()
+            ),
         }
     }
     Ok(())

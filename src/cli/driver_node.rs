@@ -16,9 +16,16 @@ pub struct DriverNodeArgs {
 }
 
 pub fn run(a: DriverNodeArgs) -> Result<()> {
-    let Some(dir) = &a.vehicle else { return rigsim_driver::node::run(a.node) };
-    let setup = rigsim_physics::Setup::load(dir).with_context(|| format!("loading the vehicle {}", dir.display()))?;
+    let Some(dir) = &a.vehicle else {
+        return rigsim_driver::node::run(a.node);
+    };
+    let setup = rigsim_physics::Setup::load(dir)
+        .with_context(|| format!("loading the vehicle {}", dir.display()))?;
     let knowledge = rigsim_physics::driver_knowledge::driver_knowledge(&setup)
         .map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?;
-    rigsim_driver::node::run_with(a.node, &knowledge, &format!("the vehicle files in {}", dir.display()))
+    rigsim_driver::node::run_with(
+        a.node,
+        &knowledge,
+        &format!("the vehicle files in {}", dir.display()),
+    )
 }

@@ -23,8 +23,15 @@ pub fn run(args: NodesArgs) -> Result<()> {
             latest.insert(h.msg.node.clone(), h.msg);
         }
     }
-    let names: Vec<String> = node.live_nodes()?.into_iter().filter(|n| n != &me).collect();
-    println!("{:<20} {:>8} {:>10}  topics / warnings", "node", "pid", "uptime s");
+    let names: Vec<String> = node
+        .live_nodes()?
+        .into_iter()
+        .filter(|n| n != &me)
+        .collect();
+    println!(
+        "{:<20} {:>8} {:>10}  topics / warnings",
+        "node", "pid", "uptime s"
+    );
     for n in &names {
         match latest.get(n) {
             Some(h) => println!(
@@ -33,7 +40,11 @@ pub fn run(args: NodesArgs) -> Result<()> {
                 h.pid,
                 h.uptime_s,
                 h.topics.len(),
-                if h.warnings.is_empty() { String::new() } else { format!("; {}", h.warnings.join("; ")) }
+                if h.warnings.is_empty() {
+                    String::new()
+                } else {
+                    format!("; {}", h.warnings.join("; "))
+                }
             ),
             None => println!("{n:<20} {:>8} {:>10}  (no health message yet)", "-", "-"),
         }

@@ -6,7 +6,9 @@
 
 use anyhow::{bail, Result};
 use rigsim_bus::{BusArgs, Node, Ticker};
-use rigsim_schemas::{DeviceStatus, DriverInputs, FfbStatus, SteeringTorque, VehicleState, WheelState};
+use rigsim_schemas::{
+    DeviceStatus, DriverInputs, FfbStatus, SteeringTorque, VehicleState, WheelState,
+};
 use std::time::Duration;
 
 #[derive(clap::Args, Debug)]
@@ -54,23 +56,51 @@ pub fn vehicle_state_at(n: u64, hz: f64) -> VehicleState {
 
 pub fn run(args: SynthArgs) -> Result<()> {
     if !(args.rate > 0.0 && args.rate <= 100_000.0) {
-        bail!("--rate {}: expected a rate in Hz between 0 and 100000", args.rate);
+        bail!(
+            "--rate {}: expected a rate in Hz between 0 and 100000",
+            args.rate
+        );
     }
     for t in &args.topics {
         if !["vehicle", "steering", "wheel", "driver", "ffb"].contains(&t.as_str()) {
-            bail!("--topics: unknown topic {t:?}; expected vehicle, steering, wheel, driver or ffb");
+            bail!(
+                "--topics: unknown topic {t:?}; expected vehicle, steering, wheel, driver or ffb"
+            );
         }
     }
     let node = Node::start(&args.name, &args.bus)?;
     let has = |t: &str| args.topics.iter().any(|x| x == t);
-    let vehicle = if has("vehicle") { Some(node.publisher::<VehicleState>()?) } else { None };
-    let steering = if has("steering") { Some(node.publisher::<SteeringTorque>()?) } else { None };
-    let wheel = if has("wheel") { Some(node.publisher::<WheelState>()?) } else { None };
-    let driver = if has("driver") { Some(node.publisher::<DriverInputs>()?) } else { None };
-    let ffb = if has("ffb") { Some(node.publisher::<FfbStatus>()?) } else { None };
+    let vehicle = if has("vehicle") {
+        Some(node.publisher::<VehicleState>()?)
+    } else {
+        None
+    };
+    let steering = if has("steering") {
+        Some(node.publisher::<SteeringTorque>()?)
+    } else {
+        None
+    };
+    let wheel = if has("wheel") {
+        Some(node.publisher::<WheelState>()?)
+    } else {
+        None
+    };
+    let driver = if has("driver") {
+        Some(node.publisher::<DriverInputs>()?)
+    } else {
+        None
+    };
+    let ffb = if has("ffb") {
+        Some(node.publisher::<FfbStatus>()?)
+    } else {
+        None
+    };
     // Give subscribers a moment to be matched before the first message.
     std::thread::sleep(Duration::from_millis(300));
-    let mut ticker = Ticker::new(Duration::from_secs_f64(1.0 / args.rate), Duration::from_micros(100));
+    let mut ticker = Ticker::new(
+        Duration::from_secs_f64(1.0 / args.rate),
+        Duration::from_micros(100),
+    );
     let mut n = 0u64;
     while node.running() && args.count.is_none_or(|c| n < c) {
         ticker.wait();
@@ -80,17 +110,36 @@ pub fn run(args: SynthArgs) -> Result<()> {
             p.put(&mut vs)?;
         }
         if let Some(p) = &steering {
-            p.put(&mut SteeringTorque { header: h, column_torque_nm: 8.0 * (n as f64 * 0.01).sin(), ..Default::default() })?;
+            p.put(&mut SteeringTorque {
+                header: h,
+                column_torque_nm: 8.0 * (n as f64 * 0.01).sin(),
+                ..Default::default()
+            })?;
         }
         if let Some(p) = &wheel {
-            p.put(&mut WheelState { header: h, angle_rad: 0.2, device: DeviceStatus::Mock, ..Default::default() })?;
+            p.put(&mut WheelState {
+                header: h,
+                angle_rad: 0.2,
+                device: DeviceStatus::Mock,
+                ..Default::default()
+            })?;
         }
         if let Some(p) = &driver {
-            p.put(&mut DriverInputs { header: h, throttle: 0.5, device: DeviceStatus::Mock, ..Default::default() })?;
+            p.put(&mut DriverInputs {
+                header: h,
+                throttle: 0.5,
+                device: DeviceStatus::Mock,
+                ..Default::default()
+            })?;
         }
         if let Some(p) = &ffb {
             if n % 10 == 0 {
-                p.put(&mut FfbStatus { header: h, limit_nm: 16.0, gain: 1.0, ..Default::default() })?;
+                p.put(&mut FfbStatus {
+                    header: h,
+                    limit_nm: 16.0,
+                    gain: 1.0,
+                    ..Default::default()
+                })?;
             }
         }
         n += 1;

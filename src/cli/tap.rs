@@ -48,7 +48,10 @@ pub fn run(args: TapArgs) -> Result<()> {
     let mut last_report = Instant::now();
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
-    while node.running() && deadline.is_none_or(|d| Instant::now() < d) && args.count.is_none_or(|c| decoded < c) {
+    while node.running()
+        && deadline.is_none_or(|d| Instant::now() < d)
+        && args.count.is_none_or(|c| decoded < c)
+    {
         if let Some(sample) = queue.recv_timeout(Duration::from_millis(50)) {
             let stat = stats.entry(sample.key.clone()).or_default();
             match decode_any(&sample.payload) {
@@ -62,7 +65,11 @@ pub fn run(args: TapArgs) -> Result<()> {
                             let line = serde_json::json!({"topic": sample.key, "type": any.name, "msg": any.json});
                             writeln!(out, "{line}")?;
                         } else {
-                            writeln!(out, "{} {} seq={} tick={} {}", sample.key, any.name, any.header.seq, any.header.tick, any.json)?;
+                            writeln!(
+                                out,
+                                "{} {} seq={} tick={} {}",
+                                sample.key, any.name, any.header.seq, any.header.tick, any.json
+                            )?;
                         }
                         if args.count.is_some() || decoded % 64 == 0 {
                             out.flush()?;
@@ -73,16 +80,31 @@ pub fn run(args: TapArgs) -> Result<()> {
                     undecodable += 1;
                     stat.undecodable += 1;
                     if stat.undecodable == 1 || stat.undecodable % 1000 == 0 {
-                        eprintln!("tap: {}: undecodable payload ({} so far on this topic): {e}", sample.key, stat.undecodable);
+                        eprintln!(
+                            "tap: {}: undecodable payload ({} so far on this topic): {e}",
+                            sample.key, stat.undecodable
+                        );
                     }
                 }
             }
         }
         if args.rates && last_report.elapsed() >= Duration::from_secs(1) {
             let dt = last_report.elapsed().as_secs_f64();
-            writeln!(out, "{:<48} {:>10} {:>10} {:>8}  type", "topic", "msg/s", "total", "bad")?;
+            writeln!(
+                out,
+                "{:<48} {:>10} {:>10} {:>8}  type",
+                "topic", "msg/s", "total", "bad"
+            )?;
             for (k, s) in stats.iter_mut() {
-                writeln!(out, "{:<48} {:>10.1} {:>10} {:>8}  {}", k, s.window as f64 / dt, s.total, s.undecodable, s.last_type)?;
+                writeln!(
+                    out,
+                    "{:<48} {:>10.1} {:>10} {:>8}  {}",
+                    k,
+                    s.window as f64 / dt,
+                    s.total,
+                    s.undecodable,
+                    s.last_type
+                )?;
                 s.window = 0;
             }
             writeln!(out)?;

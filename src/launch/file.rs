@@ -84,38 +84,60 @@ impl LaunchFile {
     /// Reads and validates a launch file. Errors name the file, and the line and field where the
     /// TOML parser can tell.
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).with_context(|| format!("reading launch file {}", path.display()))?;
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading launch file {}", path.display()))?;
         Self::parse(&text, path)
     }
 
     pub fn parse(text: &str, path: &Path) -> Result<Self> {
-        let file: LaunchFile =
-            toml::from_str(text).map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.to_string().trim_end()))?;
+        let file: LaunchFile = toml::from_str(text)
+            .map_err(|e| anyhow::anyhow!("{}: {}", path.display(), e.to_string().trim_end()))?;
         file.validate(text, path)?;
         Ok(file)
     }
 
     fn validate(&self, text: &str, path: &Path) -> Result<()> {
         let at = |i: usize, field: &str| {
-            let line = line_of_node(text, i).map(|l| format!(", line {l}")).unwrap_or_default();
-            format!("{}{line}: [[node]] #{} field `{field}`", path.display(), i + 1)
+            let line = line_of_node(text, i)
+                .map(|l| format!(", line {l}"))
+                .unwrap_or_default();
+            format!(
+                "{}{line}: [[node]] #{} field `{field}`",
+                path.display(),
+                i + 1
+            )
         };
         rigsim_schemas::topics::validate_name("rig id", &self.rig)
             .map_err(|e| anyhow::anyhow!("{}: field `rig`: {e}", path.display()))?;
         if self.nodes.is_empty() {
-            bail!("{}: no [[node]] entries: a launch file must start at least one node", path.display());
+            bail!(
+                "{}: no [[node]] entries: a launch file must start at least one node",
+                path.display()
+            );
         }
         let mut seen = std::collections::BTreeSet::new();
         for (i, n) in self.nodes.iter().enumerate() {
-            rigsim_schemas::topics::validate_name("node name", &n.name).map_err(|e| anyhow::anyhow!("{}: {e}", at(i, "name")))?;
+            rigsim_schemas::topics::validate_name("node name", &n.name)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", at(i, "name")))?;
             if !seen.insert(n.name.clone()) {
                 bail!("{}: node name {:?} is used twice", at(i, "name"), n.name);
             }
             match (&n.node, &n.program) {
-                (Some(_), Some(_)) => bail!("{}: give either `node` or `program`, not both", at(i, "node")),
-                (None, None) => bail!("{}: missing: expected `node = \"<one of {}>\"` or `program = \"<path>\"`", at(i, "node"), BUILTIN_NODES.join(", ")),
+                (Some(_), Some(_)) => bail!(
+                    "{}: give either `node` or `program`, not both",
+                    at(i, "node")
+                ),
+                (None, None) => bail!(
+                    "{}: missing: expected `node = \"<one of {}>\"` or `program = \"<path>\"`",
+                    at(i, "node"),
+                    BUILTIN_NODES.join(", ")
+                ),
                 (Some(b), None) if !BUILTIN_NODES.contains(&b.as_str()) => {
-                    bail!("{}: unknown built-in node {b:?}; expected one of {}", at(i, "node"), BUILTIN_NODES.join(", "))
+                    bail!(
+                        "{}: unknown built-in node {b:?}; expected one of {}",
+                        at(i, "node"),
+                        BUILTIN_NODES.join(", ")
+                    )
                 }
                 _ => {}
             }
@@ -143,7 +165,10 @@ mod tests {
 
     #[test]
     fn a_good_file_parses() {
-        let f = parse("rig = \"r\"\n[[node]]\nname = \"a\"\nnode = \"synth\"\nargs = [\"--rate\", \"10\"]\n").unwrap();
+        let f = parse(
+            "rig = \"r\"\n[[node]]\nname = \"a\"\nnode = \"synth\"\nargs = [\"--rate\", \"10\"]\n",
+        )
+        .unwrap();
         assert_eq!(f.rig, "r");
         assert_eq!(f.nodes[0].restart, Restart::OnFailure);
         assert!(f.nodes[0].bus_args);
@@ -151,17 +176,42 @@ mod tests {
 
     #[test]
     fn errors_name_file_line_and_field() {
-        let e = parse("[[node]]\nname = \"a\"\nnode = \"synth\"\n\n[[node]]\nname = \"b\"\nnode = \"warp\"\n").unwrap_err().to_string();
-        assert!(e.contains("launch/x.toml, line 5: [[node]] #2 field `node`: unknown built-in node \"warp\""), "{e}");
-        let e = parse("[[node]]\nname = \"a\"\nnode = \"synth\"\nrestrat = \"always\"\n").unwrap_err().to_string();
-        assert!(e.contains("launch/x.toml") && e.contains("line 4") && e.contains("restrat"), "{e}");
-        let e = parse("[[node]]\nname = \"a\"\nnode = \"synth\"\nrestart = \"sometimes\"\n").unwrap_err().to_string();
+        let e = parse(
+            "[[node]]\nname = \"a\"\nnode = \"synth\"\n\n[[node]]\nname = \"b\"\nnode = \"warp\"\n",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains(
+                "launch/x.toml, line 5: [[node]] #2 field `node`: unknown built-in node \"warp\""
+            ),
+            "{e}"
+        );
+        let e = parse("[[node]]\nname = \"a\"\nnode = \"synth\"\nrestrat = \"always\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("launch/x.toml") && e.contains("line 4") && e.contains("restrat"),
+            "{e}"
+        );
+        let e = parse("[[node]]\nname = \"a\"\nnode = \"synth\"\nrestart = \"sometimes\"\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("line 4") && e.contains("sometimes"), "{e}");
         let e = parse("[[node]]\nname = \"a\"\n").unwrap_err().to_string();
-        assert!(e.contains("line 1: [[node]] #1 field `node`: missing"), "{e}");
-        let e = parse("[[node]]\nname = \"a\"\nnode=\"synth\"\n[[node]]\nname = \"a\"\nnode=\"synth\"\n").unwrap_err().to_string();
+        assert!(
+            e.contains("line 1: [[node]] #1 field `node`: missing"),
+            "{e}"
+        );
+        let e = parse(
+            "[[node]]\nname = \"a\"\nnode=\"synth\"\n[[node]]\nname = \"a\"\nnode=\"synth\"\n",
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("used twice"), "{e}");
-        let e = parse("rig = \"a b\"\n[[node]]\nname = \"a\"\nnode=\"synth\"\n").unwrap_err().to_string();
+        let e = parse("rig = \"a b\"\n[[node]]\nname = \"a\"\nnode=\"synth\"\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("field `rig`"), "{e}");
         assert!(parse("").unwrap_err().to_string().contains("no [[node]]"));
     }

@@ -61,13 +61,21 @@ impl Rig {
     /// Opens the hub and starts every node of `file`. `overrides` (from the command line) win
     /// over the file's `[bus]` section.
     pub fn start(file: &LaunchFile, overrides: &BusArgs) -> Result<Rig> {
-        let rig = if overrides.rig.is_empty() || overrides.rig == rigsim_schemas::topics::DEFAULT_RIG {
-            file.rig.clone()
+        let rig =
+            if overrides.rig.is_empty() || overrides.rig == rigsim_schemas::topics::DEFAULT_RIG {
+                file.rig.clone()
+            } else {
+                overrides.rig.clone()
+            };
+        let zenoh_config = overrides
+            .zenoh_config
+            .clone()
+            .or_else(|| file.bus.zenoh_config.clone());
+        let connect = if overrides.connect.is_empty() {
+            file.bus.connect.clone()
         } else {
-            overrides.rig.clone()
+            overrides.connect.clone()
         };
-        let zenoh_config = overrides.zenoh_config.clone().or_else(|| file.bus.zenoh_config.clone());
-        let connect = if overrides.connect.is_empty() { file.bus.connect.clone() } else { overrides.connect.clone() };
         let (hub_args, child_connect) = if connect.is_empty() {
             // The launcher is the hub: listen, connect nowhere; children connect to us.
             let listen = if !overrides.listen.is_empty() {
@@ -77,11 +85,28 @@ impl Rig {
             } else {
                 vec![rigsim_bus::DEFAULT_HUB.to_string()]
             };
-            (BusArgs { rig: rig.clone(), zenoh_config: zenoh_config.clone(), connect: vec!["none".into()], listen }, None)
+            (
+                BusArgs {
+                    rig: rig.clone(),
+                    zenoh_config: zenoh_config.clone(),
+                    connect: vec!["none".into()],
+                    listen,
+                },
+                None,
+            )
         } else {
-            (BusArgs { rig: rig.clone(), zenoh_config: zenoh_config.clone(), connect: connect.clone(), listen: overrides.listen.clone() }, Some(connect))
+            (
+                BusArgs {
+                    rig: rig.clone(),
+                    zenoh_config: zenoh_config.clone(),
+                    connect: connect.clone(),
+                    listen: overrides.listen.clone(),
+                },
+                Some(connect),
+            )
         };
-        let hub = Node::start("launcher", &hub_args).context("starting the launcher's bus session (hub)")?;
+        let hub = Node::start("launcher", &hub_args)
+            .context("starting the launcher's bus session (hub)")?;
         let child_connect = match child_connect {
             Some(c) => c,
             None => {
@@ -90,11 +115,29 @@ impl Rig {
                 locs
             }
         };
-        let bus_for_children = BusArgs { rig, zenoh_config, connect: child_connect, listen: vec![] };
+        let bus_for_children = BusArgs {
+            rig,
+            zenoh_config,
+            connect: child_connect,
+            listen: vec![],
+        };
         let exe = std::env::current_exe().context("finding the rigsim executable")?;
-        let mut r = Rig { hub, bus_for_children, nodes: Vec::new(), exe };
+        let mut r = Rig {
+            hub,
+            bus_for_children,
+            nodes: Vec::new(),
+            exe,
+        };
         for spec in &file.nodes {
-            let mut m = Managed { spec: spec.clone(), child: None, started: Instant::now(), crashes: vec![], restart_at: None, restarts: 0, finished: None };
+            let mut m = Managed {
+                spec: spec.clone(),
+                child: None,
+                started: Instant::now(),
+                crashes: vec![],
+                restart_at: None,
+                restarts: 0,
+                finished: None,
+            };
             r.spawn(&mut m)?;
             r.nodes.push(m);
         }
@@ -115,18 +158,35 @@ impl Rig {
         if spec.bus_args {
             cmd.args(self.bus_for_children.to_cli_args());
         }
-        cmd.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped());
+        cmd.stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped());
         cmd
     }
 
     fn spawn(&self, m: &mut Managed) -> Result<()> {
-        let mut child = self
-            .command_for(&m.spec)
-            .spawn()
-            .with_context(|| format!("starting node {} ({:?})", m.spec.name, m.spec.program.as_ref().or(m.spec.node.as_ref().map(|_| &self.exe))))?;
-        for stream in [child.stdout.take().map(|s| Box::new(s) as Box<dyn std::io::Read + Send>), child.stderr.take().map(|s| Box::new(s) as Box<dyn std::io::Read + Send>)]
-            .into_iter()
-            .flatten()
+        let mut child = self.command_for(&m.spec).spawn().with_context(|| {
+            format!(
+                "starting node {} ({:?})",
+                m.spec.name,
+                m.spec
+                    .program
+                    .as_ref()
+                    .or(m.spec.node.as_ref().map(|_| &self.exe))
+            )
+        })?;
+        for stream in [
+            child
+                .stdout
+                .take()
+                .map(|s| Box::new(s) as Box<dyn std::io::Read + Send>),
+            child
+                .stderr
+                .take()
+                .map(|s| Box::new(s) as Box<dyn std::io::Read + Send>),
+        ]
+        .into_iter()
+        .flatten()
         {
             let name = m.spec.name.clone();
             std::thread::spawn(move || {
@@ -156,7 +216,12 @@ impl Rig {
                 if let Ok(Some(status)) = child.try_wait() {
                     m.child = None;
                     let ran = now - m.started;
-                    say(format!("{} exited ({}) after {:.1} s", m.spec.name, describe(status), ran.as_secs_f64()));
+                    say(format!(
+                        "{} exited ({}) after {:.1} s",
+                        m.spec.name,
+                        describe(status),
+                        ran.as_secs_f64()
+                    ));
                     let restart = match m.spec.restart {
                         Restart::Never => false,
                         Restart::OnFailure => !status.success(),
@@ -169,14 +234,20 @@ impl Rig {
                     m.crashes.retain(|t| now - *t < CRASH_WINDOW);
                     m.crashes.push(now);
                     let n = m.crashes.len() as u32;
-                    let delay = RESTART_BASE.saturating_mul(1 << (n - 1).min(6)).min(RESTART_MAX);
+                    let delay = RESTART_BASE
+                        .saturating_mul(1 << (n - 1).min(6))
+                        .min(RESTART_MAX);
                     if m.crashes.len() >= CRASH_LOOP_COUNT {
                         say(format!(
                             "{} keeps crashing ({} times in the last {} s): backing off, next restart in {:.1} s",
                             m.spec.name, n, CRASH_WINDOW.as_secs(), delay.as_secs_f64()
                         ));
                     } else {
-                        say(format!("restarting {} in {:.2} s", m.spec.name, delay.as_secs_f64()));
+                        say(format!(
+                            "restarting {} in {:.2} s",
+                            m.spec.name,
+                            delay.as_secs_f64()
+                        ));
                     }
                     m.restart_at = Some(now + delay);
                 }
@@ -194,7 +265,9 @@ impl Rig {
             }
             self.nodes[i] = m;
         }
-        self.nodes.iter().any(|m| m.child.is_some() || m.restart_at.is_some())
+        self.nodes
+            .iter()
+            .any(|m| m.child.is_some() || m.restart_at.is_some())
     }
 
     /// Supervises until `stop` turns true, a node-free state is reached, or `deadline` passes.
@@ -237,7 +310,11 @@ impl Rig {
             if Instant::now() > until {
                 for m in &mut self.nodes {
                     if let Some(c) = &mut m.child {
-                        say(format!("{} did not stop within {} s: killing it", m.spec.name, STOP_GRACE.as_secs()));
+                        say(format!(
+                            "{} did not stop within {} s: killing it",
+                            m.spec.name,
+                            STOP_GRACE.as_secs()
+                        ));
                         let _ = c.kill();
                         m.finished = c.wait().ok();
                         m.child = None;
@@ -250,13 +327,21 @@ impl Rig {
         say("all nodes stopped");
         self.nodes
             .iter()
-            .map(|m| NodeOutcome { name: m.spec.name.clone(), restarts: m.restarts, last_exit: m.finished.map(describe) })
+            .map(|m| NodeOutcome {
+                name: m.spec.name.clone(),
+                restarts: m.restarts,
+                last_exit: m.finished.map(describe),
+            })
             .collect()
     }
 
     /// pid of a running node (tests kill it).
     pub fn pid_of(&self, name: &str) -> Option<u32> {
-        self.nodes.iter().find(|m| m.spec.name == name).and_then(|m| m.child.as_ref()).map(|c| c.id())
+        self.nodes
+            .iter()
+            .find(|m| m.spec.name == name)
+            .and_then(|m| m.child.as_ref())
+            .map(|c| c.id())
     }
 }
 
@@ -270,7 +355,14 @@ impl Drop for Rig {
 
 fn placeholder() -> Managed {
     Managed {
-        spec: NodeSpec { name: String::new(), node: None, program: None, args: vec![], restart: Restart::Never, bus_args: false },
+        spec: NodeSpec {
+            name: String::new(),
+            node: None,
+            program: None,
+            args: vec![],
+            restart: Restart::Never,
+            bus_args: false,
+        },
         child: None,
         started: Instant::now(),
         crashes: vec![],
@@ -290,10 +382,24 @@ fn describe(status: ExitStatus) -> String {
 }
 
 /// `rigsim launch FILE`: runs until Ctrl-C (or `seconds`).
-pub fn launch(file_path: &std::path::Path, overrides: &BusArgs, check_only: bool, seconds: Option<f64>) -> Result<()> {
+pub fn launch(
+    file_path: &std::path::Path,
+    overrides: &BusArgs,
+    check_only: bool,
+    seconds: Option<f64>,
+) -> Result<()> {
     let file = LaunchFile::load(file_path)?;
     if check_only {
-        say(format!("{}: OK, {} node(s): {}", file_path.display(), file.nodes.len(), file.nodes.iter().map(|n| n.name.as_str()).collect::<Vec<_>>().join(", ")));
+        say(format!(
+            "{}: OK, {} node(s): {}",
+            file_path.display(),
+            file.nodes.len(),
+            file.nodes
+                .iter()
+                .map(|n| n.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
         return Ok(());
     }
     let stop = Arc::new(AtomicBool::new(false));
@@ -304,7 +410,12 @@ pub fn launch(file_path: &std::path::Path, overrides: &BusArgs, check_only: bool
     let deadline = seconds.map(|s| Instant::now() + Duration::from_secs_f64(s));
     rig.supervise(&stop, deadline);
     for o in rig.stop() {
-        say(format!("{}: {} restart(s), last exit: {}", o.name, o.restarts, o.last_exit.as_deref().unwrap_or("-")));
+        say(format!(
+            "{}: {} restart(s), last exit: {}",
+            o.name,
+            o.restarts,
+            o.last_exit.as_deref().unwrap_or("-")
+        ));
     }
     Ok(())
 }

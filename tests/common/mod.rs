@@ -17,14 +17,23 @@ pub fn rigsim() -> Command {
 /// A rig id no other test (or test run) uses: the unique key prefix of one test.
 pub fn unique_rig(tag: &str) -> String {
     static N: AtomicU32 = AtomicU32::new(0);
-    format!("t{}-{tag}-{}", std::process::id(), N.fetch_add(1, Ordering::Relaxed))
+    format!(
+        "t{}-{tag}-{}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::Relaxed)
+    )
 }
 
 /// The test process as the rig's hub: listens on a free loopback port, connects nowhere.
 pub fn hub(rig: &str) -> Node {
     Node::start(
         "test-hub",
-        &BusArgs { rig: rig.into(), connect: vec!["none".into()], listen: vec!["tcp/127.0.0.1:0".into()], zenoh_config: None },
+        &BusArgs {
+            rig: rig.into(),
+            connect: vec!["none".into()],
+            listen: vec!["tcp/127.0.0.1:0".into()],
+            zenoh_config: None,
+        },
     )
     .expect("hub session")
 }
@@ -46,7 +55,9 @@ pub struct Proc {
 
 impl Proc {
     pub fn spawn(mut cmd: Command) -> Proc {
-        cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).stdin(Stdio::null());
+        cmd.stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .stdin(Stdio::null());
         let mut child = cmd.spawn().expect("spawn child");
         let out = child.stdout.take().unwrap();
         let err = child.stderr.take().unwrap();
@@ -69,7 +80,11 @@ impl Proc {
                 }
             }
         });
-        Proc { child, lines: rx, skipped: Default::default() }
+        Proc {
+            child,
+            lines: rx,
+            skipped: Default::default(),
+        }
     }
 
     /// Next stdout line (stderr lines skipped), waiting at most `timeout`.

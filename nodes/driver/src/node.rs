@@ -90,7 +90,10 @@ impl NodeArgs {
                 frequency_hz: self.frequency,
                 start_time_s: self.start_time,
             },
-            ModeArg::ConstantRadius => DriverMode::ConstantRadius { speed_mps, radius_m: self.radius },
+            ModeArg::ConstantRadius => DriverMode::ConstantRadius {
+                speed_mps,
+                radius_m: self.radius,
+            },
             ModeArg::StepSteer => DriverMode::StepSteer {
                 speed_mps,
                 step_time_s: self.start_time,
@@ -137,7 +140,11 @@ pub fn observe(vs: &VehicleState) -> DriverObservation {
 /// The `DriverInputs` answering the state of `state_tick` (seq / send time: the publisher's).
 pub fn inputs_for(cmd: &DriverCommand, state_tick: u64) -> DriverInputs {
     DriverInputs {
-        header: Header { tick: state_tick + 1, sim_time_ns: (state_tick as i64 + 1) * 1_000_000, ..Header::default() },
+        header: Header {
+            tick: state_tick + 1,
+            sim_time_ns: (state_tick as i64 + 1) * 1_000_000,
+            ..Header::default()
+        },
         throttle: cmd.throttle,
         brake_bar: cmd.brake_bar,
         gear_up: cmd.shift_up,
@@ -159,13 +166,15 @@ pub fn run(args: NodeArgs) -> Result<()> {
 /// `rigsim_physics::driver_knowledge`, as `rigsim node driver --vehicle DIR` does); `source`
 /// says where it came from, for the log.
 pub fn run_with(args: NodeArgs, knowledge: &VehicleKnowledge, source: &str) -> Result<()> {
-    let track = Track::load(&args.track).with_context(|| format!("loading the track {}", args.track.display()))?;
+    let track = Track::load(&args.track)
+        .with_context(|| format!("loading the track {}", args.track.display()))?;
     tracing::info!("driver: car knowledge from {source}: {knowledge:?}");
     let mut params = DriverParams::for_vehicle(knowledge, args.grip_share);
     // The F312 model's engine is limited near 7 000 rpm, below the library's default 7 300 rpm
     // upshift point, so the driver would stay in 1st gear: shift up at 6 600 rpm (assumed).
     params.upshift_rpm = UPSHIFT_RPM;
-    let mut driver = Driver::new(params, args.driver_mode(), &track).context("setting up the driver")?;
+    let mut driver =
+        Driver::new(params, args.driver_mode(), &track).context("setting up the driver")?;
     let node = Node::start("driver", &args.bus)?;
     let publisher = match &args.pedal_topic {
         None => node.publisher::<DriverInputs>()?,
@@ -201,7 +210,9 @@ pub fn run_with(args: NodeArgs, knowledge: &VehicleKnowledge, source: &str) -> R
         let states = node.queue::<VehicleState>(4096)?;
         while node.running() {
             check_control(&mut driver, &mut last);
-            let Some(r) = states.recv_timeout(Duration::from_millis(20)) else { continue };
+            let Some(r) = states.recv_timeout(Duration::from_millis(20)) else {
+                continue;
+            };
             let tick = r.msg.header.tick;
             let cmd = match last {
                 Some((t, c)) if t == tick => c,
@@ -229,6 +240,9 @@ pub fn run_with(args: NodeArgs, knowledge: &VehicleKnowledge, source: &str) -> R
             }
         }
     }
-    println!("driver: {answered} inputs published, last status {:?}", driver.status());
+    println!(
+        "driver: {answered} inputs published, last status {:?}",
+        driver.status()
+    );
     Ok(())
 }

@@ -9,7 +9,10 @@ fn tick(c: &mut Criterion) {
         damping_nm_s_per_rad: 0.05,
         friction_comp_nm: 0.2,
         inertia_comp_kg_m2: 0.01,
-        sign_check: SignCheckConfig { enabled: false, ..Default::default() },
+        sign_check: SignCheckConfig {
+            enabled: false,
+            ..Default::default()
+        },
         ..Default::default()
     };
     let mut p = FfbPipeline::new(cfg).unwrap();
@@ -23,8 +26,15 @@ fn tick(c: &mut Criterion) {
             let tq = 30.0 * ((i % 2000) as f64 / 1000.0 - 1.0);
             let inp = TickInput {
                 now_ns: now,
-                torque: Some(TorqueSample { column_torque_nm: tq, received_ns: now }),
-                wheel: WheelReading { angle_rad: 0.3, rate_rad_s: 1.0, buttons: 0 },
+                torque: Some(TorqueSample {
+                    column_torque_nm: tq,
+                    received_ns: now,
+                }),
+                wheel: WheelReading {
+                    angle_rad: 0.3,
+                    rate_rad_s: 1.0,
+                    buttons: 0,
+                },
                 speed_mps: Some(40.0),
                 estop: false,
             };

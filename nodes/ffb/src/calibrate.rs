@@ -39,7 +39,12 @@ pub struct CalibrationOptions {
 
 impl Default for CalibrationOptions {
     fn default() -> Self {
-        Self { limit_nm: 16.0, knee_fraction: 0.8, percentile: 0.99, median_window_s: 0.02 }
+        Self {
+            limit_nm: 16.0,
+            knee_fraction: 0.8,
+            percentile: 0.99,
+            median_window_s: 0.02,
+        }
     }
 }
 
@@ -154,14 +159,30 @@ fn correlation(a: &[f64], b: &[f64]) -> f64 {
 /// Figures of `gain` on `torque`; `keep[i]` = false marks a spike sample, left out of the
 /// correlation and detail figures (spikes are meant to be compressed) but not of the clipped share.
 /// `detail_w` = moving-average width [samples].
-fn quality_of(torque: &[f64], keep: &[bool], clean: &[f64], gain: f64, opts: &CalibrationOptions, detail_w: usize) -> Quality {
-    let clipped = torque.iter().filter(|t| (gain * **t).abs() > opts.limit_nm).count();
+fn quality_of(
+    torque: &[f64],
+    keep: &[bool],
+    clean: &[f64],
+    gain: f64,
+    opts: &CalibrationOptions,
+    detail_w: usize,
+) -> Quality {
+    let clipped = torque
+        .iter()
+        .filter(|t| (gain * **t).abs() > opts.limit_nm)
+        .count();
     // Correlation and detail on the spike-cleaned signal, so that a spike's 50 ms neighbourhood
     // does not dominate the moving average.
     let req: Vec<f64> = clean.iter().map(|t| gain * t).collect();
-    let out: Vec<f64> = req.iter().map(|r| soft_knee(*r, opts.limit_nm, opts.knee_fraction)).collect();
+    let out: Vec<f64> = req
+        .iter()
+        .map(|r| soft_knee(*r, opts.limit_nm, opts.knee_fraction))
+        .collect();
     let knee = opts.knee_fraction * opts.limit_nm;
-    let (ra, oa) = (moving_average(&req, detail_w), moving_average(&out, detail_w));
+    let (ra, oa) = (
+        moving_average(&req, detail_w),
+        moving_average(&out, detail_w),
+    );
     let (mut sr, mut so, mut n) = (0.0, 0.0, 0usize);
     for i in 0..req.len() {
         if keep[i] && req[i].abs() > knee {
@@ -170,10 +191,17 @@ fn quality_of(torque: &[f64], keep: &[bool], clean: &[f64], gain: f64, opts: &Ca
             n += 1;
         }
     }
-    let (kt, ko): (Vec<f64>, Vec<f64>) = (0..req.len()).filter(|&i| keep[i]).map(|i| (clean[i], out[i])).unzip();
+    let (kt, ko): (Vec<f64>, Vec<f64>) = (0..req.len())
+        .filter(|&i| keep[i])
+        .map(|i| (clean[i], out[i]))
+        .unzip();
     Quality {
         clipped_share: clipped as f64 / torque.len().max(1) as f64,
-        correlation: if kt.is_empty() { 0.0 } else { correlation(&kt, &ko) },
+        correlation: if kt.is_empty() {
+            0.0
+        } else {
+            correlation(&kt, &ko)
+        },
         detail_kept_above_knee: (n > 0 && sr > 0.0).then(|| (so / sr).sqrt()),
     }
 }
@@ -189,7 +217,11 @@ fn corners(dist: &[f64], filtered_abs: &[f64]) -> Vec<(f64, f64, Vec<usize>)> {
         sum[b.min(nb - 1)] += t;
         cnt[b.min(nb - 1)] += 1;
     }
-    let mean: Vec<f64> = sum.iter().zip(&cnt).map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 }).collect();
+    let mean: Vec<f64> = sum
+        .iter()
+        .zip(&cnt)
+        .map(|(s, &c)| if c > 0 { s / c as f64 } else { 0.0 })
+        .collect();
     let top = mean.iter().cloned().fold(0.0, f64::max);
     let hot: Vec<bool> = mean.iter().map(|m| top > 0.0 && *m > 0.4 * top).collect();
     let mut runs: Vec<(usize, usize)> = Vec::new();
@@ -206,23 +238,38 @@ fn corners(dist: &[f64], filtered_abs: &[f64]) -> Vec<(f64, f64, Vec<usize>)> {
     runs.into_iter()
         .map(|(a, b)| {
             let (from, to) = (a as f64 * BIN_M, (b + 1) as f64 * BIN_M);
-            let idx = dist.iter().enumerate().filter(|(_, d)| **d >= from && **d < to).map(|(i, _)| i).collect();
+            let idx = dist
+                .iter()
+                .enumerate()
+                .filter(|(_, d)| **d >= from && **d < to)
+                .map(|(i, _)| i)
+                .collect();
             (from, to, idx)
         })
         .collect()
 }
 
 /// Computes the calibrated gain and before/after figures.
-pub fn calibrate(s: &TorqueSession, opts: &CalibrationOptions, previous_gain: f64) -> Result<Calibration, CalibrationError> {
+pub fn calibrate(
+    s: &TorqueSession,
+    opts: &CalibrationOptions,
+    previous_gain: f64,
+) -> Result<Calibration, CalibrationError> {
     let n = s.steer_torque_nm.len();
     if n < 100 {
         return Err(CalibrationError::TooShort(n));
     }
     if !(opts.percentile > 0.5 && opts.percentile < 1.0) {
-        return Err(CalibrationError::Option("percentile", format!("{} is not in (0.5, 1)", opts.percentile)));
+        return Err(CalibrationError::Option(
+            "percentile",
+            format!("{} is not in (0.5, 1)", opts.percentile),
+        ));
     }
     if !(opts.median_window_s >= 0.0 && opts.median_window_s < 10.0) {
-        return Err(CalibrationError::Option("median_window_s", format!("{} s is not in [0, 10) s", opts.median_window_s)));
+        return Err(CalibrationError::Option(
+            "median_window_s",
+            format!("{} s is not in [0, 10) s", opts.median_window_s),
+        ));
     }
     if let Some(i) = s.t_s.windows(2).position(|w| w[1] <= w[0]) {
         return Err(CalibrationError::TimeNotIncreasing(i + 1));
@@ -234,15 +281,30 @@ pub fn calibrate(s: &TorqueSession, opts: &CalibrationOptions, previous_gain: f6
     let filtered = running_median(&abs, w);
     let p = percentile(&filtered, opts.percentile);
     if p <= 1e-9 {
-        return Err(CalibrationError::NoTorque { p: opts.percentile * 100.0, nm: p });
+        return Err(CalibrationError::NoTorque {
+            p: opts.percentile * 100.0,
+            nm: p,
+        });
     }
     let gain = opts.knee_fraction * opts.limit_nm / p;
     let tq = &s.steer_torque_nm;
     // Spike samples: |torque| more than half the percentile torque above the running median.
-    let keep: Vec<bool> = abs.iter().zip(&filtered).map(|(a, m)| a - m <= 0.5 * p).collect();
+    let keep: Vec<bool> = abs
+        .iter()
+        .zip(&filtered)
+        .map(|(a, m)| a - m <= 0.5 * p)
+        .collect();
     let spikes = keep.iter().filter(|k| !**k).count();
     // The signal with each spike sample replaced by the running median (sign kept).
-    let clean: Vec<f64> = (0..n).map(|i| if keep[i] { tq[i] } else { filtered[i].copysign(tq[i]) }).collect();
+    let clean: Vec<f64> = (0..n)
+        .map(|i| {
+            if keep[i] {
+                tq[i]
+            } else {
+                filtered[i].copysign(tq[i])
+            }
+        })
+        .collect();
     let corners = match &s.lap_distance_m {
         Some(d) => corners(d, &filtered)
             .into_iter()
@@ -279,21 +341,34 @@ fn fmt_q(q: &Quality) -> String {
         "clipped {:6.2} %  correlation {:.4}  detail kept above knee {}",
         q.clipped_share * 100.0,
         q.correlation,
-        q.detail_kept_above_knee.map_or("n/a".to_string(), |d| format!("{:.1} %", d * 100.0))
+        q.detail_kept_above_knee
+            .map_or("n/a".to_string(), |d| format!("{:.1} %", d * 100.0))
     )
 }
 
 impl std::fmt::Display for Calibration {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        writeln!(f, "{} samples, peak |torque| {:.2} Nm, spike-filtered percentile {:.2} Nm", self.samples, self.peak_torque_nm, self.percentile_torque_nm)?;
-        writeln!(f, "{} spike samples (kerbs, impacts) left out of correlation and detail figures", self.spike_samples)?;
+        writeln!(
+            f,
+            "{} samples, peak |torque| {:.2} Nm, spike-filtered percentile {:.2} Nm",
+            self.samples, self.peak_torque_nm, self.percentile_torque_nm
+        )?;
+        writeln!(
+            f,
+            "{} spike samples (kerbs, impacts) left out of correlation and detail figures",
+            self.spike_samples
+        )?;
         writeln!(f, "gain {:.5} -> {:.5}", self.previous_gain, self.gain)?;
         writeln!(f, "  before: {}", fmt_q(&self.before))?;
         writeln!(f, "  after:  {}", fmt_q(&self.after))?;
         if !self.corners.is_empty() {
             writeln!(f, "per corner (lap distance):")?;
             for c in &self.corners {
-                writeln!(f, "  {:7.0}-{:<7.0} m  {:6} samples", c.from_m, c.to_m, c.samples)?;
+                writeln!(
+                    f,
+                    "  {:7.0}-{:<7.0} m  {:6} samples",
+                    c.from_m, c.to_m, c.samples
+                )?;
                 writeln!(f, "    before: {}", fmt_q(&c.before))?;
                 writeln!(f, "    after:  {}", fmt_q(&c.after))?;
             }
@@ -328,7 +403,11 @@ mod tests {
 
     fn session(torque: Vec<f64>) -> TorqueSession {
         let t = (0..torque.len()).map(|i| i as f64 * 1e-3).collect();
-        TorqueSession { t_s: t, steer_torque_nm: torque, lap_distance_m: None }
+        TorqueSession {
+            t_s: t,
+            steer_torque_nm: torque,
+            lap_distance_m: None,
+        }
     }
 
     #[test]
@@ -345,7 +424,12 @@ mod tests {
         let spiky = calibrate(&session(tq), &CalibrationOptions::default(), 1.0).unwrap();
         // Hand value: knee 0.8·16 = 12.8 Nm; P99 ≈ 39.6 Nm → gain ≈ 0.3232.
         assert!((clean.gain - 12.8 / 39.6).abs() < 2e-3, "{}", clean.gain);
-        assert!((spiky.gain - clean.gain).abs() / clean.gain < 0.01, "{} vs {}", spiky.gain, clean.gain);
+        assert!(
+            (spiky.gain - clean.gain).abs() / clean.gain < 0.01,
+            "{} vs {}",
+            spiky.gain,
+            clean.gain
+        );
         // 20 spikes × 5 samples recognised as spikes; none on the clean ramp.
         assert_eq!(spiky.spike_samples, 100);
         assert_eq!(clean.spike_samples, 0);
@@ -379,7 +463,11 @@ mod tests {
         for lap in 0..2 {
             for m in 0..1000 {
                 s.t_s.push((lap * 1000 + m) as f64 * 0.01);
-                let tq = if (300..400).contains(&m) || (700..760).contains(&m) { 20.0 } else { 1.0 };
+                let tq = if (300..400).contains(&m) || (700..760).contains(&m) {
+                    20.0
+                } else {
+                    1.0
+                };
                 s.steer_torque_nm.push(tq);
                 d.push(m as f64);
             }
@@ -395,10 +483,23 @@ mod tests {
 
     #[test]
     fn refuses_bad_sessions() {
-        assert!(matches!(calibrate(&session(vec![1.0; 10]), &CalibrationOptions::default(), 1.0), Err(CalibrationError::TooShort(10))));
-        assert!(matches!(calibrate(&session(vec![0.0; 1000]), &CalibrationOptions::default(), 1.0), Err(CalibrationError::NoTorque { .. })));
+        assert!(matches!(
+            calibrate(&session(vec![1.0; 10]), &CalibrationOptions::default(), 1.0),
+            Err(CalibrationError::TooShort(10))
+        ));
+        assert!(matches!(
+            calibrate(
+                &session(vec![0.0; 1000]),
+                &CalibrationOptions::default(),
+                1.0
+            ),
+            Err(CalibrationError::NoTorque { .. })
+        ));
         let mut s = session(vec![1.0; 200]);
         s.t_s[100] = 0.0;
-        assert!(matches!(calibrate(&s, &CalibrationOptions::default(), 1.0), Err(CalibrationError::TimeNotIncreasing(100))));
+        assert!(matches!(
+            calibrate(&s, &CalibrationOptions::default(), 1.0),
+            Err(CalibrationError::TimeNotIncreasing(100))
+        ));
     }
 }

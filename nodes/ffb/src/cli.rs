@@ -39,29 +39,55 @@ pub enum FfbCommand {
 /// Runs one `rigsim ffb` command, printing to stdout.
 pub fn run(cmd: FfbCommand) -> Result<()> {
     match cmd {
-        FfbCommand::Calibrate { input, limit_nm, config, percentile, median_window_ms, dry_run } => {
+        FfbCommand::Calibrate {
+            input,
+            limit_nm,
+            config,
+            percentile,
+            median_window_ms,
+            dry_run,
+        } => {
             if !(limit_nm > 0.0 && limit_nm.is_finite()) {
                 bail!("--limit {limit_nm} Nm: expected a positive torque in Nm");
             }
-            let ext = input.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-            let existing = if config.exists() { Some(FfbConfig::load(&config)?) } else { None };
-            let knee = existing.as_ref().map_or(FfbConfig::default().knee_fraction, |c| c.knee_fraction);
+            let ext = input
+                .extension()
+                .and_then(|e| e.to_str())
+                .unwrap_or("")
+                .to_ascii_lowercase();
+            let existing = if config.exists() {
+                Some(FfbConfig::load(&config)?)
+            } else {
+                None
+            };
+            let knee = existing
+                .as_ref()
+                .map_or(FfbConfig::default().knee_fraction, |c| c.knee_fraction);
             let previous_gain = existing.as_ref().map_or(1.0, |c| c.gain);
-            let session = if ext == "mcap" { read_mcap(&input)? } else { read_channels_csv(&input)? };
+            let session = if ext == "mcap" {
+                read_mcap(&input)?
+            } else {
+                read_channels_csv(&input)?
+            };
             let opts = CalibrationOptions {
                 limit_nm,
                 knee_fraction: knee,
                 percentile: percentile / 100.0,
                 median_window_s: median_window_ms * 1e-3,
             };
-            let cal = calibrate(&session, &opts, previous_gain).with_context(|| format!("calibrating on {}", input.display()))?;
+            let cal = calibrate(&session, &opts, previous_gain)
+                .with_context(|| format!("calibrating on {}", input.display()))?;
             println!("FFB calibration from {} (limit {limit_nm} Nm, knee {:.0} %, {percentile} th percentile at the knee)", input.display(), knee * 100.0);
             print!("{cal}");
             if dry_run {
                 println!("dry run: {} not written", config.display());
             } else {
                 write_gain(&config, cal.gain, limit_nm)?;
-                println!("wrote gain = {:.6} and limit_nm = {limit_nm} to {}", cal.gain, config.display());
+                println!(
+                    "wrote gain = {:.6} and limit_nm = {limit_nm} to {}",
+                    cal.gain,
+                    config.display()
+                );
             }
             Ok(())
         }

@@ -97,9 +97,15 @@ impl ClipStats {
 
     /// The report at this point.
     pub fn report(&self, limit_nm: f64) -> ClipReport {
-        let share = if self.counted > 0 { self.clipped as f64 / self.counted as f64 } else { 0.0 };
+        let share = if self.counted > 0 {
+            self.clipped as f64 / self.counted as f64
+        } else {
+            0.0
+        };
         let suggested_gain = if share > SUGGEST_ABOVE_SHARE {
-            self.physics_percentile(1.0 - SUGGEST_ABOVE_SHARE).filter(|q| *q > 0.0).map(|q| limit_nm / q)
+            self.physics_percentile(1.0 - SUGGEST_ABOVE_SHARE)
+                .filter(|q| *q > 0.0)
+                .map(|q| limit_nm / q)
         } else {
             None
         };
@@ -115,12 +121,33 @@ impl ClipStats {
 
 impl std::fmt::Display for ClipReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        writeln!(f, "FFB clip report ({} ticks counted while driving)", self.counted_ticks)?;
-        writeln!(f, "  time at the limit: {:.2} % (last ~{RECENT_TAU_S:.0} s: {:.2} %)", self.clip_share * 100.0, self.recent_clip_share * 100.0)?;
-        writeln!(f, "  peak requested torque: {:.2} Nm", self.peak_requested_nm)?;
+        writeln!(
+            f,
+            "FFB clip report ({} ticks counted while driving)",
+            self.counted_ticks
+        )?;
+        writeln!(
+            f,
+            "  time at the limit: {:.2} % (last ~{RECENT_TAU_S:.0} s: {:.2} %)",
+            self.clip_share * 100.0,
+            self.recent_clip_share * 100.0
+        )?;
+        writeln!(
+            f,
+            "  peak requested torque: {:.2} Nm",
+            self.peak_requested_nm
+        )?;
         match self.suggested_gain {
-            Some(g) => write!(f, "  clipping above {:.1} %: suggested gain {g:.4}", SUGGEST_ABOVE_SHARE * 100.0),
-            None => write!(f, "  clipping within {:.1} %: gain fine", SUGGEST_ABOVE_SHARE * 100.0),
+            Some(g) => write!(
+                f,
+                "  clipping above {:.1} %: suggested gain {g:.4}",
+                SUGGEST_ABOVE_SHARE * 100.0
+            ),
+            None => write!(
+                f,
+                "  clipping within {:.1} %: gain fine",
+                SUGGEST_ABOVE_SHARE * 100.0
+            ),
         }
     }
 }

@@ -122,65 +122,208 @@ impl Default for FfbConfig {
 #[derive(Debug, thiserror::Error)]
 pub enum ConfigError {
     #[error("reading FFB config {path}: {source}")]
-    Io { path: String, source: std::io::Error },
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
     #[error("FFB config {path}: {source}")]
-    Parse { path: String, source: toml::de::Error },
+    Parse {
+        path: String,
+        source: toml::de::Error,
+    },
     #[error("FFB config: `{field}` = {value} {unit}: expected {expected}")]
-    Invalid { field: &'static str, value: f64, unit: &'static str, expected: &'static str },
+    Invalid {
+        field: &'static str,
+        value: f64,
+        unit: &'static str,
+        expected: &'static str,
+    },
 }
 
 impl FfbConfig {
     /// Reads and validates a config file.
     pub fn load(path: &Path) -> Result<Self, ConfigError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|source| ConfigError::Io { path: path.display().to_string(), source })?;
+        let text = std::fs::read_to_string(path).map_err(|source| ConfigError::Io {
+            path: path.display().to_string(),
+            source,
+        })?;
         Self::from_toml_str(&text).map_err(|e| match e {
-            ConfigError::Parse { source, .. } => ConfigError::Parse { path: path.display().to_string(), source },
+            ConfigError::Parse { source, .. } => ConfigError::Parse {
+                path: path.display().to_string(),
+                source,
+            },
             other => other,
         })
     }
 
     /// Parses and validates config text.
     pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
-        let cfg: FfbConfig =
-            toml::from_str(text).map_err(|source| ConfigError::Parse { path: "<text>".into(), source })?;
+        let cfg: FfbConfig = toml::from_str(text).map_err(|source| ConfigError::Parse {
+            path: "<text>".into(),
+            source,
+        })?;
         cfg.validate()?;
         Ok(cfg)
     }
 
     /// Checks every value's range; the signal path relies on these (e.g. a finite positive limit).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        fn check(field: &'static str, value: f64, unit: &'static str, ok: bool, expected: &'static str) -> Result<(), ConfigError> {
+        fn check(
+            field: &'static str,
+            value: f64,
+            unit: &'static str,
+            ok: bool,
+            expected: &'static str,
+        ) -> Result<(), ConfigError> {
             if ok && value.is_finite() {
                 Ok(())
             } else {
-                Err(ConfigError::Invalid { field, value, unit, expected })
+                Err(ConfigError::Invalid {
+                    field,
+                    value,
+                    unit,
+                    expected,
+                })
             }
         }
         let c = self;
-        check("gain", c.gain, "", c.gain >= 0.0 && c.gain <= 1000.0, "0 ≤ gain ≤ 1000")?;
-        check("limit_nm", c.limit_nm, "Nm", c.limit_nm > 0.0 && c.limit_nm <= 100.0, "0 < limit ≤ 100 Nm")?;
-        check("knee_fraction", c.knee_fraction, "", c.knee_fraction > 0.0 && c.knee_fraction <= 1.0, "0 < knee ≤ 1")?;
-        check("slew_nm_per_ms", c.slew_nm_per_ms, "Nm/ms", c.slew_nm_per_ms >= 0.0, "≥ 0 (0 = off)")?;
-        check("damping_nm_s_per_rad", c.damping_nm_s_per_rad, "Nm s/rad", c.damping_nm_s_per_rad >= 0.0, "≥ 0")?;
-        check("friction_comp_nm", c.friction_comp_nm, "Nm", c.friction_comp_nm >= 0.0, "≥ 0")?;
-        check("friction_comp_rate_rad_s", c.friction_comp_rate_rad_s, "rad/s", c.friction_comp_rate_rad_s > 0.0, "> 0")?;
-        check("inertia_comp_kg_m2", c.inertia_comp_kg_m2, "kg m²", c.inertia_comp_kg_m2 >= 0.0, "≥ 0")?;
-        check("min_force_nm", c.min_force_nm, "Nm", c.min_force_nm >= 0.0 && c.min_force_nm < c.limit_nm, "0 ≤ min force < limit_nm")?;
+        check(
+            "gain",
+            c.gain,
+            "",
+            c.gain >= 0.0 && c.gain <= 1000.0,
+            "0 ≤ gain ≤ 1000",
+        )?;
+        check(
+            "limit_nm",
+            c.limit_nm,
+            "Nm",
+            c.limit_nm > 0.0 && c.limit_nm <= 100.0,
+            "0 < limit ≤ 100 Nm",
+        )?;
+        check(
+            "knee_fraction",
+            c.knee_fraction,
+            "",
+            c.knee_fraction > 0.0 && c.knee_fraction <= 1.0,
+            "0 < knee ≤ 1",
+        )?;
+        check(
+            "slew_nm_per_ms",
+            c.slew_nm_per_ms,
+            "Nm/ms",
+            c.slew_nm_per_ms >= 0.0,
+            "≥ 0 (0 = off)",
+        )?;
+        check(
+            "damping_nm_s_per_rad",
+            c.damping_nm_s_per_rad,
+            "Nm s/rad",
+            c.damping_nm_s_per_rad >= 0.0,
+            "≥ 0",
+        )?;
+        check(
+            "friction_comp_nm",
+            c.friction_comp_nm,
+            "Nm",
+            c.friction_comp_nm >= 0.0,
+            "≥ 0",
+        )?;
+        check(
+            "friction_comp_rate_rad_s",
+            c.friction_comp_rate_rad_s,
+            "rad/s",
+            c.friction_comp_rate_rad_s > 0.0,
+            "> 0",
+        )?;
+        check(
+            "inertia_comp_kg_m2",
+            c.inertia_comp_kg_m2,
+            "kg m²",
+            c.inertia_comp_kg_m2 >= 0.0,
+            "≥ 0",
+        )?;
+        check(
+            "min_force_nm",
+            c.min_force_nm,
+            "Nm",
+            c.min_force_nm >= 0.0 && c.min_force_nm < c.limit_nm,
+            "0 ≤ min force < limit_nm",
+        )?;
         check("lock_rad", c.lock_rad, "rad", c.lock_rad > 0.0, "> 0")?;
-        check("end_stop_stiffness_nm_per_rad", c.end_stop_stiffness_nm_per_rad, "Nm/rad", c.end_stop_stiffness_nm_per_rad >= 0.0, "≥ 0")?;
-        check("end_stop_damping_nm_s_per_rad", c.end_stop_damping_nm_s_per_rad, "Nm s/rad", c.end_stop_damping_nm_s_per_rad >= 0.0, "≥ 0")?;
-        check("parked_speed_mps", c.parked_speed_mps, "m/s", c.parked_speed_mps >= 0.0, "≥ 0")?;
-        check("full_speed_mps", c.full_speed_mps, "m/s", c.full_speed_mps > c.parked_speed_mps, "> parked_speed_mps")?;
-        check("parked_factor", c.parked_factor, "", (0.0..=1.0).contains(&c.parked_factor), "0..1")?;
-        check("watchdog_timeout_ms", c.watchdog_timeout_ms, "ms", c.watchdog_timeout_ms > 0.0, "> 0")?;
-        check("watchdog_ramp_ms", c.watchdog_ramp_ms, "ms", c.watchdog_ramp_ms > 0.0, "> 0")?;
+        check(
+            "end_stop_stiffness_nm_per_rad",
+            c.end_stop_stiffness_nm_per_rad,
+            "Nm/rad",
+            c.end_stop_stiffness_nm_per_rad >= 0.0,
+            "≥ 0",
+        )?;
+        check(
+            "end_stop_damping_nm_s_per_rad",
+            c.end_stop_damping_nm_s_per_rad,
+            "Nm s/rad",
+            c.end_stop_damping_nm_s_per_rad >= 0.0,
+            "≥ 0",
+        )?;
+        check(
+            "parked_speed_mps",
+            c.parked_speed_mps,
+            "m/s",
+            c.parked_speed_mps >= 0.0,
+            "≥ 0",
+        )?;
+        check(
+            "full_speed_mps",
+            c.full_speed_mps,
+            "m/s",
+            c.full_speed_mps > c.parked_speed_mps,
+            "> parked_speed_mps",
+        )?;
+        check(
+            "parked_factor",
+            c.parked_factor,
+            "",
+            (0.0..=1.0).contains(&c.parked_factor),
+            "0..1",
+        )?;
+        check(
+            "watchdog_timeout_ms",
+            c.watchdog_timeout_ms,
+            "ms",
+            c.watchdog_timeout_ms > 0.0,
+            "> 0",
+        )?;
+        check(
+            "watchdog_ramp_ms",
+            c.watchdog_ramp_ms,
+            "ms",
+            c.watchdog_ramp_ms > 0.0,
+            "> 0",
+        )?;
         check("recover_ms", c.recover_ms, "ms", c.recover_ms > 0.0, "> 0")?;
         check("fade_in_ms", c.fade_in_ms, "ms", c.fade_in_ms > 0.0, "> 0")?;
         let s = &c.sign_check;
-        check("sign_check.torque_nm", s.torque_nm, "Nm", s.torque_nm > 0.0 && s.torque_nm <= c.limit_nm, "0 < torque ≤ limit_nm")?;
-        check("sign_check.min_angle_rad", s.min_angle_rad, "rad", s.min_angle_rad > 0.0, "> 0")?;
-        check("sign_check.timeout_ms", s.timeout_ms, "ms", s.timeout_ms > 0.0, "> 0")?;
+        check(
+            "sign_check.torque_nm",
+            s.torque_nm,
+            "Nm",
+            s.torque_nm > 0.0 && s.torque_nm <= c.limit_nm,
+            "0 < torque ≤ limit_nm",
+        )?;
+        check(
+            "sign_check.min_angle_rad",
+            s.min_angle_rad,
+            "rad",
+            s.min_angle_rad > 0.0,
+            "> 0",
+        )?;
+        check(
+            "sign_check.timeout_ms",
+            s.timeout_ms,
+            "ms",
+            s.timeout_ms > 0.0,
+            "> 0",
+        )?;
         Ok(())
     }
 }
@@ -208,15 +351,21 @@ mod tests {
         let c = FfbConfig::from_toml_str("gain = 0.5\n").unwrap();
         assert_eq!(c.gain, 0.5);
         assert_eq!(c.limit_nm, 16.0);
-        let e = FfbConfig::from_toml_str("gian = 0.5\n").unwrap_err().to_string();
+        let e = FfbConfig::from_toml_str("gian = 0.5\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("gian"), "{e}");
     }
 
     #[test]
     fn bad_values_name_field_and_unit() {
-        let e = FfbConfig::from_toml_str("limit_nm = -3\n").unwrap_err().to_string();
+        let e = FfbConfig::from_toml_str("limit_nm = -3\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("limit_nm") && e.contains("Nm"), "{e}");
-        let e = FfbConfig::from_toml_str("knee_fraction = 1.5\n").unwrap_err().to_string();
+        let e = FfbConfig::from_toml_str("knee_fraction = 1.5\n")
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("knee_fraction"), "{e}");
     }
 }
@@ -227,7 +376,10 @@ mod example_file {
     #[test]
     fn example_config_is_the_defaults() {
         let text = include_str!("../ffb.toml");
-        assert_eq!(super::FfbConfig::from_toml_str(text).unwrap(), super::FfbConfig::default());
+        assert_eq!(
+            super::FfbConfig::from_toml_str(text).unwrap(),
+            super::FfbConfig::default()
+        );
     }
 
     /// The demo's F312 config is valid and differs from the defaults only in the calibrated gain
@@ -237,6 +389,9 @@ mod example_file {
         let text = include_str!("../../../vehicles/f312/ffb.toml");
         let c = super::FfbConfig::from_toml_str(text).unwrap();
         assert!(c.gain > 0.0 && c.gain < 1.0, "gain {}", c.gain);
-        assert_eq!(super::FfbConfig { gain: 1.0, ..c }, super::FfbConfig::default());
+        assert_eq!(
+            super::FfbConfig { gain: 1.0, ..c },
+            super::FfbConfig::default()
+        );
     }
 }

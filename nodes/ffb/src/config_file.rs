@@ -15,20 +15,30 @@ pub fn write_gain(path: &Path, gain: f64, limit_nm: f64) -> Result<()> {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => String::new(),
         Err(e) => return Err(e).with_context(|| format!("reading FFB config {}", path.display())),
     };
-    let mut doc: toml_edit::DocumentMut =
-        text.parse().with_context(|| format!("FFB config {} is not valid TOML", path.display()))?;
+    let mut doc: toml_edit::DocumentMut = text
+        .parse()
+        .with_context(|| format!("FFB config {} is not valid TOML", path.display()))?;
     // Rounded to 6 significant digits: a gain is not known better than that from one session.
     let round = |x: f64| format!("{x:.5e}").parse::<f64>().unwrap_or(x);
     set_keeping_comment(&mut doc, "gain", round(gain));
     set_keeping_comment(&mut doc, "limit_nm", limit_nm);
     let new_text = doc.to_string();
-    FfbConfig::from_toml_str(&new_text)
-        .with_context(|| format!("FFB config {} would be invalid after setting the gain", path.display()))?;
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let mut tmp = tempfile::NamedTempFile::new_in(dir).with_context(|| format!("creating a temporary file in {}", dir.display()))?;
+    FfbConfig::from_toml_str(&new_text).with_context(|| {
+        format!(
+            "FFB config {} would be invalid after setting the gain",
+            path.display()
+        )
+    })?;
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut tmp = tempfile::NamedTempFile::new_in(dir)
+        .with_context(|| format!("creating a temporary file in {}", dir.display()))?;
     tmp.write_all(new_text.as_bytes())?;
     tmp.as_file().sync_all()?;
-    tmp.persist(path).with_context(|| format!("replacing {}", path.display()))?;
+    tmp.persist(path)
+        .with_context(|| format!("replacing {}", path.display()))?;
     Ok(())
 }
 
@@ -53,8 +63,14 @@ mod tests {
         std::fs::write(&p, "# my rig\nknee_fraction = 0.7 # softer\ngain = 1.0   # physics Nm -> motor Nm [-]\n\n[sign_check]\nenabled = false\n").unwrap();
         write_gain(&p, 0.3232323, 16.0).unwrap();
         let text = std::fs::read_to_string(&p).unwrap();
-        assert!(text.contains("# my rig") && text.contains("# softer"), "{text}");
-        assert!(text.contains("gain = 0.323232   # physics Nm -> motor Nm [-]\n"), "{text}");
+        assert!(
+            text.contains("# my rig") && text.contains("# softer"),
+            "{text}"
+        );
+        assert!(
+            text.contains("gain = 0.323232   # physics Nm -> motor Nm [-]\n"),
+            "{text}"
+        );
         let c = FfbConfig::load(&p).unwrap();
         assert_eq!(c.gain, 0.323232);
         assert_eq!(c.knee_fraction, 0.7);
@@ -71,7 +87,11 @@ mod tests {
         let bad = dir.path().join("bad.toml");
         std::fs::write(&bad, "gain = = 1\n").unwrap();
         assert!(write_gain(&bad, 0.5, 16.0).is_err());
-        assert_eq!(std::fs::read_to_string(&bad).unwrap(), "gain = = 1\n", "left untouched");
+        assert_eq!(
+            std::fs::read_to_string(&bad).unwrap(),
+            "gain = = 1\n",
+            "left untouched"
+        );
         let typo = dir.path().join("typo.toml");
         std::fs::write(&typo, "gian = 1\n").unwrap();
         assert!(write_gain(&typo, 0.5, 16.0).is_err());

@@ -49,7 +49,13 @@ impl InertiaCompensation {
 /// Software end stop: beyond ±lock a spring pushes back and a damper resists moving further out
 /// [Nm]. Zero inside the lock, so the car's own feel is untouched there. The damper only acts while
 /// moving outwards, so it does not hold the wheel against the spring on the way back.
-pub fn end_stop(angle_rad: f64, rate_rad_s: f64, lock_rad: f64, k_nm_per_rad: f64, c_nm_s_per_rad: f64) -> f64 {
+pub fn end_stop(
+    angle_rad: f64,
+    rate_rad_s: f64,
+    lock_rad: f64,
+    k_nm_per_rad: f64,
+    c_nm_s_per_rad: f64,
+) -> f64 {
     let over = if angle_rad > lock_rad {
         angle_rad - lock_rad
     } else if angle_rad < -lock_rad {
@@ -57,15 +63,26 @@ pub fn end_stop(angle_rad: f64, rate_rad_s: f64, lock_rad: f64, k_nm_per_rad: f6
     } else {
         return 0.0;
     };
-    let outward_rate = if rate_rad_s * over > 0.0 { rate_rad_s } else { 0.0 };
+    let outward_rate = if rate_rad_s * over > 0.0 {
+        rate_rad_s
+    } else {
+        0.0
+    };
     -k_nm_per_rad * over - c_nm_s_per_rad * outward_rate
 }
 
 /// Scale of the physics torque at a vehicle speed [-]: `parked_factor` at or below `parked_mps`,
 /// 1 at or above `full_mps`, smoothstep in between (C1, so no felt kink while rolling off).
 /// Unknown speed (no `VehicleState` yet, or non-finite) gives 1: no fade rather than a guess.
-pub fn speed_fade(speed_mps: Option<f64>, parked_mps: f64, full_mps: f64, parked_factor: f64) -> f64 {
-    let Some(v) = speed_mps.filter(|v| v.is_finite()) else { return 1.0 };
+pub fn speed_fade(
+    speed_mps: Option<f64>,
+    parked_mps: f64,
+    full_mps: f64,
+    parked_factor: f64,
+) -> f64 {
+    let Some(v) = speed_mps.filter(|v| v.is_finite()) else {
+        return 1.0;
+    };
     let v = v.abs();
     let s = ((v - parked_mps) / (full_mps - parked_mps)).clamp(0.0, 1.0);
     let smooth = s * s * (3.0 - 2.0 * s);

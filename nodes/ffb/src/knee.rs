@@ -18,7 +18,11 @@ pub fn soft_knee(x_nm: f64, limit_nm: f64, knee_fraction: f64) -> f64 {
         return x_nm;
     }
     let span = limit_nm - k;
-    let y = if span <= 0.0 { limit_nm } else { k + span * ((a - k) / span).tanh() };
+    let y = if span <= 0.0 {
+        limit_nm
+    } else {
+        k + span * ((a - k) / span).tanh()
+    };
     // tanh rounds to 1.0 for large arguments: keep the promise |y| ≤ L exactly.
     y.min(limit_nm).copysign(x_nm)
 }

@@ -14,7 +14,10 @@ use crate::{FfbConfig, FfbPipeline, TickInput, TorqueSample, WheelReading};
 use anyhow::{bail, Context, Result};
 use rigsim_bus::ticker::Window;
 use rigsim_bus::{mono_now_ns, BusArgs, Node, Ticker};
-use rigsim_schemas::{DeviceStatus, DriverInputs, FfbStatus, Header, SimCommand, SimControl, SteeringTorque, VehicleState, WatchdogState, WheelState};
+use rigsim_schemas::{
+    DeviceStatus, DriverInputs, FfbStatus, Header, SimCommand, SimControl, SteeringTorque,
+    VehicleState, WatchdogState, WheelState,
+};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -53,9 +56,13 @@ pub struct NodeArgs {
 }
 
 fn parse_vid_pid(s: &str) -> Result<(u16, u16)> {
-    let (v, p) = s.split_once(':').with_context(|| format!("--wheel-vid-pid {s:?}: expected VVVV:PPPP in hex"))?;
-    let v = u16::from_str_radix(v, 16).with_context(|| format!("--wheel-vid-pid {s:?}: vendor id is not hex"))?;
-    let p = u16::from_str_radix(p, 16).with_context(|| format!("--wheel-vid-pid {s:?}: product id is not hex"))?;
+    let (v, p) = s
+        .split_once(':')
+        .with_context(|| format!("--wheel-vid-pid {s:?}: expected VVVV:PPPP in hex"))?;
+    let v = u16::from_str_radix(v, 16)
+        .with_context(|| format!("--wheel-vid-pid {s:?}: vendor id is not hex"))?;
+    let p = u16::from_str_radix(p, 16)
+        .with_context(|| format!("--wheel-vid-pid {s:?}: product id is not hex"))?;
     Ok((v, p))
 }
 
@@ -75,9 +82,16 @@ impl Wheel {
 
 fn open_wheel(args: &NodeArgs, cfg: &FfbConfig) -> Result<Wheel> {
     if args.mock {
-        return Ok(Wheel::Mock(MockWheel::new(MockWheelParams { max_torque_nm: cfg.limit_nm, ..Default::default() })));
+        return Ok(Wheel::Mock(MockWheel::new(MockWheelParams {
+            max_torque_nm: cfg.limit_nm,
+            ..Default::default()
+        })));
     }
-    let vid_pid = args.wheel_vid_pid.as_deref().map(parse_vid_pid).transpose()?;
+    let vid_pid = args
+        .wheel_vid_pid
+        .as_deref()
+        .map(parse_vid_pid)
+        .transpose()?;
     if args.wheel_path.is_none() && vid_pid.is_none() {
         bail!("no wheel: give --mock, --wheel-path /dev/hidrawN or --wheel-vid-pid VVVV:PPPP");
     }
@@ -108,7 +122,12 @@ pub fn run(args: NodeArgs) -> Result<()> {
     let wheel_out = node.publisher::<WheelState>()?;
     let status_out = node.publisher::<FfbStatus>()?;
     wheel.dev().set_enabled(true)?;
-    tracing::info!("ffb: {} wheel, gain {}, limit {} Nm", if args.mock { "mock" } else { "HID" }, cfg.gain, cfg.limit_nm);
+    tracing::info!(
+        "ffb: {} wheel, gain {}, limit {} Nm",
+        if args.mock { "mock" } else { "HID" },
+        cfg.gain,
+        cfg.limit_nm
+    );
 
     let started = Instant::now();
     let mut ticker = Ticker::kilohertz();
@@ -119,10 +138,20 @@ pub fn run(args: NodeArgs) -> Result<()> {
     let (mut missed, mut late) = (0u64, 0u64);
     let mut estop = false;
     let mut tick: u64 = 0;
-    let mut last_sample = WheelSample { angle_rad: 0.0, rate_rad_s: 0.0, buttons: 0, motor_torque_nm: 0.0, status: DeviceStatus::Disconnected };
+    let mut last_sample = WheelSample {
+        angle_rad: 0.0,
+        rate_rad_s: 0.0,
+        buttons: 0,
+        motor_torque_nm: 0.0,
+        status: DeviceStatus::Disconnected,
+    };
     let mut device_errors = 0u64;
 
-    while node.running() && args.duration_s.is_none_or(|d| started.elapsed().as_secs_f64() < d) {
+    while node.running()
+        && args
+            .duration_s
+            .is_none_or(|d| started.elapsed().as_secs_f64() < d)
+    {
         let t = ticker.wait();
         let t0 = Instant::now();
         period_err.push(t.period_error_us);
@@ -154,13 +183,24 @@ pub fn run(args: NodeArgs) -> Result<()> {
                 None
             }
         };
-        let reading = sample.map(|s| WheelReading { angle_rad: s.angle_rad, rate_rad_s: s.rate_rad_s, buttons: s.buttons });
+        let reading = sample.map(|s| WheelReading {
+            angle_rad: s.angle_rad,
+            rate_rad_s: s.rate_rad_s,
+            buttons: s.buttons,
+        });
         let out = pipeline.tick(&TickInput {
             now_ns: now,
-            torque: torque.as_ref().map(|r| TorqueSample { column_torque_nm: r.msg.column_torque_nm, received_ns: r.received_mono_ns }),
+            torque: torque.as_ref().map(|r| TorqueSample {
+                column_torque_nm: r.msg.column_torque_nm,
+                received_ns: r.received_mono_ns,
+            }),
             // No reading: a NaN angle keeps the sign check waiting and the end stops off; an
             // unreadable device also gets e-stopped below.
-            wheel: reading.unwrap_or(WheelReading { angle_rad: f64::NAN, rate_rad_s: 0.0, buttons: 0 }),
+            wheel: reading.unwrap_or(WheelReading {
+                angle_rad: f64::NAN,
+                rate_rad_s: 0.0,
+                buttons: 0,
+            }),
             speed_mps: vehicle_in.get().map(|v| v.msg.speed_mps),
             estop: estop || sample.is_none(),
         });
@@ -186,14 +226,21 @@ pub fn run(args: NodeArgs) -> Result<()> {
             last_sample = s;
         }
 
-        let header = Header { tick, ..Default::default() };
+        let header = Header {
+            tick,
+            ..Default::default()
+        };
         let mut ws = WheelState {
             header,
             angle_rad: last_sample.angle_rad,
             rate_rad_s: last_sample.rate_rad_s,
             motor_torque_nm: out.motor_nm,
             buttons: last_sample.buttons,
-            device: if sample.is_some() { wheel.dev().status() } else { DeviceStatus::Disconnected },
+            device: if sample.is_some() {
+                wheel.dev().status()
+            } else {
+                DeviceStatus::Disconnected
+            },
         };
         wheel_out.put(&mut ws)?;
         if tick % 10 == 0 {
@@ -203,13 +250,21 @@ pub fn run(args: NodeArgs) -> Result<()> {
         }
         cost.push(t0.elapsed().as_secs_f64() * 1e6);
         if tick % 1000 == 0 {
-            node.set_loop_stats(rigsim_bus::ticker::loop_stats(&period_err, &cost, missed, late, torque.map_or(f64::NAN, |r| (now - r.received_mono_ns) as f64 * 1e-6)));
+            node.set_loop_stats(rigsim_bus::ticker::loop_stats(
+                &period_err,
+                &cost,
+                missed,
+                late,
+                torque.map_or(f64::NAN, |r| (now - r.received_mono_ns) as f64 * 1e-6),
+            ));
             let mut warnings = Vec::new();
             if out.sign_check.failed() {
                 warnings.push(out.sign_check.describe());
             }
             match out.watchdog {
-                WatchdogState::Fading | WatchdogState::Tripped => warnings.push(format!("no SteeringTorque: output {:?}", out.watchdog)),
+                WatchdogState::Fading | WatchdogState::Tripped => {
+                    warnings.push(format!("no SteeringTorque: output {:?}", out.watchdog))
+                }
                 WatchdogState::EStop => warnings.push("e-stop: output zero".into()),
                 _ => {}
             }
@@ -225,7 +280,12 @@ pub fn run(args: NodeArgs) -> Result<()> {
     let _ = wheel.dev().set_enabled(false);
     let report = pipeline.clip_report();
     println!("{report}");
-    println!("  watchdog trips: {}, non-finite torque samples: {}, {}", pipeline.watchdog_trips(), pipeline.non_finite_inputs(), pipeline.last().sign_check.describe());
+    println!(
+        "  watchdog trips: {}, non-finite torque samples: {}, {}",
+        pipeline.watchdog_trips(),
+        pipeline.non_finite_inputs(),
+        pipeline.last().sign_check.describe()
+    );
     println!("  loop: {tick} ticks, {missed} skipped after stalls, {late} late");
     if !latency.is_empty() {
         println!(
@@ -246,7 +306,10 @@ mod tests {
     #[test]
     fn vid_pid_parsing() {
         assert_eq!(parse_vid_pid("1dd2:00ff").unwrap(), (0x1dd2, 0x00ff));
-        assert!(parse_vid_pid("1dd2").unwrap_err().to_string().contains("VVVV:PPPP"));
+        assert!(parse_vid_pid("1dd2")
+            .unwrap_err()
+            .to_string()
+            .contains("VVVV:PPPP"));
         assert!(parse_vid_pid("xyz:1").is_err());
     }
 }

@@ -9,7 +9,9 @@
 
 use crate::clip_report::{ClipReport, ClipStats};
 use crate::config::{ConfigError, FfbConfig};
-use crate::effects::{damping, end_stop, friction_compensation, min_force, speed_fade, InertiaCompensation};
+use crate::effects::{
+    damping, end_stop, friction_compensation, min_force, speed_fade, InertiaCompensation,
+};
 use crate::knee::soft_knee;
 use crate::sign_check::{SignCheck, SignCheckState};
 use crate::slew::SlewLimiter;
@@ -136,7 +138,11 @@ impl FfbPipeline {
             self.torque = Some(s);
         }
         let angle = inp.wheel.angle_rad;
-        let rate = if inp.wheel.rate_rad_s.is_finite() { inp.wheel.rate_rad_s } else { 0.0 };
+        let rate = if inp.wheel.rate_rad_s.is_finite() {
+            inp.wheel.rate_rad_s
+        } else {
+            0.0
+        };
 
         // E-stop: zero at once, and everything restarts from zero when released.
         if inp.estop || inp.wheel.buttons & cfg.estop_button_mask != 0 {
@@ -153,8 +159,16 @@ impl FfbPipeline {
             return self.finish(t, 0.0, WatchdogState::Starting);
         }
 
-        let age_ms = self.torque.map(|s| (inp.now_ns.saturating_sub(s.received_ns) as f64 * 1e-6).max(0.0));
-        let wd = self.watchdog.step(age_ms, dt_ms, cfg.watchdog_timeout_ms, cfg.watchdog_ramp_ms, cfg.recover_ms);
+        let age_ms = self
+            .torque
+            .map(|s| (inp.now_ns.saturating_sub(s.received_ns) as f64 * 1e-6).max(0.0));
+        let wd = self.watchdog.step(
+            age_ms,
+            dt_ms,
+            cfg.watchdog_timeout_ms,
+            cfg.watchdog_ramp_ms,
+            cfg.recover_ms,
+        );
         self.fade_in = (self.fade_in + dt_ms / cfg.fade_in_ms).min(1.0);
 
         let tau = self.torque.map_or(0.0, |s| s.column_torque_nm);
@@ -164,15 +178,31 @@ impl FfbPipeline {
         }
         let tau = if non_finite { 0.0 } else { tau };
         let requested = cfg.gain * tau;
-        let fade = speed_fade(inp.speed_mps, cfg.parked_speed_mps, cfg.full_speed_mps, cfg.parked_factor);
+        let fade = speed_fade(
+            inp.speed_mps,
+            cfg.parked_speed_mps,
+            cfg.full_speed_mps,
+            cfg.parked_factor,
+        );
 
-        let mut total = requested * fade + damping(cfg.damping_nm_s_per_rad, rate)
+        let mut total = requested * fade
+            + damping(cfg.damping_nm_s_per_rad, rate)
             + friction_compensation(cfg.friction_comp_nm, rate, cfg.friction_comp_rate_rad_s)
             + self.inertia.step(cfg.inertia_comp_kg_m2, rate, dt_ms);
         if angle.is_finite() {
-            total += end_stop(angle, rate, cfg.lock_rad, cfg.end_stop_stiffness_nm_per_rad, cfg.end_stop_damping_nm_s_per_rad);
+            total += end_stop(
+                angle,
+                rate,
+                cfg.lock_rad,
+                cfg.end_stop_stiffness_nm_per_rad,
+                cfg.end_stop_damping_nm_s_per_rad,
+            );
         }
-        let shaped = min_force(soft_knee(total, cfg.limit_nm, cfg.knee_fraction), cfg.min_force_nm, cfg.limit_nm);
+        let shaped = min_force(
+            soft_knee(total, cfg.limit_nm, cfg.knee_fraction),
+            cfg.min_force_nm,
+            cfg.limit_nm,
+        );
         let slewed = self.slew.step(shaped, dt_ms, cfg.slew_nm_per_ms);
         let mut out = slewed * wd * self.fade_in;
         if non_finite {
@@ -185,8 +215,16 @@ impl FfbPipeline {
         if fresh && !non_finite && fade == 1.0 && wd == 1.0 && self.fade_in == 1.0 {
             self.clip.record(tau, requested, cfg.limit_nm, dt_ms);
         }
-        let state = if self.fade_in < 1.0 && fresh { WatchdogState::Starting } else { self.watchdog.state() };
-        let state = if self.torque.is_none() { WatchdogState::Starting } else { state };
+        let state = if self.fade_in < 1.0 && fresh {
+            WatchdogState::Starting
+        } else {
+            self.watchdog.state()
+        };
+        let state = if self.torque.is_none() {
+            WatchdogState::Starting
+        } else {
+            state
+        };
         self.finish(out, requested, state)
     }
 

@@ -7,13 +7,17 @@ use crate::session_csv::{SessionError, TorqueSession};
 use std::path::Path;
 
 fn fmt_err(path: &Path, msg: String) -> SessionError {
-    SessionError::Format { path: path.into(), msg }
+    SessionError::Format {
+        path: path.into(),
+        msg,
+    }
 }
 
 /// Reads a session from an MCAP file.
 pub fn read_mcap(path: &Path) -> Result<TorqueSession, SessionError> {
     let bytes = std::fs::read(path).map_err(|e| fmt_err(path, format!("reading: {e}")))?;
-    let stream = mcap::MessageStream::new(&bytes).map_err(|e| fmt_err(path, format!("not a readable MCAP file: {e}")))?;
+    let stream = mcap::MessageStream::new(&bytes)
+        .map_err(|e| fmt_err(path, format!("not a readable MCAP file: {e}")))?;
     let mut s = TorqueSession::default();
     let mut dist: Vec<f64> = Vec::new();
     let mut last_dist: Option<f64> = None;
@@ -26,16 +30,26 @@ pub fn read_mcap(path: &Path) -> Result<TorqueSession, SessionError> {
         }
         let topic = &m.channel.topic;
         if topic.ends_with("/vehicle/state") {
-            let v: serde_json::Value = serde_json::from_slice(&m.data).map_err(|e| fmt_err(path, format!("{topic} message {n}: not JSON: {e}")))?;
-            last_dist = v.get("lap_distance_m").and_then(|d| d.as_f64()).filter(|d| d.is_finite());
+            let v: serde_json::Value = serde_json::from_slice(&m.data)
+                .map_err(|e| fmt_err(path, format!("{topic} message {n}: not JSON: {e}")))?;
+            last_dist = v
+                .get("lap_distance_m")
+                .and_then(|d| d.as_f64())
+                .filter(|d| d.is_finite());
             any_dist |= last_dist.is_some();
         } else if topic.ends_with("/steering/torque") {
-            let v: serde_json::Value = serde_json::from_slice(&m.data).map_err(|e| fmt_err(path, format!("{topic} message {n}: not JSON: {e}")))?;
+            let v: serde_json::Value = serde_json::from_slice(&m.data)
+                .map_err(|e| fmt_err(path, format!("{topic} message {n}: not JSON: {e}")))?;
             let tq = v
                 .get("column_torque_nm")
                 .and_then(|x| x.as_f64())
                 .filter(|x| x.is_finite())
-                .ok_or_else(|| fmt_err(path, format!("{topic} message {n}: no finite `column_torque_nm` [Nm]")))?;
+                .ok_or_else(|| {
+                    fmt_err(
+                        path,
+                        format!("{topic} message {n}: no finite `column_torque_nm` [Nm]"),
+                    )
+                })?;
             let t0 = *t0.get_or_insert(m.log_time);
             s.t_s.push(m.log_time.saturating_sub(t0) as f64 * 1e-9);
             s.steer_torque_nm.push(tq);
@@ -43,7 +57,10 @@ pub fn read_mcap(path: &Path) -> Result<TorqueSession, SessionError> {
         }
     }
     if s.t_s.is_empty() {
-        return Err(fmt_err(path, "no JSON channel `.../steering/torque` with messages".into()));
+        return Err(fmt_err(
+            path,
+            "no JSON channel `.../steering/torque` with messages".into(),
+        ));
     }
     // Receive times can tie or step back by a few µs between chunks; calibration needs strictly
     // increasing time, so order by time (stable) and drop exact duplicates' time ties by nudging 1 ns.
@@ -86,17 +103,44 @@ mod tests {
     fn write_mcap(path: &Path, n: usize, with_state: bool) {
         let f = std::io::BufWriter::new(std::fs::File::create(path).unwrap());
         let mut w = mcap::Writer::new(f).unwrap();
-        let sid = w.add_schema("rigsim.SteeringTorque", "jsonschema", b"{}").unwrap();
-        let ch = w.add_channel(sid, "rigsim/desk/steering/torque", "json", &BTreeMap::new()).unwrap();
-        let vs = w.add_channel(sid, "rigsim/desk/vehicle/state", "json", &BTreeMap::new()).unwrap();
+        let sid = w
+            .add_schema("rigsim.SteeringTorque", "jsonschema", b"{}")
+            .unwrap();
+        let ch = w
+            .add_channel(sid, "rigsim/desk/steering/torque", "json", &BTreeMap::new())
+            .unwrap();
+        let vs = w
+            .add_channel(sid, "rigsim/desk/vehicle/state", "json", &BTreeMap::new())
+            .unwrap();
         for i in 0..n {
             let t = 5_000_000_000u64 + i as u64 * 1_000_000;
             if with_state {
                 let d = format!("{{\"lap_distance_m\": {}}}", i as f64 * 0.02);
-                w.write_to_known_channel(&mcap::records::MessageHeader { channel_id: vs, sequence: i as u32, log_time: t, publish_time: t }, d.as_bytes()).unwrap();
+                w.write_to_known_channel(
+                    &mcap::records::MessageHeader {
+                        channel_id: vs,
+                        sequence: i as u32,
+                        log_time: t,
+                        publish_time: t,
+                    },
+                    d.as_bytes(),
+                )
+                .unwrap();
             }
-            let m = format!("{{\"column_torque_nm\": {}, \"rack_force_n\": 0}}", i as f64 * 0.5);
-            w.write_to_known_channel(&mcap::records::MessageHeader { channel_id: ch, sequence: i as u32, log_time: t + 10, publish_time: t }, m.as_bytes()).unwrap();
+            let m = format!(
+                "{{\"column_torque_nm\": {}, \"rack_force_n\": 0}}",
+                i as f64 * 0.5
+            );
+            w.write_to_known_channel(
+                &mcap::records::MessageHeader {
+                    channel_id: ch,
+                    sequence: i as u32,
+                    log_time: t + 10,
+                    publish_time: t,
+                },
+                m.as_bytes(),
+            )
+            .unwrap();
         }
         w.finish().unwrap();
     }
@@ -121,6 +165,9 @@ mod tests {
         assert_eq!(read_mcap(&p).unwrap().lap_distance_m, None);
         let bad = dir.path().join("bad.mcap");
         std::fs::write(&bad, b"not mcap").unwrap();
-        assert!(read_mcap(&bad).unwrap_err().to_string().contains("bad.mcap"));
+        assert!(read_mcap(&bad)
+            .unwrap_err()
+            .to_string()
+            .contains("bad.mcap"));
     }
 }

@@ -18,7 +18,10 @@ pub enum SignCheckState {
     /// Not started yet (no valid encoder reading so far).
     Waiting,
     /// Test torque applied since `elapsed_ms`, watching the angle from `start_angle_rad`.
-    Running { start_angle_rad: f64, elapsed_ms: f64 },
+    Running {
+        start_angle_rad: f64,
+        elapsed_ms: f64,
+    },
     /// Encoder moved positive under positive torque.
     Passed,
     /// Encoder moved negative under positive torque: motor or encoder reversed.
@@ -36,7 +39,10 @@ impl SignCheckState {
     }
     /// True when the check failed (output held at zero).
     pub fn failed(self) -> bool {
-        matches!(self, SignCheckState::FailedInverted | SignCheckState::FailedNoMotion)
+        matches!(
+            self,
+            SignCheckState::FailedInverted | SignCheckState::FailedNoMotion
+        )
     }
     /// A human-readable line for status and warnings.
     pub fn describe(self) -> String {
@@ -60,7 +66,11 @@ pub struct SignCheck {
 
 impl SignCheck {
     pub fn new(cfg: SignCheckConfig) -> Self {
-        let state = if cfg.enabled { SignCheckState::Waiting } else { SignCheckState::Skipped };
+        let state = if cfg.enabled {
+            SignCheckState::Waiting
+        } else {
+            SignCheckState::Skipped
+        };
         Self { cfg, state }
     }
 
@@ -85,15 +95,29 @@ impl SignCheck {
     /// Advances by `dt_ms` with the current encoder angle; returns the test torque to command
     /// [Nm] (0 unless the check is running).
     pub fn step(&mut self, angle_rad: f64, dt_ms: f64) -> f64 {
-        let dt = if dt_ms.is_finite() { dt_ms.max(0.0) } else { 0.0 };
+        let dt = if dt_ms.is_finite() {
+            dt_ms.max(0.0)
+        } else {
+            0.0
+        };
         match self.state {
             SignCheckState::Waiting if angle_rad.is_finite() => {
-                self.state = SignCheckState::Running { start_angle_rad: angle_rad, elapsed_ms: 0.0 };
+                self.state = SignCheckState::Running {
+                    start_angle_rad: angle_rad,
+                    elapsed_ms: 0.0,
+                };
                 self.cfg.torque_nm
             }
-            SignCheckState::Running { start_angle_rad, elapsed_ms } => {
+            SignCheckState::Running {
+                start_angle_rad,
+                elapsed_ms,
+            } => {
                 let elapsed = elapsed_ms + dt;
-                let moved = if angle_rad.is_finite() { angle_rad - start_angle_rad } else { 0.0 };
+                let moved = if angle_rad.is_finite() {
+                    angle_rad - start_angle_rad
+                } else {
+                    0.0
+                };
                 if moved >= self.cfg.min_angle_rad {
                     self.state = SignCheckState::Passed;
                     0.0
@@ -104,7 +128,10 @@ impl SignCheck {
                     self.state = SignCheckState::FailedNoMotion;
                     0.0
                 } else {
-                    self.state = SignCheckState::Running { start_angle_rad, elapsed_ms: elapsed };
+                    self.state = SignCheckState::Running {
+                        start_angle_rad,
+                        elapsed_ms: elapsed,
+                    };
                     self.cfg.torque_nm
                 }
             }
@@ -118,7 +145,12 @@ mod tests {
     use super::*;
 
     fn cfg() -> SignCheckConfig {
-        SignCheckConfig { enabled: true, torque_nm: 1.0, min_angle_rad: 0.02, timeout_ms: 100.0 }
+        SignCheckConfig {
+            enabled: true,
+            torque_nm: 1.0,
+            min_angle_rad: 0.02,
+            timeout_ms: 100.0,
+        }
     }
 
     #[test]
@@ -160,7 +192,10 @@ mod tests {
         let mut sc = SignCheck::new(cfg());
         assert_eq!(sc.step(f64::NAN, 1.0), 0.0);
         assert_eq!(sc.state(), SignCheckState::Waiting);
-        let sc = SignCheck::new(SignCheckConfig { enabled: false, ..cfg() });
+        let sc = SignCheck::new(SignCheckConfig {
+            enabled: false,
+            ..cfg()
+        });
         assert!(sc.state().allows_output());
     }
 }

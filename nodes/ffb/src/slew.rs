@@ -17,11 +17,19 @@ impl SlewLimiter {
     /// Moves from the previous output towards `target_nm` by at most `rate_nm_per_ms`·dt.
     /// `rate_nm_per_ms` = 0 disables the limit. Non-finite targets count as 0.
     pub fn step(&mut self, target_nm: f64, dt_ms: f64, rate_nm_per_ms: f64) -> f64 {
-        let target = if target_nm.is_finite() { target_nm } else { 0.0 };
+        let target = if target_nm.is_finite() {
+            target_nm
+        } else {
+            0.0
+        };
         let out = if rate_nm_per_ms <= 0.0 {
             target
         } else {
-            let dt = if dt_ms.is_finite() { dt_ms.clamp(0.0, MAX_SLEW_DT_MS) } else { 0.0 };
+            let dt = if dt_ms.is_finite() {
+                dt_ms.clamp(0.0, MAX_SLEW_DT_MS)
+            } else {
+                0.0
+            };
             let max_step = rate_nm_per_ms * dt;
             self.last_nm + (target - self.last_nm).clamp(-max_step, max_step)
         };

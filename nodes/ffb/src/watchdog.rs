@@ -17,15 +17,30 @@ pub struct Watchdog {
 impl Default for Watchdog {
     fn default() -> Self {
         // Starts at 0: the first data ramps in over `recover`, like data returning after a gap.
-        Self { factor: 0.0, stale: false, trips: 0 }
+        Self {
+            factor: 0.0,
+            stale: false,
+            trips: 0,
+        }
     }
 }
 
 impl Watchdog {
     /// Advances by `dt_ms`. `age_ms` = time since the newest sample was received (None: nothing
     /// received yet). Returns the output factor in [0, 1].
-    pub fn step(&mut self, age_ms: Option<f64>, dt_ms: f64, timeout_ms: f64, ramp_ms: f64, recover_ms: f64) -> f64 {
-        let dt = if dt_ms.is_finite() { dt_ms.max(0.0) } else { 0.0 };
+    pub fn step(
+        &mut self,
+        age_ms: Option<f64>,
+        dt_ms: f64,
+        timeout_ms: f64,
+        ramp_ms: f64,
+        recover_ms: f64,
+    ) -> f64 {
+        let dt = if dt_ms.is_finite() {
+            dt_ms.max(0.0)
+        } else {
+            0.0
+        };
         let fresh = matches!(age_ms, Some(a) if a.is_finite() && a <= timeout_ms);
         if fresh {
             self.stale = false;
@@ -103,7 +118,10 @@ mod tests {
         // The last sample ages by 1 ms per tick.
         let f = run(&mut wd, (1..=100).map(|a| Some(a as f64)));
         assert_eq!(f[19], 1.0, "still full at exactly the 20 ms timeout");
-        assert!(f[20] < 1.0 && f[20] > 0.97, "fading starts after the timeout");
+        assert!(
+            f[20] < 1.0 && f[20] > 0.97,
+            "fading starts after the timeout"
+        );
         // 20 ms timeout + 50 ms ramp: zero by age 70 ms.
         assert_eq!(f[69], 0.0);
         assert!(f.windows(2).all(|w| w[1] <= w[0]), "monotonic fade");

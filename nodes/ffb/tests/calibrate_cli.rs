@@ -48,19 +48,43 @@ fn calibrate_writes_gain_and_clipping_drops_under_one_percent() {
     .unwrap();
     let cfg = FfbConfig::load(&config).unwrap();
     assert_eq!(cfg.slew_nm_per_ms, 3.0, "other keys kept");
-    assert!(std::fs::read_to_string(&config).unwrap().starts_with("# rig A"));
+    assert!(std::fs::read_to_string(&config)
+        .unwrap()
+        .starts_with("# rig A"));
     // The 99th percentile of the filtered session is close to the 48 Nm hump top, so the gain is
     // about 12.8 / 48.8 (hump + texture): well below 16/48.
     assert!(cfg.gain > 0.2 && cfg.gain < 16.0 / 48.0, "{}", cfg.gain);
 
     // Replay through the signal path at the calibrated gain.
-    let mut p = FfbPipeline::new(FfbConfig { sign_check: SignCheckConfig { enabled: false, ..Default::default() }, fade_in_ms: 1.0, recover_ms: 1.0, ..cfg.clone() }).unwrap();
-    let mut before = FfbPipeline::new(FfbConfig { gain: 1.0, sign_check: SignCheckConfig { enabled: false, ..Default::default() }, fade_in_ms: 1.0, recover_ms: 1.0, ..cfg }).unwrap();
+    let mut p = FfbPipeline::new(FfbConfig {
+        sign_check: SignCheckConfig {
+            enabled: false,
+            ..Default::default()
+        },
+        fade_in_ms: 1.0,
+        recover_ms: 1.0,
+        ..cfg.clone()
+    })
+    .unwrap();
+    let mut before = FfbPipeline::new(FfbConfig {
+        gain: 1.0,
+        sign_check: SignCheckConfig {
+            enabled: false,
+            ..Default::default()
+        },
+        fade_in_ms: 1.0,
+        recover_ms: 1.0,
+        ..cfg
+    })
+    .unwrap();
     for (i, t) in tq.iter().enumerate() {
         let now = (i as i64 + 1) * 1_000_000;
         let inp = TickInput {
             now_ns: now,
-            torque: Some(TorqueSample { column_torque_nm: *t, received_ns: now }),
+            torque: Some(TorqueSample {
+                column_torque_nm: *t,
+                received_ns: now,
+            }),
             wheel: WheelReading::default(),
             speed_mps: Some(20.0),
             estop: false,
@@ -83,7 +107,15 @@ fn dry_run_leaves_config_and_a_broken_mcap_is_refused_clearly() {
     let input = dir.path().join("run.csv");
     std::fs::write(&input, csv).unwrap();
     let config = dir.path().join("ffb.toml");
-    run(FfbCommand::Calibrate { input, limit_nm: 16.0, config: config.clone(), percentile: 99.0, median_window_ms: 20.0, dry_run: true }).unwrap();
+    run(FfbCommand::Calibrate {
+        input,
+        limit_nm: 16.0,
+        config: config.clone(),
+        percentile: 99.0,
+        median_window_ms: 20.0,
+        dry_run: true,
+    })
+    .unwrap();
     assert!(!config.exists());
     let e = run(FfbCommand::Calibrate {
         input: dir.path().join("s.mcap"),

@@ -18,12 +18,24 @@ fn run(ticks: usize, reversed: bool) -> (FfbPipeline, Vec<u64>) {
         let s = w.read().unwrap();
         let out = p.tick(&TickInput {
             now_ns: now,
-            torque: Some(TorqueSample { column_torque_nm: 8.0, received_ns: now }),
-            wheel: WheelReading { angle_rad: s.angle_rad, rate_rad_s: s.rate_rad_s, buttons: s.buttons },
+            torque: Some(TorqueSample {
+                column_torque_nm: 8.0,
+                received_ns: now,
+            }),
+            wheel: WheelReading {
+                angle_rad: s.angle_rad,
+                rate_rad_s: s.rate_rad_s,
+                buttons: s.buttons,
+            },
             speed_mps: Some(30.0),
             estop: false,
         });
-        w.write_torque(if reversed { -out.motor_nm } else { out.motor_nm }).unwrap();
+        w.write_torque(if reversed {
+            -out.motor_nm
+        } else {
+            out.motor_nm
+        })
+        .unwrap();
         w.advance(1e-3);
         trace.push(s.angle_rad.to_bits());
     }
@@ -35,7 +47,11 @@ fn sign_check_passes_on_mock_wheel_with_hands_on_then_full_torque() {
     let (p, _) = run(3000, false);
     assert_eq!(p.last().sign_check, SignCheckState::Passed);
     // After the 1 s fade-in: 8 Nm (gain 1, below the 12.8 Nm knee).
-    assert!((p.last().motor_nm - 8.0).abs() < 1e-9, "{}", p.last().motor_nm);
+    assert!(
+        (p.last().motor_nm - 8.0).abs() < 1e-9,
+        "{}",
+        p.last().motor_nm
+    );
 }
 
 #[test]

@@ -12,7 +12,12 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
     let rig = format!("ffbtest{}", std::process::id());
     let hub = Node::start(
         "test-hub",
-        &BusArgs { rig: rig.clone(), listen: vec!["tcp/127.0.0.1:0".into()], connect: vec!["none".into()], ..Default::default() },
+        &BusArgs {
+            rig: rig.clone(),
+            listen: vec!["tcp/127.0.0.1:0".into()],
+            connect: vec!["none".into()],
+            ..Default::default()
+        },
     )
     .unwrap();
     let locators = hub.locators();
@@ -39,9 +44,19 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
     let start = Instant::now();
     let mut i = 0u64;
     while start.elapsed() < Duration::from_secs(3) {
-        torque.put(&mut SteeringTorque { column_torque_nm: 8.0, ..Default::default() }).unwrap();
+        torque
+            .put(&mut SteeringTorque {
+                column_torque_nm: 8.0,
+                ..Default::default()
+            })
+            .unwrap();
         if i % 10 == 0 {
-            driver.put(&mut DriverInputs { steer_target_rad: Some(0.0), ..Default::default() }).unwrap();
+            driver
+                .put(&mut DriverInputs {
+                    steer_target_rad: Some(0.0),
+                    ..Default::default()
+                })
+                .unwrap();
         }
         i += 1;
         std::thread::sleep(Duration::from_millis(1));
@@ -55,7 +70,10 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
     }
     assert!(seen_full, "the node never reached the full 8 Nm");
     let w = wheel.get().expect("no WheelState from the node");
-    assert!(w.msg.angle_rad > 0.0, "8 Nm anticlockwise against the hands must turn the wheel positive");
+    assert!(
+        w.msg.angle_rad > 0.0,
+        "8 Nm anticlockwise against the hands must turn the wheel positive"
+    );
 
     // Physics stops: after well over 20 + 50 ms the output must be zero and a trip counted.
     std::thread::sleep(Duration::from_millis(500));

@@ -1,6 +1,8 @@
 //! Behaviour of the whole signal path, tick by tick (1 ms ticks, times in ns passed in).
 
-use rigsim_ffb::{FfbConfig, FfbPipeline, SignCheckConfig, SignCheckState, TickInput, TorqueSample, WheelReading};
+use rigsim_ffb::{
+    FfbConfig, FfbPipeline, SignCheckConfig, SignCheckState, TickInput, TorqueSample, WheelReading,
+};
 use rigsim_schemas::WatchdogState;
 
 const MS: i64 = 1_000_000;
@@ -8,7 +10,10 @@ const MS: i64 = 1_000_000;
 /// A pipeline with no sign check, no slew, instant fade-in and recovery: isolates one feature.
 fn plain() -> FfbConfig {
     FfbConfig {
-        sign_check: SignCheckConfig { enabled: false, ..Default::default() },
+        sign_check: SignCheckConfig {
+            enabled: false,
+            ..Default::default()
+        },
         slew_nm_per_ms: 0.0,
         fade_in_ms: 1.0,
         recover_ms: 1.0,
@@ -28,15 +33,30 @@ struct Rig {
 
 impl Rig {
     fn new(cfg: FfbConfig) -> Self {
-        Rig { p: FfbPipeline::new(cfg).unwrap(), now: 0, angle: 0.0, rate: 0.0, buttons: 0, speed: Some(30.0), estop: false }
+        Rig {
+            p: FfbPipeline::new(cfg).unwrap(),
+            now: 0,
+            angle: 0.0,
+            rate: 0.0,
+            buttons: 0,
+            speed: Some(30.0),
+            estop: false,
+        }
     }
     /// Advances 1 ms with a fresh torque sample (or none).
     fn tick(&mut self, torque: Option<f64>) -> f64 {
         self.now += MS;
         let inp = TickInput {
             now_ns: self.now,
-            torque: torque.map(|t| TorqueSample { column_torque_nm: t, received_ns: self.now }),
-            wheel: WheelReading { angle_rad: self.angle, rate_rad_s: self.rate, buttons: self.buttons },
+            torque: torque.map(|t| TorqueSample {
+                column_torque_nm: t,
+                received_ns: self.now,
+            }),
+            wheel: WheelReading {
+                angle_rad: self.angle,
+                rate_rad_s: self.rate,
+                buttons: self.buttons,
+            },
             speed_mps: self.speed,
             estop: self.estop,
         };
@@ -53,7 +73,10 @@ impl Rig {
 
 #[test]
 fn gain_then_identity_below_knee() {
-    let mut r = Rig::new(FfbConfig { gain: 0.5, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        gain: 0.5,
+        ..plain()
+    });
     // 10 Nm physics × 0.5 = 5 Nm, below the knee (12.8 Nm): passed unchanged.
     assert_eq!(r.settle(10.0), 5.0);
     assert_eq!(r.settle(-10.0), -5.0);
@@ -72,7 +95,10 @@ fn soft_knee_above_knee_compresses_not_cuts() {
 
 #[test]
 fn slew_rate_limits_steps() {
-    let mut r = Rig::new(FfbConfig { slew_nm_per_ms: 2.0, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        slew_nm_per_ms: 2.0,
+        ..plain()
+    });
     r.settle(0.0);
     // A 10 Nm step at 2 Nm/ms over 1 ms ticks: 2, 4, 6, 8, 10.
     let y: Vec<f64> = (0..6).map(|_| r.tick(Some(10.0))).collect();
@@ -81,7 +107,10 @@ fn slew_rate_limits_steps() {
 
 #[test]
 fn damping_opposes_wheel_rate() {
-    let mut r = Rig::new(FfbConfig { damping_nm_s_per_rad: 0.5, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        damping_nm_s_per_rad: 0.5,
+        ..plain()
+    });
     r.rate = 4.0;
     // 0 physics, 4 rad/s × 0.5 Nm s/rad = −2 Nm.
     assert_eq!(r.settle(0.0), -2.0);
@@ -89,7 +118,11 @@ fn damping_opposes_wheel_rate() {
 
 #[test]
 fn friction_compensation_adds_along_rate() {
-    let mut r = Rig::new(FfbConfig { friction_comp_nm: 0.4, friction_comp_rate_rad_s: 0.2, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        friction_comp_nm: 0.4,
+        friction_comp_rate_rad_s: 0.2,
+        ..plain()
+    });
     r.rate = 10.0;
     // tanh(50) = 1 to f64 precision → +0.4 Nm.
     assert!((r.settle(0.0) - 0.4).abs() < 1e-12);
@@ -97,7 +130,10 @@ fn friction_compensation_adds_along_rate() {
 
 #[test]
 fn inertia_compensation_from_encoder_acceleration() {
-    let mut r = Rig::new(FfbConfig { inertia_comp_kg_m2: 0.05, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        inertia_comp_kg_m2: 0.05,
+        ..plain()
+    });
     // Rate rising 0.02 rad/s per ms = 20 rad/s²; J·α = 0.05 × 20 = 1 Nm after the filter settles.
     let mut y = 0.0;
     for i in 0..200 {
@@ -121,7 +157,10 @@ fn parked_fade_scales_physics_torque() {
 fn min_force_off_by_default() {
     let mut r = Rig::new(plain());
     assert_eq!(r.settle(0.05), 0.05);
-    let mut r = Rig::new(FfbConfig { min_force_nm: 0.5, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        min_force_nm: 0.5,
+        ..plain()
+    });
     // 0.5 + 0.05·15.5/16 = 0.548 Nm.
     assert!((r.settle(0.05) - 0.5484375).abs() < 1e-12);
 }
@@ -141,7 +180,10 @@ fn end_stop_pushes_back_beyond_lock() {
 
 #[test]
 fn non_finite_torque_gives_zero_at_once() {
-    let mut r = Rig::new(FfbConfig { slew_nm_per_ms: 2.0, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        slew_nm_per_ms: 2.0,
+        ..plain()
+    });
     r.settle(10.0);
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
         assert_eq!(r.tick(Some(bad)), 0.0);
@@ -153,7 +195,10 @@ fn non_finite_torque_gives_zero_at_once() {
 
 #[test]
 fn watchdog_fades_within_50ms_and_recovers_smoothly() {
-    let mut r = Rig::new(FfbConfig { recover_ms: 200.0, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        recover_ms: 200.0,
+        ..plain()
+    });
     // Let the 200 ms recovery of the first data finish.
     for _ in 0..300 {
         r.tick(Some(10.0));
@@ -187,7 +232,10 @@ fn vm_stall_counts_a_trip_and_gives_zero() {
 
 #[test]
 fn fade_in_at_start() {
-    let mut r = Rig::new(FfbConfig { fade_in_ms: 100.0, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        fade_in_ms: 100.0,
+        ..plain()
+    });
     let y: Vec<f64> = (0..150).map(|_| r.tick(Some(10.0))).collect();
     // First tick has dt = 0 (no previous time), then 1/100 per ms.
     assert_eq!(y[0], 0.0);
@@ -198,7 +246,11 @@ fn fade_in_at_start() {
 
 #[test]
 fn estop_zero_immediately_until_released() {
-    let mut r = Rig::new(FfbConfig { estop_button_mask: 0b100, recover_ms: 100.0, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        estop_button_mask: 0b100,
+        recover_ms: 100.0,
+        ..plain()
+    });
     r.settle(10.0);
     for _ in 0..200 {
         r.tick(Some(10.0));
@@ -223,7 +275,10 @@ fn estop_zero_immediately_until_released() {
 
 #[test]
 fn sign_check_passes_with_a_wheel_that_follows() {
-    let cfg = FfbConfig { sign_check: SignCheckConfig::default(), ..plain() };
+    let cfg = FfbConfig {
+        sign_check: SignCheckConfig::default(),
+        ..plain()
+    };
     let mut r = Rig::new(cfg);
     // A wheel that turns positive under positive torque: angle += 0.001 rad per ms of +torque.
     let mut out = Vec::new();
@@ -243,7 +298,10 @@ fn sign_check_passes_with_a_wheel_that_follows() {
 
 #[test]
 fn sign_check_inverted_wheel_stays_at_zero() {
-    let cfg = FfbConfig { sign_check: SignCheckConfig::default(), ..plain() };
+    let cfg = FfbConfig {
+        sign_check: SignCheckConfig::default(),
+        ..plain()
+    };
     let mut r = Rig::new(cfg);
     for _ in 0..100 {
         let y = r.tick(Some(10.0));
@@ -256,7 +314,10 @@ fn sign_check_inverted_wheel_stays_at_zero() {
 
 #[test]
 fn clip_report_and_status() {
-    let mut r = Rig::new(FfbConfig { gain: 1.0, ..plain() });
+    let mut r = Rig::new(FfbConfig {
+        gain: 1.0,
+        ..plain()
+    });
     for _ in 0..10 {
         r.tick(Some(5.0));
     }

@@ -3,7 +3,9 @@
 //! limit, and a non-finite torque gives zero on that tick.
 
 use proptest::prelude::*;
-use rigsim_ffb::{SignCheckState, FfbConfig, FfbPipeline, SignCheckConfig, TickInput, TorqueSample, WheelReading};
+use rigsim_ffb::{
+    FfbConfig, FfbPipeline, SignCheckConfig, SignCheckState, TickInput, TorqueSample, WheelReading,
+};
 
 fn wild_f64() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -48,34 +50,51 @@ fn step() -> impl Strategy<Value = Step> {
         proptest::option::of(wild_f64()),
         proptest::bool::weighted(0.05),
     )
-        .prop_map(|(dt_ns, torque, sample_late_ns, angle, rate, buttons, speed, estop)| Step {
-            dt_ns,
-            torque,
-            sample_late_ns,
-            angle,
-            rate,
-            buttons,
-            speed,
-            estop,
-        })
+        .prop_map(
+            |(dt_ns, torque, sample_late_ns, angle, rate, buttons, speed, estop)| Step {
+                dt_ns,
+                torque,
+                sample_late_ns,
+                angle,
+                rate,
+                buttons,
+                speed,
+                estop,
+            },
+        )
 }
 
 fn config() -> impl Strategy<Value = FfbConfig> {
-    (0.1..40.0f64, 0.05..1.0f64, 0.0..50.0f64, 0.0..5.0f64, 0.0..2.0f64, 0.0..1.0f64, any::<bool>(), 0.0..0.5f64)
-        .prop_map(|(limit, knee, gain, slew, damp, inertia, sign, minf)| FfbConfig {
-            limit_nm: limit,
-            knee_fraction: knee,
-            gain,
-            slew_nm_per_ms: slew,
-            damping_nm_s_per_rad: damp,
-            inertia_comp_kg_m2: inertia,
-            friction_comp_nm: damp,
-            min_force_nm: minf * limit,
-            estop_button_mask: 0x8000_0000,
-            fade_in_ms: 5.0,
-            sign_check: SignCheckConfig { enabled: sign, torque_nm: limit * 0.1, ..Default::default() },
-            ..Default::default()
-        })
+    (
+        0.1..40.0f64,
+        0.05..1.0f64,
+        0.0..50.0f64,
+        0.0..5.0f64,
+        0.0..2.0f64,
+        0.0..1.0f64,
+        any::<bool>(),
+        0.0..0.5f64,
+    )
+        .prop_map(
+            |(limit, knee, gain, slew, damp, inertia, sign, minf)| FfbConfig {
+                limit_nm: limit,
+                knee_fraction: knee,
+                gain,
+                slew_nm_per_ms: slew,
+                damping_nm_s_per_rad: damp,
+                inertia_comp_kg_m2: inertia,
+                friction_comp_nm: damp,
+                min_force_nm: minf * limit,
+                estop_button_mask: 0x8000_0000,
+                fade_in_ms: 5.0,
+                sign_check: SignCheckConfig {
+                    enabled: sign,
+                    torque_nm: limit * 0.1,
+                    ..Default::default()
+                },
+                ..Default::default()
+            },
+        )
 }
 
 proptest! {

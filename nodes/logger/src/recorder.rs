@@ -257,7 +257,9 @@ impl Recorder {
                 // A fast producer fills the queue within one poll interval: wake the writer at a
                 // quarter full (`written` lags by < 64 records). At the rig's load the queue
                 // never gets there, so the writer keeps sleeping its whole poll.
-                if pushed.saturating_sub(self.shared.written.load(Ordering::Relaxed)) >= self.wake_writer_at {
+                if pushed.saturating_sub(self.shared.written.load(Ordering::Relaxed))
+                    >= self.wake_writer_at
+                {
                     self.writer.unpark();
                 }
                 true

@@ -57,7 +57,11 @@ impl RxCoalescer {
     /// Manages every connected TCP socket of this process: for a process whose only TCP
     /// sockets are its zenoh links (`rigsim node logger`).
     pub fn for_process() -> Self {
-        Self { fds: Vec::new(), inodes: Vec::new(), last_scan: Some(None) }
+        Self {
+            fds: Vec::new(),
+            inodes: Vec::new(),
+            last_scan: Some(None),
+        }
     }
 
     /// Manages exactly `fds` (connected TCP sockets the caller owns), and gives them the mark.
@@ -65,7 +69,11 @@ impl RxCoalescer {
         for &fd in fds {
             take(fd);
         }
-        Self { fds: fds.to_vec(), inodes: fds.iter().map(|&fd| inode(fd)).collect(), last_scan: None }
+        Self {
+            fds: fds.to_vec(),
+            inodes: fds.iter().map(|&fd| inode(fd)).collect(),
+            last_scan: None,
+        }
     }
 
     /// Lets queued bytes through while `work` runs: lowers the mark (the kernel wakes zenoh's
@@ -105,7 +113,12 @@ impl RxCoalescer {
         }
         // A socket is new if its descriptor is, or if a closed link's descriptor number now
         // belongs to another socket (a different inode): both get their buffer and mark.
-        let seen: Vec<(RawFd, Option<u64>)> = self.fds.iter().copied().zip(self.inodes.iter().copied()).collect();
+        let seen: Vec<(RawFd, Option<u64>)> = self
+            .fds
+            .iter()
+            .copied()
+            .zip(self.inodes.iter().copied())
+            .collect();
         let mut inodes = Vec::with_capacity(now.len());
         for &fd in &now {
             let ino = inode(fd);
@@ -153,7 +166,15 @@ fn getsockopt_int(fd: RawFd, level: i32, name: i32) -> Option<i32> {
     let mut len = std::mem::size_of::<libc::c_int>() as libc::socklen_t;
     // SAFETY: v and len are valid for writes of the sizes given; an fd that is not a socket
     // gives ENOTSOCK, not undefined behaviour.
-    let r = unsafe { libc::getsockopt(fd, level, name, (&mut v as *mut libc::c_int).cast(), &mut len) };
+    let r = unsafe {
+        libc::getsockopt(
+            fd,
+            level,
+            name,
+            (&mut v as *mut libc::c_int).cast(),
+            &mut len,
+        )
+    };
     (r == 0).then_some(v)
 }
 
@@ -168,14 +189,23 @@ pub fn is_connected_tcp(_fd: RawFd) -> bool {
 #[cfg(target_os = "linux")]
 pub fn is_connected_tcp(fd: RawFd) -> bool {
     let stream = getsockopt_int(fd, libc::SOL_SOCKET, libc::SO_TYPE) == Some(libc::SOCK_STREAM);
-    let inet = matches!(getsockopt_int(fd, libc::SOL_SOCKET, libc::SO_DOMAIN), Some(libc::AF_INET) | Some(libc::AF_INET6));
+    let inet = matches!(
+        getsockopt_int(fd, libc::SOL_SOCKET, libc::SO_DOMAIN),
+        Some(libc::AF_INET) | Some(libc::AF_INET6)
+    );
     if !(stream && inet) {
         return false;
     }
     let mut addr: libc::sockaddr_storage = unsafe { std::mem::zeroed() };
     let mut len = std::mem::size_of::<libc::sockaddr_storage>() as libc::socklen_t;
     // SAFETY: addr and len describe a writable sockaddr_storage.
-    unsafe { libc::getpeername(fd, (&mut addr as *mut libc::sockaddr_storage).cast(), &mut len) == 0 }
+    unsafe {
+        libc::getpeername(
+            fd,
+            (&mut addr as *mut libc::sockaddr_storage).cast(),
+            &mut len,
+        ) == 0
+    }
 }
 
 /// A socket's first mark, after making sure its receive buffer is at least [`RCVBUF_BYTES`]
@@ -209,7 +239,13 @@ fn setsockopt_int(fd: RawFd, name: i32, value: i32) {
     let v: libc::c_int = value;
     // SAFETY: v is a valid c_int for the duration of the call.
     unsafe {
-        libc::setsockopt(fd, libc::SOL_SOCKET, name, (&v as *const libc::c_int).cast(), std::mem::size_of::<libc::c_int>() as libc::socklen_t);
+        libc::setsockopt(
+            fd,
+            libc::SOL_SOCKET,
+            name,
+            (&v as *const libc::c_int).cast(),
+            std::mem::size_of::<libc::c_int>() as libc::socklen_t,
+        );
     }
 }
 
@@ -218,5 +254,9 @@ fn queued_bytes(fd: RawFd) -> i32 {
     let mut n: libc::c_int = 0;
     // SAFETY: FIONREAD writes one c_int.
     let r = unsafe { libc::ioctl(fd, libc::FIONREAD, &mut n) };
-    if r == 0 { n } else { 0 }
+    if r == 0 {
+        n
+    } else {
+        0
+    }
 }

@@ -422,7 +422,11 @@ fn a_filling_queue_wakes_the_writer_before_its_poll() {
     while rec.counters().written < 100 && std::time::Instant::now() < until {
         std::thread::sleep(Duration::from_millis(10));
     }
-    assert!(rec.counters().written >= 100, "the writer was not woken by a quarter-full queue: {} written", rec.counters().written);
+    assert!(
+        rec.counters().written >= 100,
+        "the writer was not woken by a quarter-full queue: {} written",
+        rec.counters().written
+    );
     assert_eq!(rec.counters().dropped, 0);
     rec.finish().unwrap();
 }

@@ -5,7 +5,9 @@
 //! wakes the reader by itself; `release` hands everything over.
 #![cfg(target_os = "linux")]
 
-use rigsim_logger::rx_coalesce::{is_connected_tcp, rcvbuf, RxCoalescer, HIGH_MARK_BYTES, RCVBUF_BYTES};
+use rigsim_logger::rx_coalesce::{
+    is_connected_tcp, rcvbuf, RxCoalescer, HIGH_MARK_BYTES, RCVBUF_BYTES,
+};
 use std::io::{Read, Write};
 use std::net::{TcpListener, TcpStream};
 use std::os::fd::AsRawFd;
@@ -19,8 +21,14 @@ impl EdgeEpoll {
         // SAFETY: plain epoll syscalls on descriptors this test owns.
         let ep = unsafe { libc::epoll_create1(0) };
         assert!(ep >= 0);
-        let mut ev = libc::epoll_event { events: (libc::EPOLLIN | libc::EPOLLET) as u32, u64: 7 };
-        assert_eq!(unsafe { libc::epoll_ctl(ep, libc::EPOLL_CTL_ADD, fd, &mut ev) }, 0);
+        let mut ev = libc::epoll_event {
+            events: (libc::EPOLLIN | libc::EPOLLET) as u32,
+            u64: 7,
+        };
+        assert_eq!(
+            unsafe { libc::epoll_ctl(ep, libc::EPOLL_CTL_ADD, fd, &mut ev) },
+            0
+        );
         EdgeEpoll(ep)
     }
 
@@ -68,7 +76,10 @@ fn only_connected_tcp_sockets_are_taken() {
     let (listener, client, server) = connected_pair();
     assert!(is_connected_tcp(client.as_raw_fd()));
     assert!(is_connected_tcp(server.as_raw_fd()));
-    assert!(!is_connected_tcp(listener.as_raw_fd()), "a listener has no peer");
+    assert!(
+        !is_connected_tcp(listener.as_raw_fd()),
+        "a listener has no peer"
+    );
     let udp = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
     assert!(!is_connected_tcp(udp.as_raw_fd()));
     let file = std::fs::File::open("/proc/self/status").unwrap();
@@ -81,16 +92,26 @@ fn queued_bytes_wake_the_reader_only_when_opened_and_none_is_lost() {
     let mut c = RxCoalescer::for_sockets(&[server.as_raw_fd()]);
     // The buffer is far larger than what is held back, so the sender's window stays open. The
     // kernel gives twice what is asked, at most twice net.core.rmem_max.
-    let rmem_max: i32 = std::fs::read_to_string("/proc/sys/net/core/rmem_max").unwrap().trim().parse().unwrap();
+    let rmem_max: i32 = std::fs::read_to_string("/proc/sys/net/core/rmem_max")
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
     let want = RCVBUF_BYTES.min(2 * rmem_max);
     let got = rcvbuf(server.as_raw_fd()).unwrap();
-    assert!(got >= want, "receive buffer {got} bytes, expected at least {want}");
+    assert!(
+        got >= want,
+        "receive buffer {got} bytes, expected at least {want}"
+    );
     let ep = EdgeEpoll::on(server.as_raw_fd());
     // 300-byte "batches", as a publisher sends them, well under the mark.
     for _ in 0..10 {
         client.write_all(&[0xA5; 300]).unwrap();
     }
-    assert!(!ep.woke_within(100), "3 000 bytes under a {HIGH_MARK_BYTES}-byte mark woke the reader");
+    assert!(
+        !ep.woke_within(100),
+        "3 000 bytes under a {HIGH_MARK_BYTES}-byte mark woke the reader"
+    );
     // The opening wakes the reader while the caller's work runs, and the reader gets it all.
     let woke = c.open_while(|| ep.woke_within(1000));
     assert!(woke, "lowering the mark did not wake the reader");
@@ -99,8 +120,13 @@ fn queued_bytes_wake_the_reader_only_when_opened_and_none_is_lost() {
     client.write_all(&[0x5A; 300]).unwrap();
     assert!(!ep.woke_within(100));
     // Enough queued bytes wake the reader without an opening (the bound on any delay).
-    client.write_all(&vec![1u8; HIGH_MARK_BYTES as usize]).unwrap();
-    assert!(ep.woke_within(1000), "a full mark's worth of bytes did not wake the reader");
+    client
+        .write_all(&vec![1u8; HIGH_MARK_BYTES as usize])
+        .unwrap();
+    assert!(
+        ep.woke_within(1000),
+        "a full mark's worth of bytes did not wake the reader"
+    );
     assert_eq!(read_queued(&mut server), 300 + HIGH_MARK_BYTES as usize);
 }
 
@@ -113,7 +139,10 @@ fn release_lets_everything_through_and_says_whether_it_was_read() {
     assert!(!ep.woke_within(100));
     // Nobody reads: release reports it after its wait.
     assert!(!c.release(Duration::from_millis(30)));
-    assert!(ep.woke_within(1000), "after release the socket is at the kernel's default mark");
+    assert!(
+        ep.woke_within(1000),
+        "after release the socket is at the kernel's default mark"
+    );
     // A reader that drains the socket: release reports success.
     let mut c = RxCoalescer::for_sockets(&[server.as_raw_fd()]);
     client.write_all(&[4u8; 500]).unwrap();
@@ -127,6 +156,9 @@ fn release_lets_everything_through_and_says_whether_it_was_read() {
         }
         got
     });
-    assert!(c.release(Duration::from_secs(5)), "the socket was not read empty");
+    assert!(
+        c.release(Duration::from_secs(5)),
+        "the socket was not read empty"
+    );
     assert_eq!(reader.join().unwrap(), 1000);
 }

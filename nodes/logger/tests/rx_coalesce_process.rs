@@ -20,13 +20,23 @@ fn shrink(fd: i32) {
     let small: libc::c_int = 4096;
     // SAFETY: setsockopt on a socket this test owns, with a valid c_int.
     unsafe {
-        libc::setsockopt(fd, libc::SOL_SOCKET, libc::SO_RCVBUF, (&small as *const libc::c_int).cast(), 4);
+        libc::setsockopt(
+            fd,
+            libc::SOL_SOCKET,
+            libc::SO_RCVBUF,
+            (&small as *const libc::c_int).cast(),
+            4,
+        );
     }
 }
 
 #[test]
 fn finds_new_sockets_and_a_reused_descriptor_number() {
-    let rmem_max: i32 = std::fs::read_to_string("/proc/sys/net/core/rmem_max").unwrap().trim().parse().unwrap();
+    let rmem_max: i32 = std::fs::read_to_string("/proc/sys/net/core/rmem_max")
+        .unwrap()
+        .trim()
+        .parse()
+        .unwrap();
     let want = RCVBUF_BYTES.min(2 * rmem_max);
     let (_l1, _c1, s1) = server_socket();
     let fd = s1.into_raw_fd();
@@ -34,7 +44,11 @@ fn finds_new_sockets_and_a_reused_descriptor_number() {
     assert!(rcvbuf(fd).unwrap() < want);
     let mut c = RxCoalescer::for_process();
     c.open_while(|| ());
-    assert!(rcvbuf(fd).unwrap() >= want, "the scan did not take the socket: buffer {:?}", rcvbuf(fd));
+    assert!(
+        rcvbuf(fd).unwrap() >= want,
+        "the scan did not take the socket: buffer {:?}",
+        rcvbuf(fd)
+    );
 
     // The link closes and another socket gets its descriptor number, with a small buffer.
     let (_l2, _c2, s2) = server_socket();
@@ -48,7 +62,11 @@ fn finds_new_sockets_and_a_reused_descriptor_number() {
     // The next scan (once a second) sees a different socket behind the same number.
     std::thread::sleep(Duration::from_millis(1100));
     c.open_while(|| ());
-    assert!(rcvbuf(fd).unwrap() >= want, "a reused descriptor number was not taken: buffer {:?}", rcvbuf(fd));
+    assert!(
+        rcvbuf(fd).unwrap() >= want,
+        "a reused descriptor number was not taken: buffer {:?}",
+        rcvbuf(fd)
+    );
     c.release(Duration::from_millis(10));
     // SAFETY: our own duplicate.
     unsafe { libc::close(fd) };

@@ -29,11 +29,18 @@ pub fn driver_knowledge(setup: &Setup) -> Result<VehicleKnowledge, String> {
     let speed = AERO_SPEED_KMH / 3.6;
     let rh = v.setup.static_setup.ride_height_m;
     let loads = v.aero.loads(speed, rh[0], rh[1]);
-    let cla_m2 = (loads.front_downforce_n + loads.rear_downforce_n) / (0.5 * v.aero.air_density_kg_per_m3 * speed * speed);
+    let cla_m2 = (loads.front_downforce_n + loads.rear_downforce_n)
+        / (0.5 * v.aero.air_density_kg_per_m3 * speed * speed);
     // Peak power at the wheels: max over the full-throttle curve of T·ω, times the driveline
     // efficiency.
     let pt = &setup.powertrain;
-    let power_w = pt.engine.curve_w.iter().map(|&w| pt.engine_torque(w, 1.0) * w).fold(0.0, f64::max) * pt.efficiency;
+    let power_w = pt
+        .engine
+        .curve_w
+        .iter()
+        .map(|&w| pt.engine_torque(w, 1.0) * w)
+        .fold(0.0, f64::max)
+        * pt.efficiency;
     // Brake force per bar at the contact patches: wheel torques at 1 bar over the rolling radius.
     let t = setup.brakes.wheel_torques(1.0);
     let brake_n_per_bar = (t[0] + t[1]) / out_f.re_m + (t[2] + t[3]) / out_r.re_m;
@@ -68,11 +75,19 @@ mod tests {
         // Thesis ch. 5: Cz·A 0.8384 + 1.3657 = 2.2041 m² (flat map at the static ride heights).
         assert!((k.cla_m2 - 2.2041).abs() < 0.01, "{}", k.cla_m2);
         // Steering ratio 12.44:1 from the hardpoints (issue #4 closing figures).
-        assert!((1.0 / k.steering_ratio - 12.44).abs() < 0.05, "{}", 1.0 / k.steering_ratio);
+        assert!(
+            (1.0 / k.steering_ratio - 12.44).abs() < 0.05,
+            "{}",
+            1.0 / k.steering_ratio
+        );
         // Sanity bounds that follow from the data, not tuned: a slick's μ in 1.2..2.5, brake
         // force per bar positive, power below the engine's peak torque × rev limit.
         assert!((1.2..2.5).contains(&k.mu), "{}", k.mu);
-        assert!(k.brake_n_per_bar > 0.0 && k.front_cornering_stiffness_npr > 0.0 && k.rear_cornering_stiffness_npr > 0.0);
+        assert!(
+            k.brake_n_per_bar > 0.0
+                && k.front_cornering_stiffness_npr > 0.0
+                && k.rear_cornering_stiffness_npr > 0.0
+        );
         let pt = Setup::load(&dir).unwrap().powertrain;
         let t_max = pt.engine.curve_t.iter().cloned().fold(0.0, f64::max);
         assert!(k.power_w > 0.0 && k.power_w < t_max * pt.engine.rev_limit_w);

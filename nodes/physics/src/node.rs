@@ -23,7 +23,9 @@ use crate::rt::stats::LoopStatsAcc;
 use crate::setup::Setup;
 use anyhow::{Context, Result};
 use rigsim_bus::{mono_now_ns, BusArgs, Node, Ticker};
-use rigsim_schemas::{DriverInputs, SimCommand, SimControl, SteeringTorque, VehicleState, WheelState};
+use rigsim_schemas::{
+    DriverInputs, SimCommand, SimControl, SteeringTorque, VehicleState, WheelState,
+};
 use rigsim_track::Track;
 use std::path::PathBuf;
 use std::sync::mpsc;
@@ -65,12 +67,18 @@ type Built = std::result::Result<Model, String>;
 
 /// Runs the node until SIGINT/SIGTERM or `--seconds` of sim time.
 pub fn run(args: NodeArgs) -> Result<()> {
-    let setup = Setup::load(&args.vehicle).with_context(|| format!("loading the vehicle {}", args.vehicle.display()))?;
-    let model = Model::new(setup).with_context(|| format!("building the model of {}", args.vehicle.display()))?;
-    let track = Track::load(&args.track).with_context(|| format!("loading the track {}", args.track.display()))?;
+    let setup = Setup::load(&args.vehicle)
+        .with_context(|| format!("loading the vehicle {}", args.vehicle.display()))?;
+    let model = Model::new(setup)
+        .with_context(|| format!("building the model of {}", args.vehicle.display()))?;
+    let track = Track::load(&args.track)
+        .with_context(|| format!("loading the track {}", args.track.display()))?;
     let start_mps = args.start_speed.unwrap_or(0.0) / 3.6;
     if !(start_mps.is_finite() && start_mps >= 0.0) {
-        anyhow::bail!("--start-speed {:?}: expected a speed ≥ 0 km/h", args.start_speed);
+        anyhow::bail!(
+            "--start-speed {:?}: expected a speed ≥ 0 km/h",
+            args.start_speed
+        );
     }
     let max_ticks = match args.seconds {
         Some(s) if s.is_finite() && s > 0.0 => Some((s * 1000.0).round() as u64),
@@ -85,7 +93,11 @@ pub fn run(args: NodeArgs) -> Result<()> {
     let wheel = node.latest::<WheelState>()?;
     let control = node.queue::<SimControl>(64)?;
     let latest_inputs = node.latest::<DriverInputs>()?;
-    let input_fifo = if args.lockstep { Some(node.queue::<DriverInputs>(4096)?) } else { None };
+    let input_fifo = if args.lockstep {
+        Some(node.queue::<DriverInputs>(4096)?)
+    } else {
+        None
+    };
     let (built_tx, built_rx) = mpsc::channel::<(String, Built)>();
 
     if !args.lockstep && !args.no_realtime {
@@ -103,7 +115,11 @@ pub fn run(args: NodeArgs) -> Result<()> {
         args.vehicle.display(),
         track.name(),
         track.length_m(),
-        if args.lockstep { "lockstep" } else { "real time 1 kHz" }
+        if args.lockstep {
+            "lockstep"
+        } else {
+            "real time 1 kHz"
+        }
     );
 
     let policy = StalePolicy::default();
@@ -120,7 +136,14 @@ pub fn run(args: NodeArgs) -> Result<()> {
     let publish = |sim: &Sim, running: bool, wheel: &Option<WheelState>| -> Result<()> {
         let mut vs = sim.vehicle_state();
         state_pub.put(&mut vs)?;
-        let mut st = if running { sim.steering_torque() } else { SteeringTorque { header: vs.header.clone(), ..Default::default() } };
+        let mut st = if running {
+            sim.steering_torque()
+        } else {
+            SteeringTorque {
+                header: vs.header.clone(),
+                ..Default::default()
+            }
+        };
         if let Some(w) = wheel {
             st.wheel_state_seq = w.header.seq;
             st.wheel_state_sent_mono_ns = w.header.sent_mono_ns;
@@ -192,7 +215,9 @@ pub fn run(args: NodeArgs) -> Result<()> {
                 }
                 continue;
             }
-            let age = last_inputs.as_ref().map(|d| (sim.tick() + 1).saturating_sub(d.header.tick) as i64 * 1_000_000);
+            let age = last_inputs
+                .as_ref()
+                .map(|d| (sim.tick() + 1).saturating_sub(d.header.tick) as i64 * 1_000_000);
             (true, age, None)
         } else {
             let tick = ticker.wait();
@@ -207,7 +232,10 @@ pub fn run(args: NodeArgs) -> Result<()> {
         // to a whole period old: the WheelState → SteeringTorque latency would gain 1 ms).
         let wheel_state = wheel.get().map(|r| r.msg);
         let t0 = Instant::now();
-        let chosen = policy.choose(last_inputs.as_ref().zip(age_ns), wheel_state.as_ref().map(|w| w.angle_rad));
+        let chosen = policy.choose(
+            last_inputs.as_ref().zip(age_ns),
+            wheel_state.as_ref().map(|w| w.angle_rad),
+        );
         if step_now {
             sim.step(&chosen.inputs);
             stepped_ticks += 1;
@@ -215,7 +243,12 @@ pub fn run(args: NodeArgs) -> Result<()> {
         publish(&sim, running, &wheel_state)?;
         last_publish = Instant::now();
         if let Some(tick) = tick_info {
-            stats.record(tick.period_error_us, t0.elapsed().as_secs_f64() * 1e6, tick.skipped, tick.late);
+            stats.record(
+                tick.period_error_us,
+                t0.elapsed().as_secs_f64() * 1e6,
+                tick.skipped,
+                tick.late,
+            );
         } else {
             stats.record(0.0, t0.elapsed().as_secs_f64() * 1e6, 0, false);
         }
@@ -226,7 +259,10 @@ pub fn run(args: NodeArgs) -> Result<()> {
             let mut w = Vec::new();
             if chosen.stale && running {
                 w.push(match age_ns {
-                    Some(a) => format!("driver inputs stale ({:.0} ms old): throttle 0, brake held", a as f64 / 1e6),
+                    Some(a) => format!(
+                        "driver inputs stale ({:.0} ms old): throttle 0, brake held",
+                        a as f64 / 1e6
+                    ),
                     None => "no driver inputs yet: throttle 0, brake held".to_string(),
                 });
             }
@@ -246,7 +282,9 @@ pub fn run(args: NodeArgs) -> Result<()> {
         }
     }
     node.set_loop_stats(stats.snapshot());
-    let best = sim.best_lap_s().map_or("-".to_string(), |b| format!("{b:.3} s"));
+    let best = sim
+        .best_lap_s()
+        .map_or("-".to_string(), |b| format!("{b:.3} s"));
     println!(
         "physics: {} ticks stepped (sim {:.3} s), {} missed ticks, {} late, period error p99 {:.1} µs, laps {}, best lap {}",
         stepped_ticks,

@@ -71,7 +71,8 @@ fn impulse_gain() -> f64 {
 
 #[test]
 fn bus_sampled_wheel_angle_gives_a_bounded_column_inertia_torque() {
-    let setup = Setup::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312")).unwrap();
+    let setup =
+        Setup::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312")).unwrap();
     let j = setup.options.steering.column_inertia;
     assert!(j > 0.0, "the F312 column has inertia (options.toml)");
     let ticks = 4000;
@@ -108,11 +109,17 @@ fn bus_sampled_wheel_angle_gives_a_bounded_column_inertia_torque() {
         j * bound,
         err_max * 1e3
     );
-    assert!(filt_peak <= bound, "filtered {filt_peak} rad/s² above the bound {bound}");
+    assert!(
+        filt_peak <= bound,
+        "filtered {filt_peak} rad/s² above the bound {bound}"
+    );
     // The error is what two 1 kHz clocks make: the sample used is 0.1 to 1.6 ms old, never more
     // than 1 ms off the mean 0.85 ms, so at most 1 ms of motion at the peak rate ωA.
     assert!(err_max <= 1e-3 * w * A_RAD, "sampling error {err_max} rad");
     // And the reason for the filter: raw differences of the same samples are an order of
     // magnitude beyond both the true acceleration and the filtered one.
-    assert!(raw_peak > 10.0 * filt_peak, "raw {raw_peak} vs filtered {filt_peak}");
+    assert!(
+        raw_peak > 10.0 * filt_peak,
+        "raw {raw_peak} vs filtered {filt_peak}"
+    );
 }

@@ -27,10 +27,23 @@ fn root() -> PathBuf {
 }
 
 fn hub(rig: &str) -> (Node, Vec<String>) {
-    let args = BusArgs { rig: rig.into(), listen: vec!["tcp/127.0.0.1:0".into()], connect: vec!["none".into()], ..Default::default() };
+    let args = BusArgs {
+        rig: rig.into(),
+        listen: vec!["tcp/127.0.0.1:0".into()],
+        connect: vec!["none".into()],
+        ..Default::default()
+    };
     let node = Node::start("test-hub", &args).expect("hub");
-    let locators: Vec<String> = node.locators().into_iter().filter(|l| l.starts_with("tcp/127.0.0.1")).collect();
-    assert!(!locators.is_empty(), "hub has no loopback locator: {:?}", node.locators());
+    let locators: Vec<String> = node
+        .locators()
+        .into_iter()
+        .filter(|l| l.starts_with("tcp/127.0.0.1"))
+        .collect();
+    assert!(
+        !locators.is_empty(),
+        "hub has no loopback locator: {:?}",
+        node.locators()
+    );
     (node, locators)
 }
 
@@ -68,7 +81,13 @@ fn run_lockstep(rig: &str, seconds: u32) -> (Vec<VehicleState>, Vec<DriverInputs
     std::thread::spawn(move || rigsim_driver::node::run(driver_args).expect("driver node"));
 
     let mut child = Command::new(env!("CARGO_BIN_EXE_rigsim-physics"))
-        .args(["--lockstep", "--seconds", &seconds.to_string(), "--start-speed", "100"])
+        .args([
+            "--lockstep",
+            "--seconds",
+            &seconds.to_string(),
+            "--start-speed",
+            "100",
+        ])
         .arg("--vehicle")
         .arg(root().join("vehicles/f312"))
         .arg("--track")
@@ -87,7 +106,10 @@ fn run_lockstep(rig: &str, seconds: u32) -> (Vec<VehicleState>, Vec<DriverInputs
         }
         if Instant::now() > deadline {
             let _ = child.kill();
-            panic!("physics did not finish {seconds} s of sim time in 120 s (last tick {:?})", states.last().map(|s| s.header.tick));
+            panic!(
+                "physics did not finish {seconds} s of sim time in 120 s (last tick {:?})",
+                states.last().map(|s| s.header.tick)
+            );
         }
         std::thread::sleep(Duration::from_millis(10));
     };
@@ -102,10 +124,36 @@ fn run_lockstep(rig: &str, seconds: u32) -> (Vec<VehicleState>, Vec<DriverInputs
 }
 
 fn finite(v: &VehicleState) -> bool {
-    let mut xs = vec![v.speed_mps, v.steering_wheel_angle_rad, v.rack_travel_m, v.engine_rpm, v.throttle, v.brake_bar, v.lap_distance_m];
-    xs.extend(v.position_m.iter().chain(&v.orientation_rad).chain(&v.velocity_mps).chain(&v.angular_velocity_rad_s).chain(&v.acceleration_mps2));
+    let mut xs = vec![
+        v.speed_mps,
+        v.steering_wheel_angle_rad,
+        v.rack_travel_m,
+        v.engine_rpm,
+        v.throttle,
+        v.brake_bar,
+        v.lap_distance_m,
+    ];
+    xs.extend(
+        v.position_m
+            .iter()
+            .chain(&v.orientation_rad)
+            .chain(&v.velocity_mps)
+            .chain(&v.angular_velocity_rad_s)
+            .chain(&v.acceleration_mps2),
+    );
     for c in &v.corners {
-        xs.extend([c.fz_n, c.slip_angle_rad, c.slip_ratio, c.fx_n, c.fy_n, c.mz_nm, c.suspension_travel_m, c.camber_rad, c.steer_rad, c.wheel_speed_rad_s]);
+        xs.extend([
+            c.fz_n,
+            c.slip_angle_rad,
+            c.slip_ratio,
+            c.fx_n,
+            c.fy_n,
+            c.mz_nm,
+            c.suspension_travel_m,
+            c.camber_rad,
+            c.steer_rad,
+            c.wheel_speed_rad_s,
+        ]);
     }
     xs.iter().all(|x| x.is_finite())
 }
@@ -123,9 +171,19 @@ fn physics_and_driver_drive_in_lockstep_every_tick_on_track() {
     assert_eq!(states[0].header.seq, 0, "first VehicleState missing");
     assert_eq!(states[0].header.tick, 0);
     for w in states.windows(2) {
-        assert_eq!(w[1].header.seq, w[0].header.seq + 1, "VehicleState seq gap at tick {}", w[0].header.tick);
+        assert_eq!(
+            w[1].header.seq,
+            w[0].header.seq + 1,
+            "VehicleState seq gap at tick {}",
+            w[0].header.tick
+        );
         let dt = w[1].header.tick - w[0].header.tick;
-        assert!(dt <= 1, "tick jumped from {} to {}", w[0].header.tick, w[1].header.tick);
+        assert!(
+            dt <= 1,
+            "tick jumped from {} to {}",
+            w[0].header.tick,
+            w[1].header.tick
+        );
     }
     assert_eq!(states.last().unwrap().header.tick, last_tick);
     let mut by_tick: BTreeMap<u64, &VehicleState> = BTreeMap::new();
@@ -141,12 +199,20 @@ fn physics_and_driver_drive_in_lockstep_every_tick_on_track() {
     let track = Track::load(root().join("tracks/default.toml")).unwrap();
     let mut distance = 0.0;
     let mut prev_s = by_tick[&0].lap_distance_m;
-    eprintln!("lap length {:.0} m, grid at s = {prev_s:.3} m", track.length_m());
+    eprintln!(
+        "lap length {:.0} m, grid at s = {prev_s:.3} m",
+        track.length_m()
+    );
     for s in by_tick.values() {
         assert!(finite(s), "non-finite state at tick {}", s.header.tick);
         let p = track.project(s.position_m[0], s.position_m[1], Some(prev_s));
         let half = 0.5 * track.width_at(p.s_m);
-        assert!(p.lateral_offset_m.abs() <= half, "off track at tick {}: {:.2} m from the centre line", s.header.tick, p.lateral_offset_m);
+        assert!(
+            p.lateral_offset_m.abs() <= half,
+            "off track at tick {}: {:.2} m from the centre line",
+            s.header.tick,
+            p.lateral_offset_m
+        );
         // Progress wrapped to (−L/2, L/2]: crossing the line forwards is small and positive.
         let l = track.length_m();
         let mut ds = (s.lap_distance_m - prev_s).rem_euclid(l);
@@ -166,7 +232,10 @@ fn physics_and_driver_drive_in_lockstep_every_tick_on_track() {
 fn scripted(tick: u64) -> DriverInputs {
     let t = tick as f64 * 1e-3;
     DriverInputs {
-        header: Header { tick, ..Header::default() },
+        header: Header {
+            tick,
+            ..Header::default()
+        },
         throttle: if t < 2.0 { 0.8 } else { 0.0 },
         brake_bar: if t < 2.0 { 0.0 } else { 30.0 },
         gear_up: (1200..1250).contains(&tick),
@@ -208,26 +277,49 @@ fn lockstep_output_is_bit_identical_to_the_offline_run() {
         if let Some(s) = child.try_wait().unwrap() {
             break s;
         }
-        assert!(Instant::now() < deadline, "no progress: last tick {:?}", by_tick.keys().last());
+        assert!(
+            Instant::now() < deadline,
+            "no progress: last tick {:?}",
+            by_tick.keys().last()
+        );
     };
     while let Some(r) = states_q.try_recv() {
         by_tick.entry(r.msg.header.tick).or_insert(r.msg);
     }
     assert!(status.success());
-    assert_eq!(by_tick.len() as u64, TICKS + 1, "every tick 0..={TICKS} published");
+    assert_eq!(
+        by_tick.len() as u64,
+        TICKS + 1,
+        "every tick 0..={TICKS} published"
+    );
 
     let track = Track::load(root().join("tracks/default.toml")).unwrap();
     let setup = Setup::load(&root().join("vehicles/f312")).unwrap();
     let mut sim = Sim::new(Model::new(setup).unwrap(), &track, 60.0 / 3.6);
     let policy = StalePolicy::default();
-    let strip = |v: &VehicleState| VehicleState { header: Header { seq: 0, sent_mono_ns: 0, ..v.header.clone() }, ..v.clone() };
+    let strip = |v: &VehicleState| VehicleState {
+        header: Header {
+            seq: 0,
+            sent_mono_ns: 0,
+            ..v.header.clone()
+        },
+        ..v.clone()
+    };
     assert_eq!(strip(&sim.vehicle_state()), strip(&by_tick[&0]));
     for tick in 1..=TICKS {
         sim.step(&policy.choose(Some((&scripted(tick), 0)), None).inputs);
         let offline = strip(&sim.vehicle_state());
-        assert!(offline == strip(&by_tick[&tick]), "tick {tick}: bus state differs from the offline run");
+        assert!(
+            offline == strip(&by_tick[&tick]),
+            "tick {tick}: bus state differs from the offline run"
+        );
     }
     // The script did something: the car moved and shifted up.
     let last = &by_tick[&TICKS];
-    assert!(last.gear >= 2 && last.lap_distance_m > 30.0, "gear {} at {} m", last.gear, last.lap_distance_m);
+    assert!(
+        last.gear >= 2 && last.lap_distance_m > 30.0,
+        "gear {} at {} m",
+        last.gear,
+        last.lap_distance_m
+    );
 }

@@ -51,7 +51,9 @@ fn driver_launches_from_rest_and_laps() {
         }
         // Slip ratio (ωR − V)/V has no meaning near standstill (V → 0), so from 10 km/h.
         if t100.is_none() && vs.speed_mps * 3.6 > 10.0 {
-            max_launch_slip = max_launch_slip.max(vs.corners[2].slip_ratio.abs()).max(vs.corners[3].slip_ratio.abs());
+            max_launch_slip = max_launch_slip
+                .max(vs.corners[2].slip_ratio.abs())
+                .max(vs.corners[3].slip_ratio.abs());
         }
         if sim.laps() >= 1 {
             break;
@@ -64,7 +66,12 @@ fn driver_launches_from_rest_and_laps() {
                 c[2].slip_ratio, c[3].slip_ratio, c[2].wheel_speed_rad_s, sim.track_position().1
             );
         }
-        assert!(sim.on_track(), "left the track at t = {:.2} s: {:?}", k as f64 * 1e-3, sim.track_position());
+        assert!(
+            sim.on_track(),
+            "left the track at t = {:.2} s: {:?}",
+            k as f64 * 1e-3,
+            sim.track_position()
+        );
     }
     eprintln!(
         "min vx {min_vx:.3} m/s, 0-100 km/h {t100:?} s, max rear slip ratio to 100 km/h {max_launch_slip:.3}, lap {:?} s, upshifts (gear, km/h, tick) {upshift_speeds:?}",
@@ -74,14 +81,26 @@ fn driver_launches_from_rest_and_laps() {
     assert!(t100.is_some(), "never reached 100 km/h");
     // Traction: the peak of a racing slick's Fx(κ) curve lies near κ ≈ 0.1 (thesis App. B, the
     // Hankook F3 fit); a launch that spins the rears beyond 0.15 is wheelspin, not drive.
-    assert!(max_launch_slip < 0.15, "wheelspin at launch: slip ratio {max_launch_slip:.3}");
+    assert!(
+        max_launch_slip < 0.15,
+        "wheelspin at launch: slip ratio {max_launch_slip:.3}"
+    );
     // The launch's upshifts go 1→2→3… at rising speed (the bug this guards against: shifting
     // up on a spinning wheel's rpm, into 6th at 50 km/h).
     let launch: Vec<_> = upshift_speeds.iter().take_while(|u| u.2 < 15_000).collect();
-    assert!(launch.len() >= 3, "fewer than 3 upshifts in the first 15 s: {launch:?}");
+    assert!(
+        launch.len() >= 3,
+        "fewer than 3 upshifts in the first 15 s: {launch:?}"
+    );
     for w in launch.windows(2) {
         assert_eq!(w[1].0, w[0].0 + 1, "gears skipped: {launch:?}");
-        assert!(w[1].1 > w[0].1, "upshift at a lower speed than the one before: {launch:?}");
+        assert!(
+            w[1].1 > w[0].1,
+            "upshift at a lower speed than the one before: {launch:?}"
+        );
     }
-    assert!(sim.laps() >= 1, "no lap completed in {seconds} s of sim time");
+    assert!(
+        sim.laps() >= 1,
+        "no lap completed in {seconds} s of sim time"
+    );
 }

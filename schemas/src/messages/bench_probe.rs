@@ -10,4 +10,11 @@ pub struct BenchProbe {
     /// Padding bytes to reach the wanted message size.
     pub padding: Vec<u8>,
 }
-impl_message!(BenchProbe, id = 100, version = 1, name = "rigsim.BenchProbe", topic = "bench/probe", delivery = RealTime);
+impl_message!(
+    BenchProbe,
+    id = 100,
+    version = 1,
+    name = "rigsim.BenchProbe",
+    topic = "bench/probe",
+    delivery = RealTime
+);

@@ -25,4 +25,11 @@ pub struct DriverInputs {
     /// (anticlockwise seen by the driver). Drives a mock wheel's "hands"; `None` from real pedals.
     pub steer_target_rad: Option<f64>,
 }
-impl_message!(DriverInputs, id = 1, version = 1, name = "rigsim.DriverInputs", topic = "driver/inputs", delivery = RealTime);
+impl_message!(
+    DriverInputs,
+    id = 1,
+    version = 1,
+    name = "rigsim.DriverInputs",
+    topic = "driver/inputs",
+    delivery = RealTime
+);

@@ -44,4 +44,11 @@ pub struct FfbStatus {
     /// Gain that would bring clipping under 2.5 %, when clipping is above it.
     pub suggested_gain: Option<f64>,
 }
-impl_message!(FfbStatus, id = 5, version = 1, name = "rigsim.FfbStatus", topic = "ffb/status", delivery = Reliable);
+impl_message!(
+    FfbStatus,
+    id = 5,
+    version = 1,
+    name = "rigsim.FfbStatus",
+    topic = "ffb/status",
+    delivery = Reliable
+);

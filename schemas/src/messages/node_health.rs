@@ -58,4 +58,11 @@ pub struct NodeHealth {
     /// Current warnings (stale inputs, device disconnected, ...), empty when all is well.
     pub warnings: Vec<String>,
 }
-impl_message!(NodeHealth, id = 7, version = 1, name = "rigsim.NodeHealth", topic = "health", delivery = Reliable);
+impl_message!(
+    NodeHealth,
+    id = 7,
+    version = 1,
+    name = "rigsim.NodeHealth",
+    topic = "health",
+    delivery = Reliable
+);

@@ -24,4 +24,11 @@ pub struct SimControl {
     pub header: Header,
     pub command: SimCommand,
 }
-impl_message!(SimControl, id = 6, version = 1, name = "rigsim.SimControl", topic = "control", delivery = Reliable);
+impl_message!(
+    SimControl,
+    id = 6,
+    version = 1,
+    name = "rigsim.SimControl",
+    topic = "control",
+    delivery = Reliable
+);

@@ -28,4 +28,11 @@ pub struct SteeringTorque {
     /// `header.sent_mono_ns` of that `WheelState` [ns] (end-to-end latency).
     pub wheel_state_sent_mono_ns: i64,
 }
-impl_message!(SteeringTorque, id = 4, version = 1, name = "rigsim.SteeringTorque", topic = "steering/torque", delivery = RealTime);
+impl_message!(
+    SteeringTorque,
+    id = 4,
+    version = 1,
+    name = "rigsim.SteeringTorque",
+    topic = "steering/torque",
+    delivery = RealTime
+);

@@ -14,7 +14,12 @@ pub enum Corner {
 }
 
 impl Corner {
-    pub const ALL: [Corner; 4] = [Corner::FrontLeft, Corner::FrontRight, Corner::RearLeft, Corner::RearRight];
+    pub const ALL: [Corner; 4] = [
+        Corner::FrontLeft,
+        Corner::FrontRight,
+        Corner::RearLeft,
+        Corner::RearRight,
+    ];
     /// Short name used in channel names: `fl`, `fr`, `rl`, `rr`.
     pub fn short(self) -> &'static str {
         ["fl", "fr", "rl", "rr"][self as usize]
@@ -86,4 +91,11 @@ pub struct VehicleState {
     /// Last completed lap time [s]; 0 before the first.
     pub last_lap_time_s: f64,
 }
-impl_message!(VehicleState, id = 3, version = 1, name = "rigsim.VehicleState", topic = "vehicle/state", delivery = RealTime);
+impl_message!(
+    VehicleState,
+    id = 3,
+    version = 1,
+    name = "rigsim.VehicleState",
+    topic = "vehicle/state",
+    delivery = RealTime
+);

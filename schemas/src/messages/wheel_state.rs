@@ -18,4 +18,11 @@ pub struct WheelState {
     /// State of the wheel device.
     pub device: DeviceStatus,
 }
-impl_message!(WheelState, id = 2, version = 1, name = "rigsim.WheelState", topic = "wheel/state", delivery = RealTime);
+impl_message!(
+    WheelState,
+    id = 2,
+    version = 1,
+    name = "rigsim.WheelState",
+    topic = "wheel/state",
+    delivery = RealTime
+);

@@ -55,7 +55,15 @@ pub struct MockWheel {
 
 impl MockWheel {
     pub fn new(p: MockWheelParams) -> Self {
-        Self { p, angle_rad: 0.0, rate_rad_s: 0.0, torque_nm: 0.0, enabled: false, hands_target_rad: None, buttons: 0 }
+        Self {
+            p,
+            angle_rad: 0.0,
+            rate_rad_s: 0.0,
+            torque_nm: 0.0,
+            enabled: false,
+            hands_target_rad: None,
+            buttons: 0,
+        }
     }
 
     /// Where the driver's hands pull the wheel [rad]; `None` = hands off.
@@ -73,7 +81,8 @@ impl MockWheel {
         let motor = if self.enabled { self.torque_nm } else { 0.0 };
         let mut t = motor - self.p.damping_nm_s_per_rad * self.rate_rad_s;
         if let Some(target) = self.hands_target_rad {
-            t += self.p.hands_stiffness_nm_per_rad * (target - self.angle_rad) - self.p.hands_damping_nm_s_per_rad * self.rate_rad_s;
+            t += self.p.hands_stiffness_nm_per_rad * (target - self.angle_rad)
+                - self.p.hands_damping_nm_s_per_rad * self.rate_rad_s;
         }
         t
     }
@@ -102,7 +111,11 @@ impl WheelDevice for MockWheel {
 
     fn write_torque(&mut self, torque_nm: f64) -> anyhow::Result<()> {
         let m = self.p.max_torque_nm;
-        self.torque_nm = if torque_nm.is_finite() { torque_nm.clamp(-m, m) } else { 0.0 };
+        self.torque_nm = if torque_nm.is_finite() {
+            torque_nm.clamp(-m, m)
+        } else {
+            0.0
+        };
         Ok(())
     }
 
@@ -132,7 +145,10 @@ mod tests {
 
     #[test]
     fn free_wheel_accelerates_at_t_over_j() {
-        let mut w = MockWheel::new(MockWheelParams { damping_nm_s_per_rad: 0.0, ..Default::default() });
+        let mut w = MockWheel::new(MockWheelParams {
+            damping_nm_s_per_rad: 0.0,
+            ..Default::default()
+        });
         w.set_enabled(true).unwrap();
         w.write_torque(1.0).unwrap();
         w.step(0.1);

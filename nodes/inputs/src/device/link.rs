@@ -91,7 +91,11 @@ impl<O: DeviceOpener> PedalLink<O> {
         self.events.push(if self.opens == 0 {
             format!("pedals opened: {}; {}", dev.describe(), map.summary())
         } else {
-            format!("pedals opened again ({} reopen(s)): {}", self.opens, dev.describe())
+            format!(
+                "pedals opened again ({} reopen(s)): {}",
+                self.opens,
+                dev.describe()
+            )
         });
         Ok(Open {
             dev,

@@ -30,7 +30,12 @@ impl Anchor {
 
     /// An anchor at track (x, y) [m] heading `heading_rad`, with the road height there.
     pub fn at(track: &Track, x_m: f64, y_m: f64, heading_rad: f64) -> Anchor {
-        Anchor { x_m, y_m, heading_rad, z_m: track.road_at(x_m, y_m).height_m }
+        Anchor {
+            x_m,
+            y_m,
+            heading_rad,
+            z_m: track.road_at(x_m, y_m).height_m,
+        }
     }
 
     /// Model (x, y) → track (x, y) [m].
@@ -58,7 +63,12 @@ pub struct TrackRoad<'a> {
 
 impl<'a> TrackRoad<'a> {
     pub fn new(track: &'a Track, anchor: Anchor) -> Self {
-        Self { track, anchor, slots: Cell::new([None; SLOTS]), next_slot: Cell::new(0) }
+        Self {
+            track,
+            anchor,
+            slots: Cell::new([None; SLOTS]),
+            next_slot: Cell::new(0),
+        }
     }
 
     pub fn anchor(&self) -> Anchor {
@@ -110,7 +120,10 @@ impl Road for TrackRoad<'_> {
         let r = self.sample_track(x, y);
         let (s, c) = self.anchor.heading_rad.sin_cos();
         let n = r.normal;
-        (r.height_m - self.anchor.z_m, [c * n[0] + s * n[1], -s * n[0] + c * n[1], n[2]])
+        (
+            r.height_m - self.anchor.z_m,
+            [c * n[0] + s * n[1], -s * n[0] + c * n[1], n[2]],
+        )
     }
 }
 
@@ -119,13 +132,19 @@ mod tests {
     use super::*;
 
     fn track() -> Track {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tracks/default.toml");
+        let dir =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tracks/default.toml");
         Track::load(&dir).expect("default track")
     }
 
     #[test]
     fn anchor_rotates_and_translates() {
-        let a = Anchor { x_m: 10.0, y_m: -2.0, heading_rad: std::f64::consts::FRAC_PI_2, z_m: 0.0 };
+        let a = Anchor {
+            x_m: 10.0,
+            y_m: -2.0,
+            heading_rad: std::f64::consts::FRAC_PI_2,
+            z_m: 0.0,
+        };
         // Model +x (forward) is track +y when heading north; model +y (left) is track −x.
         let (x, y) = a.to_track(1.0, 0.0);
         assert!((x - 10.0).abs() < 1e-12 && (y - -1.0).abs() < 1e-12);
@@ -146,7 +165,10 @@ mod tests {
                 let h = road.height(x, y);
                 let (tx, ty) = a.to_track(x, y);
                 let cold = t.road_at(tx, ty).height_m - a.z_m;
-                assert!((h - cold).abs() < 1e-9, "at model ({x}, {y}): hinted {h} vs cold {cold}");
+                assert!(
+                    (h - cold).abs() < 1e-9,
+                    "at model ({x}, {y}): hinted {h} vs cold {cold}"
+                );
             }
         }
         // At the anchor itself the model's road is at z = 0 by construction.
@@ -187,7 +209,10 @@ mod tests {
             // Seen: 5.6e-5 at worst (the differences' own O(d²) error). A normal turned the wrong
             // way round (by +heading instead of −heading) is off by about twice the road's slope,
             // ~1e-3 on this track, so 1e-4 catches it.
-            assert!(worst < 1e-4, "heading {heading}: analytic vs differenced normal differ by {worst}");
+            assert!(
+                worst < 1e-4,
+                "heading {heading}: analytic vs differenced normal differ by {worst}"
+            );
         }
     }
 }

@@ -162,7 +162,10 @@ fn start_gear(model: &Model, speed_mps: f64) -> i8 {
     let wheel_w = speed_mps / START_GEAR_RADIUS_M;
     let n = pt.ratios.len() as i8;
     (1..=n)
-        .find(|&g| pt.overall_ratio(g).is_some_and(|r| wheel_w * r <= START_GEAR_REV_SHARE * pt.engine.rev_limit_w))
+        .find(|&g| {
+            pt.overall_ratio(g)
+                .is_some_and(|r| wheel_w * r <= START_GEAR_REV_SHARE * pt.engine.rev_limit_w)
+        })
         .unwrap_or(n.max(1))
 }
 
@@ -199,7 +202,10 @@ mod tests {
         let (s, _) = sim.track_position();
         // The grid is GRID_BEHIND_LINE_M before the line: the distance covered wraps past s = 0.
         let covered = (s + super::super::road::GRID_BEHIND_LINE_M).rem_euclid(track.length_m());
-        assert!(covered > 27.0 && covered < 30.5, "covered {covered} m after 1 s at 30 m/s");
+        assert!(
+            covered > 27.0 && covered < 30.5,
+            "covered {covered} m after 1 s at 30 m/s"
+        );
         assert!(sim.on_track());
         assert!(vs.lap_distance_m == s);
         // Reset: back on the start pose at rest, tick keeps counting.
@@ -221,7 +227,8 @@ mod tests {
         let before = sim.vehicle_state();
         sim.replace_model(fresh);
         let after = sim.vehicle_state();
-        let d = (before.position_m[0] - after.position_m[0]).hypot(before.position_m[1] - after.position_m[1]);
+        let d = (before.position_m[0] - after.position_m[0])
+            .hypot(before.position_m[1] - after.position_m[1]);
         assert!(d < 1e-9, "moved {d} m");
         assert!((before.speed_mps - after.speed_mps).abs() < 1e-9);
         assert_eq!(after.header.tick, 500);

@@ -51,7 +51,13 @@ impl LoopStatsAcc {
     pub fn snapshot(&self) -> LoopStats {
         LoopStats {
             period_us: self.period_us,
-            ..loop_stats(&self.period_error, &self.step_cost, self.missed_ticks, self.late_ticks, self.input_age_ms)
+            ..loop_stats(
+                &self.period_error,
+                &self.step_cost,
+                self.missed_ticks,
+                self.late_ticks,
+                self.input_age_ms,
+            )
         }
     }
 
@@ -69,12 +75,24 @@ mod tests {
     fn counts_and_percentiles() {
         let mut s = LoopStatsAcc::new(1000.0, 100);
         for i in 1..=100 {
-            s.record(i as f64, 2.0 * i as f64, if i == 50 { 30 } else { 0 }, i > 98);
+            s.record(
+                i as f64,
+                2.0 * i as f64,
+                if i == 50 { 30 } else { 0 },
+                i > 98,
+            );
         }
         let l = s.snapshot();
         assert_eq!((s.ticks, l.missed_ticks, l.late_ticks), (100, 30, 2));
         // Nearest rank over 1..=100: p50 = 50, p99 = 99.
-        assert_eq!((l.period_error_p50_us, l.period_error_p99_us, l.period_error_max_us), (50.0, 99.0, 100.0));
+        assert_eq!(
+            (
+                l.period_error_p50_us,
+                l.period_error_p99_us,
+                l.period_error_max_us
+            ),
+            (50.0, 99.0, 100.0)
+        );
         assert_eq!((l.step_cost_p50_us, l.step_cost_p99_us), (100.0, 198.0));
         assert_eq!(s.run_period_error_percentile(99.0), 99.0);
     }

@@ -269,15 +269,17 @@ impl Tyre {
             6 | 52 => MfVersion::Mf52,
             61 => MfVersion::Mf61,
             62 => MfVersion::Mf62,
-            _ => return Err(TirError::Bad {
-                file: source.to_string(),
-                line: line_of("FITTYP"),
-                key: "FITTYP".into(),
-                msg: format!(
+            _ => {
+                return Err(TirError::Bad {
+                    file: source.to_string(),
+                    line: line_of("FITTYP"),
+                    key: "FITTYP".into(),
+                    msg: format!(
                     "FITTYP {} not supported (expected 6 or 52 = MF5.2, 61 = MF6.1, 62 = MF6.2)",
                     p.FITTYP
                 ),
-            }),
+                })
+            }
         };
         // MFeval only tests FITTYP == 6 for its MF5.2 branches: normalise 52 to 6.
         if version == MfVersion::Mf52 {

@@ -29,7 +29,14 @@ pub struct HidWheelConfig {
 
 impl Default for HidWheelConfig {
     fn default() -> Self {
-        Self { path: None, vid_pid: None, max_torque_nm: 16.0, rotation_range_deg: 900.0, torque_sign: 1.0, angle_sign: 1.0 }
+        Self {
+            path: None,
+            vid_pid: None,
+            max_torque_nm: 16.0,
+            rotation_range_deg: 900.0,
+            torque_sign: 1.0,
+            angle_sign: 1.0,
+        }
     }
 }
 
@@ -56,15 +63,24 @@ impl HidWheel {
         let dev = match (&cfg.path, cfg.vid_pid) {
             (Some(p), _) => {
                 let c = std::ffi::CString::new(p.as_str())?;
-                api.open_path(&c).with_context(|| format!("opening {p} (permissions? see the udev rule in nodes/ffb/README.md)"))?
+                api.open_path(&c).with_context(|| {
+                    format!("opening {p} (permissions? see the udev rule in nodes/ffb/README.md)")
+                })?
             }
-            (None, Some((v, p))) => api.open(v, p).with_context(|| format!("opening HID device {v:04x}:{p:04x}"))?,
-            (None, None) => bail!("no wheel given: --wheel-path /dev/hidrawN or --wheel-vid-pid VVVV:PPPP"),
+            (None, Some((v, p))) => api
+                .open(v, p)
+                .with_context(|| format!("opening HID device {v:04x}:{p:04x}"))?,
+            (None, None) => {
+                bail!("no wheel given: --wheel-path /dev/hidrawN or --wheel-vid-pid VVVV:PPPP")
+            }
         };
         let mut buf = vec![0u8; 4096];
-        let n = dev.get_report_descriptor(&mut buf).context("reading the report descriptor")?;
+        let n = dev
+            .get_report_descriptor(&mut buf)
+            .context("reading the report descriptor")?;
         let desc = parse(&buf[..n])?;
-        let input = InputLayout::new(&desc).ok_or_else(|| anyhow!("no steering axis (Steering or X) in the input report"))?;
+        let input = InputLayout::new(&desc)
+            .ok_or_else(|| anyhow!("no steering axis (Steering or X) in the input report"))?;
         let pid = PidReports::new(desc)?;
         dev.set_blocking_mode(false)?;
         let mut me = Self {
@@ -86,7 +102,9 @@ impl HidWheel {
 
     fn send(&self, r: &super::pid::Report) -> Result<()> {
         match r.kind {
-            super::descriptor::ReportKind::Feature => self.dev.send_feature_report(&r.to_bytes())?,
+            super::descriptor::ReportKind::Feature => {
+                self.dev.send_feature_report(&r.to_bytes())?
+            }
             _ => {
                 self.dev.write(&r.to_bytes())?;
             }
@@ -157,15 +175,27 @@ impl WheelDevice for HidWheel {
     }
 
     fn write_torque(&mut self, torque_nm: f64) -> Result<()> {
-        let t = if torque_nm.is_finite() { torque_nm.clamp(-self.cfg.max_torque_nm, self.cfg.max_torque_nm) } else { 0.0 };
-        let r = self.pid.constant_force(self.block, self.cfg.torque_sign * t / self.cfg.max_torque_nm);
-        self.send(&r).inspect_err(|_| self.status = DeviceStatus::Disconnected)?;
+        let t = if torque_nm.is_finite() {
+            torque_nm.clamp(-self.cfg.max_torque_nm, self.cfg.max_torque_nm)
+        } else {
+            0.0
+        };
+        let r = self.pid.constant_force(
+            self.block,
+            self.cfg.torque_sign * t / self.cfg.max_torque_nm,
+        );
+        self.send(&r)
+            .inspect_err(|_| self.status = DeviceStatus::Disconnected)?;
         self.torque_nm = t;
         Ok(())
     }
 
     fn set_enabled(&mut self, enabled: bool) -> Result<()> {
-        let c = if enabled { DeviceControl::EnableActuators } else { DeviceControl::DisableActuators };
+        let c = if enabled {
+            DeviceControl::EnableActuators
+        } else {
+            DeviceControl::DisableActuators
+        };
         self.send(&self.pid.device_control(c))
     }
 

@@ -142,7 +142,13 @@ pub fn parse(desc: &[u8]) -> Result<ReportDescriptor, DescriptorError> {
         i += 1 + len;
         let kind = (prefix >> 2) & 3;
         let tag = prefix >> 4;
-        let ext = |d: u32, g: &Globals| if len == 4 { d } else { usage(g.usage_page, d as u16) };
+        let ext = |d: u32, g: &Globals| {
+            if len == 4 {
+                d
+            } else {
+                usage(g.usage_page, d as u16)
+            }
+        };
         match kind {
             0 => {
                 // Main item.
@@ -155,7 +161,11 @@ pub fn parse(desc: &[u8]) -> Result<ReportDescriptor, DescriptorError> {
                 match (tag, report_kind) {
                     (_, Some(rk)) => {
                         if g.report_size > 256 || g.report_count > 4096 {
-                            return Err(DescriptorError::BadSize { at, size: g.report_size, count: g.report_count });
+                            return Err(DescriptorError::BadSize {
+                                at,
+                                size: g.report_size,
+                                count: g.report_count,
+                            });
                         }
                         let off = offsets.entry((rk, g.report_id)).or_insert(0);
                         let bits = g.report_size * g.report_count;
@@ -174,11 +184,14 @@ pub fn parse(desc: &[u8]) -> Result<ReportDescriptor, DescriptorError> {
                             });
                         }
                         *off += bits;
-                        out.report_bytes.insert((rk, g.report_id), off.div_ceil(8) as usize);
+                        out.report_bytes
+                            .insert((rk, g.report_id), off.div_ceil(8) as usize);
                     }
                     (0xA, _) => collections.push(usages.first().copied().unwrap_or(0)),
                     (0xC, _) => {
-                        collections.pop().ok_or(DescriptorError::UnbalancedEnd(at))?;
+                        collections
+                            .pop()
+                            .ok_or(DescriptorError::UnbalancedEnd(at))?;
                     }
                     _ => {}
                 }
@@ -190,7 +203,13 @@ pub fn parse(desc: &[u8]) -> Result<ReportDescriptor, DescriptorError> {
                 0x1 => g.logical_min = signed(data, len),
                 // Logical Maximum is signed too, unless the minimum is ≥ 0 and the value only
                 // fits unsigned (e.g. 0..255 written as one byte 0xFF).
-                0x2 => g.logical_max = if g.logical_min >= 0 && signed(data, len) < 0 { data as i32 } else { signed(data, len) },
+                0x2 => {
+                    g.logical_max = if g.logical_min >= 0 && signed(data, len) < 0 {
+                        data as i32
+                    } else {
+                        signed(data, len)
+                    }
+                }
                 0x7 => g.report_size = data,
                 0x8 => {
                     if data == 0 {
@@ -229,17 +248,24 @@ pub fn parse(desc: &[u8]) -> Result<ReportDescriptor, DescriptorError> {
 impl ReportDescriptor {
     /// The first non-constant field of `kind` whose usages include `u`.
     pub fn find(&self, kind: ReportKind, u: u32) -> Option<&Field> {
-        self.fields.iter().find(|f| f.kind == kind && !f.is_constant() && f.usages.contains(&u))
+        self.fields
+            .iter()
+            .find(|f| f.kind == kind && !f.is_constant() && f.usages.contains(&u))
     }
 
     /// Like [`Self::find`], only among fields inside a collection with usage `coll`.
     pub fn find_in(&self, kind: ReportKind, coll: u32, u: u32) -> Option<&Field> {
-        self.fields.iter().find(|f| f.kind == kind && !f.is_constant() && f.in_collection(coll) && f.usages.contains(&u))
+        self.fields.iter().find(|f| {
+            f.kind == kind && !f.is_constant() && f.in_collection(coll) && f.usages.contains(&u)
+        })
     }
 
     /// Report ID of the report (of `kind`) that is the collection `coll` (e.g. PID Set Effect).
     pub fn report_of_collection(&self, kind: ReportKind, coll: u32) -> Option<u8> {
-        self.fields.iter().find(|f| f.kind == kind && f.in_collection(coll)).map(|f| f.report_id)
+        self.fields
+            .iter()
+            .find(|f| f.kind == kind && f.in_collection(coll))
+            .map(|f| f.report_id)
     }
 
     /// Payload length of a report [bytes], excluding the ID byte.

@@ -1,6 +1,9 @@
 //! The wheel's input report: steering angle and rim buttons, located by usage in the descriptor.
 
-use super::descriptor::{get_bits, usage, Field, ReportDescriptor, ReportKind, PAGE_BUTTON, PAGE_GENERIC_DESKTOP, PAGE_SIMULATION};
+use super::descriptor::{
+    get_bits, usage, Field, ReportDescriptor, ReportKind, PAGE_BUTTON, PAGE_GENERIC_DESKTOP,
+    PAGE_SIMULATION,
+};
 
 /// Where the steering axis and buttons sit in the input report(s).
 #[derive(Debug, Clone, PartialEq)]
@@ -21,10 +24,19 @@ impl InputLayout {
         let buttons = desc
             .fields
             .iter()
-            .filter(|f| f.kind == ReportKind::Input && f.is_variable() && f.bit_size == 1 && f.usages.iter().any(|u| u >> 16 == PAGE_BUTTON as u32))
+            .filter(|f| {
+                f.kind == ReportKind::Input
+                    && f.is_variable()
+                    && f.bit_size == 1
+                    && f.usages.iter().any(|u| u >> 16 == PAGE_BUTTON as u32)
+            })
             .cloned()
             .collect();
-        Some(Self { axis, buttons, uses_report_ids: desc.uses_report_ids })
+        Some(Self {
+            axis,
+            buttons,
+            uses_report_ids: desc.uses_report_ids,
+        })
     }
 
     /// Splits a report as hidapi returns it (ID byte first when the device uses IDs) into
@@ -54,13 +66,16 @@ impl InputLayout {
 
     /// Rim buttons (Button n → bit n−1) from an input report with the same ID as the axis.
     pub fn buttons(&self, report: &[u8]) -> u32 {
-        let Some((id, payload)) = self.split(report) else { return 0 };
+        let Some((id, payload)) = self.split(report) else {
+            return 0;
+        };
         let mut out = 0u32;
         for f in self.buttons.iter().filter(|f| f.report_id == id) {
             for i in 0..f.count {
                 let Some(u) = f.usage_of(i) else { continue };
                 let n = u & 0xFFFF;
-                if (1..=32).contains(&n) && get_bits(payload, f.bit_offset + i, 1, false) == Some(1) {
+                if (1..=32).contains(&n) && get_bits(payload, f.bit_offset + i, 1, false) == Some(1)
+                {
                     out |= 1 << (n - 1);
                 }
             }
