@@ -50,6 +50,8 @@ pub enum Dim {
     Area,
     /// SI: kg/m^3.
     Density,
+    /// SI: 1/m (a relative change per unit length, e.g. downforce per mm of ride height).
+    PerLength,
 }
 
 impl Dim {
@@ -72,6 +74,7 @@ impl Dim {
             Dim::Damping => &[("N*s/m", 1.0)],
             Dim::Area => &[("m^2", 1.0)],
             Dim::Density => &[("kg/m^3", 1.0)],
+            Dim::PerLength => &[("1/m", 1.0), ("1/mm", 1e3), ("%/mm", 10.0)],
         }
     }
 }

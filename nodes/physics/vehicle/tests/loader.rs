@@ -67,6 +67,45 @@ fn f312_loads_with_the_thesis_values_in_si() {
     );
 }
 
+/// The F312's ride-height map (issue 17 §6) in its working range: lower ride height gives more
+/// downforce, and a nose-down pitch (front 10 → 5 mm, rear 20 → 25 mm, as under braking) moves the
+/// balance forward. By hand from aero.toml's sensitivities (−1 %/mm front on front height,
+/// −0.5 %/mm rear on rear height): front 0.8384 × 1.05 = 0.88032, rear 1.3657 × 0.975 =
+/// 1.33156 m²; front share 0.38038 → 0.39800.
+#[test]
+fn f312_aero_map_rises_as_the_car_drops_and_balance_moves_forward_in_pitch() {
+    let v = Vehicle::load(&f312()).unwrap();
+    let cz = |f: f64, r: f64| v.aero.cz_area_m2(f * 1e-3, r * 1e-3);
+    let (f0, r0) = cz(10.0, 20.0);
+    for (hf, hr) in [(5.0, 20.0), (10.0, 12.0), (6.0, 14.0)] {
+        let (f, r) = cz(hf, hr);
+        assert!(f + r > f0 + r0, "{hf}/{hr} mm: {f} + {r} vs {f0} + {r0}");
+    }
+    let (fp, rp) = cz(5.0, 25.0);
+    assert!(
+        (fp - 0.88032).abs() < 1e-5 && (rp - 1.331_557_5).abs() < 1e-6,
+        "{fp} {rp}"
+    );
+    let share = |f: f64, r: f64| f / (f + r);
+    assert!((share(f0, r0) - 0.38038).abs() < 1e-5);
+    assert!((share(fp, rp) - 0.39800).abs() < 1e-4, "{}", share(fp, rp));
+    // held outside the working range (3..30 mm front, 5..50 mm rear)
+    assert_eq!(cz(-5.0, 20.0), cz(3.0, 20.0));
+    assert_eq!(cz(10.0, 90.0), cz(10.0, 50.0));
+}
+
+#[test]
+fn an_aero_map_that_turns_negative_in_its_range_is_refused() {
+    let (_dir, r) = edited(
+        "aero.toml",
+        "value = -1.0, unit = \"%/mm\"",
+        "value = -9.0, unit = \"%/mm\"",
+    );
+    let e = r.unwrap_err();
+    assert!(e.file.ends_with("aero.toml"), "{e}");
+    assert!(e.message.contains("must stay positive"), "{e}");
+}
+
 #[test]
 fn wrong_unit_names_file_key_line_and_accepted_units() {
     let (dir, r) = edited("springs.toml", "unit = \"lbf/in\"", "unit = \"lb/in\"");

@@ -1,7 +1,9 @@
 //! `aero.toml`: per-axle downforce from a Cz*A ride-height map, and drag.
 //!
-//! Map shape: a grid over front x rear ride height (m), bilinear inside, held at the edge value outside
-//! (no extrapolation). With one point, as for the F312, the map is flat.
+//! Map shapes: `kind = "grid"`, a grid over front x rear ride height (m), bilinear inside, held at
+//! the edge value outside (no extrapolation); `kind = "linear"`, a reference point with
+//! first-order sensitivities to each ride height, held at the edges of a working range (the F312:
+//! the thesis's one point and assumed sensitivities, `vehicles/f312/aero.toml`).
 
 use super::q;
 use crate::units::{Dim, RawQuantity, SourceFile};
@@ -12,11 +14,27 @@ use toml::Spanned;
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawMap {
-    ride_height_front_mm: Spanned<Vec<f64>>,
-    ride_height_rear_mm: Spanned<Vec<f64>>,
-    cz_area_front_m2: Spanned<Vec<Vec<f64>>>,
-    cz_area_rear_m2: Spanned<Vec<Vec<f64>>>,
+    /// "grid" (default: the table below) or "linear" (reference point and sensitivities).
+    kind: Option<String>,
     source: String,
+    // grid
+    ride_height_front_mm: Option<Spanned<Vec<f64>>>,
+    ride_height_rear_mm: Option<Spanned<Vec<f64>>>,
+    cz_area_front_m2: Option<Spanned<Vec<Vec<f64>>>>,
+    cz_area_rear_m2: Option<Spanned<Vec<Vec<f64>>>>,
+    // linear
+    reference_ride_height_front: Option<RawQuantity>,
+    reference_ride_height_rear: Option<RawQuantity>,
+    cz_area_front: Option<RawQuantity>,
+    cz_area_rear: Option<RawQuantity>,
+    front_per_front_height: Option<RawQuantity>,
+    front_per_rear_height: Option<RawQuantity>,
+    rear_per_front_height: Option<RawQuantity>,
+    rear_per_rear_height: Option<RawQuantity>,
+    ride_height_front_min: Option<RawQuantity>,
+    ride_height_front_max: Option<RawQuantity>,
+    ride_height_rear_min: Option<RawQuantity>,
+    ride_height_rear_max: Option<RawQuantity>,
 }
 
 #[derive(Deserialize)]
@@ -34,14 +52,61 @@ pub struct Aero {
     pub air_density_kg_per_m3: f64,
     /// Drag coefficient times reference area, m^2.
     pub drag_area_m2: f64,
-    /// Map axis: front ride heights, m, strictly increasing.
+    /// Cz*A per axle over front and rear ride height.
+    pub map: AeroMap,
+}
+
+/// Cz*A (m^2, downforce positive) per axle as a function of front and rear ride height (m).
+#[derive(Debug, Clone, PartialEq)]
+pub enum AeroMap {
+    /// A grid over front x rear ride height, bilinear inside, held at the edge value outside.
+    Grid(GridMap),
+    /// A reference point and first-order sensitivities, held at the working range's edges.
+    Linear(LinearMap),
+}
+
+/// Grid map (`kind = "grid"`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridMap {
+    /// Front ride heights, m, strictly increasing.
     pub ride_height_front_m: Vec<f64>,
-    /// Map axis: rear ride heights, m, strictly increasing.
+    /// Rear ride heights, m, strictly increasing.
     pub ride_height_rear_m: Vec<f64>,
-    /// Front-axle Cz*A, m^2, `[i][j]` at front height i, rear height j. Downforce positive.
+    /// Front-axle Cz*A, m^2, `[i][j]` at front height i, rear height j.
     pub cz_area_front_m2: Vec<Vec<f64>>,
     /// Rear-axle Cz*A, m^2, same layout.
     pub cz_area_rear_m2: Vec<Vec<f64>>,
+}
+
+/// Linear map (`kind = "linear"`): per axle `CzA = CzA0 · (1 + s_f·(h_f − h_f0) + s_r·(h_r − h_r0))`
+/// with the ride heights held inside their working range. Smooth (linear) inside the range, so a
+/// fit or a pitch change sees a well-behaved slope; positive over the whole range (checked when
+/// loaded).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinearMap {
+    /// Reference ride heights (front, rear), m.
+    pub reference_m: [f64; 2],
+    /// Cz*A at the reference point (front axle, rear axle), m^2.
+    pub cz_area_m2: [f64; 2],
+    /// Relative sensitivities, 1/m: `[axle][height]` = d ln(CzA of axle) / d(ride height), at
+    /// the reference (axle 0 front, 1 rear; height 0 front, 1 rear).
+    pub per_height: [[f64; 2]; 2],
+    /// Working range of the front and rear ride height, m (min, max).
+    pub range_m: [(f64, f64); 2],
+}
+
+impl LinearMap {
+    fn cz_area_m2(&self, h: [f64; 2]) -> (f64, f64) {
+        let dh = [
+            h[0].clamp(self.range_m[0].0, self.range_m[0].1) - self.reference_m[0],
+            h[1].clamp(self.range_m[1].0, self.range_m[1].1) - self.reference_m[1],
+        ];
+        let axle = |a: usize| {
+            self.cz_area_m2[a]
+                * (1.0 + self.per_height[a][0] * dh[0] + self.per_height[a][1] * dh[1])
+        };
+        (axle(0), axle(1))
+    }
 }
 
 /// Aero loads at one operating point.
@@ -77,15 +142,24 @@ fn bilinear(
     a * (1.0 - u) + b * u
 }
 
-impl Aero {
-    /// (front, rear) Cz*A in m^2 at the given ride heights (m).
-    pub fn cz_area_m2(&self, ride_height_front_m: f64, ride_height_rear_m: f64) -> (f64, f64) {
+impl GridMap {
+    fn cz_area_m2(&self, ride_height_front_m: f64, ride_height_rear_m: f64) -> (f64, f64) {
         let i = interp_axis(&self.ride_height_front_m, ride_height_front_m);
         let j = interp_axis(&self.ride_height_rear_m, ride_height_rear_m);
         (
             bilinear(&self.cz_area_front_m2, i, j),
             bilinear(&self.cz_area_rear_m2, i, j),
         )
+    }
+}
+
+impl Aero {
+    /// (front, rear) Cz*A in m^2 at the given ride heights (m).
+    pub fn cz_area_m2(&self, ride_height_front_m: f64, ride_height_rear_m: f64) -> (f64, f64) {
+        match &self.map {
+            AeroMap::Grid(g) => g.cz_area_m2(ride_height_front_m, ride_height_rear_m),
+            AeroMap::Linear(l) => l.cz_area_m2([ride_height_front_m, ride_height_rear_m]),
+        }
     }
 
     /// Loads at airspeed `speed_m_per_s` and ride heights in m.
@@ -110,36 +184,16 @@ impl Aero {
         if m.source.trim().is_empty() {
             return Err(file.error("map.source", None, "empty source"));
         }
-        let axis = |name: &str, a: &Spanned<Vec<f64>>| -> Result<Vec<f64>, LoadError> {
-            let v = a.get_ref();
-            let ok = !v.is_empty()
-                && v.iter()
-                    .all(|x| x.is_finite() && (-20.0..=150.0).contains(x))
-                && v.windows(2).all(|w| w[1] > w[0]);
-            if !ok {
-                return Err(file.error(&format!("map.{name}"), Some(a.span()), "expected a non-empty, strictly increasing list of ride heights in mm within [-20, 150]"));
-            }
-            Ok(v.iter().map(|x| x * 1e-3).collect())
-        };
-        let rf = axis("ride_height_front_mm", &m.ride_height_front_mm)?;
-        let rr = axis("ride_height_rear_mm", &m.ride_height_rear_mm)?;
-        let grid = |name: &str, g: &Spanned<Vec<Vec<f64>>>| -> Result<Vec<Vec<f64>>, LoadError> {
-            let v = g.get_ref();
-            let ok = v.len() == rf.len()
-                && v.iter().all(|row| {
-                    row.len() == rr.len()
-                        && row
-                            .iter()
-                            .all(|x| x.is_finite() && (-1.0..=10.0).contains(x))
-                });
-            if !ok {
+        let map = match m.kind.as_deref().unwrap_or("grid") {
+            "grid" => AeroMap::Grid(load_grid(file, m)?),
+            "linear" => AeroMap::Linear(load_linear(file, m)?),
+            other => {
                 return Err(file.error(
-                    &format!("map.{name}"),
-                    Some(g.span()),
-                    format!("expected {} rows (front heights) of {} values (rear heights), Cz*A in m^2 within [-1, 10]", rf.len(), rr.len()),
-                ));
+                    "map.kind",
+                    None,
+                    format!("'{other}': expected \"grid\" or \"linear\""),
+                ))
             }
-            Ok(v.clone())
         };
         Ok(Self {
             air_density_kg_per_m3: q(
@@ -151,12 +205,143 @@ impl Aero {
                 (0.5, 1.5),
             )?,
             drag_area_m2: q(file, "", "drag_area", &raw.drag_area, Dim::Area, (0.0, 5.0))?,
-            cz_area_front_m2: grid("cz_area_front_m2", &m.cz_area_front_m2)?,
-            cz_area_rear_m2: grid("cz_area_rear_m2", &m.cz_area_rear_m2)?,
-            ride_height_front_m: rf,
-            ride_height_rear_m: rr,
+            map,
         })
     }
+}
+
+/// The field `name` of a map kind that needs it.
+fn required<'a, T>(
+    file: &SourceFile,
+    kind: &str,
+    name: &str,
+    v: &'a Option<T>,
+) -> Result<&'a T, LoadError> {
+    v.as_ref().ok_or_else(|| {
+        file.error(
+            &format!("map.{name}"),
+            None,
+            format!("missing (required by kind = \"{kind}\")"),
+        )
+    })
+}
+
+fn load_grid(file: &SourceFile, m: &RawMap) -> Result<GridMap, LoadError> {
+    let axis = |name: &str, a: &Option<Spanned<Vec<f64>>>| -> Result<Vec<f64>, LoadError> {
+        let a = required(file, "grid", name, a)?;
+        let v = a.get_ref();
+        let ok = !v.is_empty()
+            && v.iter()
+                .all(|x| x.is_finite() && (-20.0..=150.0).contains(x))
+            && v.windows(2).all(|w| w[1] > w[0]);
+        if !ok {
+            return Err(file.error(&format!("map.{name}"), Some(a.span()), "expected a non-empty, strictly increasing list of ride heights in mm within [-20, 150]"));
+        }
+        Ok(v.iter().map(|x| x * 1e-3).collect())
+    };
+    let rf = axis("ride_height_front_mm", &m.ride_height_front_mm)?;
+    let rr = axis("ride_height_rear_mm", &m.ride_height_rear_mm)?;
+    let grid = |name: &str,
+                g: &Option<Spanned<Vec<Vec<f64>>>>|
+     -> Result<Vec<Vec<f64>>, LoadError> {
+        let g = required(file, "grid", name, g)?;
+        let v = g.get_ref();
+        let ok = v.len() == rf.len()
+            && v.iter().all(|row| {
+                row.len() == rr.len()
+                    && row
+                        .iter()
+                        .all(|x| x.is_finite() && (-1.0..=10.0).contains(x))
+            });
+        if !ok {
+            return Err(file.error(
+                &format!("map.{name}"),
+                Some(g.span()),
+                format!("expected {} rows (front heights) of {} values (rear heights), Cz*A in m^2 within [-1, 10]", rf.len(), rr.len()),
+            ));
+        }
+        Ok(v.clone())
+    };
+    Ok(GridMap {
+        cz_area_front_m2: grid("cz_area_front_m2", &m.cz_area_front_m2)?,
+        cz_area_rear_m2: grid("cz_area_rear_m2", &m.cz_area_rear_m2)?,
+        ride_height_front_m: rf,
+        ride_height_rear_m: rr,
+    })
+}
+
+fn load_linear(file: &SourceFile, m: &RawMap) -> Result<LinearMap, LoadError> {
+    let val = |name: &str, v: &Option<RawQuantity>, dim: Dim, range: (f64, f64)| {
+        q(
+            file,
+            "map",
+            name,
+            required(file, "linear", name, v)?,
+            dim,
+            range,
+        )
+    };
+    let h = |name: &str, v: &Option<RawQuantity>| val(name, v, Dim::Length, (-0.02, 0.15));
+    let s = |name: &str, v: &Option<RawQuantity>| val(name, v, Dim::PerLength, (-100.0, 100.0));
+    let cz = |name: &str, v: &Option<RawQuantity>| val(name, v, Dim::Area, (0.0, 10.0));
+    let map = LinearMap {
+        reference_m: [
+            h(
+                "reference_ride_height_front",
+                &m.reference_ride_height_front,
+            )?,
+            h("reference_ride_height_rear", &m.reference_ride_height_rear)?,
+        ],
+        cz_area_m2: [
+            cz("cz_area_front", &m.cz_area_front)?,
+            cz("cz_area_rear", &m.cz_area_rear)?,
+        ],
+        per_height: [
+            [
+                s("front_per_front_height", &m.front_per_front_height)?,
+                s("front_per_rear_height", &m.front_per_rear_height)?,
+            ],
+            [
+                s("rear_per_front_height", &m.rear_per_front_height)?,
+                s("rear_per_rear_height", &m.rear_per_rear_height)?,
+            ],
+        ],
+        range_m: [
+            (
+                h("ride_height_front_min", &m.ride_height_front_min)?,
+                h("ride_height_front_max", &m.ride_height_front_max)?,
+            ),
+            (
+                h("ride_height_rear_min", &m.ride_height_rear_min)?,
+                h("ride_height_rear_max", &m.ride_height_rear_max)?,
+            ),
+        ],
+    };
+    for (k, (lo, hi)) in map.range_m.iter().enumerate() {
+        let r = map.reference_m[k];
+        if !(lo < hi && (*lo..=*hi).contains(&r)) {
+            return Err(file.error(
+                "map",
+                None,
+                format!("{} ride-height range {lo}..{hi} m must be increasing and hold the reference {r} m",
+                    ["front", "rear"][k]),
+            ));
+        }
+    }
+    // Positive downforce at every corner of the working range (the map is linear in between).
+    for hf in [map.range_m[0].0, map.range_m[0].1] {
+        for hr in [map.range_m[1].0, map.range_m[1].1] {
+            let (f, r) = map.cz_area_m2([hf, hr]);
+            if !(f > 0.0 && r > 0.0) {
+                return Err(file.error(
+                    "map",
+                    None,
+                    format!("the sensitivities give Cz*A front {f:.3} / rear {r:.3} m^2 at ride heights {:.0} / {:.0} mm: must stay positive over the working range", hf * 1e3, hr * 1e3),
+                ));
+            }
+        }
+    }
+    Ok(map)
 }
 
 #[cfg(test)]
@@ -168,10 +353,12 @@ mod tests {
         Aero {
             air_density_kg_per_m3: 1.2,
             drag_area_m2: 0.5,
-            ride_height_front_m: vec![0.010, 0.030],
-            ride_height_rear_m: vec![0.010, 0.020, 0.040],
-            cz_area_front_m2: vec![vec![1.0, 2.0, 4.0], vec![3.0, 4.0, 6.0]],
-            cz_area_rear_m2: vec![vec![0.0; 3], vec![1.0; 3]],
+            map: AeroMap::Grid(GridMap {
+                ride_height_front_m: vec![0.010, 0.030],
+                ride_height_rear_m: vec![0.010, 0.020, 0.040],
+                cz_area_front_m2: vec![vec![1.0, 2.0, 4.0], vec![3.0, 4.0, 6.0]],
+                cz_area_rear_m2: vec![vec![0.0; 3], vec![1.0; 3]],
+            }),
         }
     }
 
