@@ -452,3 +452,40 @@ fn rocker_arms_match_the_thesis_damper_and_spring_arms() {
         "rear rocker axis {angle_deg} deg off the thesis construction"
     );
 }
+
+/// The exact heading-per-kingpin-rotation factor (issue 17 §3), checked by rotating the F312's
+/// design spin axis about its kingpin axis by a small angle (Rodrigues' formula) and measuring
+/// the heading change directly; and its size against the small-angle factor e_z, which ignores
+/// how camber couples heading to kingpin rotation (about 1.4 % on the F312 front).
+#[test]
+fn heading_per_kingpin_rotation_is_exact() {
+    use rigsim_vehicle::kinematics::sample::heading_per_kingpin_rotation;
+    let v = vehicle();
+    for c in [Corner::FL, Corner::FR] {
+        for rack in [0.0, 0.010] {
+            let smp = v.corner_sample(c, 0.0, rack).unwrap();
+            let (e, s) = (smp.kingpin_axis, smp.spin_axis);
+            let heading = |s: &nalgebra::Vector3<f64>| (-s.x).atan2(s.y);
+            let w = 1e-6;
+            let rot = nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(e), w);
+            let d = heading(&(rot * s)) - heading(&(rot.inverse() * s));
+            let d =
+                (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+            let measured = d / (2.0 * w);
+            let exact = heading_per_kingpin_rotation(&e, &s);
+            assert!(
+                (exact - measured).abs() < 1e-6,
+                "{c:?} rack {rack}: formula {exact} vs rotated {measured}"
+            );
+            if rack == 0.0 {
+                let diff = e.z / exact - 1.0;
+                println!(
+                    "{c:?}: e_z {:.5}, exact {exact:.5}, small-angle error {:.2} %",
+                    e.z,
+                    100.0 * diff
+                );
+                assert!((0.005..0.03).contains(&diff.abs()), "{c:?}: {diff}");
+            }
+        }
+    }
+}

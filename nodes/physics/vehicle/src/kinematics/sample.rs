@@ -294,3 +294,26 @@ impl CornerGeometry {
         Ok((s, pose))
     }
 }
+
+/// How fast the wheel's heading (its yaw, the steer angle) turns per unit rotation of the upright
+/// about the kingpin axis `kingpin_axis` (unit, pointing up), for a wheel whose spin axis is
+/// `spin_axis` (either direction): with ds = e × s the spin axis's motion,
+/// dψ/dθ = (s_x·(e×s)_y − s_y·(e×s)_x) / (s_x² + s_y²); at zero steer (s_x = 0) this is
+/// e_z − e_y·s_z/s_y. Camber (s_z ≠ 0) couples the kingpin's lateral inclination into heading, so
+/// the factor differs from e_z alone (by about 1.4 % on the F312 front). Any frame, as long as
+/// both vectors are in it with z up.
+pub fn heading_per_kingpin_rotation(kingpin_axis: &Vector3<f64>, spin_axis: &Vector3<f64>) -> f64 {
+    let (e, s) = (kingpin_axis, spin_axis);
+    let ds = e.cross(s);
+    (s.x * ds.y - s.y * ds.x) / (s.x * s.x + s.y * s.y)
+}
+
+impl KcSample {
+    /// Rotation of the upright about its kingpin axis per metre of rack travel [rad/m]: the
+    /// steer-angle gradient over [`heading_per_kingpin_rotation`]. By virtual work, a moment M
+    /// about the kingpin needs a rack force M × this.
+    pub fn kingpin_rotation_per_rack_rad_per_m(&self) -> f64 {
+        let h = heading_per_kingpin_rotation(&self.kingpin_axis, &self.spin_axis);
+        self.steer_per_rack_rad_per_m / h
+    }
+}
