@@ -563,13 +563,21 @@ pub struct TyreForces {
     pub kya_nprad: f64,
     /// Longitudinal slip stiffness [N].
     pub kxk_n: f64,
+    /// Longitudinal relaxation length [m] (as [`TyreOutput::sigmax_m`]).
+    pub sigmax_m: f64,
+    /// Lateral relaxation length [m] (as [`TyreOutput::sigmay_m`]).
+    pub sigmay_m: f64,
 }
 
 /// Forces and moments only: the hot path for the vehicle model (skips the effective rolling
 /// radius iteration unless turn slip needs omega, and the extras). Same numbers as [`evaluate`].
 pub fn evaluate_forces(tyre: &Tyre, input: &TyreInput, mode: Mode) -> TyreForces {
     let s = State::new(&tyre.p, tyre.version, input, mode, false);
-    forces(&tyre.p, &s).0
+    let (mut f, f0kya) = forces(&tyre.p, &s);
+    let (_, _, sigmax, sigmay) = radius::relaxation(&tyre.p, &s, f.kxk_n, f0kya);
+    f.sigmax_m = sigmax;
+    f.sigmay_m = sigmay;
+    f
 }
 
 /// Evaluate one operating point. No allocation; deterministic.
@@ -783,6 +791,8 @@ fn forces(p: &MfCoefficients, s: &State) -> (TyreForces, f64) {
             muy,
             kya_nprad: f0.kya,
             kxk_n: kxk,
+            sigmax_m: 0.0,
+            sigmay_m: 0.0,
         },
         f0.kya,
     )
