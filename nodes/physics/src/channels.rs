@@ -144,6 +144,11 @@ impl Channels {
         self.index(name).map(|i| self.columns[i].as_slice())
     }
     /// Unit of a channel by name.
+    /// Column `index`'s samples, to change in place.
+    pub fn column_mut(&mut self, index: usize) -> &mut [f64] {
+        &mut self.columns[index]
+    }
+
     pub fn unit(&self, name: &str) -> Option<&str> {
         self.index(name).map(|i| self.units[i].as_str())
     }

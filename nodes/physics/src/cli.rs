@@ -46,6 +46,9 @@ pub struct SimArgs {
     /// Options file (default: <vehicle>/options.toml).
     #[arg(long)]
     pub options: Option<PathBuf>,
+    /// Seed of the measurement chain's noise (`[measurement.*] noise` in the options file).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
     /// Output CSV (standard channels).
     #[arg(long)]
     pub out: PathBuf,
@@ -126,7 +129,7 @@ pub fn run_sim(a: &SimArgs) -> anyhow::Result<()> {
     );
     let mut model = Model::new(setup)?;
     let t0 = std::time::Instant::now();
-    let ch = manoeuvre::run(
+    let ch = manoeuvre::run_seeded(
         &mut model,
         &RunSpec {
             manoeuvre,
@@ -134,6 +137,7 @@ pub fn run_sim(a: &SimArgs) -> anyhow::Result<()> {
             duration_s: a.duration,
             log_hz: a.log_hz,
         },
+        a.seed,
     );
     let wall = t0.elapsed().as_secs_f64();
     ch.write(&a.out)?;

@@ -38,6 +38,10 @@ fn si_factor(unit: &str) -> Option<f64> {
         "N*m*s/deg" => 180.0 / std::f64::consts::PI,
         "ms" => 1e-3,
         "km/h" => 1.0 / 3.6,
+        "g" => crate::model::G,
+        "m/s" | "m/s^2" => 1.0,
+        "deg/s" => std::f64::consts::PI / 180.0,
+        "Hz" | "1/s" => 1.0,
         _ => return None,
     })
 }
@@ -132,6 +136,27 @@ impl DataFile {
             ));
         }
         Ok(si)
+    }
+
+    /// Whether the dotted key is present (for optional sections and entries).
+    pub fn has(&self, key: &str) -> bool {
+        self.entry(key).is_ok()
+    }
+
+    /// As [`DataFile::scalar`], or `default` (SI) when the key is absent.
+    pub fn scalar_or(
+        &self,
+        key: &str,
+        units: &[&str],
+        min: f64,
+        max: f64,
+        default: f64,
+    ) -> Result<f64, DataError> {
+        if self.has(key) {
+            self.scalar(key, units, min, max)
+        } else {
+            Ok(default)
+        }
     }
 
     /// An array of numbers in SI, each in `[min, max]`, at least `min_len` long.

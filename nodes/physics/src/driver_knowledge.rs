@@ -16,7 +16,9 @@ const AERO_SPEED_KMH: f64 = 200.0;
 /// (which `Setup::load` has already checked).
 pub fn driver_knowledge(setup: &Setup) -> Result<VehicleKnowledge, String> {
     let s = Summary::compute(&setup.vehicle).map_err(|e| format!("static kinematics: {e}"))?;
-    let [front, rear] = &setup.tyres;
+    // The tyres as the model runs them (the setup's `[tyre]` options applied).
+    let tyres = crate::model_tyres::ModelTyres::build(setup).map_err(|e| e.to_string())?;
+    let [front, rear] = &tyres.mf;
     let fz_f = 0.5 * (s.fl.static_load_n + s.fr.static_load_n);
     let fz_r = 0.5 * (s.rl.static_load_n + s.rr.static_load_n);
     let at = |fz: f64| TyreInput::new(fz, 0.0, 0.0, 0.0, 0.0, AERO_SPEED_KMH / 3.6);
@@ -29,7 +31,9 @@ pub fn driver_knowledge(setup: &Setup) -> Result<VehicleKnowledge, String> {
     let speed = AERO_SPEED_KMH / 3.6;
     let rh = v.setup.static_setup.ride_height_m;
     let loads = v.aero.loads(speed, rh[0], rh[1]);
-    let cla_m2 = (loads.front_downforce_n + loads.rear_downforce_n)
+    let o = &setup.options;
+    let cla_m2 = (loads.front_downforce_n * o.front_downforce_scale
+        + loads.rear_downforce_n * o.rear_downforce_scale)
         / (0.5 * v.aero.air_density_kg_per_m3 * speed * speed);
     // Peak power at the wheels: max over the full-throttle curve of T·ω, times the driveline
     // efficiency.
@@ -72,11 +76,17 @@ mod tests {
         assert!((k.mass_kg - 565.0).abs() < 1.0, "{}", k.mass_kg);
         assert!((k.front_weight_share - 0.422).abs() < 0.005);
         assert!((k.wheelbase_m - 2.8).abs() < 0.01);
-        // Thesis ch. 5: Cz·A 0.8384 + 1.3657 = 2.2041 m² (flat map at the static ride heights).
+        // Thesis §5.1.5: Cz·A 0.8384 + 1.3657 = 2.2041 m² (the aero map's reference point is the static
+        // ride heights, 10 / 20 mm).
         assert!((k.cla_m2 - 2.2041).abs() < 0.01, "{}", k.cla_m2);
-        // Steering ratio 12.44:1 from the hardpoints (issue #4 closing figures).
+        // Steering ratio 12.443:1 by hand from the hardpoints: the steering-arm lever of the
+        // formula in vehicle/tests/kinematics.rs (rotation about P7->P6 moving P8 along the tie
+        // rod P5->P8, heading from the cambered spin axis P10->P9) is 97.056 mm, over the
+        // 7.80 mm pinion radius (thesis §2.3.3); evaluated outside this code (by hand, in a
+        // Python one-off of that formula). The solver differs from it by the 0.03 % bump-steer
+        // coupling, so 0.15 % (0.02) is allowed.
         assert!(
-            (1.0 / k.steering_ratio - 12.44).abs() < 0.05,
+            (1.0 / k.steering_ratio - 12.443).abs() < 0.02,
             "{}",
             1.0 / k.steering_ratio
         );

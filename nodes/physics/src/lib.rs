@@ -23,16 +23,21 @@
 //! * [`robustfit`], [`metrics`]: MATLAB-compatible robust fit and the steering metrics.
 //! * [`manoeuvre`], [`cli`]: scripted manoeuvres and the `rigsim sim` / `rigsim metrics` commands.
 
+pub mod bore_torque;
 pub mod brakes;
 pub mod channels;
 pub mod cli;
 mod datafile;
+#[cfg(feature = "node")]
 pub mod driver_knowledge;
 pub mod inputs;
 pub mod manoeuvre;
+pub mod measurement;
 pub mod messages;
 pub mod metrics;
 pub mod model;
+pub mod model_tyres;
+#[cfg(feature = "node")]
 pub mod node;
 pub mod powertrain;
 pub mod road;

@@ -7,6 +7,7 @@
 
 use crate::channels::Channels;
 use crate::inputs::{Drive, Inputs};
+use crate::measurement::MeasurementChain;
 use crate::model::{Model, ModelState, G};
 use std::f64::consts::PI;
 
@@ -55,8 +56,15 @@ fn gear_for(model: &Model, v: f64) -> i8 {
     pt.ratios.len() as i8
 }
 
-/// Run `spec` on `model` (reset to the target speed first) and return the standard channels.
+/// Run `spec` on `model` (reset to the target speed first) and return the standard channels as
+/// they are measured: the setup's measurement chain (`[measurement.*]` options) applied at the
+/// model rate before the channels are logged at `log_hz`, noise seeded with 0.
 pub fn run(model: &mut Model, spec: &RunSpec) -> Channels {
+    run_seeded(model, spec, 0)
+}
+
+/// As [`run`], with the measurement noise seeded by `seed`.
+pub fn run_seeded(model: &mut Model, spec: &RunSpec, seed: u64) -> Channels {
     let v_target = spec.speed_kmh / 3.6;
     let g0 = gear_for(model, v_target);
     model.reset_at(v_target, g0);
@@ -70,6 +78,12 @@ pub fn run(model: &mut Model, spec: &RunSpec) -> Channels {
     let n = (spec.duration_s * 1000.0).round() as usize;
     let every = (1000.0 / spec.log_hz.clamp(1.0, 1000.0)).round().max(1.0) as usize;
     let mut row = vec![0.0; ch.names().len()];
+    let mut sensors = MeasurementChain::new(
+        &model.setup().options.measurement,
+        ch.names(),
+        crate::model::DT,
+        seed,
+    );
     for k in 0..n {
         let t = k as f64 * 1e-3;
         let s = *model.state();
@@ -93,8 +107,9 @@ pub fn run(model: &mut Model, spec: &RunSpec) -> Channels {
         d.up_held = up && !d.up_held;
         d.down_held = down && !d.down_held;
         model.step(&inp);
+        fill_row(&mut row, model.state());
+        sensors.apply_row(&mut row);
         if k % every == 0 {
-            fill_row(&mut row, model.state());
             ch.push_row(&row);
         }
     }
@@ -139,8 +154,9 @@ pub fn fill_row(row: &mut [f64], s: &ModelState) {
     let vals = [
         s.t,
         s.speed * kmh,
-        s.measured_steer_rad.to_degrees(),
-        s.measured_steer_torque_nm,
+        s.steering_wheel_rad.to_degrees(),
+        // what a column torque sensor reports: the driver's torque, + turning left
+        -s.steering.column_torque_nm,
         s.acceleration[1] / G,
         s.acceleration[0] / G,
         s.angular_velocity[2].to_degrees(),

@@ -34,13 +34,13 @@
 //! frame, where these forces are; wheel gyroscopic moments are not modelled; the tyre's
 //! deflection is measured vertically. Integration: semi-implicit Euler at 1 ms / `substeps`.
 
+use crate::bore_torque::{BoreParams, BoreTwist};
 use crate::inputs::{Drive, Inputs};
+use crate::model_tyres::ModelTyres;
 use crate::powertrain::{driveline, Gearbox};
 use crate::road::Road;
 use crate::setup::Setup;
-use crate::steering::{
-    kingpin_moment, ColumnKinematics, KingpinParts, WheelLoads, COLUMN_KINEMATICS_HZ,
-};
+use crate::steering::{kingpin_moment, ColumnKinematics, KingpinParts, TyreAxes, WheelLoads};
 use rigsim_tyre::relax::{RelaxationParams, SlipKinematics, SlipRelaxation};
 use rigsim_tyre::{Mode, TyreInput};
 use rigsim_vehicle::{Axle, Corner, Spring, Vehicle};
@@ -49,6 +49,12 @@ use rigsim_vehicle::{Axle, Corner, Spring, Vehicle};
 pub const DT: f64 = 0.001;
 /// Standard gravity [m/s²].
 pub const G: f64 = 9.80665;
+/// The MF mode with turn slip (MFeval 122: limit checks, alpha*, turn slip).
+const MODE_TURN_SLIP: Mode = Mode {
+    limit_checks: true,
+    alpha_star: true,
+    turn_slip: true,
+};
 
 /// Quantities of one corner after a step (vehicle / ISO-W axes, SI).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -111,11 +117,6 @@ pub struct ModelState {
     pub gear: i8,
     pub throttle: f64,
     pub brake_bar: f64,
-    /// Measured steering-wheel angle (sensor gain/offset/delay applied) [rad].
-    pub measured_steer_rad: f64,
-    /// Measured column torque as a torque sensor reports the driver's torque (+ = driver turning
-    /// left; = −column_torque_nm in steady state), sensor options applied [N·m].
-    pub measured_steer_torque_nm: f64,
     /// Aero downforce front, rear and drag [N].
     pub aero_n: [f64; 3],
 }
@@ -141,14 +142,19 @@ struct Params {
     r0: [f64; 2],
     kz: [f64; 2],
     cz: [f64; 2],
-    cx_carcass: [f64; 2],
-    cy_carcass: [f64; 2],
     j_wheel: [f64; 4],
     pinion_r: f64,
     rack_max: f64,
     axle_x: [f64; 2],
+    /// Static ride heights front / rear [m] (setup.toml): the ride heights of the reset state.
     ride_height0: [f64; 2],
+    /// Height of the reset state's body over its design position [m] (the tyres' static
+    /// deflection, mean of the four corners): the body height at which the ride heights are
+    /// `ride_height0`.
+    static_offset: f64,
     relax: [RelaxationParams; 2],
+    /// Bore-torque model per axle (front, rear).
+    bore: [BoreParams; 2],
 }
 
 fn side(i: usize) -> f64 {
@@ -196,29 +202,6 @@ fn v3(v: &nalgebra::Vector3<f64>) -> [f64; 3] {
     [v.x, v.y, v.z]
 }
 
-/// Fixed-length delay line (allocated once).
-#[derive(Debug, Clone)]
-struct Delay {
-    buf: Vec<f64>,
-    pos: usize,
-}
-impl Delay {
-    fn new(ticks: usize) -> Delay {
-        Delay {
-            buf: vec![0.0; ticks + 1],
-            pos: 0,
-        }
-    }
-    fn push(&mut self, v: f64) -> f64 {
-        self.buf[self.pos] = v;
-        self.pos = (self.pos + 1) % self.buf.len();
-        self.buf[self.pos]
-    }
-    fn fill(&mut self, v: f64) {
-        self.buf.iter_mut().for_each(|b| *b = v);
-    }
-}
-
 /// Integrated state.
 #[derive(Debug, Clone)]
 struct State {
@@ -237,10 +220,13 @@ struct State {
     sw_prev: f64,
     /// Rate and acceleration of the steering-wheel angle (filtered: the angle is a bus sample).
     sw_kin: ColumnKinematics,
-    /// Last cornering / slip stiffness per tyre (for the relaxation lengths) [N/rad], [N].
-    kya: [f64; 4],
+    /// Last slip stiffness per tyre [N] (implicit wheel spin without relaxation).
     kxk: [f64; 4],
+    /// Last relaxation lengths per tyre (σx, σy) [m], as the tyre crate gives them.
+    sigma: [[f64; 2]; 4],
     road_prev: [f64; 4],
+    /// Contact-patch twist per tyre (bore torque at low speed).
+    bore: [BoreTwist; 4],
 }
 
 /// Errors building a model.
@@ -254,20 +240,21 @@ pub enum ModelError {
 #[derive(Debug, Clone)]
 pub struct Model {
     setup: Setup,
+    /// The tyres with the setup's `[tyre]` options applied (model_tyres.rs).
+    tyres: ModelTyres,
     p: Params,
     s: State,
     out: ModelState,
-    delay_steer: Delay,
-    delay_torque: Delay,
 }
 
 impl Model {
     /// Build a model at standstill at the world origin, heading +x.
     pub fn new(setup: Setup) -> Result<Model, ModelError> {
-        let p = params(&setup)?;
+        let tyres = ModelTyres::build(&setup)?;
+        let p = params(&setup, &tyres.mf)?;
         let o = &setup.options;
-        let ticks = |d: f64| (d / DT).round() as usize;
-        let relax = |i: usize| SlipRelaxation::new(p.relax[axle_of(i)], o.tyre.relaxation);
+        let relax =
+            |i: usize| SlipRelaxation::new(p.relax[axle_of(i)], o.tyre.relaxation[axle_of(i)]);
         let s = State {
             t: 0.0,
             pos: [0.0; 3],
@@ -282,15 +269,15 @@ impl Model {
             pinion: 0.0,
             pinion_rate: 0.0,
             sw_prev: 0.0,
-            sw_kin: ColumnKinematics::new(COLUMN_KINEMATICS_HZ),
-            kya: [0.0; 4],
+            sw_kin: ColumnKinematics::new(o.steering.column_filter_hz),
             kxk: [0.0; 4],
+            sigma: [[0.0; 2]; 4],
             road_prev: [0.0; 4],
+            bore: [BoreTwist::default(); 4],
         };
         let mut m = Model {
-            delay_steer: Delay::new(ticks(o.steer_angle_sensor.delay_s)),
-            delay_torque: Delay::new(ticks(o.steer_torque_sensor.delay_s)),
             setup,
+            tyres,
             p,
             s,
             out: ModelState::default(),
@@ -312,6 +299,11 @@ impl Model {
     /// The setup the model runs.
     pub fn setup(&self) -> &Setup {
         &self.setup
+    }
+
+    /// The tyres the model evaluates: the setup's files with its `[tyre]` options applied.
+    pub fn tyres(&self) -> &ModelTyres {
+        &self.tyres
     }
 
     /// Back to standstill at the origin in 1st gear.
@@ -337,10 +329,12 @@ impl Model {
             off += (s.zu[i] - p.design_wc[i][2]) / 4.0;
             s.spin[i] = speed_mps / (p.r0[a] - defl / 3.0);
             s.relax[i].reset();
-            let tyre = &self.setup.tyres[a];
-            s.kya[i] = tyre.cornering_stiffness(p.fz_static[i], 0.0);
+            let tyre = &self.tyres.mf[a];
             s.kxk[i] = tyre.slip_stiffness(p.fz_static[i]);
+            let (sx, sy) = tyre.relaxation_lengths(p.fz_static[i], 0.0);
+            s.sigma[i] = [sx, sy];
             s.road_prev[i] = 0.0;
+            s.bore[i] = BoreTwist::default();
         }
         s.pos = [0.0, 0.0, p.cg[2] + off];
         s.gearbox = Gearbox::new(gear);
@@ -348,8 +342,6 @@ impl Model {
         s.pinion_rate = 0.0;
         s.sw_prev = 0.0;
         s.sw_kin.reset();
-        self.delay_steer.fill(0.0);
-        self.delay_torque.fill(0.0);
         // The engine speed of the reset state (clutch engaged, free-rolling rear wheels): a
         // driver reading the state before the first step must not see 0 rpm (the manoeuvre
         // driver downshifted on it: 2nd -> 1st at 120 km/h, drive cut for two shifts).
@@ -415,16 +407,10 @@ impl Model {
         }
         self.s.sw_prev = sw;
         self.s.t += DT;
-        let o = &self.setup.options;
         self.out.t = self.s.t;
         self.out.steering_wheel_rad = sw;
         self.out.throttle = throttle;
         self.out.brake_bar = brake_bar;
-        let ms = self.delay_steer.push(sw);
-        self.out.measured_steer_rad = o.steer_angle_sensor.gain * ms + o.steer_angle_sensor.offset;
-        let mt = self.delay_torque.push(-self.out.steering.column_torque_nm);
-        self.out.measured_steer_torque_nm =
-            o.steer_torque_sensor.gain * mt + o.steer_torque_sensor.offset;
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -446,7 +432,9 @@ impl Model {
         let rot = rotation(s.euler);
 
         // --- steering: pinion and rack
-        let rack_per_rad = p.pinion_r * st.steering_ratio_scale;
+        // steering_ratio_scale multiplies the steering ratio (steering-wheel angle per road-wheel
+        // angle): > 1 is slower steering, less rack travel per steering-wheel radian.
+        let rack_per_rad = p.pinion_r / st.steering_ratio_scale;
         let pinion_limit = p.rack_max / rack_per_rad;
         if !st.column_compliance {
             s.pinion = sw.clamp(-pinion_limit, pinion_limit);
@@ -533,7 +521,7 @@ impl Model {
                 0.0
             };
             rl[i] = centre_h.min(p.r0[a]);
-            let tyre = &self.setup.tyres[a];
+            let tyre = &self.tyres.mf[a];
             let re = rigsim_tyre::mf::effective_rolling_radius(
                 &tyre.p,
                 vx,
@@ -544,8 +532,10 @@ impl Model {
             )
             .0;
             re_w[i] = re;
-            let sig_x = (s.kxk[i].abs() / p.cx_carcass[a]).clamp(0.01, 2.0);
-            let sig_y = (s.kya[i].abs() / p.cy_carcass[a]).clamp(0.01, 2.0);
+            // the tyre crate's relaxation lengths of the last evaluation (MF 6.x: K/C with the
+            // load-dependent carcass stiffness; MF 5.2: PTX/PTY), scaled by the option
+            let sig_x = s.sigma[i][0] * opt.tyre.relaxation_length_scale;
+            let sig_y = s.sigma[i][1] * opt.tyre.relaxation_length_scale;
             let slip = s.relax[i].step(
                 &SlipKinematics {
                     vx_mps: vx,
@@ -567,21 +557,46 @@ impl Model {
             // forward while the car crept backward was pushed further back by the tyre: a car
             // parked in neutral on a flat road ran away in reverse (80 m/s after 5 s).
             let kappa_mf = if vx < 0.0 { -slip.kappa } else { slip.kappa };
+            // The wheel's rotation rate about the road normal: the body's yaw about it plus the
+            // steering rate of this wheel (rack rate × steer per rack).
+            let steer_rate = if i < 2 {
+                kc.steer_per_rack_rad_per_m * s.pinion_rate * rack_per_rad
+            } else {
+                0.0
+            };
+            let omega_z = dot3(mul(&rot, s.omega), n) + steer_rate;
+            // MF 6.1 turn slip φ = −ω_z/V (tyre.turn_slip), weighted by 1 − w(V): it fades to
+            // zero at standstill, where φ has no limit and the bore model takes over
+            // (bore_torque.rs). Turn-slip mode changes how the MF treats camber (ζ0 = 0), so it
+            // is used at every speed once on (no switch, no jump), except the last 1 mm/s,
+            // where MF's turn-slip equations have no value.
+            let w_low = crate::bore_torque::low_speed_weight(vx, p.bore[a].blend_speed_mps);
+            let turn_slip = opt.tyre.turn_slip && vx.abs() > 1e-3;
+            let phit = if turn_slip {
+                -omega_z / vx.abs() * (1.0 - w_low)
+            } else {
+                0.0
+            };
+            let mode = if turn_slip {
+                MODE_TURN_SLIP
+            } else {
+                Mode::M121
+            };
             let f = tyre.evaluate_forces(
                 &TyreInput {
                     fz_n: fz,
                     kappa: kappa_mf,
                     alpha_rad: slip.alpha_rad,
                     gamma_rad: gamma,
-                    phit_per_m: 0.0,
+                    phit_per_m: phit,
                     vx_mps: vx,
                     pressure_pa: None,
                     omega_radps: Some(s.spin[i]),
                 },
-                Mode::M121,
+                mode,
             );
-            // The MF evaluation also gives the stiffnesses for the relaxation lengths (TBC too).
-            let (fx, fy, mx, my, mz) = match (&self.setup.tbc, fz > 0.0) {
+            // The MF evaluation also gives the relaxation lengths (TBC too).
+            let (fx, fy, mx, my, mz) = match (&self.tyres.tbc, fz > 0.0) {
                 (_, false) => (0.0, 0.0, 0.0, 0.0, 0.0),
                 (None, true) => (f.fx, f.fy, f.mx, f.my, f.mz),
                 (Some(tbc), true) => {
@@ -589,8 +604,17 @@ impl Model {
                     (t.fx, t.fy, 0.0, 0.0, t.mz)
                 }
             };
-            if f.kya_nprad.is_finite() && f.kya_nprad != 0.0 {
-                s.kya[i] = f.kya_nprad;
+            // contact-patch bore torque at parking speed and standstill (bore_torque.rs)
+            let mz = if opt.tyre.bore_torque {
+                mz + s.bore[i].step(&p.bore[a], omega_z, vx, fz, f.muy, h)
+            } else {
+                mz
+            };
+            if f.sigmax_m.is_finite() && f.sigmax_m > 0.0 {
+                s.sigma[i][0] = f.sigmax_m;
+            }
+            if f.sigmay_m.is_finite() && f.sigmay_m > 0.0 {
+                s.sigma[i][1] = f.sigmay_m;
             }
             if f.kxk_n.is_finite() && f.kxk_n != 0.0 {
                 s.kxk[i] = f.kxk_n;
@@ -616,7 +640,7 @@ impl Model {
             let mut stop = 0.0;
             if travel[i] > opt.bump_stop_gap {
                 let d = travel[i] - opt.bump_stop_gap;
-                stop = opt.bump_stop_rate * d * (1.0 + d / 0.005);
+                stop = opt.bump_stop_rate * d * (1.0 + d / opt.bump_stop_progression);
             } else if travel[i] < -opt.droop_limit {
                 stop = opt.bump_stop_rate * (travel[i] + opt.droop_limit);
             }
@@ -657,12 +681,19 @@ impl Model {
                         my,
                         mz,
                     },
-                    delta,
+                    // the road-frame tyre axes seen from the (rolled, pitched) body, where the
+                    // kingpin geometry is
+                    &TyreAxes {
+                        x: mul_t(&rot, tx),
+                        y: mul_t(&rot, ty),
+                        z: mul_t(&rot, n),
+                    },
                     contact,
                     ap,
                     e,
                 );
-                let per_rack = kc.steer_per_rack_rad_per_m / e[2].max(0.1);
+                // kingpin rotation per metre of rack (exact: camber couples heading to it)
+                let per_rack = kc.kingpin_rotation_per_rack_rad_per_m();
                 kp_total = kp_total.add(&parts.scaled(per_rack));
                 rack_force += parts.total() * per_rack;
             }
@@ -692,7 +723,7 @@ impl Model {
                 _ => 0.0,
             };
             let mut torque = t_drive - fx * rl[i] + my;
-            if !opt.tyre.relaxation {
+            if !opt.tyre.relaxation[a] {
                 // implicit in the slip stiffness: stable at low speed
                 let v = vx.abs().max(s.relax[i].params.vx_low_mps);
                 torque /= 1.0 + h * s.kxk[i].abs() * re * rl[i] / (j * v);
@@ -862,14 +893,15 @@ fn finite_or(v: f64, d: f64) -> f64 {
     }
 }
 
-/// Ride height of axle `a` [m]: the design ride height plus the body's rise at that axle.
+/// Ride height of axle `a` [m]: the static ride height (setup.toml) plus the body's rise at that
+/// axle over the reset state, where the car stands at its static ride heights.
 fn ride_height(p: &Params, rot: &[[f64; 3]; 3], z_cg: f64, a: usize) -> f64 {
     let r = [p.axle_x[a] - p.cg[0], 0.0, -p.cg[2]];
     let z = z_cg + mul(rot, r)[2];
-    p.ride_height0[a] + z
+    p.ride_height0[a] + z - p.static_offset
 }
 
-fn params(setup: &Setup) -> Result<Params, ModelError> {
+fn params(setup: &Setup, tyres: &[rigsim_tyre::Tyre; 2]) -> Result<Params, ModelError> {
     let v: &Vehicle = &setup.vehicle;
     let bad = |m: String| ModelError::Invalid(m);
     let m = &v.masses;
@@ -920,7 +952,7 @@ fn params(setup: &Setup) -> Result<Params, ModelError> {
         let r = sub3(design_wc[i], cg);
         izz += m_unsprung[i] * (r[0] * r[0] + r[1] * r[1]);
     }
-    let t = &setup.tyres;
+    let t = tyres;
     let r0 = [t[0].p.UNLOADED_RADIUS, t[1].p.UNLOADED_RADIUS];
     let kz = [t[0].p.VERTICAL_STIFFNESS, t[1].p.VERTICAL_STIFFNESS];
     for a in 0..2 {
@@ -949,22 +981,40 @@ fn params(setup: &Setup) -> Result<Params, ModelError> {
         r0,
         kz,
         cz: [t[0].p.VERTICAL_DAMPING, t[1].p.VERTICAL_DAMPING],
-        cx_carcass: [
-            t[0].p.LONGITUDINAL_STIFFNESS.max(1e3),
-            t[1].p.LONGITUDINAL_STIFFNESS.max(1e3),
-        ],
-        cy_carcass: [
-            t[0].p.LATERAL_STIFFNESS.max(1e3),
-            t[1].p.LATERAL_STIFFNESS.max(1e3),
-        ],
         j_wheel,
         pinion_r: v.steering.pinion_radius_m(),
         rack_max: v.steering.rack_travel_max_m,
         axle_x: [refs.axle_x_m(Axle::Front), refs.axle_x_m(Axle::Rear)],
         ride_height0: v.setup.static_setup.ride_height_m,
+        static_offset: (0..4)
+            .map(|i| {
+                let a = axle_of(i);
+                (r0[a] - fz_static[i] / kz[a] - design_wc[i][2]) / 4.0
+            })
+            .sum(),
         relax: [
             RelaxationParams::from_tyre(&t[0]),
             RelaxationParams::from_tyre(&t[1]),
         ],
+        bore: [
+            bore_params(&t[0], fz_static[0], o.tyre.low_speed_blend_mps),
+            bore_params(&t[1], fz_static[2], o.tyre.low_speed_blend_mps),
+        ],
     })
+}
+
+/// The bore-torque constants of a tyre at its static load `fz` (bore_torque.rs): patch half
+/// length, cornering stiffness and relaxation length as the Magic Formula gives them there.
+fn bore_params(tyre: &rigsim_tyre::Tyre, fz: f64, blend_speed_mps: f64) -> BoreParams {
+    let o = tyre.evaluate(
+        &TyreInput::new(fz, 0.0, 0.0, 0.0, 0.0, tyre.p.LONGVL),
+        Mode::M121,
+    );
+    BoreParams {
+        half_length_m: 0.5 * o.contact_length_m,
+        reference_load_n: fz,
+        cornering_stiffness_n_per_rad: o.kya_nprad.abs(),
+        relaxation_length_m: o.sigmay_m,
+        blend_speed_mps,
+    }
 }

@@ -4,9 +4,8 @@
 
 use crate::brakes::BrakeParams;
 use crate::datafile::{DataError, DataFile};
+use crate::measurement::MeasurementOptions;
 use crate::powertrain::PowertrainParams;
-use rigsim_tyre::tbc::convert::{mf_to_tbc, ConversionSettings};
-use rigsim_tyre::tbc::TbcCompound;
 use rigsim_tyre::Tyre;
 use rigsim_vehicle::{KcTables, Vehicle};
 use std::path::{Path, PathBuf};
@@ -38,10 +37,19 @@ pub enum TyreModelKind {
 #[derive(Debug, Clone, PartialEq)]
 pub struct TyreOptions {
     pub model: TyreModelKind,
-    pub relaxation: bool,
+    /// First-order slip relaxation on the front and rear axle.
+    pub relaxation: [bool; 2],
+    /// Multiplies the tyre crate's relaxation lengths (σx, σy) on both axles.
+    pub relaxation_length_scale: f64,
     pub load_sensitivity_scale: f64,
     pub grip_scale: f64,
     pub camber_sensitivity: f64,
+    /// MF 6.1 turn slip (φ from the wheel's yaw and steering rate) above the low-speed blend.
+    pub turn_slip: bool,
+    /// Contact-patch bore torque below the low-speed blend (bore_torque.rs).
+    pub bore_torque: bool,
+    /// Blend speed between the bore model (standstill) and MF turn slip [m/s].
+    pub low_speed_blend_mps: f64,
 }
 
 /// Steering-column options (`[steering]`), SI.
@@ -51,21 +59,14 @@ pub struct SteeringOptions {
     pub column_damping: f64,
     pub column_friction: f64,
     pub friction_velocity: f64,
+    /// Natural frequency of the steering-wheel angle's tracking filter (rate and acceleration
+    /// for the column terms) [Hz].
+    pub column_filter_hz: f64,
     pub column_compliance: bool,
     pub column_stiffness: f64,
     pub steering_ratio_scale: f64,
     /// Extra mechanical trail [m] (kingpin ground point moved forward).
     pub caster_trail_offset: f64,
-}
-
-/// Gain, offset and delay of one measured channel (`[sensors]`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SensorOptions {
-    pub gain: f64,
-    /// In the channel's SI unit (rad or N·m).
-    pub offset: f64,
-    /// [s], rounded to whole ticks.
-    pub delay_s: f64,
 }
 
 /// Every switch and tunable of the model (options.toml), SI.
@@ -80,15 +81,28 @@ pub struct Options {
     pub arb_rear_scale: f64,
     pub bump_stop_gap: f64,
     pub bump_stop_rate: f64,
+    /// Compression over which the bump stop's rate doubles [m] (progressive rubber).
+    pub bump_stop_progression: f64,
     pub droop_limit: f64,
     pub steering: SteeringOptions,
-    pub steer_angle_sensor: SensorOptions,
-    pub steer_torque_sensor: SensorOptions,
+    /// The measured channels' sensors (`[measurement.*]`): applied to what a run records, never
+    /// to the physics (measurement/).
+    pub measurement: MeasurementOptions,
 }
 
 impl Options {
     pub fn load(path: &Path) -> Result<Options, DataError> {
         let f = DataFile::read(path)?;
+        if f.has("sensors") {
+            return Err(DataError::Key {
+                file: path.into(),
+                key: "sensors".into(),
+                message: "the [sensors] section is now [measurement.steer_angle] and \
+                          [measurement.steer_torque] (gain, offset, delay, lag, clip, \
+                          quantisation, noise, sample_rate); see vehicles/f312/options.toml"
+                    .into(),
+            });
+        }
         let model = f.string("tyre.model")?;
         let tyre_model = match model.as_str() {
             "mf" => TyreModelKind::MagicFormula,
@@ -102,18 +116,20 @@ impl Options {
             }
         };
         let scale = |k: &str| f.scalar(k, &["1"], 0.0, 10.0);
-        let sensor = |p: &str, units: &[&str]| -> Result<SensorOptions, DataError> {
-            Ok(SensorOptions {
-                gain: f.scalar(&format!("sensors.{p}_gain"), &["1"], -10.0, 10.0)?,
-                offset: f.scalar(&format!("sensors.{p}_offset"), units, -1e3, 1e3)?,
-                delay_s: f.scalar(&format!("sensors.{p}_delay"), &["ms", "s"], 0.0, 1.0)?,
-            })
-        };
         Ok(Options {
             substeps: f.scalar("integration.substeps", &["1"], 1.0, 20.0)?.round() as usize,
             tyre: TyreOptions {
                 model: tyre_model,
-                relaxation: f.boolean("tyre.relaxation")?,
+                relaxation: [
+                    f.boolean("tyre.relaxation_front")?,
+                    f.boolean("tyre.relaxation_rear")?,
+                ],
+                relaxation_length_scale: f.scalar(
+                    "tyre.relaxation_length_scale",
+                    &["1"],
+                    0.05,
+                    20.0,
+                )?,
                 load_sensitivity_scale: f.scalar(
                     "tyre.load_sensitivity_scale",
                     &["1"],
@@ -122,6 +138,14 @@ impl Options {
                 )?,
                 grip_scale: f.scalar("tyre.grip_scale", &["1"], 0.1, 3.0)?,
                 camber_sensitivity: scale("tyre.camber_sensitivity")?,
+                turn_slip: f.boolean("tyre.turn_slip")?,
+                bore_torque: f.boolean("tyre.bore_torque")?,
+                low_speed_blend_mps: f.scalar(
+                    "tyre.low_speed_blend",
+                    &["m/s", "km/h"],
+                    0.1,
+                    10.0,
+                )?,
             },
             front_downforce_scale: scale("aero.front_downforce_scale")?,
             rear_downforce_scale: scale("aero.rear_downforce_scale")?,
@@ -130,6 +154,12 @@ impl Options {
             arb_rear_scale: scale("suspension.arb_rear_scale")?,
             bump_stop_gap: f.scalar("suspension.bump_stop_gap", &["mm", "m"], 0.001, 0.2)?,
             bump_stop_rate: f.scalar("suspension.bump_stop_rate", &["N/mm", "N/m"], 0.0, 1e8)?,
+            bump_stop_progression: f.scalar(
+                "suspension.bump_stop_progression",
+                &["mm", "m"],
+                1e-4,
+                0.1,
+            )?,
             droop_limit: f.scalar("suspension.droop_limit", &["mm", "m"], 0.001, 0.2)?,
             steering: SteeringOptions {
                 column_inertia: f.scalar("steering.column_inertia", &["kg*m^2"], 0.0, 1.0)?,
@@ -140,6 +170,12 @@ impl Options {
                     &["rad/s"],
                     1e-4,
                     10.0,
+                )?,
+                column_filter_hz: f.scalar(
+                    "steering.column_filter_frequency",
+                    &["Hz"],
+                    1.0,
+                    200.0,
                 )?,
                 column_compliance: f.boolean("steering.column_compliance")?,
                 column_stiffness: f.scalar(
@@ -161,8 +197,7 @@ impl Options {
                     0.1,
                 )?,
             },
-            steer_angle_sensor: sensor("steer_angle", &["deg", "rad"])?,
-            steer_torque_sensor: sensor("steer_torque", &["N*m"])?,
+            measurement: MeasurementOptions::from_file(&f)?,
         })
     }
 }
@@ -172,10 +207,9 @@ impl Options {
 pub struct Setup {
     pub vehicle: Vehicle,
     pub kc: KcTables,
-    /// Front and rear tyre with the option scalings applied.
+    /// Front and rear tyre as their .tir files give them; the `[tyre]` options are applied when
+    /// a model is built (`model_tyres.rs`), so changing `options` in memory acts.
     pub tyres: [Tyre; 2],
-    /// TBC compounds (front, rear) when `options.tyre.model` is TBC.
-    pub tbc: Option<[TbcCompound; 2]>,
     pub powertrain: PowertrainParams,
     pub brakes: BrakeParams,
     pub options: Options,
@@ -201,61 +235,29 @@ impl Setup {
                 message: e.to_string(),
             })?;
         let load_tyre = |p: &Path| -> Result<Tyre, SetupError> {
-            let mut t = Tyre::from_file(p).map_err(|e| SetupError::Tyre {
+            Tyre::from_file(p).map_err(|e| SetupError::Tyre {
                 file: p.into(),
                 message: e.to_string(),
-            })?;
-            t.p.LFZO *= options.tyre.load_sensitivity_scale;
-            t.p.LMUX *= options.tyre.grip_scale;
-            t.p.LMUY *= options.tyre.grip_scale;
-            Ok(t)
+            })
         };
         let tyres = [
             load_tyre(&vehicle.setup.files.tyre_front)?,
             load_tyre(&vehicle.setup.files.tyre_rear)?,
         ];
-        let tbc = match options.tyre.model {
-            TyreModelKind::MagicFormula => None,
-            TyreModelKind::Tbc => {
-                // Thesis App. B: camber analysis at the static wheel load; pneumatic trail at the
-                // thesis's test loads (980.7 N front, 1471.0 N rear, issue 3 §5).
-                let conv = |i: usize,
-                            corner: rigsim_vehicle::Corner,
-                            trail_load: f64,
-                            name: &str|
-                 -> Result<TbcCompound, SetupError> {
-                    let file = if i == 0 {
-                        &vehicle.setup.files.tyre_front
-                    } else {
-                        &vehicle.setup.files.tyre_rear
-                    };
-                    mf_to_tbc(
-                        &tyres[i],
-                        &ConversionSettings::thesis(
-                            vehicle.static_wheel_load_n(corner),
-                            trail_load,
-                        ),
-                        name,
-                    )
-                    .map_err(|e| SetupError::Tyre {
-                        file: file.clone(),
-                        message: format!("TBC conversion: {e}"),
-                    })
-                };
-                Some([
-                    conv(0, rigsim_vehicle::Corner::FL, 980.7, "front")?,
-                    conv(1, rigsim_vehicle::Corner::RL, 1471.0, "rear")?,
-                ])
-            }
-        };
-        Ok(Setup {
+        let setup = Setup {
             vehicle,
             kc,
             tyres,
-            tbc,
             powertrain,
             brakes,
             options,
-        })
+        };
+        // The tyre options act when a model is built (model_tyres.rs); building them once here
+        // refuses a setup whose tyres cannot be converted before any model runs it.
+        crate::model_tyres::ModelTyres::build(&setup).map_err(|e| SetupError::Tyre {
+            file: setup.vehicle.setup.files.tyre_front.clone(),
+            message: e.to_string(),
+        })?;
+        Ok(setup)
     }
 }

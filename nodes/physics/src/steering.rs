@@ -73,38 +73,64 @@ pub struct WheelLoads {
     pub mz: f64,
 }
 
-/// Kingpin moment parts of one wheel. `steer` is the wheel heading [rad] (vehicle axes),
-/// `contact` and `axis_point` in vehicle axes [m], `axis` the unit kingpin axis (upward).
+/// The unit axes of a tyre's force frame (ISO-W: x along the wheel's heading in the road plane,
+/// y = z × x, z the road normal), expressed in the frame of the kingpin geometry (vehicle axes).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TyreAxes {
+    pub x: [f64; 3],
+    pub y: [f64; 3],
+    pub z: [f64; 3],
+}
+
+impl TyreAxes {
+    /// The axes of a wheel steered by `steer` [rad] on a road parallel to the body's x-y plane
+    /// (no roll or pitch of the body relative to the road).
+    pub fn level(steer: f64) -> TyreAxes {
+        let (s, c) = steer.sin_cos();
+        TyreAxes {
+            x: [c, s, 0.0],
+            y: [-s, c, 0.0],
+            z: [0.0, 0.0, 1.0],
+        }
+    }
+}
+
+/// Kingpin moment parts of one wheel: the tyre's loads along and about `axes` (which must be in
+/// the same frame as the geometry: with the body rolled or pitched on the road, the road-frame
+/// axes seen from the body), `contact` and `axis_point` [m], `axis` the unit kingpin axis
+/// (upward).
 pub fn kingpin_moment(
     loads: &WheelLoads,
-    steer: f64,
+    axes: &TyreAxes,
     contact: [f64; 3],
     axis_point: [f64; 3],
     axis: [f64; 3],
 ) -> KingpinParts {
-    let (s, c) = steer.sin_cos();
-    let xw = [c, s, 0.0];
-    let yw = [-s, c, 0.0];
+    let (xw, yw, zw) = (axes.x, axes.y, axes.z);
     let r = [
         contact[0] - axis_point[0],
         contact[1] - axis_point[1],
         contact[2] - axis_point[2],
     ];
     let about = |f: [f64; 3]| dot(axis, cross(r, f));
+    let along = |v: [f64; 3], k: f64| [v[0] * k, v[1] * k, v[2] * k];
     let m = [
-        loads.mx * xw[0] + loads.my * yw[0],
-        loads.mx * xw[1] + loads.my * yw[1],
-        loads.mz,
+        loads.mx * xw[0] + loads.my * yw[0] + loads.mz * zw[0],
+        loads.mx * xw[1] + loads.my * yw[1] + loads.mz * zw[1],
+        loads.mx * xw[2] + loads.my * yw[2] + loads.mz * zw[2],
     ];
     KingpinParts {
         aligning: dot(axis, m),
-        trail: about([loads.fy * yw[0], loads.fy * yw[1], 0.0]),
-        jacking: about([0.0, 0.0, loads.fz]),
-        scrub: about([loads.fx * xw[0], loads.fx * xw[1], 0.0]),
+        trail: about(along(yw, loads.fy)),
+        jacking: about(along(zw, loads.fz)),
+        scrub: about(along(xw, loads.fx)),
     }
 }
 
-/// Natural frequency of [`ColumnKinematics`] for the F312 column [Hz]. Assumed: above what a
+/// Rate [rad/s] and acceleration [rad/s²] of the steering-wheel angle for the rigid column's
+/// damping, friction and inertia terms. Its natural frequency is the setup's
+/// `steering.column_filter_frequency` (options.toml; 15 Hz for the F312, chosen as follows).
+/// 15 Hz is assumed: above what a
 /// driver's hands do (steering inputs up to ~5 Hz: gain 0.90, 37° phase at 5 Hz; 0.98, 15° at
 /// 2 Hz — on a term that is ~1 N·m for real steering, J·ω²·A = 0.02·(2π·2)²·0.3), far below the
 /// 1 kHz tick: one repeated or skipped bus sample at 1 rad/s of wheel rate moves the inertia torque
@@ -113,10 +139,6 @@ pub fn kingpin_moment(
 /// of tests/ffb_rig.rs (15 s, mock wheel, loaded 2-core VM): replaying its recorded wheel angles,
 /// the largest column torque is 30 N·m at 15 Hz, 44 N·m at 20 Hz, 97 N·m at 30 Hz, against
 /// 30 N·m from the tyres alone and 2 700 N·m with the raw second difference.
-pub const COLUMN_KINEMATICS_HZ: f64 = 15.0;
-
-/// Rate [rad/s] and acceleration [rad/s²] of the steering-wheel angle for the rigid column's
-/// damping, friction and inertia terms.
 ///
 /// Why not finite differences: the angle is the wheel encoder's, sampled from another process
 /// over the bus. The physics tick takes the newest sample, so on two unsynchronised 1 kHz clocks
@@ -195,6 +217,9 @@ impl ColumnKinematics {
 mod tests {
     use super::*;
 
+    /// The F312 file's column filter frequency [Hz] (options.toml).
+    const COLUMN_KINEMATICS_HZ: f64 = 15.0;
+
     /// Hand-computed static case: vertical kingpin tilted only by caster θ (top rearward), axis
     /// through the ground point 30 mm ahead of the contact point (mechanical trail t = 0.030 m).
     /// A lateral force Fy = 1000 N (left) at the contact point, wheel straight: moment about the
@@ -209,7 +234,7 @@ mod tests {
                 fy: 1000.0,
                 ..Default::default()
             },
-            0.0,
+            &TyreAxes::level(0.0),
             [0.0, 0.8, 0.0],
             [0.03, 0.8, 0.0],
             axis,
@@ -222,7 +247,7 @@ mod tests {
                 mz: 20.0,
                 ..Default::default()
             },
-            0.0,
+            &TyreAxes::level(0.0),
             [0.0, 0.8, 0.0],
             [0.03, 0.8, 0.0],
             axis,
@@ -244,7 +269,7 @@ mod tests {
                 fz,
                 ..Default::default()
             },
-            0.0,
+            &TyreAxes::level(0.0),
             [0.0, 0.75 + s, 0.0],
             [0.0, 0.75, 0.0],
             axis,
@@ -256,12 +281,50 @@ mod tests {
                 fx: -1000.0,
                 ..Default::default()
             },
-            0.0,
+            &TyreAxes::level(0.0),
             [0.0, 0.75 + s, 0.0],
             [0.0, 0.75, 0.0],
             [0.0, 0.0, 1.0],
         );
         assert!((p.scrub - s * 1000.0).abs() < 1e-9);
+    }
+
+    /// With the body rolled by φ on the road, the road normal seen from the body is
+    /// z_b = (0, sin φ, cos φ) (the sign of φ is the test's choice; both signs are checked). A vertical kingpin axis and a contact point t behind
+    /// it (r = (−t, 0, 0)): r × Fz·z_b = (0, t·Fz·cos φ, −t·Fz·sin φ), so the moment about z is
+    /// −t·Fz·sin φ — by hand −0.03 × 3000 × sin 2° = −3.1410 N·m, where the level axes give 0.
+    #[test]
+    fn a_rolled_body_sees_the_road_load_tilted() {
+        let (t, fz) = (0.03, 3000.0);
+        for phi in [2f64.to_radians(), -2f64.to_radians()] {
+            let (sp, cp) = phi.sin_cos();
+            let axes = TyreAxes {
+                x: [1.0, 0.0, 0.0],
+                y: [0.0, cp, -sp],
+                z: [0.0, sp, cp],
+            };
+            let loads = WheelLoads {
+                fz,
+                ..Default::default()
+            };
+            let p = kingpin_moment(
+                &loads,
+                &axes,
+                [-t, 0.8, 0.0],
+                [0.0, 0.8, 0.0],
+                [0.0, 0.0, 1.0],
+            );
+            assert!((p.jacking + t * fz * sp).abs() < 1e-9, "{phi}: {p:?}");
+            let level = kingpin_moment(
+                &loads,
+                &TyreAxes::level(0.0),
+                [-t, 0.8, 0.0],
+                [0.0, 0.8, 0.0],
+                [0.0, 0.0, 1.0],
+            );
+            assert_eq!(level.jacking, 0.0);
+        }
+        assert!((0.03f64 * 3000.0 * 2f64.to_radians().sin() - 3.1410).abs() < 1e-4);
     }
 
     /// The split is exact: for a general load (all six components), a steered wheel and a
@@ -295,7 +358,7 @@ mod tests {
             .collect();
         let r = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
         let whole = dot(e, cross(r, [f[0], f[1], f[2]])) + dot(e, [m[0], m[1], m[2]]);
-        let p = kingpin_moment(&loads, steer, c, a, e);
+        let p = kingpin_moment(&loads, &TyreAxes::level(steer), c, a, e);
         assert!(
             (p.total() - whole).abs() < 1e-9 * whole.abs(),
             "{p:?} vs {whole}"

@@ -19,6 +19,7 @@ fn args(out: PathBuf) -> SimArgs {
         log_hz: 100.0,
         vehicle: vehicle(),
         options: None,
+        seed: 0,
         out,
     }
 }

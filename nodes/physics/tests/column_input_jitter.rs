@@ -5,7 +5,7 @@
 //! [`ColumnKinematics`] keeps it to what the wheel really does plus a bounded, small error, where
 //! the raw second difference of the samples turns each repeat/skip into tens of N·m.
 
-use rigsim_physics::steering::{ColumnKinematics, COLUMN_KINEMATICS_HZ};
+use rigsim_physics::steering::ColumnKinematics;
 use rigsim_physics::Setup;
 use std::f64::consts::TAU;
 use std::path::Path;
@@ -59,8 +59,8 @@ fn bus_sampled(ticks: usize) -> Vec<f64> {
 
 /// Sum of |acceleration output| of the filter for a unit impulse of angle: the largest
 /// acceleration any angle error of size 1 rad (of any shape) can cause (triangle inequality).
-fn impulse_gain() -> f64 {
-    let mut k = ColumnKinematics::new(COLUMN_KINEMATICS_HZ);
+fn impulse_gain(filter_hz: f64) -> f64 {
+    let mut k = ColumnKinematics::new(filter_hz);
     k.update(0.0, DT); // the first angle only sets the filter
     let mut sum = k.update(1.0, DT).1.abs();
     for _ in 0..5000 {
@@ -74,6 +74,7 @@ fn bus_sampled_wheel_angle_gives_a_bounded_column_inertia_torque() {
     let setup =
         Setup::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/f312")).unwrap();
     let j = setup.options.steering.column_inertia;
+    let filter_hz = setup.options.steering.column_filter_hz;
     assert!(j > 0.0, "the F312 column has inertia (options.toml)");
     let ticks = 4000;
     let sampled = bus_sampled(ticks);
@@ -86,7 +87,7 @@ fn bus_sampled_wheel_angle_gives_a_bounded_column_inertia_torque() {
 
     // Filtered, and the error of the sampled angle against the smooth one delayed by the mean
     // sampling delay (half a wheel period + the mean 0.35 ms transport).
-    let mut kin = ColumnKinematics::new(COLUMN_KINEMATICS_HZ);
+    let mut kin = ColumnKinematics::new(filter_hz);
     let mut filt_peak = 0.0f64;
     let mut err_max = 0.0f64;
     for (k, &s) in sampled.iter().enumerate() {
@@ -100,7 +101,7 @@ fn bus_sampled_wheel_angle_gives_a_bounded_column_inertia_torque() {
     // Linearity: filter(sampled) = filter(smooth, delayed) + filter(error). The first part's
     // acceleration is the smooth one through a low-pass with a non-negative impulse response of
     // unit area, so at most ω²A; the second at most impulse_gain × max|error|.
-    let bound = true_peak + impulse_gain() * err_max;
+    let bound = true_peak + impulse_gain(filter_hz) * err_max;
     eprintln!(
         "J = {j} kg m²: true peak J·θ̈ {:.3} N·m; raw second difference {:.1} N·m; filtered {:.3} N·m (bound {:.3}); max sampling error {:.2} mrad",
         j * true_peak,

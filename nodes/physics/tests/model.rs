@@ -166,24 +166,24 @@ fn steady_cornering_torque_is_restoring_and_decomposes() {
         let r_pinion = m.setup().vehicle.steering.pinion_radius_m();
         assert!((r_pinion - 7.80e-3).abs() < 1e-12);
         assert!((st.rack_force_n * r_pinion - tyres).abs() < 1e-9 * tyres.abs());
-        // In steady state the driver's measured torque equals −column torque (no sensor options).
-        assert!((s.measured_steer_torque_nm + st.column_torque_nm).abs() < 1e-3);
     }
 }
 
 /// While the wheel moves, the column part of the decomposition is exactly the column's own
-/// terms, −J·θ̈ − c·θ̇ − F·tanh(θ̇/v_F) (rigid column, options.toml values), with θ̇ and θ̈ from an
-/// independent `ColumnKinematics` filter fed the same angles; the rest is the tyre parts. So the
-/// parts sum to the total because each is computed, not because one is the remainder.
+/// terms, −J·θ̈ − c·θ̇ − F·tanh(θ̇/v_F) (rigid column, options.toml values). The model reports
+/// `column_part_nm` as the remainder (column torque minus the tyre parts); this test computes
+/// the column's terms itself, with θ̇ and θ̈ from its own `ColumnKinematics` filter fed the same
+/// angles, and checks that the remainder is them: a column torque assembled with a wrong or
+/// missing term fails here.
 #[test]
 fn moving_wheel_column_part_is_friction_damping_and_inertia() {
-    use rigsim_physics::steering::{ColumnKinematics, COLUMN_KINEMATICS_HZ};
+    use rigsim_physics::steering::ColumnKinematics;
     let s = setup();
     let c = s.options.steering.clone();
     assert!(!c.column_compliance);
     let mut m = Model::new(s).unwrap();
     m.reset_at(30.0, 3);
-    let mut kin = ColumnKinematics::new(COLUMN_KINEMATICS_HZ);
+    let mut kin = ColumnKinematics::new(c.column_filter_hz);
     let mut worst: f64 = 0.0;
     let mut largest: f64 = 0.0;
     for k in 0..4000 {
@@ -258,7 +258,7 @@ fn jacking_moment_at_static_matches_caster_kpi_formula() {
                 fz,
                 ..Default::default()
             },
-            kc.steer_rad,
+            &rigsim_physics::steering::TyreAxes::level(kc.steer_rad),
             cp,
             ap,
             e,
@@ -364,8 +364,8 @@ fn tbc_tyre_is_selectable_and_corners() {
     let p = tmp.path().join("options.toml");
     std::fs::write(&p, text).unwrap();
     let s = Setup::load_with_options(&dir, &p).unwrap();
-    assert!(s.tbc.is_some());
     let mut m = Model::new(s).unwrap();
+    assert!(m.tyres().tbc.is_some());
     m.reset_at(30.0, 3);
     for _ in 0..4000 {
         m.step(&Inputs::prescribed(10f64.to_radians(), 30.0));
@@ -410,9 +410,9 @@ fn replace_setup_swaps_in_a_validated_setup() {
 #[test]
 fn relaxation_off_gives_the_same_steady_turn() {
     let on = setup();
-    assert!(on.options.tyre.relaxation);
+    assert_eq!(on.options.tyre.relaxation, [true; 2]);
     let mut off = on.clone();
-    off.options.tyre.relaxation = false;
+    off.options.tyre.relaxation = [false; 2];
     let run = |s: Setup| {
         let mut m = Model::new(s).unwrap();
         m.reset_at(30.0, 3);
@@ -433,38 +433,87 @@ fn relaxation_off_gives_the_same_steady_turn() {
     );
 }
 
-/// The sensor options act on the measured channels only, by their definition:
-/// measured = gain · true(t − delay) + offset, here 2·θ(t − 10 ms) + 0.5° for the angle and
-/// −1.5·(−T)(t − 5 ms) + 0.2 N·m for the driver-torque sensor; the physics is untouched.
+/// The measurement options act on the measured channels only, by their definition
+/// (measurement/sensor.rs): measured = gain · true(t − delay) + offset, here
+/// 2·θ(t − 10 ms) + 0.5° for the angle and −1.5·T(t − 5 ms) + 0.2 N·m for the driver-torque
+/// sensor; every other channel, the physics, is bit for bit the same.
 #[test]
-fn sensor_gain_offset_delay_apply_to_the_measured_channels() {
+fn measurement_gain_offset_delay_apply_to_the_measured_channels() {
+    use rigsim_physics::manoeuvre::{run, Manoeuvre, RunSpec};
     let plain = setup();
     let mut sensed = plain.clone();
-    sensed.options.steer_angle_sensor.gain = 2.0;
-    sensed.options.steer_angle_sensor.offset = 0.5f64.to_radians();
-    sensed.options.steer_angle_sensor.delay_s = 0.010;
-    sensed.options.steer_torque_sensor.gain = -1.5;
-    sensed.options.steer_torque_sensor.offset = 0.2;
-    sensed.options.steer_torque_sensor.delay_s = 0.005;
-    let (mut a, mut b) = (Model::new(plain).unwrap(), Model::new(sensed).unwrap());
-    a.reset_at(30.0, 3);
-    b.reset_at(30.0, 3);
-    let (mut angle, mut torque) = (Vec::new(), Vec::new());
-    for k in 0..2000 {
-        let sw = 0.1 * (std::f64::consts::TAU * 0.8 * k as f64 * 1e-3).sin();
-        a.step(&Inputs::prescribed(sw, 30.0));
-        b.step(&Inputs::prescribed(sw, 30.0));
-        assert_eq!(
-            format!("{:?}", a.state().corners),
-            format!("{:?}", b.state().corners)
-        );
-        angle.push(sw);
-        torque.push(-a.state().steering.column_torque_nm);
-        if k >= 10 {
-            let want = 2.0 * angle[k - 10] + 0.5f64.to_radians();
-            assert!((b.state().measured_steer_rad - want).abs() < 1e-12);
-            let want = -1.5 * torque[k - 5] + 0.2;
-            assert!((b.state().measured_steer_torque_nm - want).abs() < 1e-9);
+    let m = &mut sensed.options.measurement;
+    let a = m.get_mut("steer_angle");
+    a.gain = 2.0;
+    a.offset = 0.5; // deg, the channel's unit
+    a.delay_s = 0.010;
+    let t = m.get_mut("steer_torque");
+    t.gain = -1.5;
+    t.offset = 0.2;
+    t.delay_s = 0.005;
+    let spec = RunSpec {
+        manoeuvre: Manoeuvre::Weave {
+            amplitude_deg: 5.0,
+            freq_hz: 0.8,
+        },
+        speed_kmh: 108.0,
+        duration_s: 2.0,
+        log_hz: 1000.0,
+    };
+    let truth = run(&mut Model::new(plain).unwrap(), &spec);
+    let measured = run(&mut Model::new(sensed).unwrap(), &spec);
+    for name in truth.names() {
+        let (x, y) = (truth.column(name).unwrap(), measured.column(name).unwrap());
+        match name.as_str() {
+            "steer_angle" => {
+                for k in 10..x.len() {
+                    assert!(
+                        (y[k] - (2.0 * x[k - 10] + 0.5)).abs() < 1e-9,
+                        "angle at {k}"
+                    );
+                }
+            }
+            "steer_torque" => {
+                for k in 5..x.len() {
+                    assert!(
+                        (y[k] - (-1.5 * x[k - 5] + 0.2)).abs() < 1e-9,
+                        "torque at {k}"
+                    );
+                }
+            }
+            _ => assert_eq!(x, y, "{name} changed"),
         }
     }
+}
+
+/// With the ride-height aero map (aero.toml, issue 17 §6), braking pitches the nose down and the
+/// aero balance moves forward: the front share of the downforce while braking hard at about
+/// 150 km/h (ride heights inside the map's working range) is above its share at steady speed just
+/// before. The map's front sensitivity to front ride height (−1 %/mm) is twice the rear's to rear
+/// ride height, so nose-down pitch must do this.
+#[test]
+fn aero_balance_moves_forward_under_braking() {
+    let mut m = Model::new(setup()).unwrap();
+    m.reset_at(42.0, 5);
+    let share = |s: &ModelState| s.aero_n[0] / (s.aero_n[0] + s.aero_n[1]);
+    for _ in 0..1500 {
+        m.step(&Inputs::closed(0.0, 0.6, 0.0));
+    }
+    let steady = share(m.state());
+    let pitch_steady = m.state().orientation[1];
+    for _ in 0..300 {
+        m.step(&Inputs::closed(0.0, 0.0, 90.0));
+    }
+    let braking = share(m.state());
+    let pitch_braking = m.state().orientation[1];
+    // ISO pitch: + is nose down
+    assert!(
+        pitch_braking > pitch_steady,
+        "pitch {pitch_steady} -> {pitch_braking}"
+    );
+    eprintln!("front share {steady:.4} -> {braking:.4} braking, pitch {pitch_steady:.5} -> {pitch_braking:.5} rad");
+    assert!(
+        braking > steady + 0.002,
+        "front share {steady} -> {braking}"
+    );
 }

@@ -9,10 +9,12 @@
 //! * [`os`]: real-time priority and CPU pinning (best effort, Linux).
 //! * [`bench`]: the loop benchmark behind `rigsim bench loop` (uses the wall clock).
 
+#[cfg(feature = "node")]
 pub mod bench;
 pub mod inputs;
 pub mod lockstep;
 pub mod os;
 pub mod road;
 pub mod sim;
+#[cfg(feature = "node")]
 pub mod stats;
