@@ -163,3 +163,40 @@ fn a_bad_launch_file_is_refused_with_file_line_and_field() {
         "{err}"
     );
 }
+
+/// Issue 16, item 6: synthetic torque and commands never go out on the default rig, where an
+/// FFB node would put them on its motor; the test-traffic launch file uses the test rig.
+#[test]
+fn synthetic_commands_are_refused_on_the_default_rig_and_test_traffic_has_its_own_rig() {
+    for topics in ["steering", "vehicle,wheel", "driver"] {
+        let out = rigsim()
+            .args(["node", "synth", "--count", "1", "--topics", topics])
+            .env_remove("RIGSIM_RIG")
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "--topics {topics} was published");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("on the default rig \"desk\"") && err.contains("--rig synth-test"),
+            "{err}"
+        );
+    }
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let test_file =
+        rigsim::launch::file::LaunchFile::load(&root.join("launch/synth-test.toml")).unwrap();
+    assert_eq!(test_file.rig, rigsim::cli::synth::TEST_RIG);
+    assert_ne!(test_file.rig, rigsim_schemas::topics::DEFAULT_RIG);
+    // No launch file of the repository publishes synthetic traffic on the default rig.
+    for entry in std::fs::read_dir(root.join("launch")).unwrap() {
+        let path = entry.unwrap().path();
+        let f = rigsim::launch::file::LaunchFile::load(&path).unwrap();
+        if f.nodes.iter().any(|n| n.node.as_deref() == Some("synth")) {
+            assert_ne!(
+                f.rig,
+                rigsim_schemas::topics::DEFAULT_RIG,
+                "{}",
+                path.display()
+            );
+        }
+    }
+}

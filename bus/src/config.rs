@@ -18,7 +18,8 @@ pub struct BusArgs {
     #[arg(long, value_name = "FILE", env = "RIGSIM_ZENOH_CONFIG")]
     pub zenoh_config: Option<PathBuf>,
     /// Endpoint(s) to connect to, e.g. `tcp/10.0.0.2:7447`. Default (without a config file): the
-    /// local hub `tcp/127.0.0.1:7447`. `none` connects nowhere (the hub itself).
+    /// local hub `tcp/127.0.0.1:7447`; with no `--listen` either, the first rigsim process on
+    /// the PC becomes that hub (see [`HubRole`]). `none` connects nowhere (the hub itself).
     #[arg(
         long,
         value_name = "ENDPOINT",
@@ -37,7 +38,45 @@ pub struct BusArgs {
     pub listen: Vec<String>,
 }
 
+/// How a process joins the bus on one PC.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum HubRole {
+    /// No bus option given and the hub's port was free: this process listens on [`DEFAULT_HUB`]
+    /// and is the hub every later rigsim process on the PC connects to. Without it, a node and
+    /// a `rigsim tap` started by hand (no launcher) each waited for a hub that never came.
+    TakesHub,
+    /// Connects to these endpoints (a hub, or a room's router) and listens on a free port.
+    Connects(Vec<String>),
+    /// Connects nowhere (`--connect none`, or a config file without connect endpoints).
+    Alone,
+}
+
+/// The endpoints (listen, connect) of a process given no bus option: the hub's if its port is
+/// free, else a free port and the hub.
+fn default_endpoints(hub_port_free: bool) -> (Vec<String>, Vec<String>) {
+    if hub_port_free {
+        (vec![DEFAULT_HUB.to_string()], vec![])
+    } else {
+        (
+            vec!["tcp/127.0.0.1:0".to_string()],
+            vec![DEFAULT_HUB.to_string()],
+        )
+    }
+}
+
+/// Whether nothing listens on the hub's loopback port now (another process may take it a moment
+/// later: [`crate::Node::start`] then connects to it instead).
+pub fn hub_port_free() -> bool {
+    let addr = DEFAULT_HUB.trim_start_matches("tcp/");
+    std::net::TcpListener::bind(addr).is_ok()
+}
+
 impl BusArgs {
+    /// True when no bus option (config file, `--listen`, `--connect`) was given.
+    pub fn is_default(&self) -> bool {
+        self.zenoh_config.is_none() && self.listen.is_empty() && self.connect.is_empty()
+    }
+
     /// Options for a process that connects to `endpoints` (tests pass the real locator here).
     pub fn connecting_to(rig: &str, endpoints: &[String]) -> Self {
         Self {
@@ -67,6 +106,14 @@ impl BusArgs {
 
     /// Builds the zenoh configuration. Errors name the file or the option that is wrong.
     pub fn zenoh_config(&self) -> Result<zenoh::Config> {
+        Ok(self
+            .zenoh_config_and_role(self.is_default() && hub_port_free())?
+            .0)
+    }
+
+    /// The zenoh configuration and how it joins the bus. `take_hub`: with no bus option given,
+    /// listen on the hub's endpoint (else a default process connects to it).
+    pub(crate) fn zenoh_config_and_role(&self, take_hub: bool) -> Result<(zenoh::Config, HubRole)> {
         validate_name("rig id", &self.rig).map_err(|e| anyhow::anyhow!("--rig: {e}"))?;
         let mut config = match &self.zenoh_config {
             Some(path) => zenoh::Config::from_file(path).map_err(|e| {
@@ -90,13 +137,14 @@ impl BusArgs {
             }
         };
         let defaults = self.zenoh_config.is_none();
+        let (default_listen, default_connect) = default_endpoints(take_hub && self.is_default());
         let listen = if self.listen.is_empty() && defaults {
-            vec!["tcp/127.0.0.1:0".to_string()]
+            default_listen
         } else {
             self.listen.clone()
         };
         let connect: Vec<String> = if self.connect.is_empty() && defaults {
-            vec![DEFAULT_HUB.to_string()]
+            default_connect
         } else {
             self.connect
                 .iter()
@@ -121,7 +169,14 @@ impl BusArgs {
                 &serde_json::to_string(&connect)?,
             )?;
         }
-        Ok(config)
+        let role = if take_hub && self.is_default() {
+            HubRole::TakesHub
+        } else if connect.is_empty() {
+            HubRole::Alone
+        } else {
+            HubRole::Connects(connect)
+        };
+        Ok((config, role))
     }
 }
 
@@ -187,10 +242,32 @@ mod tests {
             rig: "desk".into(),
             ..Default::default()
         };
-        let c = a.zenoh_config().unwrap();
+        // The hub's port taken: a free port of our own, and connect to the hub.
+        let (c, role) = a.zenoh_config_and_role(false).unwrap();
         let json = format!("{c}");
         assert!(json.contains("tcp/127.0.0.1:7447"), "{json}");
         assert!(json.contains("tcp/127.0.0.1:0"), "{json}");
+        assert_eq!(role, HubRole::Connects(vec![DEFAULT_HUB.into()]));
+        // The hub's port free: take it.
+        let (c, role) = a.zenoh_config_and_role(true).unwrap();
+        let json = format!("{c}");
+        assert!(json.contains("tcp/127.0.0.1:7447"), "{json}");
+        assert!(!json.contains("tcp/127.0.0.1:0"), "{json}");
+        assert_eq!(role, HubRole::TakesHub);
+        // Any bus option given: never the hub by default.
+        let b = BusArgs {
+            listen: vec!["tcp/127.0.0.1:0".into()],
+            ..a.clone()
+        };
+        assert_eq!(
+            b.zenoh_config_and_role(true).unwrap().1,
+            HubRole::Connects(vec![DEFAULT_HUB.into()])
+        );
+        let hub = BusArgs {
+            connect: vec!["none".into()],
+            ..b
+        };
+        assert_eq!(hub.zenoh_config_and_role(true).unwrap().1, HubRole::Alone);
     }
 
     #[test]

@@ -19,15 +19,17 @@ mod logging;
 mod node;
 mod pubsub;
 mod runtime;
+pub mod signals;
 pub mod ticker;
 
 pub use clock::mono_now_ns;
-pub use config::{BusArgs, DEFAULT_HUB};
+pub use config::{hub_port_free, BusArgs, HubRole, DEFAULT_HUB};
 pub use counters::{CounterRegistry, TopicCounter};
 pub use logging::init_logging;
 pub use node::{live_nodes, Node, HEALTH_PERIOD};
 pub use pubsub::{Latest, Publisher, Queue, RawQueue, RawSample, Received};
 pub use runtime::{zenoh_receive_on_one_thread, ONE_RECEIVE_THREAD};
+pub use signals::SHUTDOWN_GRACE;
 pub use ticker::{Tick, Ticker};
 
 /// zenoh itself, for the few tools (tap, launcher) that need the raw session.

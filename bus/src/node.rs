@@ -1,7 +1,7 @@
 //! A running node: session, presence, shutdown signals, counters and health.
 
 use crate::clock::mono_now_ns;
-use crate::config::BusArgs;
+use crate::config::{BusArgs, HubRole, DEFAULT_HUB};
 use crate::counters::CounterRegistry;
 use crate::pubsub::{Latest, Publisher, Queue, RawQueue};
 use anyhow::{anyhow, Context, Result};
@@ -36,15 +36,14 @@ pub struct Node {
 
 impl Node {
     /// Opens the zenoh session, declares the node's liveliness token, installs SIGINT/SIGTERM
-    /// handling (first signal: [`Node::running`] turns false; second: immediate exit) and starts
+    /// handling (first signal: [`Node::running`] turns false; a second within
+    /// [`crate::SHUTDOWN_GRACE`] lets the clean-up finish; a third, or one after the grace
+    /// period, exits at once: see [`crate::signals`]) and starts
     /// publishing [`NodeHealth`] at 1 Hz on `rigsim/<rig>/health/<name>`.
     pub fn start(name: &str, args: &BusArgs) -> Result<Node> {
         validate_name("node name", name)?;
         let topics = Topics::new(&args.rig).map_err(|e| anyhow!("--rig: {e}"))?;
-        let config = args.zenoh_config()?;
-        let session = zenoh::open(config)
-            .wait()
-            .map_err(|e| anyhow!("opening the zenoh session for node {name}: {e} (is the endpoint already in use, or unreachable?)"))?;
+        let session = open_session(name, args)?;
         let token = session
             .liveliness()
             .declare_token(topics.alive(name))
@@ -52,13 +51,7 @@ impl Node {
             .map_err(|e| anyhow!("declaring liveliness of {name}: {e}"))?;
 
         let shutdown = Arc::new(AtomicBool::new(false));
-        for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-            // A second signal while shutting down exits at once.
-            signal_hook::flag::register_conditional_shutdown(sig, 130, shutdown.clone())
-                .context("installing signal handlers")?;
-            signal_hook::flag::register(sig, shutdown.clone())
-                .context("installing signal handlers")?;
-        }
+        crate::signals::install(shutdown.clone())?;
 
         let shared = Arc::new(Shared {
             loop_stats: Mutex::new(None),
@@ -197,6 +190,62 @@ impl Drop for Node {
             t.thread().unpark();
             let _ = t.join();
         }
+    }
+}
+
+/// Opens the zenoh session of node `name`, taking the PC's hub port when no bus option says
+/// otherwise and it is free, and says in plain words how the process joined the bus.
+fn open_session(name: &str, args: &BusArgs) -> Result<zenoh::Session> {
+    let open = |take_hub: bool| -> Result<(zenoh::Session, HubRole)> {
+        let (config, role) = args.zenoh_config_and_role(take_hub)?;
+        let session = zenoh::open(config).wait().map_err(|e| {
+            anyhow!("opening the zenoh session for node {name}: {e} (is the endpoint already in use, or unreachable?)")
+        })?;
+        Ok((session, role))
+    };
+    let take_hub = args.is_default() && crate::config::hub_port_free();
+    let (session, role) = match open(take_hub) {
+        // Another rigsim process took the hub's port between the probe and our listen: join it.
+        Err(_) if take_hub => open(false)?,
+        other => other?,
+    };
+    match &role {
+        HubRole::TakesHub => tracing::info!(
+            "{name}: no rigsim hub was running on this PC, so this process is the hub on {DEFAULT_HUB}: rigsim processes started after it (nodes, `rigsim tap`, `rigsim nodes`) find it there"
+        ),
+        HubRole::Connects(endpoints) => {
+            if !reaches_a_peer(&session, NO_HUB_WAIT) {
+                tracing::warn!(
+                    "{name}: no rigsim hub answers at {}: nothing else of the rig can be seen yet (still trying in the background). Start the rig with `rigsim launch FILE` or `rigsim demo`, or give --connect the hub's address{}",
+                    endpoints.join(", "),
+                    if endpoints.iter().any(|e| e == DEFAULT_HUB) {
+                        format!(" (something that is not a rigsim process may hold {DEFAULT_HUB})")
+                    } else {
+                        String::new()
+                    }
+                );
+            }
+        }
+        HubRole::Alone => {}
+    }
+    Ok(session)
+}
+
+/// How long a process that connects to a hub waits for it before saying that none answers.
+const NO_HUB_WAIT: Duration = Duration::from_millis(1500);
+
+/// Whether the session is connected to at least one other zenoh peer or router within `wait`.
+fn reaches_a_peer(session: &zenoh::Session, wait: Duration) -> bool {
+    let until = Instant::now() + wait;
+    loop {
+        let info = session.info();
+        if info.peers_zid().wait().next().is_some() || info.routers_zid().wait().next().is_some() {
+            return true;
+        }
+        if Instant::now() >= until {
+            return false;
+        }
+        std::thread::sleep(Duration::from_millis(20));
     }
 }
 

@@ -10,7 +10,7 @@
 
 use crate::launch::file::{LaunchFile, NodeSpec, Restart};
 use crate::launch::supervisor::{say, Rig};
-use anyhow::Result;
+use anyhow::{Context, Result};
 use rigsim_bus::BusArgs;
 use rigsim_schemas::{FfbStatus, NodeHealth, VehicleState};
 use std::path::PathBuf;
@@ -46,6 +46,9 @@ pub struct DemoArgs {
     #[command(flatten)]
     pub bus: BusArgs,
 }
+
+/// The demo's rig as a launch file, written into the log directory and attached to the session.
+pub const DEMO_LAUNCH_FILE: &str = "demo-launch.toml";
 
 /// How long the demo goes on after the last lap asked for [wall time].
 const LAP_RUN_OUT: Duration = Duration::from_secs(3);
@@ -130,6 +133,7 @@ pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
         rig: a.bus.rig.clone(),
         bus: Default::default(),
         nodes,
+        source: None,
     }
 }
 
@@ -152,7 +156,15 @@ pub fn run(a: DemoArgs) -> Result<()> {
             anyhow::bail!("{}: not found (run the demo from the rigsim repository root, or pass --vehicle/--track)", p.display());
         }
     }
-    let file = demo_launch(&a);
+    let mut file = demo_launch(&a);
+    if !a.no_log {
+        // What the demo runs, as a launch file, for the logger to attach to the session.
+        std::fs::create_dir_all(&a.log_dir)
+            .with_context(|| format!("creating {}", a.log_dir.display()))?;
+        let path = a.log_dir.join(DEMO_LAUNCH_FILE);
+        file.write(&path)?;
+        file.source = Some(path);
+    }
     let stop = Arc::new(AtomicBool::new(false));
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(sig, stop.clone())?;
@@ -279,4 +291,35 @@ fn newest_mcap(dir: &std::path::Path) -> Option<PathBuf> {
         .filter(|e| e.path().extension().is_some_and(|x| x == "mcap"))
         .max_by_key(|e| e.metadata().and_then(|m| m.modified()).ok())
         .map(|e| e.path())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        demo: DemoArgs,
+    }
+
+    /// `launch/desk.toml` is the one-PC rig `rigsim demo` runs (issue 16, item 6): the same
+    /// nodes with the same arguments, and no synthetic traffic on the default rig.
+    #[test]
+    fn desk_toml_runs_the_demo_rig() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("launch/desk.toml");
+        let desk = LaunchFile::load(&path).unwrap();
+        let demo = demo_launch(&Cli::parse_from(["demo"]).demo);
+        assert_eq!(desk.rig, demo.rig);
+        let spec = |n: &NodeSpec| (n.name.clone(), n.node.clone(), n.args.clone(), n.restart);
+        assert_eq!(
+            desk.nodes.iter().map(spec).collect::<Vec<_>>(),
+            demo.nodes.iter().map(spec).collect::<Vec<_>>()
+        );
+        assert!(desk
+            .nodes
+            .iter()
+            .all(|n| n.node.as_deref() != Some("synth")));
+    }
 }

@@ -29,6 +29,14 @@ pub struct SynthArgs {
     pub bus: BusArgs,
 }
 
+/// The rig id of synthetic test traffic (`launch/synth-test.toml`): one no FFB node listens on
+/// unless started with `--rig synth-test`.
+pub const TEST_RIG: &str = "synth-test";
+
+/// Topics a live rig acts on: the FFB node puts `steering` on its motor, the physics steps on
+/// `wheel` (the wheel angle) and `driver` (pedals). Never published on the default rig.
+const COMMAND_TOPICS: &[&str] = &["steering", "wheel", "driver"];
+
 /// Deterministic VehicleState of tick `n` at rate `hz`: a car at 30 m/s on a 100 m circle.
 pub fn vehicle_state_at(n: u64, hz: f64) -> VehicleState {
     let t = n as f64 / hz;
@@ -67,6 +75,20 @@ pub fn run(args: SynthArgs) -> Result<()> {
                 "--topics: unknown topic {t:?}; expected vehicle, steering, wheel, driver or ffb"
             );
         }
+    }
+    let commands: Vec<&str> = args
+        .topics
+        .iter()
+        .map(String::as_str)
+        .filter(|t| COMMAND_TOPICS.contains(t))
+        .collect();
+    if args.bus.rig == rigsim_schemas::topics::DEFAULT_RIG && !commands.is_empty() {
+        bail!(
+            "--topics {}: synthetic {} on the default rig {:?} would command a live rig (an FFB node there puts the synthetic steering torque on its motor); run test traffic on a test rig: --rig {TEST_RIG} (launch/synth-test.toml)",
+            args.topics.join(","),
+            commands.join(", "),
+            rigsim_schemas::topics::DEFAULT_RIG
+        );
     }
     let node = Node::start(&args.name, &args.bus)?;
     let has = |t: &str| args.topics.iter().any(|x| x == t);

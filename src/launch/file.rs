@@ -19,10 +19,10 @@
 //! ```
 
 use anyhow::{bail, Context, Result};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct LaunchFile {
     #[serde(default = "default_rig")]
@@ -31,13 +31,17 @@ pub struct LaunchFile {
     pub bus: BusSection,
     #[serde(rename = "node", default)]
     pub nodes: Vec<NodeSpec>,
+    /// The file this was read from ([`LaunchFile::load`]): the launcher gives it to the logger,
+    /// which attaches it to every session (`--launch-file`).
+    #[serde(skip)]
+    pub source: Option<PathBuf>,
 }
 
 fn default_rig() -> String {
     rigsim_schemas::topics::DEFAULT_RIG.to_string()
 }
 
-#[derive(Debug, Clone, Default, Deserialize)]
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct BusSection {
     #[serde(default)]
@@ -47,7 +51,7 @@ pub struct BusSection {
     pub zenoh_config: Option<PathBuf>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum Restart {
     #[default]
@@ -56,7 +60,7 @@ pub enum Restart {
     Never,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct NodeSpec {
     pub name: String,
@@ -86,7 +90,15 @@ impl LaunchFile {
     pub fn load(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("reading launch file {}", path.display()))?;
-        Self::parse(&text, path)
+        let mut file = Self::parse(&text, path)?;
+        file.source = Some(std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf()));
+        Ok(file)
+    }
+
+    /// Writes the file as TOML (what `rigsim demo` ran, for the logger to attach).
+    pub fn write(&self, path: &Path) -> Result<()> {
+        let text = toml::to_string(self).context("writing a launch file as TOML")?;
+        std::fs::write(path, text).with_context(|| format!("writing {}", path.display()))
     }
 
     pub fn parse(text: &str, path: &Path) -> Result<Self> {

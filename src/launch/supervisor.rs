@@ -55,6 +55,8 @@ pub struct Rig {
     pub bus_for_children: BusArgs,
     nodes: Vec<Managed>,
     exe: PathBuf,
+    /// The launch file, given to built-in logger nodes to attach to their sessions.
+    launch_file: Option<PathBuf>,
 }
 
 impl Rig {
@@ -71,20 +73,33 @@ impl Rig {
             .zenoh_config
             .clone()
             .or_else(|| file.bus.zenoh_config.clone());
-        let connect = if overrides.connect.is_empty() {
+        let mut connect = if overrides.connect.is_empty() {
             file.bus.connect.clone()
         } else {
             overrides.connect.clone()
         };
+        let hub_listen = if !overrides.listen.is_empty() {
+            overrides.listen.clone()
+        } else if !file.bus.listen.is_empty() {
+            file.bus.listen.clone()
+        } else {
+            vec![rigsim_bus::DEFAULT_HUB.to_string()]
+        };
+        if connect.is_empty()
+            && hub_listen == [rigsim_bus::DEFAULT_HUB]
+            && !rigsim_bus::hub_port_free()
+        {
+            // A rigsim process started by hand (a node, `rigsim tap`) became the PC's hub
+            // before us: join it rather than fail to listen.
+            say(format!(
+                "{} is taken (by a rigsim process started before the launcher?): connecting the rig there",
+                rigsim_bus::DEFAULT_HUB
+            ));
+            connect = vec![rigsim_bus::DEFAULT_HUB.to_string()];
+        }
         let (hub_args, child_connect) = if connect.is_empty() {
             // The launcher is the hub: listen, connect nowhere; children connect to us.
-            let listen = if !overrides.listen.is_empty() {
-                overrides.listen.clone()
-            } else if !file.bus.listen.is_empty() {
-                file.bus.listen.clone()
-            } else {
-                vec![rigsim_bus::DEFAULT_HUB.to_string()]
-            };
+            let listen = hub_listen;
             (
                 BusArgs {
                     rig: rig.clone(),
@@ -127,6 +142,7 @@ impl Rig {
             bus_for_children,
             nodes: Vec::new(),
             exe,
+            launch_file: file.source.clone(),
         };
         for spec in &file.nodes {
             let mut m = Managed {
@@ -155,6 +171,12 @@ impl Rig {
             (None, None) => unreachable!("validated by LaunchFile"),
         };
         cmd.args(&spec.args);
+        if let Some(launch) = &self.launch_file {
+            let logger = spec.node.as_deref() == Some("logger");
+            if logger && !spec.args.iter().any(|a| a == "--launch-file") {
+                cmd.arg("--launch-file").arg(launch);
+            }
+        }
         if spec.bus_args {
             cmd.args(self.bus_for_children.to_cli_args());
         }

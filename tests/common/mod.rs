@@ -132,3 +132,87 @@ impl Drop for Proc {
         let _ = self.child.wait();
     }
 }
+
+/// True when `python3` can import the independent MCAP reader (`mcap`) and `jsonschema`; when
+/// they are missing, installs them with pip first (and says so). Returns false, loudly, only
+/// when the machine has no python3 at all; a failed install fails the test.
+pub fn python_with_mcap() -> bool {
+    let has = || {
+        Command::new("python3")
+            .args(["-c", "import mcap, jsonschema"])
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    if Command::new("python3").arg("--version").output().is_err() {
+        eprintln!("\n!!!!!!!! SKIPPED: python3 is not installed, the independent MCAP reader check did not run !!!!!!!!\n");
+        return false;
+    }
+    if !has() {
+        eprintln!(
+            "python3 lacks mcap/jsonschema: running `python3 -m pip install mcap jsonschema`"
+        );
+        let out = Command::new("python3")
+            .args(["-m", "pip", "install", "mcap", "jsonschema"])
+            .output()
+            .expect("running pip");
+        eprintln!(
+            "{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(
+            out.status.success() && has(),
+            "pip could not install mcap and jsonschema"
+        );
+    }
+    true
+}
+
+/// Opens `mcap` with Python's `mcap` reader the way a user's tool does (summary from the footer,
+/// no recovery): Ok with a one-line description, or Err with what the reader said.
+pub fn python_reads_summary(mcap: &std::path::Path) -> Result<String, String> {
+    const SCRIPT: &str = r#"
+import sys
+from mcap.reader import make_reader
+with open(sys.argv[1], "rb") as f:
+    s = make_reader(f).get_summary()
+if s is None:
+    print("no summary section")
+    sys.exit(1)
+n = sum(s.statistics.channel_message_counts.values()) if s.statistics else 0
+print(f"summary: {len(s.channels)} channels, {n} messages")
+"#;
+    let out = Command::new("python3")
+        .args(["-c", SCRIPT])
+        .arg(mcap)
+        .output()
+        .expect("running python3");
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    if out.status.success() {
+        Ok(text.trim().to_string())
+    } else {
+        Err(text)
+    }
+}
+
+/// The path in a logger's `wrote PATH (N bytes)` line.
+pub fn written_path(line: &str) -> Option<std::path::PathBuf> {
+    let rest = line.split("wrote ").nth(1)?;
+    Some(rest.split(" (").next()?.trim().into())
+}
+
+/// The first tcp locator in a launcher's `hub listening on A, B` line.
+pub fn hub_locator(line: &str) -> String {
+    line.rsplit("hub listening on ")
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::trim)
+        .find(|l| l.starts_with("tcp/"))
+        .expect("a tcp locator")
+        .to_string()
+}

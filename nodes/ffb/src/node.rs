@@ -276,8 +276,17 @@ pub fn run(args: NodeArgs) -> Result<()> {
         tick += 1;
     }
 
-    let _ = wheel.dev().write_torque(0.0);
+    // The clean exit's one job: the motor holds no torque. What the device reports after the
+    // zero write is printed, so a test (and a user) can see it happened.
+    let zeroed = wheel
+        .dev()
+        .write_torque(0.0)
+        .and_then(|()| wheel.dev().read());
     let _ = wheel.dev().set_enabled(false);
+    match zeroed {
+        Ok(s) => println!("ffb: wheel torque on exit: {:.3} Nm", s.motor_torque_nm),
+        Err(e) => println!("ffb: wheel torque on exit: unknown ({e:#})"),
+    }
     let report = pipeline.clip_report();
     println!("{report}");
     println!(

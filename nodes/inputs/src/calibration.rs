@@ -188,6 +188,13 @@ pub struct FallbackConfig {
     pub fault_clear_ms: f64,
     /// Time between reopen attempts of a lost device [ms]. Default 500.
     pub retry_ms: f64,
+    /// A device that sends no report for this long while open counts as disconnected (throttle
+    /// 0, brake on this fallback policy) until reports come again [ms]; 0 = never. Default 250:
+    /// a BU0836-style board sends a report every USB poll (1-8 ms) and its 12-bit readings
+    /// change with noise, so a quarter of a second of silence is a board that stopped, not a
+    /// driver holding still; and it is longer than a USB hiccup. Set 0 for a board that only
+    /// reports when a value changes.
+    pub stale_ms: f64,
 }
 
 impl Default for FallbackConfig {
@@ -198,6 +205,7 @@ impl Default for FallbackConfig {
             safe_hold_bar: 20.0,
             fault_clear_ms: 100.0,
             retry_ms: 500.0,
+            stale_ms: 250.0,
         }
     }
 }
@@ -475,6 +483,7 @@ impl Calibration {
         for (k, v) in [
             ("fallback.fault_clear_ms", f.fault_clear_ms),
             ("fallback.retry_ms", f.retry_ms),
+            ("fallback.stale_ms", f.stale_ms),
         ] {
             if !(v.is_finite() && (0.0..=60_000.0).contains(&v)) {
                 return Err(bad(k, v.to_string(), "ms", "0..=60000"));

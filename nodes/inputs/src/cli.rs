@@ -35,6 +35,10 @@ pub struct DeviceArgs {
     pub pid: Option<u16>,
 }
 
+/// The mock profile of a bare `--mock`: the README's braking zone, with its default peak and
+/// period.
+pub const DEFAULT_MOCK_PROFILE: &str = "braking-zone";
+
 /// Where the pedals come from: the device (default), a mock profile or a replay.
 #[derive(clap::Args, Debug, Clone, Default)]
 pub struct SourceArgs {
@@ -43,7 +47,14 @@ pub struct SourceArgs {
     pub calibration: Option<PathBuf>,
     /// Mock pedals: `constant:throttle=0.3,brake_bar=0`, `ramp:throttle=0..1,brake_bar=0..0,duration_s=2`
     /// `braking-zone:peak_bar=100,period_s=10` or `steps:brake_bar=0/15/30,throttle=0,hold_s=1.5`.
-    #[arg(long, conflicts_with = "replay")]
+    /// `--mock` alone runs the braking zone with its defaults.
+    #[arg(
+        long,
+        conflicts_with = "replay",
+        num_args = 0..=1,
+        default_missing_value = DEFAULT_MOCK_PROFILE,
+        value_name = "PROFILE"
+    )]
     pub mock: Option<String>,
     /// Replay a recording: a standard-channels CSV (columns t [s], throttle [%],
     /// brake_pressure [bar], gear) or an `.mcap` log (JSON `.../driver/inputs` channel).

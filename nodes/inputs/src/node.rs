@@ -90,6 +90,9 @@ trait TickSource {
     fn tick_msg(&mut self, t_ns: i64) -> DriverInputs;
     fn take_events(&mut self) -> Vec<String>;
     fn describe(&self) -> String;
+    /// Age of the input behind the last message, at pedal time `t_ns` [ms] (health's
+    /// `input_age_ms`).
+    fn input_age_ms(&self, t_ns: i64) -> f64;
 }
 
 impl<O: crate::device::DeviceOpener> TickSource for Pedals<O> {
@@ -102,20 +105,29 @@ impl<O: crate::device::DeviceOpener> TickSource for Pedals<O> {
     fn describe(&self) -> String {
         Pedals::describe(self)
     }
+    fn input_age_ms(&self, t_ns: i64) -> f64 {
+        Pedals::input_age_ms(self, t_ns)
+    }
 }
 
 /// Follow mode in real time: the newest demand, if fresh, drives the simulated board.
 struct Following {
     follower: Follower,
     demand: Latest<DriverInputs>,
+    /// Age of the newest demand at the last tick [ms] (since the start while none came).
+    demand_age_ms: f64,
+    started_ns: i64,
 }
 
 impl TickSource for Following {
     fn tick_msg(&mut self, t_ns: i64) -> DriverInputs {
         let now = mono_now_ns();
-        let d = self
-            .demand
-            .get()
+        let newest = self.demand.get();
+        let received = newest
+            .as_ref()
+            .map_or(self.started_ns, |r| r.received_mono_ns);
+        self.demand_age_ms = (now - received) as f64 * 1e-6;
+        let d = newest
             .filter(|r| now - r.received_mono_ns <= DEMAND_TIMEOUT_NS)
             .map(|r| r.msg);
         self.follower.step(t_ns, d.as_ref())
@@ -125,6 +137,9 @@ impl TickSource for Following {
     }
     fn describe(&self) -> String {
         self.follower.describe()
+    }
+    fn input_age_ms(&self, _t_ns: i64) -> f64 {
+        self.demand_age_ms
     }
 }
 
@@ -157,7 +172,12 @@ fn run_follow(args: &NodeArgs, suffix: &str) -> Result<()> {
         run_real_time(
             &node,
             &publisher,
-            &mut Following { follower, demand },
+            &mut Following {
+                follower,
+                demand,
+                demand_age_ms: 0.0,
+                started_ns: mono_now_ns(),
+            },
             end_ns,
         )
     }
@@ -254,7 +274,7 @@ fn run_real_time<S: TickSource>(
                 &cost,
                 missed,
                 late,
-                0.0,
+                pedals.input_age_ms(t_ns),
             ));
         }
     }

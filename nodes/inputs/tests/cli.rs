@@ -75,3 +75,28 @@ fn monitor_replays_a_csv() {
     .unwrap())
     .unwrap();
 }
+
+/// Issue 16, item 7: `--mock` with no value runs the default profile (the braking zone).
+#[test]
+fn a_bare_mock_runs_the_braking_zone() {
+    let cmd = parse(&["monitor", "--mock", "--seconds", "0.05", "--rate-hz", "100"]).unwrap();
+    let InputsCommand::Monitor(m) = &cmd else {
+        panic!("not monitor")
+    };
+    assert_eq!(m.source.mock.as_deref(), Some("braking-zone"));
+    run(cmd).unwrap();
+}
+
+/// The node itself with a bare `--mock` (a process of its own, on a bus of its own).
+#[test]
+fn the_node_runs_with_a_bare_mock() {
+    let rig = format!("bare-mock-{}", std::process::id());
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_rigsim-inputs"))
+        .args(["--mock", "--seconds", "0.2", "--rig", &rig])
+        .args(["--connect", "none", "--listen", "tcp/127.0.0.1:0"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("mock pedals braking-zone:"), "{err}");
+}

@@ -207,3 +207,58 @@ fn real_time_follow_tracks_a_steady_demand_and_drops_a_lost_one() {
     assert_eq!(m.steer_target_rad, None);
     drop(node); // the node thread ends with the test process
 }
+
+/// Issue 16, item 7: the node's health reports the real age of its input (here the pedal
+/// demand): small while demands arrive every 10 ms, growing once they stop (it was always 0).
+#[test]
+fn health_reports_the_real_input_age() {
+    use rigsim_schemas::NodeHealth;
+    let rig = format!("inputs-age-{}", std::process::id());
+    let driver = hub(&rig);
+    let demand_pub = driver
+        .publisher_on::<DriverInputs>(driver.topics().key(SUFFIX))
+        .unwrap();
+    let health = driver
+        .queue_on::<NodeHealth>(driver.topics().health("inputs"), 64)
+        .unwrap();
+    let args = follow_args(&driver, false, 30.0);
+    let node = std::thread::spawn(move || run(args));
+    let age = |h: &NodeHealth| h.loop_stats.as_ref().map(|l| l.input_age_ms);
+
+    // Demands every 10 ms until a health message says the input is fresh: at most 10 ms plus
+    // a bus hop old, < 100 ms even on a loaded machine.
+    let until = Instant::now() + Duration::from_secs(20);
+    let mut fresh = None;
+    let mut k = 0;
+    while fresh.is_none() {
+        assert!(Instant::now() < until, "no health with a fresh input age");
+        k += 1;
+        demand_pub.put(&mut demand(k % 100)).unwrap();
+        std::thread::sleep(Duration::from_millis(10));
+        while let Some(h) = health.try_recv() {
+            fresh = fresh.or(age(&h.msg).filter(|a| *a < 100.0));
+        }
+    }
+    // No more demands: the age grows with the silence (the last message of a health period
+    // is at least a second after it began).
+    let stopped = Instant::now();
+    let mut stale = None;
+    while stale.is_none() {
+        assert!(
+            stopped.elapsed() < Duration::from_secs(20),
+            "no health with the input age of the silence"
+        );
+        if let Some(h) = health.recv_timeout(Duration::from_millis(200)) {
+            stale = age(&h.msg).filter(|a| *a >= 1000.0);
+        }
+    }
+    let (fresh, stale) = (fresh.unwrap(), stale.unwrap());
+    // It cannot be older than the silence itself.
+    assert!(
+        stale <= stopped.elapsed().as_secs_f64() * 1e3 + 50.0,
+        "{stale} ms"
+    );
+    eprintln!("input age: {fresh:.1} ms while fed, {stale:.0} ms after the demands stopped");
+    driver.request_shutdown();
+    drop(node);
+}

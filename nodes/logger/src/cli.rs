@@ -43,6 +43,11 @@ pub enum LogCommand {
         /// Publish `ticks` ms of recording per `SimControl::Step { ticks }` on the control topic.
         #[arg(long)]
         lockstep: bool,
+        /// Also replay what commands a live rig: SteeringTorque (an FFB node puts it on its
+        /// motor), SimControl, DriverInputs and WheelState (a physics node steps on them).
+        /// Default: telemetry only.
+        #[arg(long)]
+        with_commands: bool,
         #[command(flatten)]
         bus: rigsim_bus::BusArgs,
     },
@@ -88,10 +93,16 @@ pub fn run(cmd: LogCommand) -> anyhow::Result<()> {
             file,
             speed,
             lockstep,
+            with_commands,
             bus,
         } => {
             let node = rigsim_bus::Node::start("replay", &bus)?;
-            let r = crate::replay::replay(&node, &file, speed, lockstep)?;
+            let options = crate::replay::ReplayOptions {
+                speed,
+                lockstep,
+                commands: with_commands,
+            };
+            let r = crate::replay::replay(&node, &file, options)?;
             println!(
                 "{}: published {} messages ({:.3} s of recording), skipped {}",
                 file.display(),
@@ -99,6 +110,12 @@ pub fn run(cmd: LogCommand) -> anyhow::Result<()> {
                 r.span_s,
                 r.skipped
             );
+            if !r.withheld_topics.is_empty() {
+                println!(
+                    "  not replayed (commands a live rig; --with-commands replays them): {}",
+                    r.withheld_topics.join(", ")
+                );
+            }
         }
     }
     Ok(())

@@ -27,6 +27,9 @@ use std::time::{Duration, Instant};
 /// ends the chunk): about 0.7 s, which keeps what a crash loses under 1 s.
 pub const DRAIN_PERIOD: Duration = Duration::from_millis(100);
 
+/// The git commit this crate was built from (`build.rs`), "unknown" outside a git checkout.
+pub const BUILD_GIT_COMMIT: &str = env!("RIGSIM_BUILD_GIT_COMMIT");
+
 /// Options of `rigsim-logger` / `rigsim node logger`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct NodeArgs {
@@ -67,8 +70,9 @@ pub struct NodeArgs {
     /// Setup name in the file name (default: the first setup file's stem).
     #[arg(long)]
     pub setup_name: Option<String>,
-    /// Git commit of the build, written into the session metadata.
-    #[arg(long, env = "RIGSIM_GIT_COMMIT", default_value = "unknown")]
+    /// Git commit written into the session metadata. Default: the commit this logger was built
+    /// from (recorded at build time; "unknown" when built outside a git checkout).
+    #[arg(long, env = "RIGSIM_GIT_COMMIT", default_value = BUILD_GIT_COMMIT)]
     pub git_commit: String,
     /// Read the bus as each message arrives instead of in batches (see `rx_coalesce`): exact
     /// receive times (`log_time`), at the cost of one wake-up of the logger per incoming batch

@@ -6,6 +6,12 @@
 //! gives the same envelope. Headers are kept as recorded (seq, tick, sent_mono_ns), so a
 //! receiver's latency figures refer to the recording. Only `rigsim/...` topics are replayed,
 //! moved onto the replaying node's rig (`--rig`); the logger's own topics are not.
+//!
+//! **Telemetry only, by default.** A replay goes onto a live rig, where nodes act on what they
+//! receive: the FFB node turns `SteeringTorque` into motor torque in a driver's hands and obeys
+//! `SimControl`, and the physics steps on `DriverInputs` and `WheelState` (and so publishes
+//! steering torque of its own). Those [`COMMAND_TYPES`] are replayed only with
+//! [`ReplayOptions::commands`] (`--with-commands`), and then with a warning.
 
 use crate::log_file::RAW_TOPIC_PREFIX;
 use crate::scan::scan_records;
@@ -13,25 +19,62 @@ use crate::{MESSAGE_ENCODING_JSON, MESSAGE_ENCODING_RAW};
 use anyhow::{anyhow, bail, Context};
 use mcap::records::Record;
 use rigsim_bus::{Node, Publisher};
-use rigsim_schemas::{encode, Message, SimCommand, SimControl, Topics};
+use rigsim_schemas::{
+    encode, DriverInputs, Message, SimCommand, SimControl, SteeringTorque, Topics, WheelState,
+};
 use std::collections::HashMap;
 use std::path::Path;
 use std::time::{Duration, Instant};
+
+/// Message types that make a live rig act (see the module docs): replayed only on request.
+pub const COMMAND_TYPES: &[&str] = &[
+    <SteeringTorque as Message>::NAME,
+    <SimControl as Message>::NAME,
+    <DriverInputs as Message>::NAME,
+    <WheelState as Message>::NAME,
+];
+
+/// How to replay.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReplayOptions {
+    /// Recording seconds per wall-clock second.
+    pub speed: f64,
+    /// Wait for `SimControl::Step { ticks }` on the control topic and publish `ticks` ms of
+    /// recording per step.
+    pub lockstep: bool,
+    /// Also replay the [`COMMAND_TYPES`] (steering torque, control, driver inputs, wheel state).
+    pub commands: bool,
+}
+
+impl Default for ReplayOptions {
+    fn default() -> Self {
+        ReplayOptions {
+            speed: 1.0,
+            lockstep: false,
+            commands: false,
+        }
+    }
+}
 
 /// What a replay did.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ReplayReport {
     pub published: u64,
-    /// Messages not replayed (foreign topics, control messages in lockstep).
+    /// Messages not replayed (foreign topics, command types without
+    /// [`ReplayOptions::commands`], control messages in lockstep).
     pub skipped: u64,
+    /// Topics left out because they carry command types (without [`ReplayOptions::commands`]).
+    pub withheld_topics: Vec<String>,
     /// Recording time covered [s].
     pub span_s: f64,
 }
 
-type Sink = Box<dyn Fn(&[u8]) -> anyhow::Result<()>>;
+/// Publishes one envelope.
+pub type Sink = Box<dyn Fn(&[u8]) -> anyhow::Result<()>>;
 
-/// Publisher for the message type named `schema` on `key`, taking envelopes.
-fn sink_for(node: &Node, schema: &str, key: String) -> anyhow::Result<Sink> {
+/// Publisher for the message type named `schema` on `key`, taking envelopes (with that type's
+/// delivery class). Also for tests that play recorded traffic onto a bus.
+pub fn sink_for(node: &Node, schema: &str, key: String) -> anyhow::Result<Sink> {
     macro_rules! try_type {
         ($t:ty) => {
             if schema == <$t as Message>::NAME {
@@ -66,15 +109,14 @@ fn retarget(topics: &Topics, key: &str) -> Option<String> {
     Some(topics.key(suffix))
 }
 
-/// Replays `file` through `node`. `speed` = recording seconds per wall second; `lockstep` waits
-/// for `SimControl::Step { ticks }` on the control topic and publishes `ticks` ms of recording
-/// per step. Returns when the file ends or the node is asked to stop.
-pub fn replay(
-    node: &Node,
-    file: &Path,
-    speed: f64,
-    lockstep: bool,
-) -> anyhow::Result<ReplayReport> {
+/// Replays `file` through `node` (see [`ReplayOptions`]). Returns when the file ends or the
+/// node is asked to stop.
+pub fn replay(node: &Node, file: &Path, options: ReplayOptions) -> anyhow::Result<ReplayReport> {
+    let ReplayOptions {
+        speed,
+        lockstep,
+        commands,
+    } = options;
     if !(speed > 0.0 && speed.is_finite()) {
         bail!("--speed must be a positive number, got {speed}");
     }
@@ -103,6 +145,8 @@ pub fn replay(
     let has_raw = channels.values().any(|(_, e, _)| e == MESSAGE_ENCODING_RAW);
     // channel id → (sink, is_raw, schema name, is control)
     let mut plan: HashMap<u16, (Sink, bool, String, bool)> = HashMap::new();
+    let mut withheld = Vec::new();
+    let mut commanding = Vec::new();
     for (&id, (topic, enc, schema_id)) in &channels {
         let use_it = if has_raw {
             enc == MESSAGE_ENCODING_RAW
@@ -123,6 +167,13 @@ pub fn replay(
         let Some(schema) = schemas.get(schema_id) else {
             continue;
         };
+        if COMMAND_TYPES.contains(&schema.as_str()) {
+            if !commands {
+                withheld.push(target);
+                continue;
+            }
+            commanding.push(format!("{target} ({schema})"));
+        }
         let is_control = target == control_key;
         plan.insert(
             id,
@@ -134,12 +185,41 @@ pub fn replay(
             ),
         );
     }
+    withheld.sort();
+    commanding.sort();
+    if !withheld.is_empty() {
+        tracing::info!(
+            "replay: not replaying {} (they command a live rig: the FFB motor, the physics); --with-commands replays them too",
+            withheld.join(", ")
+        );
+    }
+    if !commanding.is_empty() {
+        tracing::warn!(
+            "replay --with-commands: replaying {} onto rig {}: an FFB node on this rig puts the recorded torque on its wheel, and a physics node steps on the recorded inputs",
+            commanding.join(", "),
+            topics.rig()
+        );
+    }
     if plan.is_empty() {
-        bail!("{} has no rigsim topics to replay", file.display());
+        bail!(
+            "{} has no rigsim topics to replay{}",
+            file.display(),
+            if withheld.is_empty() {
+                String::new()
+            } else {
+                format!(
+                    " without --with-commands (it has only {})",
+                    withheld.join(", ")
+                )
+            }
+        );
     }
     // Give subscribers a moment to see the new publishers before the first message.
     std::thread::sleep(Duration::from_millis(300));
-    let mut report = ReplayReport::default();
+    let mut report = ReplayReport {
+        withheld_topics: withheld,
+        ..Default::default()
+    };
     let start = Instant::now();
     let mut t0: Option<u64> = None;
     let mut budget_ns: u64 = 0;

@@ -1,13 +1,11 @@
 //! Crash safety: a file cut anywhere is detected as truncated and recovered to exactly the
-//! messages of its complete chunks; a recorder killed with SIGKILL loses less than 1 s.
+//! messages of its complete chunks. (A logger process killed with SIGKILL and recovered with
+//! `rigsim log recover` is tested in the workspace's tests/logger_process.rs.)
 
-use rigsim_logger::recover::{check, recover, scan_dir, FileState};
+use rigsim_logger::recover::{check, recover, FileState};
 use rigsim_logger::synthetic::RigTraffic;
 use rigsim_logger::*;
-use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
-use std::time::{Duration, Instant};
 
 fn messages(path: &Path) -> Vec<(String, u64, Vec<u8>)> {
     let bytes = std::fs::read(path).unwrap();
@@ -124,117 +122,4 @@ fn not_mcap_is_refused() {
         .unwrap_err()
         .to_string()
         .contains("not an MCAP file"));
-}
-
-const CHILD_ENV: &str = "RIGSIM_LOGGER_CRASH_DIR";
-
-/// The child process of [`sigkill_loses_less_than_one_second`]: records rig traffic in real time
-/// and prints the receive time of each pushed tick (every 5 ms) until it is killed. Ignored
-/// because it runs only inside that test.
-#[test]
-#[ignore = "child process of sigkill_loses_less_than_one_second"]
-fn crash_child_records_until_killed() {
-    let dir = std::env::var(CHILD_ENV).expect("run only by sigkill_loses_less_than_one_second");
-    let rec = Recorder::start(
-        RecorderConfig::new(&dir),
-        SessionInfo {
-            rig: "desk".into(),
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let mut gen = RigTraffic::new("desk").unwrap();
-    let start = Instant::now();
-    let mut out = Vec::new();
-    use std::io::Write;
-    let mut stdout = std::io::stdout().lock();
-    for tick in 0u64.. {
-        let due = start + Duration::from_millis(tick);
-        if let Some(wait) = due.checked_duration_since(Instant::now()) {
-            std::thread::sleep(wait);
-        }
-        // Receive time = time since the child started, offset by 1 s [ns].
-        let now_ns = 1_000_000_000 + start.elapsed().as_nanos() as i64;
-        out.clear();
-        gen.tick(tick, now_ns, &mut out);
-        for r in out.drain(..) {
-            rec.push(r);
-        }
-        if tick % 5 == 0 {
-            writeln!(stdout, "pushed_ns={now_ns}").unwrap();
-            stdout.flush().unwrap();
-        }
-    }
-}
-
-#[test]
-fn sigkill_loses_less_than_one_second() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut child = Command::new(std::env::current_exe().unwrap())
-        .args([
-            "--ignored",
-            "--exact",
-            "crash_child_records_until_killed",
-            "--nocapture",
-            "--test-threads=1",
-        ])
-        .env(CHILD_ENV, dir.path())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .unwrap();
-    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
-    let parse = |l: &str| {
-        l.strip_prefix("pushed_ns=")
-            .and_then(|v| v.parse::<u64>().ok())
-    };
-    // Kill at a point 2.5 s to 2.9 s into the recording that differs from run to run (pid), so
-    // the kill lands at varying phases of the 500 ms flush cycle.
-    let kill_at = 1_000_000_000 + 2_500_000_000 + (child.id() as u64 % 400) * 1_000_000;
-    for line in lines.by_ref() {
-        if parse(&line.unwrap()).is_some_and(|t| t >= kill_at) {
-            break;
-        }
-    }
-    child.kill().unwrap(); // SIGKILL
-                           // The last time the child reported before it died; pipe contents survive the kill.
-    let mut last_pushed = kill_at;
-    for line in lines {
-        if let Some(t) = line.ok().as_deref().and_then(parse) {
-            last_pushed = last_pushed.max(t);
-        }
-    }
-    child.wait().unwrap();
-
-    let truncated = scan_dir(dir.path()).unwrap();
-    assert_eq!(truncated.len(), 1, "{truncated:?}");
-    let path = &truncated[0].0;
-    let report = recover(path, None).unwrap();
-    assert_eq!(check(path).unwrap(), FileState::Complete);
-    let msgs = messages(path);
-    assert!(!msgs.is_empty());
-    let last = msgs
-        .iter()
-        .filter(|m| m.0.starts_with("rigsim/desk/"))
-        .map(|m| m.1)
-        .max()
-        .unwrap();
-    assert_eq!(
-        Some(last.max(report.last_log_time_ns.unwrap())),
-        report.last_log_time_ns
-    );
-    // The child pushed each tick before printing it, so the kill came after `last_pushed`
-    // (printing granularity 5 ms).
-    let lost_ns = last_pushed + 5_000_000 - last;
-    assert!(
-        lost_ns < 1_000_000_000,
-        "lost {:.3} s",
-        lost_ns as f64 * 1e-9
-    );
-    eprintln!(
-        "SIGKILL at ~{:.3} s: last recovered message {:.3} s before",
-        last_pushed as f64 * 1e-9,
-        lost_ns as f64 * 1e-9
-    );
-    assert!(scan_dir(dir.path()).unwrap().is_empty());
 }

@@ -1,5 +1,7 @@
 //! A device connection that survives unplug/replug: open → read the descriptor → find the pedals
-//! → drain reports each tick; on a read error drop the device and retry every `retry_ms`.
+//! → drain reports each tick; on a read error drop the device and retry every `retry_ms`. A
+//! device that stays open but sends no report for `stale_ms` (a board that stopped without an
+//! error) gives no reading, so the disconnect policy applies, until its reports come again.
 //! Time is passed in, so the reconnect logic is tested with a scripted device.
 
 use super::{DeviceError, DeviceOpener, PedalDevice};
@@ -17,6 +19,8 @@ pub enum LinkStatus {
     Connected,
     /// Open, waiting for its first report (no reading yet: not live).
     Opened,
+    /// Open, but no report for longer than `fallback.stale_ms` (not live).
+    Stale { silent_ms: i64 },
     /// Not open; `error` says why (last open or read failure).
     Disconnected { error: String },
 }
@@ -29,6 +33,10 @@ struct Open {
     raw: RawInputs,
     reading: Option<PedalReading>,
     seen_report: bool,
+    /// Time of the newest decoded report [ns, the caller's clock].
+    last_report_ns: i64,
+    /// No report for longer than the stale time (reported once per silence).
+    stale: bool,
 }
 
 /// The pedal device, kept open.
@@ -37,6 +45,10 @@ pub struct PedalLink<O: DeviceOpener> {
     cal: Calibration,
     raw_mode: bool,
     retry_ns: i64,
+    /// No report for this long = not live [ns]; 0 = never.
+    stale_ns: i64,
+    /// Time of the last poll [ns], for `status`.
+    last_poll_ns: i64,
     open: Option<Open>,
     next_retry_ns: i64,
     last_error: String,
@@ -56,6 +68,8 @@ impl<O: DeviceOpener> PedalLink<O> {
             cal: cal.clone(),
             raw_mode: false,
             retry_ns: (cal.fallback.retry_ms * 1e6) as i64,
+            stale_ns: (cal.fallback.stale_ms * 1e6) as i64,
+            last_poll_ns: 0,
             open: None,
             next_retry_ns: i64::MIN,
             last_error: "not opened yet".into(),
@@ -104,12 +118,15 @@ impl<O: DeviceOpener> PedalLink<O> {
             raw: RawInputs::default(),
             reading: None,
             seen_report: false,
+            last_report_ns: 0,
+            stale: false,
         })
     }
 
     /// Reopens if due, drains the reports available now (never waits) and returns the newest
     /// pedal reading, or `None` when there is no live reading (not open, or nothing yet).
     pub fn poll(&mut self, now_ns: i64) -> Option<PedalReading> {
+        self.last_poll_ns = now_ns;
         if self.open.is_none() && now_ns >= self.next_retry_ns {
             match self.try_open() {
                 Ok(o) => {
@@ -136,6 +153,12 @@ impl<O: DeviceOpener> PedalLink<O> {
                 Ok(n) => match open.map.decode_into(&self.buf[..n], &mut open.raw) {
                     Ok(_) => {
                         open.seen_report = true;
+                        open.last_report_ns = now_ns;
+                        if open.stale {
+                            open.stale = false;
+                            self.events
+                                .push("pedals live again: reports arrive again".to_string());
+                        }
                         if let Some(r) = open.binding.as_ref().and_then(|b| b.reading(&open.raw)) {
                             open.reading = Some(r);
                         }
@@ -151,11 +174,35 @@ impl<O: DeviceOpener> PedalLink<O> {
                 }
             }
         }
+        let silent_ns = now_ns - open.last_report_ns;
+        if open.seen_report && self.stale_ns > 0 && silent_ns > self.stale_ns {
+            if !open.stale {
+                open.stale = true;
+                self.events.push(format!(
+                    "pedals stale: no report for {} ms from {} (stopped without an error): treated as disconnected until reports come again",
+                    silent_ns / 1_000_000,
+                    open.dev.describe()
+                ));
+            }
+            return None;
+        }
         open.reading
+    }
+
+    /// Age of the newest report at `now_ns` [ns]; `None` before the first report of the open
+    /// device, or while it is not open.
+    pub fn report_age_ns(&self, now_ns: i64) -> Option<i64> {
+        self.open
+            .as_ref()
+            .filter(|o| o.seen_report)
+            .map(|o| now_ns - o.last_report_ns)
     }
 
     pub fn status(&self) -> LinkStatus {
         match &self.open {
+            Some(o) if o.stale => LinkStatus::Stale {
+                silent_ms: (self.last_poll_ns - o.last_report_ns) / 1_000_000,
+            },
             Some(o) if o.seen_report => LinkStatus::Connected,
             Some(_) => LinkStatus::Opened,
             None => LinkStatus::Disconnected {

@@ -60,6 +60,16 @@ impl<O: DeviceOpener> Pedals<O> {
         }
     }
 
+    /// Age of the input behind the output at `t_ns` [ms]: for a device, the time since its newest
+    /// report (since the start while it has sent none); 0 for mock and replay, whose samples are
+    /// computed for the tick itself.
+    pub fn input_age_ms(&self, t_ns: i64) -> f64 {
+        match self {
+            Pedals::Device { link, .. } => link.report_age_ns(t_ns).unwrap_or(t_ns) as f64 * 1e-6,
+            Pedals::Mock(_) | Pedals::Replay(_) => 0.0,
+        }
+    }
+
     /// Log lines from the device link since the last call (empty for mock/replay).
     pub fn take_events(&mut self) -> Vec<String> {
         match self {
@@ -76,6 +86,9 @@ impl<O: DeviceOpener> Pedals<O> {
                     format!("device connected ({} bad reports)", link.bad_reports)
                 }
                 LinkStatus::Opened => "device opened, waiting for its first report".into(),
+                LinkStatus::Stale { silent_ms } => {
+                    format!("device silent: no report for {silent_ms} ms")
+                }
                 LinkStatus::Disconnected { error } => format!("device disconnected: {error}"),
             },
             Pedals::Mock(p) => format!("mock pedals {p}"),
