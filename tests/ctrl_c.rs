@@ -7,7 +7,7 @@
 mod common;
 use common::*;
 use rigsim_bus::{BusArgs, Node};
-use rigsim_schemas::WheelState;
+use rigsim_schemas::{VehicleState, WheelState};
 use std::os::unix::process::CommandExt;
 use std::time::{Duration, Instant};
 
@@ -38,26 +38,29 @@ fn ctrl_c_on_the_demo_process_group_zeroes_the_wheel_and_completes_the_mcap() {
     })
     .expect("the logger starts recording");
 
-    // Wait until the wheel is under torque, so that a zero on exit is the clean-up's doing.
+    // Wait until the car drives and the wheel is under torque (not the start-up sign check's
+    // pulse), so that a zero on exit is the clean-up's doing.
     let me = Node::start(
         "observer",
         &BusArgs::connecting_to(&rig, &[hub_locator(&hub)]),
     )
     .unwrap();
     let wheel = me.latest::<WheelState>().unwrap();
+    let car = me.latest::<VehicleState>().unwrap();
     let until = Instant::now() + Duration::from_secs(90);
-    let mut peak = 0.0f64;
-    while peak < 0.5 {
+    loop {
+        let torque = wheel.get().map_or(0.0, |w| w.msg.motor_torque_nm.abs());
+        let speed = car.get().map_or(0.0, |v| v.msg.speed_mps);
+        if torque >= 0.5 && speed >= 5.0 {
+            break;
+        }
         assert!(
             Instant::now() < until,
-            "the FFB never put 0.5 Nm on the mock wheel (peak {peak:.3} Nm)"
+            "the car never drove with 0.5 Nm on the mock wheel ({speed:.1} m/s, {torque:.3} Nm)"
         );
-        if let Some(w) = wheel.get() {
-            peak = peak.max(w.msg.motor_torque_nm.abs());
-        }
         std::thread::sleep(Duration::from_millis(20));
     }
-    drop(wheel);
+    drop((wheel, car));
     drop(me);
 
     // Ctrl-C: SIGINT to every process of the group at once.
@@ -89,6 +92,13 @@ fn ctrl_c_on_the_demo_process_group_zeroes_the_wheel_and_completes_the_mcap() {
         .and_then(|t| t.parse().ok())
         .unwrap_or_else(|| panic!("no torque in {torque_line:?}"));
     assert_eq!(torque, 0.0, "{torque_line}");
+    // The FFB node's exit report (peak torque while driving), for the record.
+    for l in lines
+        .iter()
+        .filter(|l| l.starts_with("[ffb]  ") || l.contains("torque on exit"))
+    {
+        eprintln!("{l}");
+    }
     let mcap = lines
         .iter()
         .filter(|l| l.starts_with("[logger] "))
