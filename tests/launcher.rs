@@ -110,16 +110,7 @@ fn a_node_that_keeps_crashing_is_backed_off_and_reported() {
         dir.path(),
         "[[node]]\nname = \"crasher\"\nprogram = \"/bin/false\"\nbus_args = false\nrestart = \"always\"\n",
     );
-    let mut cmd = rigsim();
-    cmd.arg("launch").arg(&file).args([
-        "--rig",
-        &rig,
-        "--listen",
-        "tcp/127.0.0.1:0",
-        "--seconds",
-        "6",
-    ]);
-    let mut launcher = Proc::spawn(cmd);
+    let mut launcher = launch_for(&file, &rig, 6);
     let mut starts = 0;
     let mut reported = false;
     let until = Instant::now() + Duration::from_secs(25);

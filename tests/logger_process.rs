@@ -268,16 +268,7 @@ fn a_launched_logger_records_the_build_commit_and_the_launch_file() {
         ),
     )
     .unwrap();
-    let mut cmd = rigsim();
-    cmd.arg("launch").arg(&file).args([
-        "--rig",
-        &rig,
-        "--listen",
-        "tcp/127.0.0.1:0",
-        "--seconds",
-        "3",
-    ]);
-    let mut launcher = Proc::spawn(cmd);
+    let mut launcher = launch_for(&file, &rig, 3);
     let wrote = launcher
         .wait_line(Duration::from_secs(60), |l| {
             l.starts_with("[logger] wrote ")

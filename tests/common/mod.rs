@@ -216,3 +216,17 @@ pub fn hub_locator(line: &str) -> String {
         .expect("a tcp locator")
         .to_string()
 }
+
+/// `rigsim launch FILE` on `rig`, its hub on a free loopback port, stopping after `seconds`.
+pub fn launch_for(file: &std::path::Path, rig: &str, seconds: u32) -> Proc {
+    let mut cmd = rigsim();
+    cmd.arg("launch").arg(file).args([
+        "--rig",
+        rig,
+        "--listen",
+        "tcp/127.0.0.1:0",
+        "--seconds",
+        &seconds.to_string(),
+    ]);
+    Proc::spawn(cmd)
+}
