@@ -1,7 +1,7 @@
 //! The HID path without a device: real-format descriptors and hand-encoded raw reports (see the
 //! comments in tests/data) through the same parser and decoder the hidapi backend uses.
 
-use rigsim_inputs::hid::descriptor::{usage, PAGE_GENERIC_DESKTOP};
+use rigsim_hid::{usage, ReportKind, PAGE_GENERIC_DESKTOP};
 use rigsim_inputs::hid::hex::parse_hex;
 use rigsim_inputs::hid::{AxisId, FieldMap, RawInputs, ReportDescriptor, ReportError};
 
@@ -33,12 +33,12 @@ fn bu0836_descriptor_has_eight_12_bit_axes_and_32_buttons() {
     let d = ReportDescriptor::parse(&bytes).unwrap();
     assert!(!d.uses_report_ids);
     assert_eq!(
-        d.applications,
+        d.applications(),
         vec![usage(PAGE_GENERIC_DESKTOP, 0x04)],
         "a Joystick application collection"
     );
     // 8 axes × 16 bits + 32 × 1 bit = 160 bits = 20 bytes.
-    assert_eq!(d.inputs[&0].byte_len(), 20);
+    assert_eq!(d.payload_len(ReportKind::Input, 0), 20);
     let m = FieldMap::from_descriptor(&d);
     let names: Vec<String> = m.axes.iter().map(|a| a.id.to_string()).collect();
     assert_eq!(names, ["X", "Y", "Z", "Rx", "Ry", "Rz", "Slider", "Dial"]);

@@ -1,9 +1,9 @@
 //! From a parsed descriptor to what pedals need: named axes and numbered buttons, and the decoder
 //! that turns one raw input report into their values.
 
-use super::descriptor::{
-    usage, usage_id, usage_page, ReportDescriptor, Usage, VariableField, PAGE_BUTTON,
-    PAGE_GENERIC_DESKTOP, PAGE_SIMULATION,
+use rigsim_hid::{
+    get_bits, put_bits, usage, usage_id, usage_page, Field, ReportDescriptor, ReportKind, Usage,
+    PAGE_BUTTON, PAGE_GENERIC_DESKTOP, PAGE_SIMULATION,
 };
 use std::collections::BTreeMap;
 use std::fmt;
@@ -82,6 +82,20 @@ impl fmt::Display for AxisId {
     }
 }
 
+/// One element of a variable input field: one value for one usage.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct VariableField {
+    pub usage: Usage,
+    /// Bit offset from the first data byte (after the report ID byte, if any), LSB first.
+    pub bit_offset: u32,
+    /// Width [bits], 1..=32.
+    pub bit_size: u32,
+    pub logical_min: i32,
+    pub logical_max: i32,
+    /// Values are two's-complement (logical minimum < 0), so they are sign-extended.
+    pub signed: bool,
+}
+
 /// Where one axis sits in the reports.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct AxisField {
@@ -105,7 +119,7 @@ pub struct FieldMap {
     /// Variable buttons: button number (1-based, = usage id on the Button page) → where.
     buttons: BTreeMap<u16, ButtonSource>,
     /// Array fields of the Button page: (report id, field).
-    button_arrays: Vec<(u8, super::descriptor::ArrayField)>,
+    button_arrays: Vec<(u8, Field)>,
     /// Data length [bytes] after the ID byte, per report ID.
     report_lengths: BTreeMap<u8, usize>,
 }
@@ -140,51 +154,10 @@ pub enum ReportError {
     },
 }
 
-/// Reads `size` bits LSB-first from `data` starting at bit `offset` (HID reports are little-endian
-/// bit streams, HID 1.11 §5.8). Bits past the end read as 0; callers check lengths first.
-pub fn extract_bits(data: &[u8], offset: u32, size: u32) -> u32 {
-    let mut v: u64 = 0;
-    let first = (offset / 8) as usize;
-    let last = ((offset + size - 1) / 8) as usize;
-    for (k, idx) in (first..=last).enumerate() {
-        v |= (*data.get(idx).unwrap_or(&0) as u64) << (8 * k);
-    }
-    let v = v >> (offset % 8);
-    (v & ((1u64 << size) - 1)) as u32
-}
-
-/// Writes the low `size` bits of `v` LSB-first into `data` at bit `offset`: the inverse of
-/// [`extract_bits`]. Bits past the end are dropped.
-pub fn insert_bits(data: &mut [u8], offset: u32, size: u32, v: u32) {
-    for b in 0..size {
-        let pos = offset + b;
-        if let Some(byte) = data.get_mut((pos / 8) as usize) {
-            let mask = 1u8 << (pos % 8);
-            if (v >> b) & 1 == 1 {
-                *byte |= mask;
-            } else {
-                *byte &= !mask;
-            }
-        }
-    }
-}
-
-/// Sign-extends the low `size` bits of `v` (two's complement).
-pub fn sign_extend(v: u32, size: u32) -> i32 {
-    if size >= 32 {
-        return v as i32;
-    }
-    let shift = 32 - size;
-    ((v << shift) as i32) >> shift
-}
-
+/// Element value at `bit_offset` (the decoder checked the report length first, so a field
+/// inside the declared report is always there; a field wider than 32 bits reads 0).
 fn field_value(data: &[u8], bit_offset: u32, bit_size: u32, signed: bool) -> i32 {
-    let v = extract_bits(data, bit_offset, bit_size);
-    if signed {
-        sign_extend(v, bit_size)
-    } else {
-        v as i32
-    }
+    get_bits(data, bit_offset, bit_size, signed).unwrap_or(0) as i32
 }
 
 impl FieldMap {
@@ -196,38 +169,57 @@ impl FieldMap {
             ..Default::default()
         };
         let mut seen: BTreeMap<Usage, u8> = BTreeMap::new();
-        for (&rid, report) in &d.inputs {
-            map.report_lengths.insert(rid, report.byte_len());
-            for f in &report.variables {
-                let page = usage_page(f.usage);
-                if page == PAGE_BUTTON {
-                    if f.bit_size == 1 {
-                        map.buttons.insert(
-                            usage_id(f.usage),
-                            ButtonSource::Variable {
-                                report_id: rid,
-                                bit_offset: f.bit_offset,
-                            },
-                        );
+        for rid in d.report_ids(ReportKind::Input) {
+            map.report_lengths
+                .insert(rid, d.payload_len(ReportKind::Input, rid));
+            // Fields wider than 32 bits carry no value the pedals could use.
+            for f in d
+                .fields_of(ReportKind::Input, rid)
+                .filter(|f| !f.is_constant() && f.bit_size <= 32)
+            {
+                if !f.is_variable() {
+                    if f.usages.iter().any(|&u| usage_page(u) == PAGE_BUTTON) {
+                        map.button_arrays.push((rid, f.clone()));
                     }
-                } else if (page == PAGE_GENERIC_DESKTOP || page == PAGE_SIMULATION)
-                    && f.bit_size > 1
-                {
-                    let n = seen.entry(f.usage).or_insert(0);
-                    *n += 1;
-                    map.axes.push(AxisField {
-                        id: AxisId {
-                            usage: f.usage,
-                            instance: *n,
-                        },
-                        report_id: rid,
-                        field: f.clone(),
-                    });
+                    continue;
                 }
-            }
-            for a in &report.arrays {
-                if a.usages.iter().any(|&u| usage_page(u) == PAGE_BUTTON) {
-                    map.button_arrays.push((rid, a.clone()));
+                // One element per usage; fewer usages than elements: the last repeats (HID 1.11
+                // §6.2.2.8). `count` is bounded by the parser's limits.
+                for k in 0..f.count {
+                    let Some(usage) = f.usage_of(k) else { break };
+                    let bit_offset = f.bit_offset + k * f.bit_size;
+                    let page = usage_page(usage);
+                    if page == PAGE_BUTTON {
+                        if f.bit_size == 1 {
+                            map.buttons.insert(
+                                usage_id(usage),
+                                ButtonSource::Variable {
+                                    report_id: rid,
+                                    bit_offset,
+                                },
+                            );
+                        }
+                    } else if (page == PAGE_GENERIC_DESKTOP || page == PAGE_SIMULATION)
+                        && f.bit_size > 1
+                    {
+                        let n = seen.entry(usage).or_insert(0);
+                        *n = n.saturating_add(1);
+                        map.axes.push(AxisField {
+                            id: AxisId {
+                                usage,
+                                instance: *n,
+                            },
+                            report_id: rid,
+                            field: VariableField {
+                                usage,
+                                bit_offset,
+                                bit_size: f.bit_size,
+                                logical_min: f.logical_min,
+                                logical_max: f.logical_max,
+                                signed: f.is_signed(),
+                            },
+                        });
+                    }
                 }
             }
         }
@@ -320,7 +312,7 @@ impl FieldMap {
             } = src;
             if *report_id == rid && (1..=32).contains(&n) {
                 let bit = 1u32 << (n - 1);
-                if extract_bits(data, *bit_offset, 1) == 1 {
+                if field_value(data, *bit_offset, 1, false) == 1 {
                     state.buttons |= bit;
                 } else {
                     state.buttons &= !bit;
@@ -339,11 +331,16 @@ impl FieldMap {
                 }
             }
             for slot in 0..a.count {
-                let v = field_value(data, a.bit_offset + slot * a.bit_size, a.bit_size, a.signed);
+                let v = field_value(
+                    data,
+                    a.bit_offset + slot * a.bit_size,
+                    a.bit_size,
+                    a.is_signed(),
+                );
                 if v < a.logical_min || v > a.logical_max {
                     continue; // Out of range = empty slot.
                 }
-                if let Some(&u) = a.usages.get((v - a.logical_min) as usize) {
+                if let Some(&u) = a.usages.get((v as i64 - a.logical_min as i64) as usize) {
                     let n = usage_id(u);
                     if usage_page(u) == PAGE_BUTTON && (1..=32).contains(&n) {
                         state.buttons |= 1u32 << (n - 1);
@@ -359,7 +356,7 @@ impl FieldMap {
     pub fn counts(&self, raw: &RawInputs) -> BTreeMap<AxisId, i32> {
         self.axes
             .iter()
-            .filter_map(|a| Some((a.id, raw.axis(a.id)? - a.field.logical_min)))
+            .filter_map(|a| Some((a.id, raw.axis(a.id)?.saturating_sub(a.field.logical_min))))
             .collect()
     }
 
@@ -383,7 +380,7 @@ impl FieldMap {
         let mut data = vec![0u8; len];
         for a in self.axes.iter().filter(|a| a.report_id == report_id) {
             let v = state.axis(a.id).unwrap_or(0);
-            insert_bits(&mut data, a.field.bit_offset, a.field.bit_size, v as u32);
+            put_bits(&mut data, a.field.bit_offset, a.field.bit_size, v as i64);
         }
         for (&n, src) in &self.buttons {
             let ButtonSource::Variable {
@@ -391,7 +388,12 @@ impl FieldMap {
                 bit_offset,
             } = src;
             if *rid == report_id && (1..=32).contains(&n) {
-                insert_bits(&mut data, *bit_offset, 1, (state.buttons >> (n - 1)) & 1);
+                put_bits(
+                    &mut data,
+                    *bit_offset,
+                    1,
+                    ((state.buttons >> (n - 1)) & 1) as i64,
+                );
             }
         }
         for (rid, a) in &self.button_arrays {
@@ -406,15 +408,10 @@ impl FieldMap {
                     && (1..=32).contains(&n)
                     && state.buttons & (1 << (n - 1)) != 0
             });
-            let mut slots = held.map(|(k, _)| a.logical_min + k as i32);
+            let mut slots = held.map(|(k, _)| a.logical_min as i64 + k as i64);
             for slot in 0..a.count {
-                let v = slots.next().unwrap_or(a.logical_min - 1);
-                insert_bits(
-                    &mut data,
-                    a.bit_offset + slot * a.bit_size,
-                    a.bit_size,
-                    v as u32,
-                );
+                let v = slots.next().unwrap_or(a.logical_min as i64 - 1);
+                put_bits(&mut data, a.bit_offset + slot * a.bit_size, a.bit_size, v);
             }
         }
         if self.uses_report_ids {
@@ -427,23 +424,6 @@ impl FieldMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn extract_bits_lsb_first_across_bytes() {
-        // Two packed 12-bit values 0xABC then 0x123: bytes BC, 3A, 12 (hand-packed, LSB first).
-        let data = [0xBC, 0x3A, 0x12];
-        assert_eq!(extract_bits(&data, 0, 12), 0xABC);
-        assert_eq!(extract_bits(&data, 12, 12), 0x123);
-        assert_eq!(extract_bits(&data, 4, 4), 0xB);
-    }
-
-    #[test]
-    fn sign_extension_of_12_bit_values() {
-        assert_eq!(sign_extend(0x800, 12), -2048);
-        assert_eq!(sign_extend(0xFFF, 12), -1);
-        assert_eq!(sign_extend(0x7FF, 12), 2047);
-        assert_eq!(sign_extend(0xFFFF_FFFF, 32), -1);
-    }
 
     #[test]
     fn axis_names_round_trip() {
