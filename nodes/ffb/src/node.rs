@@ -7,7 +7,9 @@
 //! the simulated hands → pipeline → device write. Publishes `WheelState` every tick and
 //! `FfbStatus` every 10th tick (100 Hz); prints the clip report on exit.
 
-use crate::device::hid::{HidWheel, HidWheelConfig};
+use crate::device::hid::backend::parse_max_torque_nm;
+use crate::device::hid::socket::SocketTransport;
+use crate::device::hid::{HidWheel, HidWheelConfig, PidWheel};
 use crate::device::mock::{MockWheel, MockWheelParams};
 use crate::device::{WheelDevice, WheelSample};
 use crate::{FfbConfig, FfbPipeline, TickInput, TorqueSample, WheelReading};
@@ -38,9 +40,14 @@ pub struct NodeArgs {
     /// Real wheel: USB vendor:product id in hex, e.g. 1dd2:1234.
     #[arg(long, value_name = "VVVV:PPPP")]
     pub wheel_vid_pid: Option<String>,
-    /// Real wheel: motor torque at full PID magnitude [Nm].
-    #[arg(long, default_value_t = 16.0)]
+    /// Real wheel: motor torque at full PID magnitude [Nm], 0 < T ≤ 100; capped at the device's
+    /// own maximum when its descriptor declares one.
+    #[arg(long, default_value_t = 16.0, value_parser = parse_max_torque_nm)]
     pub wheel_max_torque_nm: f64,
+    /// A simulated PID device on this Unix datagram socket instead of a USB wheel: the real PID
+    /// report path (see device::hid::socket), for tests of the device side.
+    #[arg(long, value_name = "PATH")]
+    pub wheel_socket: Option<PathBuf>,
     /// Real wheel: lock-to-lock rotation the axis range spans [deg].
     #[arg(long, default_value_t = 900.0)]
     pub wheel_range_deg: f64,
@@ -69,6 +76,7 @@ fn parse_vid_pid(s: &str) -> Result<(u16, u16)> {
 enum Wheel {
     Mock(MockWheel),
     Hid(Box<HidWheel>),
+    Socket(Box<PidWheel<SocketTransport>>),
 }
 
 impl Wheel {
@@ -76,6 +84,7 @@ impl Wheel {
         match self {
             Wheel::Mock(w) => w,
             Wheel::Hid(w) => w.as_mut(),
+            Wheel::Socket(w) => w.as_mut(),
         }
     }
 }
@@ -92,18 +101,33 @@ fn open_wheel(args: &NodeArgs, cfg: &FfbConfig) -> Result<Wheel> {
         .as_deref()
         .map(parse_vid_pid)
         .transpose()?;
-    if args.wheel_path.is_none() && vid_pid.is_none() {
-        bail!("no wheel: give --mock, --wheel-path /dev/hidrawN or --wheel-vid-pid VVVV:PPPP");
-    }
-    let w = HidWheel::open(HidWheelConfig {
+    let wcfg = HidWheelConfig {
         path: args.wheel_path.clone(),
         vid_pid,
         max_torque_nm: args.wheel_max_torque_nm,
         rotation_range_deg: args.wheel_range_deg,
         torque_sign: if args.wheel_invert_torque { -1.0 } else { 1.0 },
         angle_sign: if args.wheel_invert_angle { -1.0 } else { 1.0 },
-    })?;
-    Ok(Wheel::Hid(Box::new(w)))
+    };
+    let (wheel, limit) = if let Some(p) = &args.wheel_socket {
+        let w = PidWheel::new(SocketTransport::connect(p)?, wcfg)?;
+        let l = w.limit_nm();
+        (Wheel::Socket(Box::new(w)), l)
+    } else {
+        if args.wheel_path.is_none() && vid_pid.is_none() {
+            bail!("no wheel: give --mock, --wheel-path /dev/hidrawN or --wheel-vid-pid VVVV:PPPP");
+        }
+        let w = HidWheel::open(wcfg)?;
+        let l = w.limit_nm();
+        (Wheel::Hid(Box::new(w)), l)
+    };
+    if limit < args.wheel_max_torque_nm {
+        tracing::warn!(
+            "ffb: --wheel-max-torque-nm {} capped at the device's declared maximum {limit:.2} Nm",
+            args.wheel_max_torque_nm
+        );
+    }
+    Ok(wheel)
 }
 
 /// Runs the node until shutdown (or `--duration-s`).
@@ -301,7 +325,38 @@ pub fn run(args: NodeArgs) -> Result<()> {
 
 #[cfg(test)]
 mod tests {
-    use super::parse_vid_pid;
+    use super::{parse_vid_pid, NodeArgs};
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        node: NodeArgs,
+    }
+
+    /// `--wheel-max-torque-nm` NaN, ≤ 0, infinite or absurd is a clear command-line error, not a
+    /// panic at the first torque (before: accepted, and NaN made `clamp` panic in the loop).
+    #[test]
+    fn wheel_max_torque_is_validated_on_the_command_line() {
+        let parse = |v: &str| {
+            Cli::try_parse_from([
+                "ffb".to_string(),
+                "--mock".into(),
+                format!("--wheel-max-torque-nm={v}"),
+            ])
+        };
+        for bad in ["nan", "NaN", "0", "-3", "inf", "1e6", "16Nm"] {
+            let e = parse(bad)
+                .err()
+                .unwrap_or_else(|| panic!("{bad} accepted"))
+                .to_string();
+            assert!(
+                e.contains("--wheel-max-torque-nm") && e.contains("Nm"),
+                "{bad}: {e}"
+            );
+        }
+        assert_eq!(parse("25").ok().unwrap().node.wheel_max_torque_nm, 25.0);
+    }
 
     #[test]
     fn vid_pid_parsing() {

@@ -1,11 +1,15 @@
 //! Start-up sign check. rigsim's convention: positive torque turns the wheel anticlockwise and the
 //! encoder then reads a positive (increasing) angle. A motor or encoder wired the other way round
 //! would make every self-aligning torque push the wheel towards the lock — a runaway. So before any
-//! physics torque is applied, the node commands a small positive torque and watches the encoder:
+//! physics torque is applied, the node commands a small positive torque and watches the encoder,
+//! then the same torque negative (a device that gets only one direction right — e.g. an unsigned
+//! PID magnitude sent without its direction — turns both ways positive):
 //!
-//! * angle rises by `min_angle` → **passed**, full gain may fade in;
-//! * angle falls by `min_angle` → **failed: inverted**;
-//! * neither within `timeout` (wheel held hard, at the end stop, motor off) → **failed: no motion**.
+//! * positive torque: angle rises by `min_angle` → the negative phase starts from there;
+//! * negative torque: angle falls by `min_angle` → **passed**, full gain may fade in;
+//! * either phase moving the wrong way by `min_angle` → **failed: inverted**;
+//! * a phase moving neither way within `timeout` (wheel held hard, at the end stop, motor off) →
+//!   **failed: no motion**.
 //!
 //! A failure is fail-safe: the output stays at zero and the node reports it; [`SignCheck::restart`]
 //! tries again (e.g. on a `SimControl::Reset`).
@@ -17,14 +21,17 @@ use crate::config::SignCheckConfig;
 pub enum SignCheckState {
     /// Not started yet (no valid encoder reading so far).
     Waiting,
-    /// Test torque applied since `elapsed_ms`, watching the angle from `start_angle_rad`.
+    /// Test torque applied for `elapsed_ms`, watching the angle from `start_angle_rad`; the
+    /// positive phase first, then (`negative`) the negative one.
     Running {
         start_angle_rad: f64,
         elapsed_ms: f64,
+        negative: bool,
     },
-    /// Encoder moved positive under positive torque.
+    /// Encoder moved positive under positive torque and negative under negative torque.
     Passed,
-    /// Encoder moved negative under positive torque: motor or encoder reversed.
+    /// Encoder moved against the test torque in one phase: motor or encoder reversed (or one
+    /// direction of the device's torque is).
     FailedInverted,
     /// The wheel did not move far enough within the timeout.
     FailedNoMotion,
@@ -48,10 +55,10 @@ impl SignCheckState {
     pub fn describe(self) -> String {
         match self {
             SignCheckState::Waiting => "sign check: waiting for the encoder".into(),
-            SignCheckState::Running { elapsed_ms, .. } => format!("sign check: running ({elapsed_ms:.0} ms)"),
+            SignCheckState::Running { elapsed_ms, negative, .. } => format!("sign check: running, {} torque ({elapsed_ms:.0} ms)", if negative { "negative" } else { "positive" }),
             SignCheckState::Passed => "sign check: passed".into(),
             SignCheckState::Skipped => "sign check: skipped (disabled in config)".into(),
-            SignCheckState::FailedInverted => "sign check FAILED: positive torque turned the wheel negative (motor or encoder reversed); output held at zero".into(),
+            SignCheckState::FailedInverted => "sign check FAILED: a test torque turned the wheel the other way (motor, encoder or one torque direction reversed); output held at zero".into(),
             SignCheckState::FailedNoMotion => "sign check FAILED: wheel did not move under the test torque (held, at the stop, or motor off); output held at zero".into(),
         }
     }
@@ -105,20 +112,31 @@ impl SignCheck {
                 self.state = SignCheckState::Running {
                     start_angle_rad: angle_rad,
                     elapsed_ms: 0.0,
+                    negative: false,
                 };
                 self.cfg.torque_nm
             }
             SignCheckState::Running {
                 start_angle_rad,
                 elapsed_ms,
+                negative,
             } => {
                 let elapsed = elapsed_ms + dt;
+                // Movement in the direction of this phase's torque.
+                let sign = if negative { -1.0 } else { 1.0 };
                 let moved = if angle_rad.is_finite() {
-                    angle_rad - start_angle_rad
+                    sign * (angle_rad - start_angle_rad)
                 } else {
                     0.0
                 };
-                if moved >= self.cfg.min_angle_rad {
+                if moved >= self.cfg.min_angle_rad && !negative {
+                    self.state = SignCheckState::Running {
+                        start_angle_rad: angle_rad,
+                        elapsed_ms: 0.0,
+                        negative: true,
+                    };
+                    -self.cfg.torque_nm
+                } else if moved >= self.cfg.min_angle_rad {
                     self.state = SignCheckState::Passed;
                     0.0
                 } else if moved <= -self.cfg.min_angle_rad {
@@ -131,8 +149,9 @@ impl SignCheck {
                     self.state = SignCheckState::Running {
                         start_angle_rad,
                         elapsed_ms: elapsed,
+                        negative,
                     };
-                    self.cfg.torque_nm
+                    sign * self.cfg.torque_nm
                 }
             }
             _ => 0.0,
@@ -154,13 +173,44 @@ mod tests {
     }
 
     #[test]
-    fn passes_when_wheel_moves_positive() {
+    fn passes_when_wheel_follows_both_directions() {
         let mut sc = SignCheck::new(cfg());
         assert_eq!(sc.step(0.5, 1.0), 1.0);
         assert_eq!(sc.step(0.51, 1.0), 1.0);
-        assert_eq!(sc.step(0.521, 1.0), 0.0);
+        // +0.021 rad ≥ 0.02: the negative phase starts from 0.521.
+        assert_eq!(sc.step(0.521, 1.0), -1.0);
+        assert!(!sc.state().allows_output());
+        assert_eq!(sc.step(0.51, 1.0), -1.0);
+        // −0.021 rad from 0.521: passed.
+        assert_eq!(sc.step(0.50, 1.0), 0.0);
         assert_eq!(sc.state(), SignCheckState::Passed);
         assert!(sc.state().allows_output());
+    }
+
+    /// A device whose negative torque comes out positive (an unsigned PID magnitude without
+    /// its direction) passes a positive-only check; this one fails it. Before: Passed after
+    /// the positive phase alone.
+    #[test]
+    fn fails_when_negative_torque_turns_the_wheel_positive() {
+        let mut sc = SignCheck::new(cfg());
+        sc.step(0.0, 1.0);
+        assert_eq!(sc.step(0.03, 1.0), -1.0, "positive phase passed");
+        assert_eq!(sc.step(0.04, 1.0), -1.0);
+        assert_eq!(sc.step(0.06, 1.0), 0.0);
+        assert_eq!(sc.state(), SignCheckState::FailedInverted);
+    }
+
+    #[test]
+    fn negative_phase_without_motion_times_out() {
+        let mut sc = SignCheck::new(cfg());
+        sc.step(0.0, 1.0);
+        sc.step(0.03, 1.0);
+        let mut last = -1.0;
+        for _ in 0..=100 {
+            last = sc.step(0.03, 1.0);
+        }
+        assert_eq!(last, 0.0);
+        assert_eq!(sc.state(), SignCheckState::FailedNoMotion);
     }
 
     #[test]

@@ -3,24 +3,22 @@
 //! worked out by hand from that descriptor's bit layout (HID 1.11 §8.4: fields packed LSB first in
 //! declaration order, little-endian).
 
-use rigsim_ffb::device::hid::descriptor::{
-    get_bits, parse, usage, DescriptorError, ReportKind, PAGE_PID,
-};
 use rigsim_ffb::device::hid::input::InputLayout;
-use rigsim_ffb::device::hid::pid::{DeviceControl, PidError, PidReports};
+use rigsim_ffb::device::hid::pid::{DeviceControl, ForceDirection, PidError, PidReports};
+use rigsim_ffb::device::hid::pid_device::PidDevice;
+use rigsim_ffb::device::hid::transport::PidTransport;
+use rigsim_ffb::device::hid::{HidWheelConfig, PidWheel};
+use rigsim_ffb::device::WheelDevice;
+use rigsim_hid::{get_bits, put_bits, usage, Problem, ReportDescriptor, ReportKind, PAGE_PID};
+use std::cell::{Cell, RefCell};
+use std::rc::Rc;
 
 fn descriptor_bytes() -> Vec<u8> {
-    let text = include_str!("data/pid_wheel_descriptor.hex");
-    text.lines()
-        .flat_map(|l| {
-            l.split('#')
-                .next()
-                .unwrap()
-                .split_whitespace()
-                .map(|h| u8::from_str_radix(h, 16).unwrap())
-                .collect::<Vec<_>>()
-        })
-        .collect()
+    rigsim_hid::hex::parse_hex(include_str!("data/pid_wheel_descriptor.hex")).unwrap()
+}
+
+fn parse(d: &[u8]) -> Result<ReportDescriptor, rigsim_hid::DescriptorError> {
+    ReportDescriptor::parse(d)
 }
 
 fn reports() -> PidReports {
@@ -114,19 +112,26 @@ fn device_control_and_gain_and_operation() {
 #[test]
 fn set_effect_layout() {
     let p = reports();
-    let r = p.set_effect(3).to_bytes();
+    let r = p.set_effect(3, 0.1, ForceDirection::Positive).to_bytes();
     assert_eq!(r[0], 0x11);
     let b = &r[1..];
     assert_eq!(b.len(), 12);
     assert_eq!(b[0], 3, "block index");
     assert_eq!(b[1], 1, "ET Constant Force is the 1st effect type");
-    assert_eq!(&b[2..4], &[0xFF, 0xFF], "infinite duration");
+    // Duration 100 ms (PID times are ms): 0x0064, not the infinite 0xFFFF.
+    assert_eq!(&b[2..4], &[0x64, 0x00], "100 ms duration");
     assert_eq!(&b[4..8], &[0, 0, 0, 0], "trigger repeat, sample period");
     assert_eq!(b[8], 255, "full effect gain");
     assert_eq!(b[9], 0, "no trigger button");
     // Bit 0 of byte 10: X axis enabled; bit 1: direction enable; then 6 padding bits.
     assert_eq!(b[10], 0b0000_0011);
-    assert_eq!(b[11], 0, "direction 0");
+    // Direction 90° on 0..255 = one turn: 255 × 90/360 = 63.75 → 64.
+    assert_eq!(b[11], 64, "direction 90°");
+    // 270°: 255 × 0.75 = 191.25 → 191.
+    assert_eq!(
+        p.set_effect(3, 0.1, ForceDirection::Negative).to_bytes()[12],
+        191
+    );
 }
 
 #[test]
@@ -168,10 +173,18 @@ fn input_axis_and_buttons() {
 #[test]
 fn bits_round_trip_and_errors() {
     let mut buf = [0u8; 4];
-    rigsim_ffb::device::hid::descriptor::put_bits(&mut buf, 3, 9, -5);
+    put_bits(&mut buf, 3, 9, -5);
     assert_eq!(get_bits(&buf, 3, 9, true), Some(-5));
-    assert_eq!(parse(&[0x05]), Err(DescriptorError::Truncated(0)));
-    assert_eq!(parse(&[0xC0]), Err(DescriptorError::UnbalancedEnd(0)));
+    let e = parse(&[0x05]).unwrap_err();
+    assert_eq!(
+        (e.offset, e.problem),
+        (0, Problem::Truncated { needed: 1, left: 0 })
+    );
+    let e = parse(&[0xC0]).unwrap_err();
+    assert_eq!(
+        (e.offset, e.problem),
+        (0, Problem::EndCollectionWithoutCollection)
+    );
     assert!(parse(&[0xA1, 0x01]).is_err(), "unterminated collection");
     // A joystick without PID reports is refused with a clear reason.
     let plain = [
@@ -180,4 +193,156 @@ fn bits_round_trip_and_errors() {
     ];
     let e = PidReports::new(parse(&plain).unwrap()).unwrap_err();
     assert!(e.to_string().contains("not a USB HID PID"), "{e}");
+}
+
+/// A transport straight into a simulated [`PidDevice`] in this process, with a test clock [s].
+#[derive(Clone)]
+struct Direct {
+    dev: Rc<RefCell<PidDevice>>,
+    now: Rc<Cell<f64>>,
+}
+
+impl PidTransport for Direct {
+    fn report_descriptor(&mut self) -> anyhow::Result<Vec<u8>> {
+        Ok(self.dev.borrow().descriptor().to_vec())
+    }
+    fn write_output(&mut self, r: &[u8]) -> anyhow::Result<()> {
+        self.dev.borrow_mut().output_report(r, self.now.get());
+        Ok(())
+    }
+    fn send_feature(&mut self, r: &[u8]) -> anyhow::Result<()> {
+        self.dev.borrow_mut().set_feature(r);
+        Ok(())
+    }
+    fn get_feature(&mut self, buf: &mut [u8]) -> anyhow::Result<usize> {
+        let r = self.dev.borrow_mut().get_feature(buf[0]);
+        buf[..r.len()].copy_from_slice(&r);
+        Ok(r.len())
+    }
+    fn read_input(&mut self, _buf: &mut [u8]) -> anyhow::Result<usize> {
+        Ok(0)
+    }
+}
+
+fn wheel_on(fixture: &str) -> (PidWheel<Direct>, Direct) {
+    let bytes = rigsim_hid::hex::parse_hex(fixture).unwrap();
+    let t = Direct {
+        dev: Rc::new(RefCell::new(PidDevice::new(&bytes).unwrap())),
+        now: Rc::new(Cell::new(0.0)),
+    };
+    let mut w = PidWheel::new(t.clone(), HidWheelConfig::default()).unwrap();
+    w.set_enabled(true).unwrap();
+    (w, t)
+}
+
+const SIGNED: &str = include_str!("data/pid_wheel_descriptor.hex");
+const UNSIGNED: &str = include_str!("data/pid_wheel_unsigned_magnitude.hex");
+
+/// −8 Nm of 16 Nm full scale is −0.5 of full force on both descriptor variants: a signed
+/// Magnitude carries the sign; an unsigned one (logical 0..10000) gets |0.5| with the Set Effect
+/// direction 270°. Before: an unsigned device got |−0.5| and no sign anywhere (Direction was
+/// always 0), so a negative request could never come out negative; and Direction 0, which a
+/// polar PID device plays as no X force, for both variants.
+#[test]
+fn negative_torque_is_negative_on_signed_and_unsigned_magnitude_devices() {
+    for (name, fixture) in [("signed", SIGNED), ("unsigned", UNSIGNED)] {
+        let (mut w, t) = wheel_on(fixture);
+        for (nm, expect) in [
+            (8.0, 0.5),
+            (-8.0, -0.5),
+            (4.0, 0.25),
+            (-16.0, -1.0),
+            (0.0, 0.0),
+        ] {
+            w.write_torque(nm).unwrap();
+            let f = t.dev.borrow().force_fraction(t.now.get());
+            // Direction 64 of 0..255 is 90.35°, 191 is 269.65°: sin = ±0.99998.
+            assert!(
+                (f - expect).abs() < 1e-4,
+                "{name}: {nm} Nm gave {f} of full force"
+            );
+        }
+    }
+    // The unsigned magnitude itself never carries a sign.
+    let p =
+        PidReports::new(parse(&rigsim_hid::hex::parse_hex(UNSIGNED).unwrap()).unwrap()).unwrap();
+    assert!(!p.magnitude_is_signed());
+    assert_eq!(
+        p.constant_force(1, -0.5).to_bytes(),
+        vec![0x15, 0x01, 0x88, 0x13]
+    );
+}
+
+/// An unsigned Magnitude with no Direction in Set Effect cannot give a negative torque: refused.
+#[test]
+fn unsigned_magnitude_without_direction_is_refused() {
+    // The Direction collection's field with Report Count 0: no Direction field at all.
+    let text = UNSIGNED.replace(
+        "0B 01 00 0A 00 #     Usage (Ordinals: Instance 1)\n15 00        #       Logical Minimum (0)\n26 FF 00     #       Logical Maximum (255)\n75 08        #       Report Size (8)\n95 01",
+        "0B 01 00 0A 00 #\n15 00 #\n26 FF 00 #\n75 08 #\n95 00",
+    );
+    assert_ne!(text, UNSIGNED);
+    let e = PidReports::new(parse(&rigsim_hid::hex::parse_hex(&text).unwrap()).unwrap());
+    assert!(
+        matches!(e, Err(PidError::UnsignedWithoutDirection(0, 10000))),
+        "{e:?}"
+    );
+}
+
+/// The effect lasts 100 ms from its last Start, as the device plays it: torque held at 99 ms
+/// after the last report, zero at 100 ms with no further report. Before: duration 0xFFFF
+/// (infinite), and the device kept the torque for ever.
+#[test]
+fn the_device_drops_the_torque_100_ms_after_the_host_goes_silent() {
+    for fixture in [SIGNED, UNSIGNED] {
+        let (mut w, t) = wheel_on(fixture);
+        w.write_torque(12.0).unwrap();
+        let d = t.dev.borrow();
+        assert!((d.force_fraction(0.0) - 0.75).abs() < 1e-4);
+        assert!(
+            (d.force_fraction(0.099) - 0.75).abs() < 1e-4,
+            "held within the duration"
+        );
+        assert_eq!(
+            d.force_fraction(0.100),
+            0.0,
+            "expired: the host sent nothing more"
+        );
+    }
+}
+
+/// A declared maximum caps the configured one. HID units (HID 1.11 §6.2.2.7): Unit 0xE121 = SI
+/// Linear, length² · mass · time⁻² = g·cm²/s² = 10⁻⁷ Nm; Physical Maximum 12 000 at Unit
+/// Exponent 4 is 1.2·10⁸ g·cm²/s² = 12 Nm at full Magnitude.
+#[test]
+fn configured_max_torque_is_capped_at_the_declared_maximum() {
+    use rigsim_ffb::device::hid::backend::{parse_max_torque_nm, torque_scale};
+    let text = SIGNED.replace(
+        "26 10 27     #     Logical Maximum (10000)\n75 10",
+        "26 10 27 #\n47 E0 2E 00 00 # Physical Maximum 12000\n55 04 # Unit Exponent 4\n67 21 E1 00 00 # Unit\n75 10",
+    );
+    assert_ne!(text, SIGNED);
+    let p = PidReports::new(parse(&rigsim_hid::hex::parse_hex(&text).unwrap()).unwrap()).unwrap();
+    let declared = p.declared_max_torque_nm().unwrap();
+    assert!((declared - 12.0).abs() < 1e-9, "{declared}");
+    assert_eq!(torque_scale(16.0, Some(declared)), (12.0, 12.0));
+    assert_eq!(torque_scale(8.0, Some(declared)), (12.0, 8.0));
+    assert_eq!(torque_scale(16.0, None), (16.0, 16.0));
+    // No unit on the fixture's Magnitude: nothing declared.
+    assert_eq!(reports().declared_max_torque_nm(), None);
+    for bad in ["NaN", "0", "-1", "inf", "101", "x"] {
+        assert!(parse_max_torque_nm(bad).is_err(), "{bad}");
+    }
+    assert_eq!(parse_max_torque_nm("16"), Ok(16.0));
+    // A wheel configured with a bad maximum is refused, not a panic at the first torque.
+    let bytes = rigsim_hid::hex::parse_hex(SIGNED).unwrap();
+    let t = Direct {
+        dev: Rc::new(RefCell::new(PidDevice::new(&bytes).unwrap())),
+        now: Rc::new(Cell::new(0.0)),
+    };
+    let cfg = HidWheelConfig {
+        max_torque_nm: f64::NAN,
+        ..Default::default()
+    };
+    assert!(PidWheel::new(t, cfg).is_err());
 }

@@ -28,6 +28,7 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
         wheel_path: None,
         wheel_vid_pid: None,
         wheel_max_torque_nm: 16.0,
+        wheel_socket: None,
         wheel_range_deg: 900.0,
         wheel_invert_torque: false,
         wheel_invert_angle: false,

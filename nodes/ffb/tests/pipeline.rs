@@ -280,7 +280,7 @@ fn sign_check_passes_with_a_wheel_that_follows() {
         ..plain()
     };
     let mut r = Rig::new(cfg);
-    // A wheel that turns positive under positive torque: angle += 0.001 rad per ms of +torque.
+    // A wheel that follows the torque: angle += 0.001 rad per ms in the torque's direction.
     let mut out = Vec::new();
     for _ in 0..100 {
         let y = r.tick(Some(10.0));
@@ -290,8 +290,13 @@ fn sign_check_passes_with_a_wheel_that_follows() {
             break;
         }
     }
-    // During the check only the 1 Nm test torque was applied, never physics torque.
-    assert!(out.iter().all(|&y| y == 1.0 || y == 0.0), "{out:?}");
+    // During the check only the ±1 Nm test torque was applied (positive, then negative), never
+    // physics torque.
+    assert!(out.iter().all(|&y| y.abs() == 1.0 || y == 0.0), "{out:?}");
+    assert!(
+        out.contains(&1.0) && out.contains(&-1.0),
+        "both directions tested: {out:?}"
+    );
     assert_eq!(r.p.last().sign_check, SignCheckState::Passed);
     assert!(r.settle(10.0) > 0.0);
 }

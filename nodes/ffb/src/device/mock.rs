@@ -4,6 +4,10 @@
 //! Euler at a fixed sub-step, so a given sequence of commands and targets gives bit-identical
 //! angles on every run — no clock inside.
 //!
+//! Like a PID device playing an effect of finite duration (see [`crate::device::hid::pid`]), the
+//! motor holds a commanded torque for [`MockWheelParams::effect_duration_s`] of simulated time and
+//! then drops it unless a new command refreshed it: a host that stops commanding leaves no torque.
+//!
 //! Equation of motion (positive = anticlockwise):
 //! J·α = T_motor − c_b·ω + k_h·(θ_target − θ) − c_h·ω   (hands terms only while hands are on).
 
@@ -25,6 +29,8 @@ pub struct MockWheelParams {
     pub max_torque_nm: f64,
     /// Integration sub-step [s].
     pub substep_s: f64,
+    /// How long a torque command lasts without a new one [s] (the PID effect duration).
+    pub effect_duration_s: f64,
 }
 
 impl Default for MockWheelParams {
@@ -37,6 +43,7 @@ impl Default for MockWheelParams {
             hands_damping_nm_s_per_rad: 2.0,
             max_torque_nm: 16.0,
             substep_s: 2.5e-4,
+            effect_duration_s: crate::device::hid::pid::EFFECT_DURATION_S,
         }
     }
 }
@@ -48,6 +55,8 @@ pub struct MockWheel {
     angle_rad: f64,
     rate_rad_s: f64,
     torque_nm: f64,
+    /// Simulated time since the last torque command [s].
+    since_command_s: f64,
     enabled: bool,
     hands_target_rad: Option<f64>,
     buttons: u32,
@@ -60,6 +69,7 @@ impl MockWheel {
             angle_rad: 0.0,
             rate_rad_s: 0.0,
             torque_nm: 0.0,
+            since_command_s: 0.0,
             enabled: false,
             hands_target_rad: None,
             buttons: 0,
@@ -76,9 +86,20 @@ impl MockWheel {
         self.buttons = buttons;
     }
 
+    /// Torque the motor applies now [Nm]: the last command while enabled and not expired.
+    fn motor_torque(&self) -> f64 {
+        // Half a sub-step of slack: the sum of sub-steps carries rounding error.
+        if self.enabled && self.since_command_s < self.p.effect_duration_s - 0.5 * self.p.substep_s
+        {
+            self.torque_nm
+        } else {
+            0.0
+        }
+    }
+
     /// Net torque on the wheel at the current state [Nm].
     fn net_torque(&self) -> f64 {
-        let motor = if self.enabled { self.torque_nm } else { 0.0 };
+        let motor = self.motor_torque();
         let mut t = motor - self.p.damping_nm_s_per_rad * self.rate_rad_s;
         if let Some(target) = self.hands_target_rad {
             t += self.p.hands_stiffness_nm_per_rad * (target - self.angle_rad)
@@ -94,6 +115,7 @@ impl MockWheel {
             let alpha = self.net_torque() / self.p.inertia_kg_m2;
             self.rate_rad_s += alpha * self.p.substep_s;
             self.angle_rad += self.rate_rad_s * self.p.substep_s;
+            self.since_command_s += self.p.substep_s;
         }
     }
 }
@@ -104,7 +126,7 @@ impl WheelDevice for MockWheel {
             angle_rad: self.angle_rad,
             rate_rad_s: self.rate_rad_s,
             buttons: self.buttons,
-            motor_torque_nm: if self.enabled { self.torque_nm } else { 0.0 },
+            motor_torque_nm: self.motor_torque(),
             status: DeviceStatus::Mock,
         })
     }
@@ -116,6 +138,7 @@ impl WheelDevice for MockWheel {
         } else {
             0.0
         };
+        self.since_command_s = 0.0;
         Ok(())
     }
 
@@ -163,8 +186,11 @@ mod tests {
     fn hands_hold_against_motor_torque() {
         let mut w = wheel();
         w.set_hands_target(Some(0.2));
-        w.write_torque(4.0).unwrap();
-        w.step(2.0);
+        // Commanded every 1 ms tick, as the node does (one command lasts 100 ms).
+        for _ in 0..2000 {
+            w.write_torque(4.0).unwrap();
+            w.step(1e-3);
+        }
         // Static balance: 4 Nm = 40 Nm/rad × (θ − 0.2) → θ = 0.3 rad.
         let s = w.read().unwrap();
         assert!((s.angle_rad - 0.3).abs() < 1e-6, "{}", s.angle_rad);
@@ -182,6 +208,36 @@ mod tests {
         assert_eq!(w.read().unwrap().motor_torque_nm, 16.0);
         w.write_torque(f64::NAN).unwrap();
         assert_eq!(w.read().unwrap().motor_torque_nm, 0.0);
+    }
+
+    /// A command lasts one effect duration (100 ms) of simulated time, like a PID effect: held at
+    /// 99.75 ms (399 sub-steps of 0.25 ms), gone at 100 ms (400), back with the next command.
+    #[test]
+    fn torque_expires_one_effect_duration_after_the_last_command() {
+        let mut w = wheel();
+        w.write_torque(6.0).unwrap();
+        w.step(0.09975);
+        assert_eq!(w.read().unwrap().motor_torque_nm, 6.0);
+        w.step(0.00025);
+        assert_eq!(
+            w.read().unwrap().motor_torque_nm,
+            0.0,
+            "expired after 100 ms"
+        );
+        let rate = w.read().unwrap().rate_rad_s;
+        w.step(0.05);
+        assert!(
+            w.read().unwrap().rate_rad_s < rate,
+            "no motor torque: damping only"
+        );
+        w.write_torque(-2.0).unwrap();
+        assert_eq!(w.read().unwrap().motor_torque_nm, -2.0);
+        // Commanded every 1 ms tick (as the node does), it never expires.
+        for _ in 0..1000 {
+            w.write_torque(3.0).unwrap();
+            w.step(1e-3);
+        }
+        assert_eq!(w.read().unwrap().motor_torque_nm, 3.0);
     }
 
     #[test]

@@ -1,12 +1,16 @@
-//! A USB HID PID wheel over hidapi (Linux `hidraw`; `linux-native-basic-udev`, no system
-//! libraries). Opens by path or vendor/product id, reads its report descriptor, drives one
-//! infinite constant-force effect and reads the steering axis.
+//! A USB HID PID wheel: the PID report path over any [`PidTransport`] — hidapi for a real wheel
+//! (Linux `hidraw`; `linux-native-basic-udev`, no system libraries), or a socket to a simulated
+//! PID device. Reads the report descriptor, drives one constant-force effect of finite duration
+//! that it keeps restarting (see [`super::pid`]), and reads the steering axis.
 
-use super::descriptor::parse;
 use super::input::InputLayout;
-use super::pid::{DeviceControl, PidReports};
+use super::pid::{
+    DeviceControl, ForceDirection, PidReports, Report, EFFECT_DURATION_S, EFFECT_REFRESH_S,
+};
+use super::transport::{HidapiTransport, PidTransport};
 use crate::device::{WheelDevice, WheelSample};
 use anyhow::{anyhow, bail, Context, Result};
+use rigsim_hid::{ReportDescriptor, ReportKind};
 use rigsim_schemas::DeviceStatus;
 use std::time::Instant;
 
@@ -17,7 +21,8 @@ pub struct HidWheelConfig {
     pub path: Option<String>,
     /// USB vendor and product id.
     pub vid_pid: Option<(u16, u16)>,
-    /// Motor torque at full PID magnitude [Nm] (SimSteering: 16 Nm, thesis §2.2.3).
+    /// Motor torque at full PID magnitude [Nm] (SimSteering: 16 Nm, thesis §2.2.3). Capped at
+    /// the device's own declared maximum when its descriptor gives one.
     pub max_torque_nm: f64,
     /// Lock-to-lock rotation the axis' logical range spans [deg] (set in the wheel's own tool).
     pub rotation_range_deg: f64,
@@ -40,13 +45,18 @@ impl Default for HidWheelConfig {
     }
 }
 
-/// An open PID wheel.
-pub struct HidWheel {
-    dev: hidapi::HidDevice,
+/// A PID wheel on a transport.
+pub struct PidWheel<T: PidTransport> {
+    dev: T,
     cfg: HidWheelConfig,
     pid: PidReports,
     input: InputLayout,
     block: u8,
+    /// Torque at full magnitude [Nm] and the largest torque commanded [Nm].
+    full_scale_nm: f64,
+    limit_nm: f64,
+    direction: ForceDirection,
+    last_start: Instant,
     angle_rad: f64,
     rate_rad_s: f64,
     buttons: u32,
@@ -55,9 +65,11 @@ pub struct HidWheel {
     status: DeviceStatus,
 }
 
+/// A wheel over hidapi.
+pub type HidWheel = PidWheel<HidapiTransport>;
+
 impl HidWheel {
-    /// Opens the device, parses its descriptor and sets up the constant-force effect (actuators
-    /// stay disabled until [`WheelDevice::set_enabled`]).
+    /// Opens the device by path or vid/pid (see [`PidWheel::new`]).
     pub fn open(cfg: HidWheelConfig) -> Result<Self> {
         let api = hidapi::HidApi::new().context("initialising hidapi")?;
         let dev = match (&cfg.path, cfg.vid_pid) {
@@ -74,21 +86,67 @@ impl HidWheel {
                 bail!("no wheel given: --wheel-path /dev/hidrawN or --wheel-vid-pid VVVV:PPPP")
             }
         };
-        let mut buf = vec![0u8; 4096];
-        let n = dev
-            .get_report_descriptor(&mut buf)
-            .context("reading the report descriptor")?;
-        let desc = parse(&buf[..n])?;
+        dev.set_blocking_mode(false)?;
+        PidWheel::new(HidapiTransport(dev), cfg)
+    }
+}
+
+/// Largest motor torque accepted as a configured maximum [Nm]. The strongest direct-drive sim
+/// wheels sold give about 32 Nm; a value far above is a typing error (Nm vs Ncm, an extra 0).
+pub const MAX_PLAUSIBLE_TORQUE_NM: f64 = 100.0;
+
+/// Checks a configured wheel maximum torque [Nm]: finite, positive, at most
+/// [`MAX_PLAUSIBLE_TORQUE_NM`]. Parses the command-line text.
+pub fn parse_max_torque_nm(text: &str) -> std::result::Result<f64, String> {
+    let v: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number (expected a torque in Nm, e.g. 16)"))?;
+    if !v.is_finite() || v <= 0.0 {
+        return Err(format!(
+            "{text} Nm: expected a positive, finite torque in Nm"
+        ));
+    }
+    if v > MAX_PLAUSIBLE_TORQUE_NM {
+        return Err(format!(
+            "{text} Nm is not plausible for a steering wheel motor (at most {MAX_PLAUSIBLE_TORQUE_NM} Nm); \
+             the value is the torque at full PID magnitude, in Nm"
+        ));
+    }
+    Ok(v)
+}
+
+/// The torque at full magnitude and the command limit [Nm]: the device's declared maximum when
+/// it gives one (then the configured value can only lower the limit), else the configured value.
+pub fn torque_scale(configured_nm: f64, declared_nm: Option<f64>) -> (f64, f64) {
+    match declared_nm {
+        Some(d) => (d, configured_nm.min(d)),
+        None => (configured_nm, configured_nm),
+    }
+}
+
+impl<T: PidTransport> PidWheel<T> {
+    /// Parses the device's descriptor and sets up the constant-force effect (actuators stay
+    /// disabled until [`WheelDevice::set_enabled`]).
+    pub fn new(mut dev: T, cfg: HidWheelConfig) -> Result<Self> {
+        parse_max_torque_nm(&cfg.max_torque_nm.to_string())
+            .map_err(|e| anyhow!("wheel max torque: {e}"))?;
+        let desc = ReportDescriptor::parse(&dev.report_descriptor()?)?;
         let input = InputLayout::new(&desc)
             .ok_or_else(|| anyhow!("no steering axis (Steering or X) in the input report"))?;
         let pid = PidReports::new(desc)?;
-        dev.set_blocking_mode(false)?;
+        let (full_scale_nm, limit_nm) =
+            torque_scale(cfg.max_torque_nm, pid.declared_max_torque_nm());
         let mut me = Self {
             dev,
             cfg,
             pid,
             input,
             block: 1,
+            full_scale_nm,
+            limit_nm,
+            direction: ForceDirection::Positive,
+            last_start: Instant::now(),
             angle_rad: 0.0,
             rate_rad_s: 0.0,
             buttons: 0,
@@ -100,15 +158,21 @@ impl HidWheel {
         Ok(me)
     }
 
-    fn send(&self, r: &super::pid::Report) -> Result<()> {
+    /// The largest torque this wheel commands [Nm].
+    pub fn limit_nm(&self) -> f64 {
+        self.limit_nm
+    }
+
+    fn send(&mut self, r: &Report) -> Result<()> {
         match r.kind {
-            super::descriptor::ReportKind::Feature => {
-                self.dev.send_feature_report(&r.to_bytes())?
-            }
-            _ => {
-                self.dev.write(&r.to_bytes())?;
-            }
+            ReportKind::Feature => self.dev.send_feature(&r.to_bytes()),
+            _ => self.dev.write_output(&r.to_bytes()),
         }
+    }
+
+    fn start(&mut self) -> Result<()> {
+        self.send(&self.pid.start_effect(self.block))?;
+        self.last_start = Instant::now();
         Ok(())
     }
 
@@ -119,27 +183,43 @@ impl HidWheel {
             if let Some((id, len)) = self.pid.block_load_report() {
                 let mut buf = vec![0u8; len + 1];
                 buf[0] = id;
-                let n = self.dev.get_feature_report(&mut buf)?;
+                let n = self.dev.get_feature(&mut buf)?;
                 self.block = self.pid.parse_block_load(&buf[1..n.max(1)])?;
             }
         }
         if let Some(g) = self.pid.device_gain(1.0) {
             self.send(&g)?;
         }
-        self.send(&self.pid.set_effect(self.block))?;
+        self.send(
+            &self
+                .pid
+                .set_effect(self.block, EFFECT_DURATION_S, self.direction),
+        )?;
         self.send(&self.pid.constant_force(self.block, 0.0))?;
-        self.send(&self.pid.start_effect(self.block))?;
+        self.start()
+    }
+
+    fn write_fraction(&mut self, fraction: f64) -> Result<()> {
+        let dir = self.pid.direction_for(fraction);
+        if dir != self.direction {
+            self.send(&self.pid.set_effect(self.block, EFFECT_DURATION_S, dir))?;
+            self.direction = dir;
+        }
+        self.send(&self.pid.constant_force(self.block, fraction))?;
+        if self.last_start.elapsed().as_secs_f64() >= EFFECT_REFRESH_S {
+            self.start()?;
+        }
         Ok(())
     }
 }
 
-impl WheelDevice for HidWheel {
+impl<T: PidTransport> WheelDevice for PidWheel<T> {
     fn read(&mut self) -> Result<WheelSample> {
         let mut buf = [0u8; 256];
         let range = self.cfg.rotation_range_deg.to_radians();
         // Drain everything queued; keep the newest.
         loop {
-            match self.dev.read_timeout(&mut buf, 0) {
+            match self.dev.read_input(&mut buf) {
                 Ok(0) => break,
                 Ok(n) => {
                     if let Some(a) = self.input.angle_rad(&buf[..n], range) {
@@ -176,15 +256,12 @@ impl WheelDevice for HidWheel {
 
     fn write_torque(&mut self, torque_nm: f64) -> Result<()> {
         let t = if torque_nm.is_finite() {
-            torque_nm.clamp(-self.cfg.max_torque_nm, self.cfg.max_torque_nm)
+            torque_nm.clamp(-self.limit_nm, self.limit_nm)
         } else {
             0.0
         };
-        let r = self.pid.constant_force(
-            self.block,
-            self.cfg.torque_sign * t / self.cfg.max_torque_nm,
-        );
-        self.send(&r)
+        let fraction = self.cfg.torque_sign * t / self.full_scale_nm;
+        self.write_fraction(fraction)
             .inspect_err(|_| self.status = DeviceStatus::Disconnected)?;
         self.torque_nm = t;
         Ok(())
@@ -204,7 +281,7 @@ impl WheelDevice for HidWheel {
     }
 }
 
-impl Drop for HidWheel {
+impl<T: PidTransport> Drop for PidWheel<T> {
     fn drop(&mut self) {
         // Leave the wheel limp whatever happened.
         let _ = self.send(&self.pid.constant_force(self.block, 0.0));

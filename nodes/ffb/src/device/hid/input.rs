@@ -1,6 +1,6 @@
 //! The wheel's input report: steering angle and rim buttons, located by usage in the descriptor.
 
-use super::descriptor::{
+use rigsim_hid::{
     get_bits, usage, Field, ReportDescriptor, ReportKind, PAGE_BUTTON, PAGE_GENERIC_DESKTOP,
     PAGE_SIMULATION,
 };
@@ -57,7 +57,7 @@ impl InputLayout {
         if id != f.report_id {
             return None;
         }
-        let raw = get_bits(payload, f.bit_offset, f.bit_size, f.logical_min < 0)? as f64;
+        let raw = get_bits(payload, f.bit_offset, f.bit_size, f.is_signed())? as f64;
         let (lo, hi) = (f.logical_min as f64, f.logical_max as f64);
         let centre = 0.5 * (lo + hi);
         let half = 0.5 * (hi - lo);

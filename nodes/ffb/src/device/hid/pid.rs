@@ -3,12 +3,26 @@
 //! report IDs, bit positions and logical ranges are the device's own.
 //!
 //! Sequence used by the backend: Device Control "Enable Actuators" → (Create New Effect + Block
-//! Load when the device allocates blocks, else block 1) → Set Effect (constant force, infinite
-//! duration, X axis) → Effect Operation "Start" → Set Constant Force every tick → on exit
-//! Device Control "Stop All Effects" + "Disable Actuators".
+//! Load when the device allocates blocks, else block 1) → Set Effect (constant force,
+//! [`EFFECT_DURATION_S`], X axis) → Effect Operation "Start" → Set Constant Force every tick and
+//! "Start" again every [`EFFECT_REFRESH_S`] → on exit Device Control "Stop All Effects" +
+//! "Disable Actuators".
+//!
+//! **Why a finite duration.** A PID device plays an effect until its duration runs out (PID 1.0
+//! §5.5, Duration; the all-ones value means infinite). With an infinite effect a host that dies,
+//! hangs or is SIGKILLed leaves the motor holding its last torque. So the effect lasts 100 ms from
+//! its last Start, and the host restarts it every 10 ms while it runs: the device itself drops the
+//! torque at most 100 ms after the host goes silent.
+//!
+//! **Direction.** The force's direction is the Set Effect Direction, a polar angle over one turn
+//! of its logical range (PID 1.0 §5.5; the Linux driver uses 90° for wheels,
+//! `PIDFF_FIXED_WHEEL_DIRECTION`). rigsim uses 90° for the device's positive direction. A device
+//! with a signed Magnitude takes the sign in the magnitude; one with an unsigned Magnitude (logical
+//! minimum ≥ 0) gets |magnitude| and the direction 270° for a negative force, sent in a new Set
+//! Effect whenever the sign changes.
 
-use super::descriptor::{
-    put_bits, usage, Field, ReportDescriptor, ReportKind, PAGE_GENERIC_DESKTOP, PAGE_PID,
+use rigsim_hid::{
+    get_bits, put_bits, usage, Field, ReportDescriptor, ReportKind, PAGE_GENERIC_DESKTOP, PAGE_PID,
 };
 
 /// PID usages (PID 1.0 §5, usage page 0x0F).
@@ -40,6 +54,32 @@ pub mod usages {
 }
 use usages as u;
 
+/// Duration of one effect start [s]: the longest the device keeps a torque without the host.
+pub const EFFECT_DURATION_S: f64 = 0.1;
+/// How often the host restarts the effect while it runs [s] (ten times per duration).
+pub const EFFECT_REFRESH_S: f64 = 0.01;
+/// Usage page Ordinal (HID Usage Tables §15): the Direction field's usage (Instance 1).
+const PAGE_ORDINAL: u16 = 0x0A;
+
+/// Direction of a constant force, as sent in Set Effect.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ForceDirection {
+    /// The device's positive direction: polar 90°.
+    Positive,
+    /// Polar 270°: only used when the Magnitude is unsigned.
+    Negative,
+}
+
+impl ForceDirection {
+    /// Polar angle [deg].
+    pub fn degrees(self) -> f64 {
+        match self {
+            ForceDirection::Positive => 90.0,
+            ForceDirection::Negative => 270.0,
+        }
+    }
+}
+
 /// Device Control commands.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DeviceControl {
@@ -55,6 +95,8 @@ pub enum PidError {
     Missing(&'static str),
     #[error("Block Load report: {0}")]
     BlockLoad(String),
+    #[error("the Set Constant Force Magnitude is unsigned (logical {0}..{1}) and the Set Effect report has no Direction: rigsim could not command a negative torque, so the device is refused")]
+    UnsignedWithoutDirection(i32, i32),
 }
 
 /// The PID reports of one device.
@@ -83,6 +125,21 @@ impl Report {
     }
 }
 
+/// `value` limited to the field's logical range; never panics, even on a descriptor whose
+/// minimum lies above its maximum (then the maximum wins).
+fn clamp_to_logical(f: &Field, value: i64) -> i64 {
+    value.max(f.logical_min as i64).min(f.logical_max as i64)
+}
+
+/// The value of a polar Direction field for `degrees`: one turn over the logical range.
+pub fn direction_value(f: &Field, degrees: f64) -> i64 {
+    let (lo, hi) = (f.logical_min as f64, f.logical_max as f64);
+    clamp_to_logical(
+        f,
+        (lo + degrees.rem_euclid(360.0) / 360.0 * (hi - lo)).round() as i64,
+    )
+}
+
 fn pid(id: u16) -> u32 {
     usage(PAGE_PID, id)
 }
@@ -101,14 +158,21 @@ impl PidReports {
             ))?
             .clone();
         let me = Self { desc, magnitude };
-        me.field_with(
-            ReportKind::Output,
-            pid(u::ET_CONSTANT_FORCE),
-            Some(pid(u::SET_EFFECT_REPORT)),
-        )
-        .ok_or(PidError::Missing(
-            "Set Effect report (0x21) offering ET Constant Force (0x26)",
-        ))?;
+        let set_effect = me
+            .field_with(
+                ReportKind::Output,
+                pid(u::ET_CONSTANT_FORCE),
+                Some(pid(u::SET_EFFECT_REPORT)),
+            )
+            .ok_or(PidError::Missing(
+                "Set Effect report (0x21) offering ET Constant Force (0x26)",
+            ))?;
+        if !me.magnitude_is_signed() && me.direction_field(set_effect.report_id).is_none() {
+            return Err(PidError::UnsignedWithoutDirection(
+                me.magnitude.logical_min,
+                me.magnitude.logical_max,
+            ));
+        }
         me.field_with(ReportKind::Output, pid(u::OP_EFFECT_START), None)
             .ok_or(PidError::Missing(
                 "Effect Operation report (0x77) with Op Effect Start (0x79)",
@@ -122,6 +186,57 @@ impl PidReports {
 
     pub fn descriptor(&self) -> &ReportDescriptor {
         &self.desc
+    }
+
+    /// The Set Constant Force Magnitude field.
+    pub fn magnitude(&self) -> &Field {
+        &self.magnitude
+    }
+
+    /// Whether the Magnitude carries the sign (logical minimum < 0).
+    pub fn magnitude_is_signed(&self) -> bool {
+        self.magnitude.logical_min < 0
+    }
+
+    /// The direction a force of this sign is sent with.
+    pub fn direction_for(&self, fraction: f64) -> ForceDirection {
+        if !self.magnitude_is_signed() && fraction < 0.0 {
+            ForceDirection::Negative
+        } else {
+            ForceDirection::Positive
+        }
+    }
+
+    /// The Direction field (first instance) of the Set Effect report `id`.
+    pub fn direction_field(&self, id: u8) -> Option<&Field> {
+        self.desc.fields_of(ReportKind::Output, id).find(|f| {
+            !f.is_constant()
+                && (f.in_collection(pid(u::DIRECTION)) || f.usages.contains(&pid(u::DIRECTION)))
+                && f.usages
+                    .first()
+                    .is_some_and(|&x| x == usage(PAGE_ORDINAL, 1) || x == pid(u::DIRECTION))
+        })
+    }
+
+    /// The Set Effect Duration field of report `id`.
+    pub fn duration_field(&self, id: u8) -> Option<&Field> {
+        self.desc
+            .fields_of(ReportKind::Output, id)
+            .find(|f| !f.is_constant() && f.usages.contains(&pid(u::DURATION)))
+    }
+
+    /// The torque at full Magnitude [Nm] when the descriptor declares it: a Physical Maximum
+    /// with a torque unit on the Magnitude (HID 1.11 §6.2.2.7: SI Linear system, length² ·
+    /// mass · time⁻², i.e. g·cm²/s² = 10⁻⁷ Nm, times 10^Unit Exponent). `None` otherwise (most
+    /// devices declare no unit).
+    pub fn declared_max_torque_nm(&self) -> Option<f64> {
+        let f = &self.magnitude;
+        // Nibbles: system 1 (SI Linear), length 2, mass 1, time −2 (0xE): 0xE121.
+        if f.unit != 0xE121 || f.physical_max <= 0 {
+            return None;
+        }
+        let nm = f.physical_max as f64 * 10f64.powi(f.unit_exponent) * 1e-7;
+        (nm.is_finite() && nm > 0.0).then_some(nm)
     }
 
     fn field_with(&self, kind: ReportKind, usage: u32, coll: Option<u32>) -> Option<&Field> {
@@ -156,7 +271,7 @@ impl PidReports {
                             &mut r.payload,
                             f.bit_offset + i * f.bit_size,
                             f.bit_size,
-                            value.clamp(f.logical_min as i64, f.logical_max as i64),
+                            clamp_to_logical(f, value),
                         );
                         done = true;
                     }
@@ -245,8 +360,7 @@ impl PidReports {
             .filter(|f| f.kind == ReportKind::Feature && f.report_id == id);
         let (mut index, mut ok) = (None, None);
         for f in fields {
-            let v =
-                super::descriptor::get_bits(payload, f.bit_offset, f.bit_size, f.logical_min < 0);
+            let v = get_bits(payload, f.bit_offset, f.bit_size, f.is_signed());
             if f.usages.contains(&pid(u::EFFECT_BLOCK_INDEX)) && f.is_variable() {
                 index = v;
             } else if f.usages.contains(&pid(u::BLOCK_LOAD_SUCCESS)) {
@@ -265,8 +379,10 @@ impl PidReports {
         }
     }
 
-    /// Set Effect: constant force on block `block`, infinite duration, full effect gain, X axis.
-    pub fn set_effect(&self, block: u8) -> Report {
+    /// Set Effect: constant force on block `block` lasting `duration_s` [s] from each Start
+    /// (a duration that does not fit the field is capped at its logical maximum, never made
+    /// infinite), full effect gain, X axis, polar direction `dir`.
+    pub fn set_effect(&self, block: u8, duration_s: f64, dir: ForceDirection) -> Report {
         let f = self
             .field_with(
                 ReportKind::Output,
@@ -277,12 +393,12 @@ impl PidReports {
         let mut r = self.empty(ReportKind::Output, f.report_id);
         self.set(&mut r, pid(u::EFFECT_BLOCK_INDEX), block as i64);
         self.set(&mut r, pid(u::ET_CONSTANT_FORCE), 1);
-        // Infinite duration: the all-ones value 0xFFFF, as Linux hid-pidff and DirectInput's
-        // INFINITE use (written raw; it lies outside the logical range on purpose).
-        if let Some(d) = self.desc.fields.iter().find(|f| {
-            f.kind == r.kind && f.report_id == r.id && f.usages.contains(&pid(u::DURATION))
-        }) {
-            put_bits(&mut r.payload, d.bit_offset, d.bit_size, 0xFFFF);
+        if let Some(d) = self.duration_field(r.id) {
+            // PID times are in ms unless the field's Unit Exponent says otherwise (PID 1.0 §5.5).
+            let exp = if d.unit == 0 { -3 } else { d.unit_exponent };
+            let v = (duration_s.max(0.0) / 10f64.powi(exp)).round() as i64;
+            // 0xFFFF would be "infinite" on a 16-bit field: stay strictly inside the range.
+            d.write(&mut r.payload, 0, clamp_to_logical(d, v));
         }
         self.set(&mut r, pid(u::SAMPLE_PERIOD), 0);
         self.set_fraction(&mut r, pid(u::GAIN), 1.0);
@@ -295,11 +411,14 @@ impl PidReports {
         // Axes Enable: the X (steering) axis.
         self.set(&mut r, usage(PAGE_GENERIC_DESKTOP, 0x30), 1);
         self.set(&mut r, pid(u::DIRECTION_ENABLE), 1);
-        // Direction 0; the sign of the force is carried by the signed magnitude.
+        if let Some(d) = self.direction_field(r.id) {
+            d.write(&mut r.payload, 0, direction_value(d, dir.degrees()));
+        }
         r
     }
 
-    /// Effect Operation: start block `block` (loop count 1; the effect is infinite anyway).
+    /// Effect Operation: (re)start block `block`, loop count 1; the effect then plays for its
+    /// duration from now.
     pub fn start_effect(&self, block: u8) -> Report {
         let f = self
             .field_with(ReportKind::Output, pid(u::OP_EFFECT_START), None)
@@ -312,7 +431,8 @@ impl PidReports {
     }
 
     /// Set Constant Force on block `block`: `fraction` of full scale in −1..1 (positive = the
-    /// device's positive direction). Devices with an unsigned magnitude get |fraction|.
+    /// device's positive direction). Devices with an unsigned magnitude get |fraction|; the sign
+    /// then travels in the Set Effect direction ([`Self::direction_for`]).
     pub fn constant_force(&self, block: u8, fraction: f64) -> Report {
         let f = &self.magnitude;
         let mut r = self.empty(ReportKind::Output, f.report_id);
@@ -327,7 +447,7 @@ impl PidReports {
         } else {
             x.abs() * f.logical_max as f64
         };
-        let v = (v.round() as i64).clamp(f.logical_min as i64, f.logical_max as i64);
+        let v = clamp_to_logical(f, v.round() as i64);
         put_bits(&mut r.payload, f.bit_offset, f.bit_size, v);
         r
     }
