@@ -117,7 +117,7 @@ fn sigkilled_node_leaves_no_torque_on_the_pid_device() {
     let torque = hub.publisher::<SteeringTorque>().unwrap();
     let last = |log: &Mutex<Vec<(f64, f64)>>| log.lock().unwrap().last().copied();
     let deadline = Instant::now() + Duration::from_secs(30);
-    loop {
+    let put_8_nm = || {
         torque
             .put(&mut SteeringTorque {
                 column_torque_nm: 8.0,
@@ -125,6 +125,9 @@ fn sigkilled_node_leaves_no_torque_on_the_pid_device() {
             })
             .unwrap();
         std::thread::sleep(Duration::from_millis(1));
+    };
+    loop {
+        put_8_nm();
         if last(&log).is_some_and(|(_, t)| (t - 8.0).abs() < 1e-3) {
             break;
         }
@@ -136,13 +139,7 @@ fn sigkilled_node_leaves_no_torque_on_the_pid_device() {
     }
     // Mid-torque: the node is killed while it commands 8 Nm (the physics torque keeps coming).
     for _ in 0..200 {
-        torque
-            .put(&mut SteeringTorque {
-                column_torque_nm: 8.0,
-                ..Default::default()
-            })
-            .unwrap();
-        std::thread::sleep(Duration::from_millis(1));
+        put_8_nm();
     }
     child.kill().unwrap(); // SIGKILL
     let killed = t0.elapsed().as_secs_f64();
