@@ -54,6 +54,9 @@ enum Command {
     Sim(rigsim_physics::cli::SimArgs),
     /// Steering metrics (sensitivity, torque gradient) of a standard-channels CSV.
     Metrics(rigsim_physics::cli::MetricsArgs),
+    /// The disagreement workflow: import measured data, segment it, replay it through the model.
+    #[command(subcommand)]
+    Gap(rigsim_gap::cli::GapCommand),
     /// Force feedback tools: calibrate the gain from a recorded session.
     #[command(subcommand)]
     Ffb(rigsim_ffb::cli::FfbCommand),
@@ -119,6 +122,7 @@ fn main() -> Result<()> {
         Command::Tap(a) => cli::tap::run(a),
         Command::Sim(a) => rigsim_physics::cli::run_sim(&a),
         Command::Metrics(a) => rigsim_physics::cli::run_metrics(&a),
+        Command::Gap(c) => rigsim_gap::cli::run(c),
         Command::Ffb(c) => rigsim_ffb::cli::run(c),
         Command::Inputs(c) => rigsim_inputs::cli::run(c),
         Command::Log(c) => rigsim_logger::cli::run(c),

@@ -1,0 +1,15 @@
+//! # rigsim-gap — the disagreement workflow (issue 18)
+//!
+//! Pure library: no bus, no clock, no device. Measured data in, standard channels
+//! ([`rigsim_physics::channels`]) on a regular grid out ([`import`]); segments and the track map
+//! ([`segment`], [`track_map`]); the measured inputs replayed through the model ([`replay`]).
+//! The `rigsim gap` commands are in [`cli`].
+
+pub mod cli;
+pub mod error;
+pub mod import;
+pub mod resample;
+pub mod units;
+
+pub use error::ImportError;
+pub use import::{import, import_to_file, ImportOptions};
