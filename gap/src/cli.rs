@@ -1,7 +1,10 @@
 //! `rigsim gap ...`: the command-line side of the workflow (the root CLI wires [`GapCommand`]).
 //! Thin: parse, call the library, print.
 
-use crate::import::{import_to_file, ImportOptions};
+use crate::import::{import, import_to_file, ImportOptions};
+use crate::segment::{segment, SegmentOptions};
+use crate::track_map::reconstruct;
+use anyhow::Context;
 use std::path::PathBuf;
 
 #[derive(Debug, Clone, clap::Subcommand)]
@@ -9,6 +12,9 @@ pub enum GapCommand {
     /// Read a measured or simulated session (standard-channels CSV, rigsim MCAP log, or a foreign
     /// CSV export through a channel map) and write standard channels on a regular grid.
     Import(ImportArgs),
+    /// Split a session into corners, chicanes, weaves, braking zones and straights; print them
+    /// (and optionally write the reconstructed track map).
+    Segment(SegmentArgs),
 }
 
 /// The session every gap command reads.
@@ -39,6 +45,24 @@ pub struct ImportArgs {
     pub out: PathBuf,
 }
 
+#[derive(Debug, Clone, clap::Args)]
+pub struct SegmentArgs {
+    #[command(flatten)]
+    pub session: SessionArgs,
+    /// Mid-corner speed from which a corner is high-speed [km/h].
+    #[arg(long, default_value_t = SegmentOptions::default().high_speed_kmh)]
+    pub high_speed_kmh: f64,
+    /// |ay| that starts a corner [g].
+    #[arg(long, default_value_t = SegmentOptions::default().corner_on_g)]
+    pub corner_on_g: f64,
+    /// |ay| that ends a corner [g].
+    #[arg(long, default_value_t = SegmentOptions::default().corner_off_g)]
+    pub corner_off_g: f64,
+    /// Write the reconstructed track map (t, x, y [m], segment number) to this CSV.
+    #[arg(long)]
+    pub map_out: Option<PathBuf>,
+}
+
 pub fn run(cmd: GapCommand) -> anyhow::Result<()> {
     match cmd {
         GapCommand::Import(a) => {
@@ -57,6 +81,64 @@ pub fn run(cmd: GapCommand) -> anyhow::Result<()> {
                 ch.len(),
                 ch.names().join(", ")
             );
+            Ok(())
+        }
+        GapCommand::Segment(a) => {
+            let s = &a.session;
+            let ch = import(&s.file, s.channel_map.as_deref(), &s.options())?;
+            let o = SegmentOptions {
+                high_speed_kmh: a.high_speed_kmh,
+                corner_on_g: a.corner_on_g,
+                corner_off_g: a.corner_off_g,
+                ..SegmentOptions::default()
+            };
+            let segs = segment(&ch, &o)?;
+            println!(
+                "{:>3}  {:<18} {:>8} {:>8} {:>9} {:>9} {:>7} {:>9}  direction",
+                "#", "kind", "start s", "end s", "mean km/h", "min km/h", "peak g", "radius m"
+            );
+            for g in &segs {
+                let dir = match (g.direction, g.lobes) {
+                    (Some(d), l) if l > 1 => format!("{} first, {l} lobes", d.name()),
+                    (Some(d), _) => d.name().to_string(),
+                    (None, _) => "-".into(),
+                };
+                println!(
+                    "{:>3}  {:<18} {:>8.3} {:>8.3} {:>9.1} {:>9.1} {:>7.2} {:>9}  {dir}",
+                    g.number,
+                    g.kind.name(),
+                    g.start_s,
+                    g.end_s,
+                    g.mean_speed_kmh,
+                    g.min_speed_kmh,
+                    g.peak_abs_ay_g,
+                    g.radius_m.map_or("-".into(), |r| format!("{r:.1}")),
+                );
+            }
+            if let Some(p) = &a.map_out {
+                let map =
+                    reconstruct(&ch).context("the track map needs speed and yaw_rate or ay")?;
+                let mut out = rigsim_physics::channels::Channels::new(&[
+                    ("t", "s"),
+                    ("x", "m"),
+                    ("y", "m"),
+                    ("segment", "-"),
+                ]);
+                let t = ch.column("t").expect("imported");
+                for g in &segs {
+                    for i in g.first..=g.last {
+                        out.push_row(&[t[i], map.x[i], map.y[i], g.number as f64]);
+                    }
+                }
+                out.write(p)?;
+                println!(
+                    "track map ({}, {:.0} m, closes within {:.1} m): {}",
+                    map.from,
+                    map.length_m(),
+                    map.closure_m(),
+                    p.display()
+                );
+            }
             Ok(())
         }
     }

@@ -9,6 +9,8 @@ pub mod cli;
 pub mod error;
 pub mod import;
 pub mod resample;
+pub mod segment;
+pub mod track_map;
 pub mod units;
 
 pub use error::ImportError;
