@@ -2,9 +2,11 @@
 //! Thin: parse, call the library, print.
 
 use crate::import::{import, import_to_file, ImportOptions};
+use crate::replay::{replay, Drive, Mode, ReplayOptions};
 use crate::segment::{segment, SegmentOptions};
 use crate::track_map::reconstruct;
 use anyhow::Context;
+use rigsim_physics::{Model, Setup};
 use std::path::PathBuf;
 
 #[derive(Debug, Clone, clap::Subcommand)]
@@ -15,6 +17,8 @@ pub enum GapCommand {
     /// Split a session into corners, chicanes, weaves, braking zones and straights; print them
     /// (and optionally write the reconstructed track map).
     Segment(SegmentArgs),
+    /// Replay a session's measured inputs through the model and write the simulated channels.
+    Replay(ReplayArgs),
 }
 
 /// The session every gap command reads.
@@ -61,6 +65,27 @@ pub struct SegmentArgs {
     /// Write the reconstructed track map (t, x, y [m], segment number) to this CSV.
     #[arg(long)]
     pub map_out: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReplayArgs {
+    #[command(flatten)]
+    pub session: SessionArgs,
+    /// Vehicle directory.
+    #[arg(long, default_value = "vehicles/f312")]
+    pub vehicle: PathBuf,
+    /// Options file (default: <vehicle>/options.toml).
+    #[arg(long)]
+    pub options: Option<PathBuf>,
+    /// Throttle and brake: follow the measured speed, or the measured pedals.
+    #[arg(long, value_enum, default_value = "speed-following")]
+    pub drive: Drive,
+    /// The whole session in one run, or each segment from a fresh start.
+    #[arg(long, value_enum, default_value = "whole")]
+    pub mode: Mode,
+    /// Output: simulated standard channels on the measured grid.
+    #[arg(long)]
+    pub out: PathBuf,
 }
 
 pub fn run(cmd: GapCommand) -> anyhow::Result<()> {
@@ -139,6 +164,39 @@ pub fn run(cmd: GapCommand) -> anyhow::Result<()> {
                     p.display()
                 );
             }
+            Ok(())
+        }
+        GapCommand::Replay(a) => {
+            let s = &a.session;
+            let measured = import(&s.file, s.channel_map.as_deref(), &s.options())?;
+            let opts = a
+                .options
+                .clone()
+                .unwrap_or_else(|| a.vehicle.join("options.toml"));
+            let setup = Setup::load_with_options(&a.vehicle, &opts)
+                .with_context(|| format!("loading {}", a.vehicle.display()))?;
+            let mut model = Model::new(setup)?;
+            let segs = match a.mode {
+                Mode::PerSegment => Some(segment(&measured, &SegmentOptions::default())?),
+                Mode::Whole => None,
+            };
+            let o = ReplayOptions {
+                drive: a.drive,
+                mode: a.mode,
+                ..ReplayOptions::default()
+            };
+            let wall = std::time::Instant::now();
+            let r = replay(&mut model, &measured, segs.as_deref(), &o)?;
+            let wall = wall.elapsed().as_secs_f64();
+            r.channels.write(&a.out)?;
+            println!(
+                "{}: {} samples; {} model steps in {wall:.2} s ({:.0}x real time); speed RMS error {:.3} km/h",
+                a.out.display(),
+                r.channels.len(),
+                r.ticks,
+                r.ticks as f64 * rigsim_physics::DT / wall.max(1e-9),
+                r.speed_rms_kmh
+            );
             Ok(())
         }
     }

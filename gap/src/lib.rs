@@ -8,6 +8,7 @@
 pub mod cli;
 pub mod error;
 pub mod import;
+pub mod replay;
 pub mod resample;
 pub mod segment;
 pub mod track_map;
