@@ -151,8 +151,9 @@ pub fn run(cmd: GapCommand) -> anyhow::Result<()> {
                 ]);
                 let t = ch.column("t").expect("imported");
                 for g in &segs {
-                    for i in g.first..=g.last {
-                        out.push_row(&[t[i], map.x[i], map.y[i], g.number as f64]);
+                    let (x, y) = (&map.x[g.first..=g.last], &map.y[g.first..=g.last]);
+                    for ((t, x), y) in t[g.first..=g.last].iter().zip(x).zip(y) {
+                        out.push_row(&[*t, *x, *y, g.number as f64]);
                     }
                 }
                 out.write(p)?;

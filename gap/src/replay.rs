@@ -237,16 +237,16 @@ fn run_span(
     };
     let mut k: u64 = 0;
     let tick_time = |k: u64| ts + k as f64 * DT;
-    for j in a..=b {
+    for (row, &tj) in rows[a..=b].iter_mut().zip(&m.t[a..=b]) {
         // Step until the model's time is the tick nearest the grid time.
-        while tick_time(k) < m.t[j] - 0.5 * DT {
+        while tick_time(k) < tj - 0.5 * DT {
             let t_end = tick_time(k + 1);
             let inp = inputs(model, m, &mut c, t_end, k, shift_ticks, o);
             model.step(&inp);
             k += 1;
         }
-        fill_row(&mut rows[j], model.state());
-        rows[j][0] = m.t[j];
+        fill_row(row, model.state());
+        row[0] = tj;
     }
     k
 }

@@ -74,7 +74,7 @@ fn assert_all_under_one_percent(what: &str, e: &[(String, f64)]) {
     for (n, v) in e {
         eprintln!("{what}: {n:16} NRMSE {:.4} %", v * 100.0);
     }
-    let bad: Vec<_> = e.iter().filter(|(_, v)| !(*v < 0.01)).collect();
+    let bad: Vec<_> = e.iter().filter(|(_, v)| v.is_nan() || *v >= 0.01).collect();
     assert!(bad.is_empty(), "{what}: NRMSE ≥ 1 %: {bad:?}");
 }
 

@@ -216,7 +216,7 @@ fn circle(with_yaw: bool) -> Channels {
     for k in 0..=n {
         let t = k as f64 * lap / n as f64;
         let turn = if with_yaw {
-            (v / r as f64).to_degrees()
+            (v / r).to_degrees()
         } else {
             v * v / r / G
         };

@@ -1,0 +1,102 @@
+//! `rigsim gap import | segment | replay` as a user runs them (issue 18): the shipped MoTeC
+//! example through its map, a refused file that writes nothing, segments of a `rigsim sim` run and
+//! its replay.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
+}
+
+fn rigsim(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_rigsim"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("rigsim runs")
+}
+
+#[test]
+fn gap_import_segment_and_replay_from_the_command_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("motec.csv");
+    let o = rigsim(&[
+        "gap",
+        "import",
+        "gap/examples/motec_i2_export.csv",
+        "--channel-map",
+        "gap/examples/motec_i2.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.starts_with("t,speed,steer_angle,steer_torque,ay,ax,yaw_rate"),
+        "{text}"
+    );
+    assert!(String::from_utf8_lossy(&o.stdout).contains("51 samples at 50.0 Hz"));
+
+    // A bad map: refused with the file named, nothing written.
+    let bad_map = dir.path().join("bad.toml");
+    std::fs::write(&bad_map, "[channels]\nt = { source = \"Time\" }\nspeed = { source = \"Ground Speed\", unit = \"bar\" }\n").unwrap();
+    let out2 = dir.path().join("never.csv");
+    let o = rigsim(&[
+        "gap",
+        "import",
+        "gap/examples/motec_i2_export.csv",
+        "--channel-map",
+        bad_map.to_str().unwrap(),
+        "--out",
+        out2.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("motec_i2_export.csv: column 3 ('Ground Speed' [mph]): the map"),
+        "{err}"
+    );
+    assert!(!out2.exists());
+
+    // A weave from `rigsim sim`, segmented and replayed.
+    let run = dir.path().join("weave.csv");
+    let o = rigsim(&[
+        "sim",
+        "--manoeuvre",
+        "weave",
+        "--speed",
+        "120",
+        "--amplitude",
+        "30",
+        "--freq",
+        "0.5",
+        "--duration",
+        "8",
+        "--log-hz",
+        "100",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = rigsim(&["gap", "segment", run.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("weave"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let sim = dir.path().join("replayed.csv");
+    let o = rigsim(&[
+        "gap",
+        "replay",
+        run.to_str().unwrap(),
+        "--drive",
+        "open-loop",
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("x real time"));
+    assert!(sim.exists());
+}
