@@ -10,24 +10,10 @@ pub enum ImportError {
         file: PathBuf,
         source: std::io::Error,
     },
-    /// A rigsim standard-channels CSV the physics crate's reader refused (it names row/column).
+    /// A cell that is not a number, a malformed row (`Format`), a wrong unit on a standard
+    /// channel: the physics crate's channels errors, which name file, row, column and unit.
     #[error(transparent)]
     Channels(#[from] rigsim_physics::channels::ChannelsError),
-    #[error("{file}: row {row}: {message}")]
-    Format {
-        file: PathBuf,
-        row: usize,
-        message: String,
-    },
-    #[error("{file}: row {row}, column {column} ('{name}' [{unit}]): '{text}' is not a number")]
-    BadNumber {
-        file: PathBuf,
-        row: usize,
-        column: usize,
-        name: String,
-        unit: String,
-        text: String,
-    },
     /// `place`: "row R, column C ('Time' [s])" in a CSV, "message N of TOPIC (field [unit])" in MCAP.
     #[error("{file}: {place}: time {t} s is not after the previous sample's {previous} s")]
     TimeNotIncreasing {

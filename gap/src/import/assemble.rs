@@ -5,7 +5,7 @@
 use super::{ImportOptions, REQUIRED, RESPONSE_ONE_OF};
 use crate::error::ImportError;
 use crate::resample::{self, Hold};
-use rigsim_physics::channels::{standard_unit, Channels, STANDARD_CHANNELS};
+use rigsim_physics::channels::{standard_unit, Channels, ChannelsError, STANDARD_CHANNELS};
 use std::path::Path;
 
 /// One time base of a source: the CSV's time column, or the messages of one MCAP topic.
@@ -83,14 +83,16 @@ fn check_timeline(file: &Path, tl: &Timeline) -> Result<f64, ImportError> {
             });
         }
     }
-    let rate = resample::median_rate(&tl.t).ok_or_else(|| ImportError::Format {
-        file: file.to_path_buf(),
-        row: tl.rows.first().copied().unwrap_or(0),
-        message: format!(
-            "'{}' has {} sample(s): at least two are needed",
-            tl.name,
-            tl.t.len()
-        ),
+    let rate = resample::median_rate(&tl.t).ok_or_else(|| {
+        ImportError::Channels(ChannelsError::Format {
+            file: file.to_path_buf(),
+            row: tl.rows.first().copied().unwrap_or(0),
+            message: format!(
+                "'{}' has {} sample(s): at least two are needed",
+                tl.name,
+                tl.t.len()
+            ),
+        })
     })?;
     let limit = gap_limit(1.0 / rate);
     for i in 1..tl.t.len() {

@@ -7,6 +7,7 @@ use super::channel_map::{ChannelMap, UnitsIn};
 use crate::error::ImportError;
 use crate::units::{self, UnitError};
 use rigsim_physics::channels::standard_unit;
+use rigsim_physics::channels::ChannelsError;
 use std::path::Path;
 
 /// `vCar [km/h]` / `vCar (km/h)` → (`vCar`, `km/h`).
@@ -42,10 +43,12 @@ pub fn read(file: &Path, map: &ChannelMap) -> Result<Source, ImportError> {
         .from_reader(text.as_bytes());
     let mut records: Vec<(usize, csv::StringRecord)> = Vec::new();
     for r in rdr.records() {
-        let rec = r.map_err(|e| ImportError::Format {
-            file: file.to_path_buf(),
-            row: e.position().map_or(0, |p| p.line() as usize),
-            message: format!("not readable as CSV: {e}"),
+        let rec = r.map_err(|e| {
+            ImportError::Channels(ChannelsError::Format {
+                file: file.to_path_buf(),
+                row: e.position().map_or(0, |p| p.line() as usize),
+                message: format!("not readable as CSV: {e}"),
+            })
         })?;
         let line = rec.position().map_or(0, |p| p.line() as usize);
         records.push((line, rec));
@@ -56,19 +59,16 @@ pub fn read(file: &Path, map: &ChannelMap) -> Result<Source, ImportError> {
         _ => c.trim().to_string(),
     };
     let header_idx = match lay.header_row {
-        Some(row) => {
-            records
-                .iter()
-                .position(|(l, _)| *l == row)
-                .ok_or_else(|| ImportError::Format {
-                    file: file.to_path_buf(),
-                    row,
-                    message: format!(
-                        "[file] header_row = {row} of {}: the file has no such row",
-                        map.path.display()
-                    ),
-                })?
-        }
+        Some(row) => records.iter().position(|(l, _)| *l == row).ok_or_else(|| {
+            ImportError::Channels(ChannelsError::Format {
+                file: file.to_path_buf(),
+                row,
+                message: format!(
+                    "[file] header_row = {row} of {}: the file has no such row",
+                    map.path.display()
+                ),
+            })
+        })?,
         None => records
             .iter()
             .position(|(_, r)| r.iter().any(|c| cell_name(c) == *time_source))
@@ -91,10 +91,12 @@ pub fn read(file: &Path, map: &ChannelMap) -> Result<Source, ImportError> {
             while data_from < records.len() && is_blank(&records[data_from].1) {
                 data_from += 1;
             }
-            let (_, u) = records.get(data_from).ok_or_else(|| ImportError::Format {
-                file: file.to_path_buf(),
-                row: header_line + 1,
-                message: "expected a row of units under the channel names".into(),
+            let (_, u) = records.get(data_from).ok_or_else(|| {
+                ImportError::Channels(ChannelsError::Format {
+                    file: file.to_path_buf(),
+                    row: header_line + 1,
+                    message: "expected a row of units under the channel names".into(),
+                })
             })?;
             data_from += 1;
             let mut u: Vec<String> = u.iter().map(|c| c.trim().to_string()).collect();
@@ -207,14 +209,14 @@ pub fn read(file: &Path, map: &ChannelMap) -> Result<Source, ImportError> {
             match txt.parse::<f64>() {
                 Ok(v) if v.is_finite() => values[k].push(v * col.factor),
                 _ => {
-                    return Err(ImportError::BadNumber {
+                    return Err(ImportError::Channels(ChannelsError::BadNumber {
                         file: file.to_path_buf(),
                         row: *line,
                         column: col.column + 1,
                         name: col.source_name.clone(),
                         unit: col.source_unit.clone(),
                         text: raw.to_string(),
-                    })
+                    }))
                 }
             }
         }
