@@ -1,0 +1,204 @@
+//! `rigsim gap ...`: the command-line side of the workflow (the root CLI wires [`GapCommand`]).
+//! Thin: parse, call the library, print.
+
+use crate::import::{import, import_to_file, ImportOptions};
+use crate::replay::{replay, Drive, Mode, ReplayOptions};
+use crate::segment::{segment, SegmentOptions};
+use crate::track_map::reconstruct;
+use anyhow::Context;
+use rigsim_physics::{Model, Setup};
+use std::path::PathBuf;
+
+#[derive(Debug, Clone, clap::Subcommand)]
+pub enum GapCommand {
+    /// Read a measured or simulated session (standard-channels CSV, rigsim MCAP log, or a foreign
+    /// CSV export through a channel map) and write standard channels on a regular grid.
+    Import(ImportArgs),
+    /// Split a session into corners, chicanes, weaves, braking zones and straights; print them
+    /// (and optionally write the reconstructed track map).
+    Segment(SegmentArgs),
+    /// Replay a session's measured inputs through the model and write the simulated channels.
+    Replay(ReplayArgs),
+}
+
+/// The session every gap command reads.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SessionArgs {
+    /// The session: a `rigsim sim` CSV, a logger .mcap, or a MoTeC/WinDARAB CSV (with --channel-map).
+    pub file: PathBuf,
+    /// Channel map (TOML) of a foreign CSV export: see gap/README.md.
+    #[arg(long)]
+    pub channel_map: Option<PathBuf>,
+    /// Grid rate [Hz]; default: the file's median sample rate.
+    #[arg(long)]
+    pub rate: Option<f64>,
+}
+
+impl SessionArgs {
+    fn options(&self) -> ImportOptions {
+        ImportOptions { rate_hz: self.rate }
+    }
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct ImportArgs {
+    #[command(flatten)]
+    pub session: SessionArgs,
+    /// Output standard-channels CSV (written only when the whole import succeeds).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct SegmentArgs {
+    #[command(flatten)]
+    pub session: SessionArgs,
+    /// Mid-corner speed from which a corner is high-speed [km/h].
+    #[arg(long, default_value_t = SegmentOptions::default().high_speed_kmh)]
+    pub high_speed_kmh: f64,
+    /// |ay| that starts a corner [g].
+    #[arg(long, default_value_t = SegmentOptions::default().corner_on_g)]
+    pub corner_on_g: f64,
+    /// |ay| that ends a corner [g].
+    #[arg(long, default_value_t = SegmentOptions::default().corner_off_g)]
+    pub corner_off_g: f64,
+    /// Write the reconstructed track map (t, x, y [m], segment number) to this CSV.
+    #[arg(long)]
+    pub map_out: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReplayArgs {
+    #[command(flatten)]
+    pub session: SessionArgs,
+    /// Vehicle directory.
+    #[arg(long, default_value = "vehicles/f312")]
+    pub vehicle: PathBuf,
+    /// Options file (default: <vehicle>/options.toml).
+    #[arg(long)]
+    pub options: Option<PathBuf>,
+    /// Throttle and brake: follow the measured speed, or the measured pedals.
+    #[arg(long, value_enum, default_value = "speed-following")]
+    pub drive: Drive,
+    /// The whole session in one run, or each segment from a fresh start.
+    #[arg(long, value_enum, default_value = "whole")]
+    pub mode: Mode,
+    /// Output: simulated standard channels on the measured grid.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn run(cmd: GapCommand) -> anyhow::Result<()> {
+    match cmd {
+        GapCommand::Import(a) => {
+            let s = &a.session;
+            let ch = import_to_file(&s.file, s.channel_map.as_deref(), &s.options(), &a.out)?;
+            let t = ch.column("t").unwrap_or(&[]);
+            let span = t.last().zip(t.first()).map_or(0.0, |(b, a)| b - a);
+            let rate = if t.len() > 1 {
+                (t.len() - 1) as f64 / span
+            } else {
+                0.0
+            };
+            println!(
+                "{}: {} samples at {rate:.1} Hz ({span:.3} s), channels: {}",
+                a.out.display(),
+                ch.len(),
+                ch.names().join(", ")
+            );
+            Ok(())
+        }
+        GapCommand::Segment(a) => {
+            let s = &a.session;
+            let ch = import(&s.file, s.channel_map.as_deref(), &s.options())?;
+            let o = SegmentOptions {
+                high_speed_kmh: a.high_speed_kmh,
+                corner_on_g: a.corner_on_g,
+                corner_off_g: a.corner_off_g,
+                ..SegmentOptions::default()
+            };
+            let segs = segment(&ch, &o)?;
+            println!(
+                "{:>3}  {:<18} {:>8} {:>8} {:>9} {:>9} {:>7} {:>9}  direction",
+                "#", "kind", "start s", "end s", "mean km/h", "min km/h", "peak g", "radius m"
+            );
+            for g in &segs {
+                let dir = match (g.direction, g.lobes) {
+                    (Some(d), l) if l > 1 => format!("{} first, {l} lobes", d.name()),
+                    (Some(d), _) => d.name().to_string(),
+                    (None, _) => "-".into(),
+                };
+                println!(
+                    "{:>3}  {:<18} {:>8.3} {:>8.3} {:>9.1} {:>9.1} {:>7.2} {:>9}  {dir}",
+                    g.number,
+                    g.kind.name(),
+                    g.start_s,
+                    g.end_s,
+                    g.mean_speed_kmh,
+                    g.min_speed_kmh,
+                    g.peak_abs_ay_g,
+                    g.radius_m.map_or("-".into(), |r| format!("{r:.1}")),
+                );
+            }
+            if let Some(p) = &a.map_out {
+                let map =
+                    reconstruct(&ch).context("the track map needs speed and yaw_rate or ay")?;
+                let mut out = rigsim_physics::channels::Channels::new(&[
+                    ("t", "s"),
+                    ("x", "m"),
+                    ("y", "m"),
+                    ("segment", "-"),
+                ]);
+                let t = ch.column("t").expect("imported");
+                for g in &segs {
+                    let (x, y) = (&map.x[g.first..=g.last], &map.y[g.first..=g.last]);
+                    for ((t, x), y) in t[g.first..=g.last].iter().zip(x).zip(y) {
+                        out.push_row(&[*t, *x, *y, g.number as f64]);
+                    }
+                }
+                out.write(p)?;
+                println!(
+                    "track map ({}, {:.0} m, closes within {:.1} m): {}",
+                    map.from,
+                    map.length_m(),
+                    map.closure_m(),
+                    p.display()
+                );
+            }
+            Ok(())
+        }
+        GapCommand::Replay(a) => {
+            let s = &a.session;
+            let measured = import(&s.file, s.channel_map.as_deref(), &s.options())?;
+            let opts = a
+                .options
+                .clone()
+                .unwrap_or_else(|| a.vehicle.join("options.toml"));
+            let setup = Setup::load_with_options(&a.vehicle, &opts)
+                .with_context(|| format!("loading {}", a.vehicle.display()))?;
+            let mut model = Model::new(setup)?;
+            let segs = match a.mode {
+                Mode::PerSegment => Some(segment(&measured, &SegmentOptions::default())?),
+                Mode::Whole => None,
+            };
+            let o = ReplayOptions {
+                drive: a.drive,
+                mode: a.mode,
+                ..ReplayOptions::default()
+            };
+            let wall = std::time::Instant::now();
+            let r = replay(&mut model, &measured, segs.as_deref(), &o)?;
+            let wall = wall.elapsed().as_secs_f64();
+            r.channels.write(&a.out)?;
+            println!(
+                "{}: {} samples; {} model steps in {wall:.2} s ({:.0}x real time); speed RMS error {:.3} km/h",
+                a.out.display(),
+                r.channels.len(),
+                r.ticks,
+                r.ticks as f64 * rigsim_physics::DT / wall.max(1e-9),
+                r.speed_rms_kmh
+            );
+            Ok(())
+        }
+    }
+}
