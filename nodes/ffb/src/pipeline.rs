@@ -2,10 +2,15 @@
 //!
 //! ```text
 //! column torque ─► ×gain ─► ×speed fade ─► + damping + friction/inertia comp + end stops
-//!   ─► soft knee ─► min force ─► slew limit ─► × watchdog × fade-in ─► e-stop ─► |y| ≤ limit, NaN → 0
+//!   ─► soft knee ─► min force ─► × watchdog × fade-in ─► slew limit ─► |y| ≤ limit, NaN → 0
 //! ```
-//! The safety layer is last, so nothing before it can break the limit. Before full gain the
-//! start-up [`SignCheck`] commands its own small torque (still through the final limit).
+//! The safety layer is last, so nothing before it can break the limit. The slew limit is the last
+//! stage before the hard limit, so whatever changes the torque — a watchdog trip or recovery after
+//! a stall, the fade-in, the start-up [`SignCheck`]'s test torque, a jump in the physics — the
+//! output moves by at most `slew_nm_per_ms` × the real time since the last tick, that time capped
+//! at [`crate::slew::MAX_SLEW_DT_MS`] so a long stall cannot integrate into a step. The two
+//! exceptions go straight to zero: an e-stop, and a non-finite physics torque (a broken physics
+//! is not followed, not even for a ramp).
 
 use crate::clip_report::{ClipReport, ClipStats};
 use crate::config::{ConfigError, FfbConfig};
@@ -18,12 +23,15 @@ use crate::slew::SlewLimiter;
 use crate::watchdog::Watchdog;
 use rigsim_schemas::{FfbStatus, WatchdogState};
 
-/// The newest `SteeringTorque` and when it was received.
+/// The newest `SteeringTorque` and how old it is.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TorqueSample {
     /// Physics column torque [Nm], positive = anticlockwise. Unclipped.
     pub column_torque_nm: f64,
-    /// Receipt time on the node's monotonic clock [ns].
+    /// When the sample was sent, on the node's monotonic clock [ns]: its age for the watchdog is
+    /// `now − received_ns`. The node takes it from the sample's own header
+    /// ([`crate::freshness::Freshness`]), not from its arrival, so a sample that waited in a
+    /// queue during a stall is as old as it really is.
     pub received_ns: i64,
 }
 
@@ -149,14 +157,13 @@ impl FfbPipeline {
             self.slew.reset(0.0);
             self.watchdog.drop_to_zero();
             self.sign_check.interrupt();
-            return self.finish(0.0, 0.0, WatchdogState::EStop);
+            return self.finish(0.0, dt_ms, 0.0, WatchdogState::EStop);
         }
 
-        // Start-up sign check before any physics torque.
+        // Start-up sign check before any physics torque (its test torque is slewed too).
         if !self.sign_check.state().allows_output() {
             let t = self.sign_check.step(angle, dt_ms);
-            self.slew.reset(0.0);
-            return self.finish(t, 0.0, WatchdogState::Starting);
+            return self.finish(t, dt_ms, 0.0, WatchdogState::Starting);
         }
 
         let age_ms = self
@@ -203,8 +210,7 @@ impl FfbPipeline {
             cfg.min_force_nm,
             cfg.limit_nm,
         );
-        let slewed = self.slew.step(shaped, dt_ms, cfg.slew_nm_per_ms);
-        let mut out = slewed * wd * self.fade_in;
+        let mut out = shaped * wd * self.fade_in;
         if non_finite {
             // Non-finite physics torque: zero now, not after a slew ramp.
             out = 0.0;
@@ -225,12 +231,27 @@ impl FfbPipeline {
         } else {
             state
         };
-        self.finish(out, requested, state)
+        self.finish(out, dt_ms, requested, state)
     }
 
-    fn finish(&mut self, out_nm: f64, requested_nm: f64, watchdog: WatchdogState) -> TickOutput {
+    /// The last two stages: the slew limit towards `target_nm` over `dt_ms` (the real time since
+    /// the last tick; [`SlewLimiter`] caps it), then the hard limit. The target is limited first,
+    /// so the slewed value lies between two values within the limit.
+    fn finish(
+        &mut self,
+        target_nm: f64,
+        dt_ms: f64,
+        requested_nm: f64,
+        watchdog: WatchdogState,
+    ) -> TickOutput {
+        let limit = self.cfg.limit_nm;
+        let slewed = self.slew.step(
+            limit_output(target_nm, limit),
+            dt_ms,
+            self.cfg.slew_nm_per_ms,
+        );
         self.last = TickOutput {
-            motor_nm: limit_output(out_nm, self.cfg.limit_nm),
+            motor_nm: limit_output(slewed, limit),
             requested_nm,
             clipping: requested_nm.abs() > self.cfg.limit_nm,
             watchdog,

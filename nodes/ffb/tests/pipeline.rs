@@ -338,3 +338,59 @@ fn clip_report_and_status() {
     assert_eq!(st.suggested_gain, Some(g));
     assert!(st.output_nm.abs() <= 16.0);
 }
+
+/// Issue 16 §1: a stall while the watchdog recovers must not step the output. Before the slew
+/// stage was moved last, the watchdog's recovery and the fade-in integrated the whole stall
+/// (300 ms of a 200 ms recovery) and the output jumped from 0 to the full 10 Nm in one tick.
+#[test]
+fn stall_during_watchdog_recovery_is_slewed_not_a_step() {
+    let mut r = Rig::new(FfbConfig {
+        slew_nm_per_ms: 2.0,
+        recover_ms: 200.0,
+        ..plain()
+    });
+    for _ in 0..300 {
+        r.tick(Some(10.0));
+    }
+    assert_eq!(r.tick(Some(10.0)), 10.0);
+    // Data stops: tripped, output 0 (20 ms timeout + 50 ms ramp; the slew of 2 Nm/ms is faster).
+    for _ in 0..100 {
+        r.tick(None);
+    }
+    assert_eq!(r.p.last().motor_nm, 0.0);
+    // The process freezes for 300 ms; when it runs again a fresh sample is there.
+    r.now += 300 * MS;
+    let y = r.tick(Some(10.0));
+    // At most 2 Nm/ms × MAX_SLEW_DT_MS (2 ms) = 4 Nm, not 10 Nm.
+    assert!(y <= 4.0 + 1e-12, "output stepped to {y} Nm after the stall");
+    // And then on at most 2 Nm per 1 ms tick.
+    let mut prev = y;
+    for _ in 0..20 {
+        let y = r.tick(Some(10.0));
+        assert!((y - prev).abs() <= 2.0 + 1e-12, "{prev} -> {y}");
+        prev = y;
+    }
+    assert_eq!(prev, 10.0);
+}
+
+/// Issue 16 §1: the same for the fade-in at start — a stall during the 1 s fade-in.
+#[test]
+fn stall_during_fade_in_is_slewed_not_a_step() {
+    let mut r = Rig::new(FfbConfig {
+        slew_nm_per_ms: 2.0,
+        fade_in_ms: 1000.0,
+        ..plain()
+    });
+    for _ in 0..10 {
+        r.tick(Some(10.0));
+    }
+    let before = r.p.last().motor_nm;
+    assert!(before < 0.2, "{before}");
+    // 800 ms frozen, then a fresh sample: the fade-in factor jumps by 0.8, the output may not.
+    r.now += 800 * MS;
+    let y = r.tick(Some(10.0));
+    assert!(
+        y - before <= 4.0 + 1e-12,
+        "output stepped {before} -> {y} Nm"
+    );
+}
