@@ -8,7 +8,7 @@
 //!
 //! Pure modules (no clock, bus or device; time is passed in):
 //! [`config`], [`knee`], [`slew`], [`effects`], [`watchdog`], [`sign_check`], [`clip_report`],
-//! [`pipeline`] (the whole chain), [`calibrate`] (gain from a recorded session).
+//! [`freshness`] (a torque's age from its own header), [`pipeline`] (the whole chain), [`calibrate`] (gain from a recorded session).
 //! Edges: [`device`] (the wheel: mock and USB HID PID), [`cli`] (`rigsim ffb ...`).
 
 pub mod calibrate;
@@ -18,6 +18,7 @@ pub mod config;
 pub mod config_file;
 pub mod device;
 pub mod effects;
+pub mod freshness;
 pub mod knee;
 #[cfg(feature = "node")]
 pub mod node;

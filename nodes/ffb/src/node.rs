@@ -1,15 +1,19 @@
 //! The FFB node: wires the pure signal path to the bus and the wheel.
 //!
 //! A 1 kHz absolute-deadline loop ([`rigsim_bus::Ticker`]: after a stall it resynchronises, it
-//! never bursts through missed ticks). Each tick: newest `SteeringTorque` (with its receipt time,
-//! for the watchdog), `SimControl` (Stop = e-stop until Start; Reset retries a failed sign check),
+//! never bursts through missed ticks). Each tick: newest `SteeringTorque` (dated by its own
+//! header, [`crate::freshness`], for the watchdog; repeats and out-of-order samples refused),
+//! `SimControl` (Stop = e-stop until Start; Reset retries a failed sign check),
 //! `VehicleState.speed_mps` (parked fade) and, with `--mock`, `DriverInputs.steer_target_rad` for
 //! the simulated hands → pipeline → device write. Publishes `WheelState` every tick and
-//! `FfbStatus` every 10th tick (100 Hz); prints the clip report on exit.
+//! `FfbStatus` every 10th tick (100 Hz; a Reliable topic, but its `put` only queues it for the
+//! publisher's sending thread, so a stalled subscriber never holds this loop); prints the clip
+//! report on exit.
 
 use crate::device::hid::{HidWheel, HidWheelConfig};
 use crate::device::mock::{MockWheel, MockWheelParams};
 use crate::device::{WheelDevice, WheelSample};
+use crate::freshness::{Freshness, Verdict};
 use crate::{FfbConfig, FfbPipeline, TickInput, TorqueSample, WheelReading};
 use anyhow::{bail, Context, Result};
 use rigsim_bus::ticker::Window;
@@ -135,6 +139,9 @@ pub fn run(args: NodeArgs) -> Result<()> {
     // Receipt of a new SteeringTorque → its torque written to the device [µs].
     let mut latency = Window::new(10_000);
     let mut last_torque_seq: Option<u64> = None;
+    let mut freshness = Freshness::default();
+    // The newest accepted torque's send time on this node's clock [ns] (for `input_age_ms`).
+    let mut torque_sent_ns: Option<i64> = None;
     let (mut missed, mut late) = (0u64, 0u64);
     let mut estop = false;
     let mut tick: u64 = 0;
@@ -173,6 +180,20 @@ pub fn run(args: NodeArgs) -> Result<()> {
         }
         let now = mono_now_ns();
         let torque = torque_in.get();
+        // Only a sample newer than any before reaches the pipeline (which keeps the last one and
+        // lets it age); its age counts from when it was sent, not from when it arrived.
+        let new_torque = torque.as_ref().and_then(|r| {
+            match freshness.judge(&r.msg.header, r.received_mono_ns) {
+                Verdict::New { sent_ns } => {
+                    torque_sent_ns = Some(sent_ns);
+                    Some(TorqueSample {
+                        column_torque_nm: r.msg.column_torque_nm,
+                        received_ns: sent_ns,
+                    })
+                }
+                Verdict::Seen | Verdict::Refused => None,
+            }
+        });
         let sample = match wheel.dev().read() {
             Ok(s) => Some(s),
             Err(e) => {
@@ -190,10 +211,7 @@ pub fn run(args: NodeArgs) -> Result<()> {
         });
         let out = pipeline.tick(&TickInput {
             now_ns: now,
-            torque: torque.as_ref().map(|r| TorqueSample {
-                column_torque_nm: r.msg.column_torque_nm,
-                received_ns: r.received_mono_ns,
-            }),
+            torque: new_torque,
             // No reading: a NaN angle keeps the sign check waiting and the end stops off; an
             // unreadable device also gets e-stopped below.
             wheel: reading.unwrap_or(WheelReading {
@@ -255,7 +273,7 @@ pub fn run(args: NodeArgs) -> Result<()> {
                 &cost,
                 missed,
                 late,
-                torque.map_or(f64::NAN, |r| (now - r.received_mono_ns) as f64 * 1e-6),
+                torque_sent_ns.map_or(f64::NAN, |t| (now - t) as f64 * 1e-6),
             ));
             let mut warnings = Vec::new();
             if out.sign_check.failed() {
@@ -285,6 +303,11 @@ pub fn run(args: NodeArgs) -> Result<()> {
         pipeline.watchdog_trips(),
         pipeline.non_finite_inputs(),
         pipeline.last().sign_check.describe()
+    );
+    println!(
+        "  SteeringTorque refused as repeated or out of order: {}, publisher restarts: {}",
+        freshness.refused(),
+        freshness.epochs()
     );
     println!("  loop: {tick} ticks, {missed} skipped after stalls, {late} late");
     if !latency.is_empty() {

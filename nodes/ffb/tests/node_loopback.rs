@@ -87,3 +87,111 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
     assert!(last.watchdog_trips >= 1);
     node.join().unwrap().unwrap();
 }
+
+/// Issue 16 §1 (freshness): the node dates a torque by its own header, not by its arrival.
+/// 1. Torques stamped 300 ms in the past (as after a stalled link), arriving every millisecond
+///    with increasing sequence numbers: never fresh — the watchdog never reports Ok and the
+///    physics torque never reaches the wheel. (Judged by arrival, they were fresh: Ok at 8 Nm.)
+/// 2. The same stream, stamped now: Ok at the full 8 Nm (the node works).
+/// 3. The last message re-delivered every millisecond (a repeated sequence number): no longer
+///    fresh, the watchdog trips and the output goes to zero.
+#[test]
+fn torque_is_fresh_by_its_header_not_by_its_arrival() {
+    let rig = format!("ffbfresh{}", std::process::id());
+    let hub = Node::start(
+        "test-hub",
+        &BusArgs {
+            rig: rig.clone(),
+            listen: vec!["tcp/127.0.0.1:0".into()],
+            connect: vec!["none".into()],
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let args = NodeArgs {
+        bus: BusArgs::connecting_to(&rig, &hub.locators()),
+        config: None,
+        mock: true,
+        wheel_path: None,
+        wheel_vid_pid: None,
+        wheel_max_torque_nm: 16.0,
+        wheel_range_deg: 900.0,
+        wheel_invert_torque: false,
+        wheel_invert_angle: false,
+        duration_s: Some(8.0),
+    };
+    let node = std::thread::spawn(move || run(args));
+    let torque = hub.publisher::<SteeringTorque>().unwrap();
+    let driver = hub.publisher::<DriverInputs>().unwrap();
+    let status = hub.queue::<FfbStatus>(10_000).unwrap();
+
+    let mut seq = 0u64;
+    // Publishes for `secs`, each message stamped `age_ns` in the past (or the same bytes again).
+    let mut phase = |secs: f64, age_ns: Option<i64>, last: &mut Vec<u8>| {
+        let start = Instant::now();
+        while start.elapsed().as_secs_f64() < secs {
+            if let Some(age) = age_ns {
+                let mut m = SteeringTorque {
+                    column_torque_nm: 8.0,
+                    ..Default::default()
+                };
+                m.header.seq = seq;
+                m.header.sent_mono_ns = rigsim_bus::mono_now_ns() - age;
+                seq += 1;
+                *last = rigsim_schemas::encode(&m);
+            }
+            torque.put_raw(last).unwrap();
+            if seq % 10 == 0 {
+                driver
+                    .put(&mut DriverInputs {
+                        steer_target_rad: Some(0.0),
+                        ..Default::default()
+                    })
+                    .unwrap();
+            }
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        let mut got = Vec::new();
+        while let Some(s) = status.try_recv() {
+            got.push(s.msg);
+        }
+        got
+    };
+    let mut last = Vec::new();
+    let old = phase(2.5, Some(300_000_000), &mut last);
+    let fresh = phase(2.5, Some(0), &mut last);
+    let repeated = phase(1.0, None, &mut last);
+    node.join().unwrap().unwrap();
+
+    assert!(old.len() > 50, "only {} FfbStatus in 2.5 s", old.len());
+    let max_old = old.iter().map(|s| s.output_nm.abs()).fold(0.0, f64::max);
+    println!(
+        "300 ms old torques: {} statuses, watchdog Ok in {}, largest output {max_old:.3} Nm",
+        old.len(),
+        old.iter()
+            .filter(|s| s.watchdog == WatchdogState::Ok)
+            .count()
+    );
+    assert!(
+        old.iter().all(|s| s.watchdog != WatchdogState::Ok),
+        "a 300 ms old torque was taken as fresh"
+    );
+    // Only the start-up sign check's small test torque (default 1 Nm), never the 8 Nm.
+    assert!(
+        max_old <= 1.0 + 1e-9,
+        "old torque reached the wheel: {max_old} Nm"
+    );
+    assert!(
+        fresh
+            .iter()
+            .any(|s| s.watchdog == WatchdogState::Ok && (s.output_nm - 8.0).abs() < 1e-9),
+        "fresh torque never reached the full 8 Nm"
+    );
+    let tail = repeated.last().expect("FfbStatus stopped");
+    assert_eq!(
+        tail.watchdog,
+        WatchdogState::Tripped,
+        "a repeated message kept the torque alive"
+    );
+    assert_eq!(tail.output_nm, 0.0);
+}
