@@ -190,7 +190,8 @@ mod tests {
 }
 
 /// The [`rigsim_schemas::LoopStats`] of a 1 kHz loop from its windows of period errors and step
-/// costs [µs], shared by every node with a periodic loop.
+/// costs [µs], shared by every node with a periodic loop. `input_age_ms`: age of the newest input
+/// [ms]; NaN or infinity (no input yet) is published as `None`.
 pub fn loop_stats(
     period_err: &Window,
     cost: &Window,
@@ -207,6 +208,7 @@ pub fn loop_stats(
         step_cost_p99_us: cost.percentile(99.0),
         missed_ticks,
         late_ticks,
-        input_age_ms,
+        // No input yet (NaN or infinity from the caller): none, not a number JSON cannot hold.
+        input_age_ms: input_age_ms.is_finite().then_some(input_age_ms),
     }
 }

@@ -32,7 +32,10 @@ pub enum Delivery {
     /// 1 kHz data plane: real-time priority, batched only while a link is held up (not express),
     /// dropped (never waited for) on congestion — a late sample is worth less than the next one.
     RealTime,
-    /// Control and status: reliable, blocking on congestion — a lost "stop" is not acceptable.
+    /// Control and status: reliable, waiting on congestion — a lost "stop" is not acceptable. The
+    /// wait happens on the publisher's own sending thread, never in the caller (a real-time
+    /// loop): its bounded queue drops the oldest message, counted, if the link stays blocked
+    /// (`rigsim_bus::reliable_sender`).
     Reliable,
 }
 

@@ -37,8 +37,10 @@ pub struct LoopStats {
     pub missed_ticks: u64,
     /// Ticks that started later than half a period since start.
     pub late_ticks: u64,
-    /// Age of the newest input at the last tick [ms].
-    pub input_age_ms: f64,
+    /// Age of the newest input at the last tick [ms]; `None` while no input has arrived yet.
+    /// (It used to be NaN or infinity then, which JSON can only write as `null` and which then
+    /// failed this schema's `number`.)
+    pub input_age_ms: Option<f64>,
 }
 
 /// Periodic (1 Hz) health report of a node.
@@ -61,7 +63,7 @@ pub struct NodeHealth {
 impl_message!(
     NodeHealth,
     id = 7,
-    version = 1,
+    version = 2,
     name = "rigsim.NodeHealth",
     topic = "health",
     delivery = Reliable

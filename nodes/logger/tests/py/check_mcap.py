@@ -2,10 +2,13 @@
 """Independent check of a file written by rigsim-logger, with the PyPI `mcap` reader.
 
 usage: check_mcap.py FILE.mcap EXPECTED.json
+       check_mcap.py FILE.mcap -
 
 EXPECTED.json: {"channels": {topic: {"schema": name, "schema_encoding": enc,
                                      "message_encoding": enc, "count": n}}}
 A count of -1 means "at least one" (the logger's own periodic stats record).
+With "-" instead of EXPECTED.json (a file from a live rig, e.g. `rigsim demo`) every channel in
+the file is expected as it is, and every one of its messages is still read and validated.
 
 Checks: the set of channels (topic, schema name, encodings) is exactly the expected one; the
 message count per channel matches, both counted while reading and in the summary statistics;
@@ -21,8 +24,11 @@ from mcap.reader import make_reader
 
 def main() -> int:
     path, expected_path = sys.argv[1], sys.argv[2]
-    with open(expected_path) as f:
-        expected = json.load(f)["channels"]
+    if expected_path == "-":
+        expected = None
+    else:
+        with open(expected_path) as f:
+            expected = json.load(f)["channels"]
     errors = []
     counts = {}
     validators = {}
@@ -34,6 +40,16 @@ def main() -> int:
             print("FAIL: no summary section", file=sys.stderr)
             return 1
         channels = {c.topic: c for c in summary.channels.values()}
+        if expected is None:
+            expected = {}
+            for topic, ch in channels.items():
+                schema = summary.schemas.get(ch.schema_id)
+                expected[topic] = {
+                    "schema": schema.name if schema else "",
+                    "schema_encoding": schema.encoding if schema else "",
+                    "message_encoding": ch.message_encoding,
+                    "count": -1,
+                }
         for topic, ch in channels.items():
             schema = summary.schemas.get(ch.schema_id)
             exp = expected.get(topic)
