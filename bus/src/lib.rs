@@ -10,7 +10,9 @@
 //!   SIGTERM handling, per-topic counters and the 1 Hz [`rigsim_schemas::NodeHealth`] message.
 //! - [`Publisher`], [`Latest`], [`Queue`], [`RawQueue`]: typed publication and subscription.
 //!   Everything here is synchronous (zenoh's blocking API), so a real-time loop can run on a plain
-//!   thread with no async runtime in its way.
+//!   thread with no async runtime in its way, and no `put` waits on the bus: RealTime topics are
+//!   dropped on congestion, Reliable ones go through a bounded queue to a sending thread
+//!   ([`reliable_sender`]).
 
 mod clock;
 mod config;
@@ -18,6 +20,7 @@ mod counters;
 mod logging;
 mod node;
 mod pubsub;
+pub mod reliable_sender;
 mod runtime;
 pub mod ticker;
 

@@ -2,6 +2,7 @@
 
 use crate::clock::mono_now_ns;
 use crate::counters::TopicCounter;
+use crate::reliable_sender::ReliableSender;
 use anyhow::{anyhow, Result};
 use rigsim_schemas::{codec, Delivery, Message};
 use std::marker::PhantomData;
@@ -12,8 +13,14 @@ use zenoh::qos::{CongestionControl, Priority, Reliability};
 use zenoh::Wait;
 
 /// Publishes one message type on one key. `put` stamps the header's `seq` and `sent_mono_ns`.
+///
+/// `put` never waits on the bus, so a real-time loop can call it: a RealTime topic is dropped by
+/// zenoh on congestion (after at most zenoh's `wait_before_drop`, 1 ms, once per congestion);
+/// a Reliable topic is handed to its own sending thread through a bounded queue that drops its
+/// oldest message, counted, when full (see [`crate::reliable_sender`]).
 pub struct Publisher<T: Message> {
-    inner: zenoh::pubsub::Publisher<'static>,
+    sink: Sink,
+    key: String,
     counter: Arc<TopicCounter>,
     seq: Mutex<(u64, Vec<u8>)>,
     _t: PhantomData<fn(T)>,
@@ -58,8 +65,16 @@ impl<T: Message> Publisher<T> {
         let inner = builder
             .wait()
             .map_err(|e| anyhow!("declaring publisher on {key}: {e}"))?;
+        let sink = match T::DELIVERY {
+            Delivery::RealTime => Sink::Direct(inner),
+            Delivery::Reliable => Sink::Queued(
+                ReliableSender::start(inner, key.clone(), counter.clone())
+                    .map_err(|e| anyhow!("starting the sending thread of {key}: {e}"))?,
+            ),
+        };
         Ok(Self {
-            inner,
+            sink,
+            key,
             counter,
             seq: Mutex::new((0, Vec::with_capacity(512))),
             _t: PhantomData,
@@ -75,26 +90,50 @@ impl<T: Message> Publisher<T> {
         h.sent_mono_ns = mono_now_ns();
         *seq += 1;
         codec::encode_into(msg, buf);
-        self.inner
-            .put(buf.as_slice())
-            .wait()
-            .map_err(|e| anyhow!("publishing {} on {}: {e}", T::NAME, self.inner.key_expr()))?;
-        self.counter.sent.fetch_add(1, Relaxed);
-        Ok(())
+        self.sink
+            .put(buf, &self.counter)
+            .map_err(|e| anyhow!("publishing {} on {}: {e}", T::NAME, self.key))
     }
 
     /// Publishes raw bytes as they are (tests of the decoder's error path, replay).
     pub fn put_raw(&self, bytes: &[u8]) -> Result<()> {
-        self.inner
-            .put(bytes)
-            .wait()
-            .map_err(|e| anyhow!("publishing raw bytes: {e}"))?;
-        self.counter.sent.fetch_add(1, Relaxed);
-        Ok(())
+        self.sink
+            .put(bytes, &self.counter)
+            .map_err(|e| anyhow!("publishing raw bytes on {}: {e}", self.key))
     }
 
     pub fn key(&self) -> String {
-        self.inner.key_expr().to_string()
+        self.key.clone()
+    }
+
+    /// Messages of a Reliable topic waiting for its sending thread (0 for RealTime topics).
+    pub fn queued(&self) -> usize {
+        match &self.sink {
+            Sink::Direct(_) => 0,
+            Sink::Queued(q) => q.queued(),
+        }
+    }
+}
+
+/// Where a publisher's encoded messages go.
+enum Sink {
+    /// RealTime: straight to zenoh, which drops instead of waiting.
+    Direct(zenoh::pubsub::Publisher<'static>),
+    /// Reliable: to the topic's sending thread (zenoh would block the caller).
+    Queued(ReliableSender),
+}
+
+impl Sink {
+    fn put(&self, bytes: &[u8], counter: &TopicCounter) -> zenoh::Result<()> {
+        match self {
+            Sink::Direct(p) => {
+                p.put(bytes).wait()?;
+                counter.sent.fetch_add(1, Relaxed);
+            }
+            // Counted as sent by the thread once zenoh took it, as dropped if it never did.
+            Sink::Queued(q) => q.send(bytes.to_vec()),
+        }
+        Ok(())
     }
 }
 

@@ -5,6 +5,7 @@ use rigsim_bus::{BusArgs, Node};
 use rigsim_schemas::{encode, NodeHealth, SteeringTorque, VehicleState, WheelState};
 use std::sync::atomic::Ordering::Relaxed;
 use std::time::{Duration, Instant};
+use zenoh::Wait;
 
 fn rig(tag: &str) -> String {
     format!("bus{}-{tag}", std::process::id())
@@ -249,4 +250,96 @@ fn raw_queue_declares_a_key_whose_first_sample_was_dropped() {
         2,
         "the key whose first sample was dropped is declared with its first delivered one"
     );
+}
+
+/// Issue 16 §2: a Reliable `put` never waits on the bus. The subscriber's zenoh receive thread is
+/// held (its callback blocks, as a stopped process stops reading), so the link fills and zenoh's
+/// blocking put would hold the caller for up to `wait_before_close` (5 s) per message. Every put
+/// here returns while the reader is still held; once the link's queues are full the publisher's
+/// own queue drops its oldest messages and counts them; when the reader resumes, the newest
+/// message still arrives.
+#[test]
+fn reliable_put_never_waits_for_a_blocked_reader() {
+    use rigsim_bus::reliable_sender::RELIABLE_QUEUE_LEN;
+    let (a, b) = pair("blocked");
+    let key = a.topics().health("big");
+    let (release_tx, release_rx) = flume::bounded::<()>(1);
+    let got = std::sync::Arc::new(std::sync::Mutex::new(Vec::<NodeHealth>::new()));
+    let g = got.clone();
+    let _sub = b
+        .session()
+        .declare_subscriber(key.clone())
+        .callback(move |s| {
+            // Held until released: nothing more is read from this link meanwhile.
+            let _ = release_rx.recv_timeout(Duration::from_secs(60));
+            if let Ok(m) = rigsim_schemas::decode::<NodeHealth>(&s.payload().to_bytes()) {
+                g.lock().unwrap().push(m);
+            }
+        })
+        .wait()
+        .unwrap();
+    let p = a.publisher_on::<NodeHealth>(key.clone()).unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+
+    // 30 kB each: far more than the sockets, zenoh's queues and the publisher's queue hold.
+    let n = 4 * RELIABLE_QUEUE_LEN as u64 + 2000;
+    let started = Instant::now();
+    for i in 0..n {
+        let mut m = NodeHealth {
+            uptime_s: i as f64,
+            warnings: vec!["x".repeat(30_000)],
+            ..Default::default()
+        };
+        p.put(&mut m).unwrap();
+    }
+    let took = started.elapsed();
+    let counter = a.counters().topic(&key);
+    let dropped = counter.dropped.load(Relaxed);
+    println!(
+        "{n} puts of 30 kB with the reader held: {took:?} ({:.1} us each), {dropped} dropped, {} queued",
+        took.as_secs_f64() * 1e6 / n as f64,
+        p.queued()
+    );
+    assert!(
+        got.lock().unwrap().len() <= 1,
+        "the reader was held, yet it read"
+    );
+    assert!(
+        dropped > 0,
+        "the publisher's queue should have dropped and counted"
+    );
+    assert!(p.queued() <= RELIABLE_QUEUE_LEN);
+
+    // The reader resumes: the newest message (drop-oldest) arrives.
+    drop(release_tx);
+    let last = (n - 1) as f64;
+    assert!(
+        wait_until(Duration::from_secs(30), || got
+            .lock()
+            .unwrap()
+            .iter()
+            .any(|m| m.uptime_s == last)),
+        "the newest message never arrived"
+    );
+}
+
+/// A Reliable message put just before its publisher is dropped is still sent (a tool that sends
+/// one `SimControl` and exits).
+#[test]
+fn reliable_messages_are_flushed_when_the_publisher_is_dropped() {
+    let (a, b) = pair("flush");
+    let key = a.topics().health("flush");
+    let q = b.queue_on::<NodeHealth>(key.clone(), 100).unwrap();
+    let p = a.publisher_on::<NodeHealth>(key).unwrap();
+    std::thread::sleep(Duration::from_millis(500));
+    p.put(&mut NodeHealth {
+        node: "last words".into(),
+        ..Default::default()
+    })
+    .unwrap();
+    drop(p);
+    let got = q
+        .recv_timeout(Duration::from_secs(10))
+        .expect("the queued message was not sent");
+    assert_eq!(got.msg.node, "last words");
 }
