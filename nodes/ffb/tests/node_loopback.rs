@@ -7,9 +7,12 @@ use rigsim_ffb::node::{run, NodeArgs};
 use rigsim_schemas::{DriverInputs, FfbStatus, SteeringTorque, WatchdogState, WheelState};
 use std::time::{Duration, Instant};
 
-#[test]
-fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
-    let rig = format!("ffbtest{}", std::process::id());
+/// A hub in this process and the FFB node (mock wheel) on a thread, for `duration_s`.
+fn start_mock_node(
+    tag: &str,
+    duration_s: f64,
+) -> (Node, std::thread::JoinHandle<anyhow::Result<()>>) {
+    let rig = format!("{tag}{}", std::process::id());
     let hub = Node::start(
         "test-hub",
         &BusArgs {
@@ -20,9 +23,8 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
         },
     )
     .unwrap();
-    let locators = hub.locators();
     let args = NodeArgs {
-        bus: BusArgs::connecting_to(&rig, &locators),
+        bus: BusArgs::connecting_to(&rig, &hub.locators()),
         config: None,
         mock: true,
         wheel_path: None,
@@ -31,9 +33,14 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
         wheel_range_deg: 900.0,
         wheel_invert_torque: false,
         wheel_invert_angle: false,
-        duration_s: Some(6.0),
+        duration_s: Some(duration_s),
     };
-    let node = std::thread::spawn(move || run(args));
+    (hub, std::thread::spawn(move || run(args)))
+}
+
+#[test]
+fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
+    let (hub, node) = start_mock_node("ffbtest", 6.0);
 
     let torque = hub.publisher::<SteeringTorque>().unwrap();
     let driver = hub.publisher::<DriverInputs>().unwrap();
@@ -97,30 +104,7 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
 ///    fresh, the watchdog trips and the output goes to zero.
 #[test]
 fn torque_is_fresh_by_its_header_not_by_its_arrival() {
-    let rig = format!("ffbfresh{}", std::process::id());
-    let hub = Node::start(
-        "test-hub",
-        &BusArgs {
-            rig: rig.clone(),
-            listen: vec!["tcp/127.0.0.1:0".into()],
-            connect: vec!["none".into()],
-            ..Default::default()
-        },
-    )
-    .unwrap();
-    let args = NodeArgs {
-        bus: BusArgs::connecting_to(&rig, &hub.locators()),
-        config: None,
-        mock: true,
-        wheel_path: None,
-        wheel_vid_pid: None,
-        wheel_max_torque_nm: 16.0,
-        wheel_range_deg: 900.0,
-        wheel_invert_torque: false,
-        wheel_invert_angle: false,
-        duration_s: Some(8.0),
-    };
-    let node = std::thread::spawn(move || run(args));
+    let (hub, node) = start_mock_node("ffbfresh", 8.0);
     let torque = hub.publisher::<SteeringTorque>().unwrap();
     let driver = hub.publisher::<DriverInputs>().unwrap();
     let status = hub.queue::<FfbStatus>(10_000).unwrap();
