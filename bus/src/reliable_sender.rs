@@ -84,7 +84,7 @@ impl ReliableSender {
                     bytes = b;
                     if self.oldest.try_recv().is_ok() {
                         let n = self.counter.dropped.fetch_add(1, Relaxed);
-                        if n % 1000 == 0 {
+                        if n.is_multiple_of(1000) {
                             tracing::warn!(
                                 "{}: link blocked, dropped the oldest queued message ({} so far)",
                                 self.key,
