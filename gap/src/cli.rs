@@ -1,6 +1,7 @@
 //! `rigsim gap ...`: the command-line side of the workflow (the root CLI wires [`GapCommand`]).
 //! Thin: parse, call the library, print.
 
+use crate::compare::{compare, CompareOptions};
 use crate::import::{import, import_to_file, ImportOptions};
 use crate::replay::{replay, Drive, Mode, ReplayOptions};
 use crate::segment::{segment, SegmentOptions};
@@ -19,6 +20,27 @@ pub enum GapCommand {
     Segment(SegmentArgs),
     /// Replay a session's measured inputs through the model and write the simulated channels.
     Replay(ReplayArgs),
+    /// Import, segment, replay and compare: where and how the model and the measurement
+    /// disagree (per segment and channel, and the ranked disagreement map).
+    Compare(CompareArgs),
+}
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub session: SessionArgs,
+    /// Vehicle directory.
+    #[arg(long, default_value = "vehicles/f312")]
+    pub vehicle: PathBuf,
+    /// Options file (default: <vehicle>/options.toml).
+    #[arg(long)]
+    pub options: Option<PathBuf>,
+    /// Output directory: summary.json and simulated.csv.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print the summary as one JSON object on stdout instead of text.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// The session every gap command reads.
@@ -200,5 +222,79 @@ pub fn run(cmd: GapCommand) -> anyhow::Result<()> {
             );
             Ok(())
         }
+        GapCommand::Compare(a) => run_compare(&a),
     }
+}
+
+fn run_compare(a: &CompareArgs) -> anyhow::Result<()> {
+    let s = &a.session;
+    let measured = import(&s.file, s.channel_map.as_deref(), &s.options())?;
+    let opts = a
+        .options
+        .clone()
+        .unwrap_or_else(|| a.vehicle.join("options.toml"));
+    let setup = Setup::load_with_options(&a.vehicle, &opts)
+        .with_context(|| format!("loading {}", a.vehicle.display()))?;
+    let chain = setup.options.measurement.clone();
+    let mut model = Model::new(setup)?;
+    let segs = segment(&measured, &SegmentOptions::default())?;
+    let o = ReplayOptions {
+        mode: Mode::PerSegment,
+        ..ReplayOptions::default()
+    };
+    let r = replay(&mut model, &measured, Some(&segs), &o)?;
+    // the simulated side as its sensors would log it (the options' measurement chain)
+    let t = measured.column("t").unwrap_or(&[]);
+    let dt = if t.len() > 1 {
+        (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64
+    } else {
+        1e-3
+    };
+    let simulated =
+        rigsim_physics::measurement::MeasurementChain::apply_to(&chain, &r.channels, dt, 0);
+    let cmp = compare(&measured, &simulated, &segs, &CompareOptions::default());
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    simulated.write(&a.out.join("simulated.csv"))?;
+    let json = serde_json::to_string_pretty(&serde_json::json!({
+        "measured": s.file.display().to_string(),
+        "speed_rms_error_kmh": r.speed_rms_kmh,
+        "comparison": cmp,
+    }))?;
+    let tmp = a.out.join("summary.json.tmp");
+    std::fs::write(&tmp, &json)?;
+    std::fs::rename(&tmp, a.out.join("summary.json"))?;
+    if a.json {
+        println!("{json}");
+        return Ok(());
+    }
+    println!(
+        "{}: {} segments, replayed per segment (speed RMS error {:.2} km/h)",
+        s.file.display(),
+        segs.len(),
+        r.speed_rms_kmh
+    );
+    println!("per class, normalised RMS error (RMS error / channel scale):");
+    for (class, channel, st) in &cmp.classes {
+        println!(
+            "  {class:<18} {channel:<15} nrmse {:>6.3}  bias {:>+9.4}  gain {:>6.3}  lag {:>+7.3} s",
+            st.nrmse, st.bias, st.gain, st.lag_s
+        );
+    }
+    if cmp.signatures.is_empty() {
+        println!("disagreement map: nothing above the reporting threshold");
+    } else {
+        println!("disagreement map (largest first):");
+        for g in cmp.signatures.iter().take(12) {
+            println!(
+                "  {:<15} {:<18} {:<10} size {:.3}  value {:+.4}",
+                g.channel,
+                g.class,
+                serde_json::to_value(g.kind)?.as_str().unwrap_or(""),
+                g.size,
+                g.value
+            );
+        }
+    }
+    println!("wrote {}", a.out.join("summary.json").display());
+    Ok(())
 }

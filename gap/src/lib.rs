@@ -2,10 +2,12 @@
 //!
 //! Pure library: no bus, no clock, no device. Measured data in, standard channels
 //! ([`rigsim_physics::channels`]) on a regular grid out ([`import`]); segments and the track map
-//! ([`segment`], [`track_map`]); the measured inputs replayed through the model ([`replay`]).
+//! ([`segment`], [`track_map`]); the measured inputs replayed through the model ([`replay`]);
+//! where and how the two disagree ([`compare`]).
 //! The `rigsim gap` commands are in [`cli`].
 
 pub mod cli;
+pub mod compare;
 pub mod error;
 pub mod import;
 pub mod replay;
