@@ -223,7 +223,7 @@ fn health_reports_the_real_input_age() {
         .unwrap();
     let args = follow_args(&driver, false, 30.0);
     let node = std::thread::spawn(move || run(args));
-    let age = |h: &NodeHealth| h.loop_stats.as_ref().map(|l| l.input_age_ms);
+    let age = |h: &NodeHealth| h.loop_stats.as_ref().and_then(|l| l.input_age_ms);
 
     // Demands every 10 ms until a health message says the input is fresh: at most 10 ms plus
     // a bus hop old, < 100 ms even on a loaded machine.
