@@ -1,4 +1,4 @@
-//! `rigsim gap import | segment | replay` as a user runs them (issue 18): the shipped MoTeC
+//! `rigsim gap import | segment | replay | compare` as a user runs them (issue 18): the shipped MoTeC
 //! example through its map, a refused file that writes nothing, segments of a `rigsim sim` run and
 //! its replay.
 
@@ -99,4 +99,25 @@ fn gap_import_segment_and_replay_from_the_command_line() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(String::from_utf8_lossy(&o.stdout).contains("x real time"));
     assert!(sim.exists());
+
+    // Compared with the model it came from: summary.json holds every segment, and the weave's
+    // steering torque, replayed from its own inputs, disagrees by well under 5 % of its scale.
+    let cmp = dir.path().join("cmp");
+    let o = rigsim(&[
+        "gap",
+        "compare",
+        run.to_str().unwrap(),
+        "--out",
+        cmp.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cmp.join("summary.json")).unwrap()).unwrap();
+    let classes = summary["comparison"]["classes"].as_array().unwrap();
+    let torque = classes
+        .iter()
+        .find(|c| c[0] == "weave" && c[1] == "steer_torque")
+        .expect("the weave's steer_torque compared");
+    assert!(torque[2]["nrmse"].as_f64().unwrap() < 0.05, "{torque}");
+    assert!(cmp.join("simulated.csv").exists());
 }

@@ -29,18 +29,37 @@ pub enum GapCommand {
 pub struct CompareArgs {
     #[command(flatten)]
     pub session: SessionArgs,
-    /// Vehicle directory.
-    #[arg(long, default_value = "vehicles/f312")]
-    pub vehicle: PathBuf,
-    /// Options file (default: <vehicle>/options.toml).
-    #[arg(long)]
-    pub options: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: VehicleArgs,
     /// Output directory: summary.json and simulated.csv.
     #[arg(long)]
     pub out: PathBuf,
     /// Print the summary as one JSON object on stdout instead of text.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The vehicle and options a replay runs.
+#[derive(Debug, Clone, clap::Args)]
+pub struct VehicleArgs {
+    /// Vehicle directory.
+    #[arg(long, default_value = "vehicles/f312")]
+    pub vehicle: PathBuf,
+    /// Options file (default: <vehicle>/options.toml).
+    #[arg(long)]
+    pub options: Option<PathBuf>,
+}
+
+impl VehicleArgs {
+    /// The setup: the vehicle directory with the options file.
+    fn setup(&self) -> anyhow::Result<Setup> {
+        let opts = self
+            .options
+            .clone()
+            .unwrap_or_else(|| self.vehicle.join("options.toml"));
+        Setup::load_with_options(&self.vehicle, &opts)
+            .with_context(|| format!("loading {}", self.vehicle.display()))
+    }
 }
 
 /// The session every gap command reads.
@@ -93,12 +112,8 @@ pub struct SegmentArgs {
 pub struct ReplayArgs {
     #[command(flatten)]
     pub session: SessionArgs,
-    /// Vehicle directory.
-    #[arg(long, default_value = "vehicles/f312")]
-    pub vehicle: PathBuf,
-    /// Options file (default: <vehicle>/options.toml).
-    #[arg(long)]
-    pub options: Option<PathBuf>,
+    #[command(flatten)]
+    pub model: VehicleArgs,
     /// Throttle and brake: follow the measured speed, or the measured pedals.
     #[arg(long, value_enum, default_value = "speed-following")]
     pub drive: Drive,
@@ -192,13 +207,7 @@ pub fn run(cmd: GapCommand) -> anyhow::Result<()> {
         GapCommand::Replay(a) => {
             let s = &a.session;
             let measured = import(&s.file, s.channel_map.as_deref(), &s.options())?;
-            let opts = a
-                .options
-                .clone()
-                .unwrap_or_else(|| a.vehicle.join("options.toml"));
-            let setup = Setup::load_with_options(&a.vehicle, &opts)
-                .with_context(|| format!("loading {}", a.vehicle.display()))?;
-            let mut model = Model::new(setup)?;
+            let mut model = Model::new(a.model.setup()?)?;
             let segs = match a.mode {
                 Mode::PerSegment => Some(segment(&measured, &SegmentOptions::default())?),
                 Mode::Whole => None,
@@ -229,12 +238,7 @@ pub fn run(cmd: GapCommand) -> anyhow::Result<()> {
 fn run_compare(a: &CompareArgs) -> anyhow::Result<()> {
     let s = &a.session;
     let measured = import(&s.file, s.channel_map.as_deref(), &s.options())?;
-    let opts = a
-        .options
-        .clone()
-        .unwrap_or_else(|| a.vehicle.join("options.toml"));
-    let setup = Setup::load_with_options(&a.vehicle, &opts)
-        .with_context(|| format!("loading {}", a.vehicle.display()))?;
+    let setup = a.model.setup()?;
     let chain = setup.options.measurement.clone();
     let mut model = Model::new(setup)?;
     let segs = segment(&measured, &SegmentOptions::default())?;
