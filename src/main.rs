@@ -54,9 +54,12 @@ enum Command {
     Sim(rigsim_physics::cli::SimArgs),
     /// Steering metrics (sensitivity, torque gradient) of a standard-channels CSV.
     Metrics(rigsim_physics::cli::MetricsArgs),
-    /// The disagreement workflow: import measured data, segment it, replay it through the model.
-    #[command(subcommand)]
-    Gap(rigsim_gap::cli::GapCommand),
+    /// The disagreement workflow: `rigsim gap MEASURED` names the effect the model is missing;
+    /// the subcommands import, segment, replay and compare.
+    Gap(rigsim_gap::cli::GapArgs),
+    /// Hidden-effect data: the model with a "truth" options file, driven by a manoeuvre or the
+    /// autonomous driver, logged through the truth's measurement chain.
+    Synth(rigsim_gap::cli_synth::SynthArgs),
     /// Force feedback tools: calibrate the gain from a recorded session.
     #[command(subcommand)]
     Ffb(rigsim_ffb::cli::FfbCommand),
@@ -122,7 +125,8 @@ fn main() -> Result<()> {
         Command::Tap(a) => cli::tap::run(a),
         Command::Sim(a) => rigsim_physics::cli::run_sim(&a),
         Command::Metrics(a) => rigsim_physics::cli::run_metrics(&a),
-        Command::Gap(c) => rigsim_gap::cli::run(c),
+        Command::Gap(a) => rigsim_gap::cli::run_gap(a),
+        Command::Synth(a) => rigsim_gap::cli_synth::run(&a),
         Command::Ffb(c) => rigsim_ffb::cli::run(c),
         Command::Inputs(c) => rigsim_inputs::cli::run(c),
         Command::Log(c) => rigsim_logger::cli::run(c),

@@ -10,6 +10,24 @@ use anyhow::Context;
 use rigsim_physics::{Model, Setup};
 use std::path::PathBuf;
 
+/// `rigsim gap MEASURED …` (identify the missing effect) or `rigsim gap <subcommand> …`.
+#[derive(Debug, Clone, clap::Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct GapArgs {
+    #[command(subcommand)]
+    pub command: Option<GapCommand>,
+    #[command(flatten)]
+    pub identify: crate::cli_identify::IdentifyArgs,
+}
+
+/// `rigsim gap`: a subcommand, or the identification.
+pub fn run_gap(a: GapArgs) -> anyhow::Result<()> {
+    match a.command {
+        Some(c) => run(c),
+        None => crate::cli_identify::run(&a.identify),
+    }
+}
+
 #[derive(Debug, Clone, clap::Subcommand)]
 pub enum GapCommand {
     /// Read a measured or simulated session (standard-channels CSV, rigsim MCAP log, or a foreign
@@ -51,12 +69,16 @@ pub struct VehicleArgs {
 }
 
 impl VehicleArgs {
-    /// The setup: the vehicle directory with the options file.
-    fn setup(&self) -> anyhow::Result<Setup> {
-        let opts = self
-            .options
+    /// The options file: `--options`, else the vehicle's own.
+    pub fn options_path(&self) -> PathBuf {
+        self.options
             .clone()
-            .unwrap_or_else(|| self.vehicle.join("options.toml"));
+            .unwrap_or_else(|| self.vehicle.join("options.toml"))
+    }
+
+    /// The setup: the vehicle directory with the options file.
+    pub fn setup(&self) -> anyhow::Result<Setup> {
+        let opts = self.options_path();
         Setup::load_with_options(&self.vehicle, &opts)
             .with_context(|| format!("loading {}", self.vehicle.display()))
     }

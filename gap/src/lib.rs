@@ -7,12 +7,16 @@
 //! The `rigsim gap` commands are in [`cli`].
 
 pub mod cli;
+pub mod cli_identify;
+pub mod cli_synth;
 pub mod compare;
 pub mod error;
+pub mod identify;
 pub mod import;
 pub mod replay;
 pub mod resample;
 pub mod segment;
+pub mod synth;
 pub mod track_map;
 pub mod units;
 

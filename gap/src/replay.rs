@@ -1,7 +1,10 @@
 //! The measured inputs replayed through the model offline, faster than real time.
 //!
-//! Per 1 ms tick the steering-wheel angle is prescribed from the measured `steer_angle`
-//! (linear interpolation; a sample at time t records the input of the tick that ends at t, as
+//! Per 1 ms tick the steering-wheel angle is prescribed from the measured `steer_angle`,
+//! first low-passed without phase shift ([`ReplayOptions::steer_filter_hz`]: a 2nd-order
+//! Butterworth run forwards and backwards), because the column's inertia, damping and friction
+//! torques follow the steering rate, and a sensor's noise differentiated at the log rate is
+//! tens of deg/s of rate that hands never made (Catmull–Rom cubic interpolation; a sample at time t records the input of the tick that ends at t, as
 //! `rigsim sim` logs). The longitudinal side, by [`Drive`]:
 //! * [`Drive::SpeedFollowing`]: a controller on throttle and brake makes the simulated speed
 //!   follow the measured `speed`: feed-forward of the measured acceleration (its central
@@ -9,6 +12,11 @@
 //!   against the measured speed [`ReplayOptions::preview_s`] ahead. Effort 1 = full throttle or
 //!   [`BRAKE_BAR_PER_EFFORT`] of brake, worth about [`ACCEL_PER_EFFORT`].
 //! * [`Drive::OpenLoop`]: the measured `throttle` [%] and `brake_pressure` [bar] as they are.
+//! * [`Drive::TrimmedPedals`]: the measured pedals with a small PI trim on the speed error
+//!   (gains [`TRIM_KP`], [`TRIM_KI`]) on the pedal in use (the brake where the measured
+//!   pressure exceeds [`TRIM_BRAKE_ON_BAR`], else the throttle): a right model follows the
+//!   measured pedals exactly (the same wheel slips and load transfer as the car had), and a
+//!   model whose engine, drag or brakes differ does not drift away in speed.
 //!
 //! Gears: the measured `gear` when the session has it (a paddle press whenever the model's gear
 //! differs, one press per shift time), else the engine-speed rule of `rigsim sim` (up above
@@ -47,7 +55,17 @@ pub enum Drive {
     SpeedFollowing,
     /// The measured throttle and brake pressure.
     OpenLoop,
+    /// The measured throttle and brake pressure with a PI trim on the speed error.
+    TrimmedPedals,
 }
+
+/// Speed trim of [`Drive::TrimmedPedals`]: proportional gain [effort per m/s] (assumed: a tenth
+/// of a unit of effort per 0.36 km/h, gentle enough not to fight the measured pedals).
+pub const TRIM_KP: f64 = 1.0;
+/// Integral gain [effort per m].
+pub const TRIM_KI: f64 = 1.0;
+/// Measured brake pressure above which the trim acts on the brake [bar].
+pub const TRIM_BRAKE_ON_BAR: f64 = 0.5;
 
 /// Whole session or segment by segment.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -70,6 +88,35 @@ pub struct ReplayOptions {
     pub kp: f64,
     /// Speed controller: integral gain [effort per m].
     pub ki: f64,
+    /// Zero-phase low-pass of the measured steering angle [Hz]; `None`: as measured.
+    pub steer_filter_hz: Option<f64>,
+}
+
+/// Default steering pre-filter [Hz]. Measured on a lap by the autonomous driver logged at
+/// 200 Hz through a 0.05 deg-noise angle sensor: the steering torque's error beyond the noise
+/// is 2.0 % of its scale unfiltered, 1.4 % at 8 Hz, 0.75 % at 20 Hz, 0.85 % at 30 Hz (lower
+/// cut-offs take the steering's own fast content away, higher ones let the noise through).
+pub const STEER_FILTER_HZ: f64 = 20.0;
+
+/// `x` sampled every `dt` through a 2nd-order Butterworth low-pass at `fc` forwards, then
+/// backwards (zero phase, magnitude squared), each pass primed on its first sample.
+pub fn zero_phase_lowpass(x: &[f64], fc: f64, dt: f64) -> Vec<f64> {
+    if x.is_empty() || fc * dt >= 0.5 {
+        return x.to_vec();
+    }
+    let pass = |v: &mut Vec<f64>| {
+        let mut f = rigsim_physics::measurement::Biquad::butterworth(fc, dt);
+        f.prime(v[0]);
+        for y in v.iter_mut() {
+            *y = f.step(*y);
+        }
+    };
+    let mut y = x.to_vec();
+    pass(&mut y);
+    y.reverse();
+    pass(&mut y);
+    y.reverse();
+    y
 }
 
 impl Default for ReplayOptions {
@@ -82,6 +129,7 @@ impl Default for ReplayOptions {
             accel_window_s: 0.05,
             kp: 4.0,
             ki: 4.0,
+            steer_filter_hz: Some(STEER_FILTER_HZ),
         }
     }
 }
@@ -116,6 +164,30 @@ struct Measured<'a> {
 }
 
 impl Measured<'_> {
+    /// `y` at time `x` by a Catmull–Rom cubic through the four samples around it (exact for a
+    /// cubic on a regular grid; its slope is continuous, so a rate derived from it has no
+    /// steps), held at the ends.
+    fn cubic(&self, y: &[f64], x: f64) -> f64 {
+        let t = self.t;
+        let n = t.len();
+        if n < 2 || x <= t[0] {
+            return y[0];
+        }
+        if x >= t[n - 1] {
+            return y[n - 1];
+        }
+        let i = t.partition_point(|v| *v <= x); // t[i-1] <= x < t[i]
+        let u = (x - t[i - 1]) / (t[i] - t[i - 1]);
+        let (p1, p2) = (y[i - 1], y[i]);
+        // the end intervals use a linear continuation for the missing neighbour
+        let p0 = if i >= 2 { y[i - 2] } else { 2.0 * p1 - p2 };
+        let p3 = if i + 1 < n { y[i + 1] } else { 2.0 * p2 - p1 };
+        p1 + 0.5
+            * u
+            * (p2 - p0
+                + u * (2.0 * p0 - 5.0 * p1 + 4.0 * p2 - p3 + u * (3.0 * (p1 - p2) + p3 - p0)))
+    }
+
     /// `y` at time `x`: linear between the samples around it (or the sample at or before it),
     /// held at the ends.
     fn at(&self, y: &[f64], x: f64, hold: Hold) -> f64 {
@@ -166,17 +238,26 @@ pub fn replay(
 ) -> Result<Replay, ReplayError> {
     let need =
         |n: &'static str, why: &'static str| measured.column(n).ok_or(ReplayError::Missing(n, why));
+    let t = need("t", "time")?;
+    let steer_raw = need("steer_angle", "the prescribed steering")?;
+    let steer_filtered = match o.steer_filter_hz {
+        Some(fc) if t.len() > 1 => {
+            let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
+            Some(zero_phase_lowpass(steer_raw, fc, dt))
+        }
+        _ => None,
+    };
     let m = Measured {
-        t: need("t", "time")?,
-        steer_deg: need("steer_angle", "the prescribed steering")?,
+        t,
+        steer_deg: steer_filtered.as_deref().unwrap_or(steer_raw),
         speed_kmh: need("speed", "the speed to follow and the start state")?,
         throttle_pct: measured.column("throttle"),
         brake_bar: measured.column("brake_pressure"),
         gear: measured.column("gear"),
     };
-    if o.drive == Drive::OpenLoop {
-        need("throttle", "open-loop drive")?;
-        need("brake_pressure", "open-loop drive")?;
+    if o.drive != Drive::SpeedFollowing {
+        need("throttle", "driving on the measured pedals")?;
+        need("brake_pressure", "driving on the measured pedals")?;
     }
     let n = m.t.len();
     let spans: Vec<(usize, usize)> = match o.mode {
@@ -262,12 +343,29 @@ fn inputs(
 ) -> Inputs {
     let s = model.state();
     let shift_s = model.setup().powertrain.shift_time_s;
-    let sw = m.at(m.steer_deg, t_end, Hold::Linear).to_radians();
+    // Cubic: the column's inertia, damping and friction torques follow the steering rate and
+    // acceleration, which a straight line between 5 ms samples gets wrong in steps.
+    let sw = m.cubic(m.steer_deg, t_end).to_radians();
     let (throttle, brake) = match o.drive {
         Drive::OpenLoop => (
             m.at(m.throttle_pct.expect("checked"), t_end, Hold::Linear) / 100.0,
             m.at(m.brake_bar.expect("checked"), t_end, Hold::Linear),
         ),
+        Drive::TrimmedPedals => {
+            let throttle = m.at(m.throttle_pct.expect("checked"), t_end, Hold::Linear) / 100.0;
+            let brake = m.at(m.brake_bar.expect("checked"), t_end, Hold::Linear);
+            let e = m.at(m.speed_kmh, t_end, Hold::Linear) / 3.6 - s.speed;
+            c.integ = (c.integ + e * DT).clamp(-1.0, 1.0);
+            let trim = TRIM_KP * e + TRIM_KI * c.integ;
+            if brake > TRIM_BRAKE_ON_BAR {
+                (
+                    throttle,
+                    (brake - trim * BRAKE_BAR_PER_EFFORT).clamp(0.0, 110.0),
+                )
+            } else {
+                ((throttle + trim).clamp(0.0, 1.0), brake)
+            }
+        }
         Drive::SpeedFollowing => {
             let v = |t: f64| m.at(m.speed_kmh, t, Hold::Linear) / 3.6;
             // Central difference, one-sided at the ends of the session.

@@ -87,6 +87,29 @@ pub fn run(cmd: SimCliCommand) -> anyhow::Result<()> {
     }
 }
 
+/// The steering script of a manoeuvre kind with its command-line parameters: `amplitude` [deg],
+/// `freq` [Hz] (ramp steer: rate [deg/s]), `radius` [m].
+pub fn manoeuvre_of(kind: ManoeuvreKind, amplitude: f64, freq: f64, radius: f64) -> Manoeuvre {
+    match kind {
+        ManoeuvreKind::Weave => Manoeuvre::Weave {
+            amplitude_deg: amplitude,
+            freq_hz: freq,
+        },
+        ManoeuvreKind::RampSteer => Manoeuvre::RampSteer {
+            amplitude_deg: amplitude,
+            rate_deg_s: freq,
+        },
+        ManoeuvreKind::StepSteer => Manoeuvre::StepSteer {
+            amplitude_deg: amplitude,
+        },
+        ManoeuvreKind::ConstantRadius => Manoeuvre::ConstantRadius { radius_m: radius },
+        ManoeuvreKind::SineSweep => Manoeuvre::SineSweep {
+            amplitude_deg: amplitude,
+            freq_hz: freq,
+        },
+    }
+}
+
 pub fn run_sim(a: &SimArgs) -> anyhow::Result<()> {
     let opts = a
         .options
@@ -94,24 +117,7 @@ pub fn run_sim(a: &SimArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| a.vehicle.join("options.toml"));
     let setup = Setup::load_with_options(&a.vehicle, &opts)
         .with_context(|| format!("loading {}", a.vehicle.display()))?;
-    let manoeuvre = match a.manoeuvre {
-        ManoeuvreKind::Weave => Manoeuvre::Weave {
-            amplitude_deg: a.amplitude,
-            freq_hz: a.freq,
-        },
-        ManoeuvreKind::RampSteer => Manoeuvre::RampSteer {
-            amplitude_deg: a.amplitude,
-            rate_deg_s: a.freq,
-        },
-        ManoeuvreKind::StepSteer => Manoeuvre::StepSteer {
-            amplitude_deg: a.amplitude,
-        },
-        ManoeuvreKind::ConstantRadius => Manoeuvre::ConstantRadius { radius_m: a.radius },
-        ManoeuvreKind::SineSweep => Manoeuvre::SineSweep {
-            amplitude_deg: a.amplitude,
-            freq_hz: a.freq,
-        },
-    };
+    let manoeuvre = manoeuvre_of(a.manoeuvre, a.amplitude, a.freq, a.radius);
     anyhow::ensure!(
         a.speed > 0.0 && a.speed < 400.0,
         "--speed {} km/h: expected 0 < speed < 400",

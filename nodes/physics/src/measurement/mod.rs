@@ -15,7 +15,7 @@ pub mod sensor;
 
 use crate::channels::{standard_unit, Channels};
 use crate::datafile::{DataError, DataFile};
-pub use sensor::{Sensor, SensorSpec};
+pub use sensor::{Biquad, Sensor, SensorSpec};
 
 /// The channels a measurement chain can act on, and the units an options file may give their
 /// offset, clip, quantisation and noise in (the first is the channel's CSV unit).

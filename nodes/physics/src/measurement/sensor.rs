@@ -72,9 +72,10 @@ impl Default for SensorSpec {
     }
 }
 
-/// 2nd-order low-pass, direct form II transposed.
+/// 2nd-order low-pass, direct form II transposed (also the disagreement workflow's zero-phase
+/// steering pre-filter, run forwards and backwards).
 #[derive(Debug, Clone)]
-struct Biquad {
+pub struct Biquad {
     b: [f64; 3],
     a: [f64; 2],
     z: [f64; 2],
@@ -82,7 +83,7 @@ struct Biquad {
 
 impl Biquad {
     /// Butterworth (Q = 1/√2) at `fc` for samples every `dt` (RBJ cookbook low-pass).
-    fn butterworth(fc: f64, dt: f64) -> Biquad {
+    pub fn butterworth(fc: f64, dt: f64) -> Biquad {
         let w0 = 2.0 * std::f64::consts::PI * fc * dt;
         let (sw, cw) = w0.sin_cos();
         let alpha = sw / std::f64::consts::SQRT_2;
@@ -98,11 +99,11 @@ impl Biquad {
         }
     }
     /// Settle the state on a constant input `x` (output `x`: unit DC gain).
-    fn prime(&mut self, x: f64) {
+    pub fn prime(&mut self, x: f64) {
         self.z[1] = (self.b[2] - self.a[1]) * x;
         self.z[0] = (self.b[1] - self.a[0]) * x + self.z[1];
     }
-    fn step(&mut self, x: f64) -> f64 {
+    pub fn step(&mut self, x: f64) -> f64 {
         let y = self.b[0] * x + self.z[0];
         self.z[0] = self.b[1] * x - self.a[0] * y + self.z[1];
         self.z[1] = self.b[2] * x - self.a[1] * y;

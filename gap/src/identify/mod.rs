@@ -1,0 +1,565 @@
+//! Name the missing effect (issue 19 §2): given a measured session and the model, which effect
+//! of the library ([`effects`]) the model is missing, with its fitted parameter, and how much of
+//! the gap ([`session`]) it closes on held-out data — or that nothing is missing (`none`), or
+//! that nothing the library knows explains what is (`unexplained`).
+//!
+//! The steps:
+//! 1. **Pieces and folds**: the session's segments, cut to ≤ 4 s, alternate training and
+//!    held-out within each segment class ([`session::Session`]).
+//! 2. **Baseline**: the start options replayed through every piece (per-segment replay on the
+//!    measured pedals with a speed trim, or following the measured speed when the session has
+//!    no pedals), through their measurement chain: the gap before.
+//! 3. **Screening**: each candidate's parameter moved by its probe step from its start: one
+//!    replay for physics candidates (none for sensor ones). The one-sided difference is the
+//!    residual's sensitivity; the Gauss–Newton prediction `(jᵀr)²/jᵀj` of how much of the
+//!    training sum of squares it could remove ranks them. Those that could remove at least
+//!    [`SCREEN_MIN`] of it are fitted.
+//! 4. **Fit**: bounded Levenberg–Marquardt with Broyden updates ([`fit`]) on the training
+//!    pieces, in parallel over candidates (rayon).
+//! 5. **Score**: each fitted candidate's gap on the held-out pieces and an information
+//!    criterion `AIC = n_eff·ln(SSE_heldout) + 2k` (n_eff: held-out time × [`EFFECTIVE_HZ`],
+//!    k parameters; SSE as [`session::Session::residual`]), ranked by it.
+//! 6. **Pairs**: only when no single candidate explains the gap, the best three in pairs.
+//! 7. **Verdict** ([`Verdict`]): a candidate *explains* the gap when it shrinks the held-out
+//!    gap by at least [`EXPLAIN_SHRINK`] and [`EXPLAIN_DROP`] and lowers the criterion by
+//!    [`CRITERION_MARGIN`]. The best explaining one (by criterion) is the `effect` unless
+//!    another single candidate's criterion is within [`CRITERION_MARGIN`] of it (`ambiguous`,
+//!    both named). Nothing explains it: `none` when the gap before is below [`NOISE_GAP`] and
+//!    the residual passes the whiteness and independence checks ([`residual_tests`]), else
+//!    `unexplained`, with the largest entries of the disagreement map as where.
+
+pub mod effects;
+pub mod fit;
+pub mod options_file;
+pub mod residual_tests;
+pub mod session;
+
+use crate::compare::{compare, CompareOptions};
+use crate::segment::{segment, SegmentOptions};
+use effects::{library, Candidate, Setting, SplitContext};
+use fit::{minimise, predicted_reduction, Point};
+use rayon::prelude::*;
+use residual_tests::ResidualCheck;
+use rigsim_physics::channels::Channels;
+use rigsim_physics::{Options, Setup};
+use serde::Serialize;
+use session::{Fold, Session};
+
+/// A candidate is fitted when screening predicts it removes at least this share of the
+/// training sum of squares (beyond the noise) [-].
+pub const SCREEN_MIN: f64 = 0.05;
+/// Held-out samples per second counted as independent in the criterion (assumed: residuals
+/// of a car's responses are correlated over ~0.1 s).
+pub const EFFECTIVE_HZ: f64 = 10.0;
+/// A candidate explains the gap when it shrinks the held-out gap by at least this share …
+pub const EXPLAIN_SHRINK: f64 = 0.5;
+/// … by at least this much in absolute terms (gap units: fraction of the channels' scale), so
+/// a model that is already right within the replay's own error is not "corrected" by fitting
+/// that error …
+pub const EXPLAIN_DROP: f64 = 0.01;
+/// … and lowers the criterion by at least this much against the start model. It is also the
+/// margin by which the best must beat the runner-up to be named alone: Burnham & Anderson's
+/// rule of thumb, a criterion difference above 10 leaves the other model essentially no
+/// support; below it two candidates explain the data about equally (`ambiguous`).
+pub const CRITERION_MARGIN: f64 = 10.0;
+/// A held-out gap below this is within what the replay itself reproduces on an unchanged model
+/// (its floor: 0.3–0.6 % on laps logged at 200 Hz through realistic sensors, README) [-].
+pub const NOISE_GAP: f64 = 0.02;
+/// Evaluations per fit: replays for physics candidates, cheap sensor evaluations.
+pub const MAX_EVALS_REPLAY: usize = 6;
+pub const MAX_EVALS_SENSOR: usize = 25;
+
+/// The verdict of an identification.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Verdict {
+    /// One candidate explains the gap.
+    Effect,
+    /// Two or more explain it about equally.
+    Ambiguous,
+    /// The residual is consistent with noise and no candidate improves on it.
+    None,
+    /// A gap remains that no candidate explains.
+    Unexplained,
+}
+
+/// One scored candidate (or pair).
+#[derive(Debug, Clone, Serialize)]
+pub struct Scored {
+    pub name: String,
+    /// Parameter name → fitted value (in the candidate's unit).
+    pub parameters: Vec<(String, f64)>,
+    /// Screening: predicted share of the training sum of squares it could remove.
+    pub screening: f64,
+    pub fitted: bool,
+    pub heldout_gap: f64,
+    /// 1 − heldout_gap / gap_before.
+    pub shrink: f64,
+    pub criterion: f64,
+    /// Per gap channel, held-out gap after the fit.
+    pub channel_gaps: Vec<(String, f64)>,
+    /// Replays or evaluations spent on it.
+    pub evaluations: usize,
+    /// Options-file keys it sets.
+    #[serde(skip)]
+    pub settings: Vec<Setting>,
+    #[serde(skip)]
+    pub simulated: Option<Channels>,
+}
+
+/// Where an unexplained gap is.
+#[derive(Debug, Clone, Serialize)]
+pub struct Where {
+    pub channel: String,
+    pub class: String,
+    pub signature: String,
+    pub size: f64,
+}
+
+/// The whole identification.
+#[derive(Debug, Clone, Serialize)]
+pub struct Identification {
+    pub verdict: Verdict,
+    pub effect: Option<String>,
+    pub parameters: Vec<(String, f64)>,
+    pub alternatives: Vec<String>,
+    pub gap_before: f64,
+    pub gap_after: f64,
+    pub gap_shrink: f64,
+    /// Per gap channel, held-out gap before.
+    pub channel_gaps_before: Vec<(String, f64)>,
+    /// Ranked by criterion (best first).
+    pub candidates: Vec<Scored>,
+    /// For `ambiguous`: what would separate the alternatives.
+    pub separate_by: Option<String>,
+    /// For `unexplained`: where the gap is (the largest entries of the disagreement map).
+    pub unexplained_where: Vec<Where>,
+    /// The residual checks of the chosen model (the start model when nothing was added).
+    pub residual_checks: Vec<ResidualCheck>,
+    /// Training / held-out pieces and seconds.
+    pub pieces: [usize; 2],
+    pub seconds: [f64; 2],
+    /// Replays run.
+    pub replays: usize,
+    #[serde(skip)]
+    pub simulated_before: Channels,
+    #[serde(skip)]
+    pub simulated_after: Option<Channels>,
+}
+
+/// What one evaluation gives: held-out residual and the simulated channels.
+#[derive(Clone)]
+struct Extra {
+    heldout: Vec<f64>,
+    simulated: Channels,
+}
+
+struct Evaluator<'a> {
+    setup: &'a Setup,
+    session: &'a Session<'a>,
+    ctx: SplitContext,
+    baseline_truth: &'a Channels,
+}
+
+impl Evaluator<'_> {
+    /// The options with `cands` set to `p` (one parameter each).
+    fn options(&self, cands: &[&Candidate], p: &[f64]) -> (Options, Vec<Setting>) {
+        let mut o = self.setup.options.clone();
+        let mut settings = Vec::new();
+        for (c, v) in cands.iter().zip(p) {
+            settings.extend((c.apply)(&mut o, &self.ctx, *v));
+        }
+        (o, settings)
+    }
+
+    fn evaluate(&self, cands: &[&Candidate], p: &[f64]) -> anyhow::Result<(Vec<f64>, Extra)> {
+        let (o, _) = self.options(cands, p);
+        let truth = if cands.iter().any(|c| c.replay) {
+            self.session.replay_truth(self.setup, &o)?
+        } else {
+            self.baseline_truth.clone()
+        };
+        let simulated = self.session.measure(&truth, &o.measurement);
+        Ok((
+            self.session.residual(&simulated, Fold::Train),
+            Extra {
+                heldout: self.session.residual(&simulated, Fold::HeldOut),
+                simulated,
+            },
+        ))
+    }
+}
+
+/// Settings of an identification.
+#[derive(Debug, Clone)]
+pub struct IdentifyOptions {
+    pub segments: SegmentOptions,
+    /// How the replay drives; `None`: on the measured pedals with a speed trim when the
+    /// session has throttle and brake pressure, else following the measured speed.
+    pub drive: Option<crate::replay::Drive>,
+    /// Candidates to consider (names); empty = the whole library.
+    pub only: Vec<String>,
+    /// Called after each fitted candidate with (done, total) — for a progress bar.
+    pub progress: Option<fn(usize, usize)>,
+}
+
+impl Default for IdentifyOptions {
+    fn default() -> Self {
+        IdentifyOptions {
+            segments: SegmentOptions::default(),
+            drive: None,
+            only: Vec::new(),
+            progress: None,
+        }
+    }
+}
+
+fn sse(r: &[f64]) -> f64 {
+    r.iter().map(|v| v * v).sum()
+}
+
+/// Identify the effect missing from `setup` (its options are the start) in `measured`.
+pub fn identify(
+    measured: &Channels,
+    setup: &Setup,
+    o: &IdentifyOptions,
+) -> anyhow::Result<Identification> {
+    let segs = segment(measured, &o.segments)?;
+    let mut session = Session::new(measured, &segs)?;
+    // the measured pedals when the session has them (the same slips and load transfer as the
+    // car had), else speed following
+    session.drive = o.drive.unwrap_or(
+        if measured.column("throttle").is_some() && measured.column("brake_pressure").is_some() {
+            crate::replay::Drive::TrimmedPedals
+        } else {
+            crate::replay::Drive::SpeedFollowing
+        },
+    );
+    let truth0 = session.replay_truth(setup, &setup.options)?;
+    let sim0 = session.measure(&truth0, &setup.options.measurement);
+    let r0 = session.residual(&sim0, Fold::Train);
+    let h0 = session.residual(&sim0, Fold::HeldOut);
+    let gap_before = session.gap_of_residual(&h0, Fold::HeldOut);
+    let n_eff = |fold: Fold| {
+        let s: f64 = session
+            .ranges(fold)
+            .iter()
+            .map(|&(a, b)| (b + 1 - a) as f64 * session.dt)
+            .sum();
+        (s * EFFECTIVE_HZ).max(1.0)
+    };
+    let n_held = n_eff(Fold::HeldOut);
+    let aic = |sse: f64, k: usize| n_held * sse.max(1e-300).ln() + 2.0 * k as f64;
+    let ev = Evaluator {
+        setup,
+        session: &session,
+        ctx: SplitContext::of(setup),
+        baseline_truth: &truth0,
+    };
+    let lib: Vec<Candidate> = library()
+        .into_iter()
+        .filter(|c| o.only.is_empty() || o.only.iter().any(|n| n == c.name))
+        .collect();
+    // the training SSE beyond the noise: what a candidate could remove
+    let noise_train: f64 = session
+        .channels
+        .iter()
+        .map(|c| c.noise_var[0] / (c.scale * c.scale))
+        .sum();
+    let removable = (sse(&r0) - noise_train).max(1e-12);
+
+    // 3. screening (parallel)
+    let screened: Vec<anyhow::Result<(f64, Vec<f64>, Point<Extra>)>> = lib
+        .par_iter()
+        .map(|c| {
+            let p0 = (c.start)(&setup.options, &ev.ctx);
+            let mut p1 = (p0 + c.probe).clamp(c.bounds.0, c.bounds.1);
+            if p1 == p0 {
+                p1 = (p0 - c.probe).clamp(c.bounds.0, c.bounds.1);
+            }
+            let (r1, extra) = ev.evaluate(&[c], &[p1])?;
+            let j: Vec<f64> = r1
+                .iter()
+                .zip(&r0)
+                .map(|(a, b)| (a - b) / (p1 - p0))
+                .collect();
+            let pred = predicted_reduction(&j, &r0) / removable;
+            Ok((pred, j, Point::new(vec![p1], r1, extra)))
+        })
+        .collect();
+    let screened: Vec<(f64, Vec<f64>, Point<Extra>)> =
+        screened.into_iter().collect::<anyhow::Result<_>>()?;
+    let mut replays = 1 + lib.iter().filter(|c| c.replay).count();
+
+    // 4. fit (parallel) those that pass screening
+    let start_extra = Extra {
+        heldout: h0.clone(),
+        simulated: sim0.clone(),
+    };
+    let total = lib.len();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let fitted: Vec<anyhow::Result<Scored>> = lib
+        .par_iter()
+        .zip(&screened)
+        .map(|(c, (pred, j, probe_point))| {
+            let p0 = (c.start)(&setup.options, &ev.ctx);
+            let mut best = Point::new(vec![p0], r0.clone(), start_extra.clone());
+            let mut evals = usize::from(c.replay);
+            let fitted = *pred >= SCREEN_MIN;
+            if fitted {
+                let max = if c.replay {
+                    MAX_EVALS_REPLAY
+                } else {
+                    MAX_EVALS_SENSOR
+                };
+                let (b, n) = minimise(
+                    |p| ev.evaluate(&[c], p),
+                    best.clone(),
+                    vec![j.clone()],
+                    &[c.bounds],
+                    max,
+                    1e-4,
+                )?;
+                best = b;
+                evals += n;
+            }
+            if probe_point.sse < best.sse {
+                best = probe_point.clone();
+            }
+            let (_, settings) = ev.options(&[c], &best.p);
+            let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            if let Some(f) = o.progress {
+                f(d, total);
+            }
+            let heldout_gap = session.gap_of_residual(&best.extra.heldout, Fold::HeldOut);
+            Ok(Scored {
+                name: c.name.to_string(),
+                parameters: vec![(c.parameter.to_string(), best.p[0])],
+                screening: *pred,
+                fitted,
+                heldout_gap,
+                shrink: 1.0 - heldout_gap / gap_before.max(1e-12),
+                criterion: aic(sse(&best.extra.heldout), 1),
+                channel_gaps: own(session.channel_gaps(&best.extra.simulated, Fold::HeldOut)),
+                evaluations: evals,
+                settings,
+                simulated: Some(best.extra.simulated),
+            })
+        })
+        .collect();
+    let mut scored: Vec<Scored> = fitted.into_iter().collect::<anyhow::Result<_>>()?;
+    replays += scored
+        .iter()
+        .zip(&lib)
+        .filter(|(_, c)| c.replay)
+        .map(|(s, _)| s.evaluations.saturating_sub(1))
+        .sum::<usize>();
+    scored.sort_by(|a, b| a.criterion.total_cmp(&b.criterion));
+
+    // 6. pairs, only when no single candidate explains the gap
+    let explains = |s: &Scored| {
+        s.shrink >= EXPLAIN_SHRINK
+            && gap_before - s.heldout_gap >= EXPLAIN_DROP
+            && s.criterion < aic(sse(&h0), 0) - CRITERION_MARGIN
+    };
+    if !scored.iter().any(explains) && gap_before >= NOISE_GAP {
+        let mut top: Vec<&Scored> = scored.iter().filter(|s| s.fitted).collect();
+        top.sort_by(|a, b| a.heldout_gap.total_cmp(&b.heldout_gap));
+        top.truncate(3);
+        let names: Vec<String> = top.iter().map(|s| s.name.clone()).collect();
+        let mut pairs = Vec::new();
+        for i in 0..names.len() {
+            for k in i + 1..names.len() {
+                pairs.push((names[i].clone(), names[k].clone()));
+            }
+        }
+        let pair_results: Vec<anyhow::Result<(Scored, usize)>> = pairs
+            .par_iter()
+            .map(|(a, b)| {
+                let ia = lib.iter().position(|c| c.name == a).unwrap();
+                let ib = lib.iter().position(|c| c.name == b).unwrap();
+                let (ca, cb) = (&lib[ia], &lib[ib]);
+                let p0 = vec![
+                    (ca.start)(&setup.options, &ev.ctx),
+                    (cb.start)(&setup.options, &ev.ctx),
+                ];
+                let start = Point::new(p0, r0.clone(), start_extra.clone());
+                let max = if ca.replay || cb.replay {
+                    2 * MAX_EVALS_REPLAY
+                } else {
+                    MAX_EVALS_SENSOR
+                };
+                let (best, n) = minimise(
+                    |p| ev.evaluate(&[ca, cb], p),
+                    start,
+                    vec![screened[ia].1.clone(), screened[ib].1.clone()],
+                    &[ca.bounds, cb.bounds],
+                    max,
+                    1e-4,
+                )?;
+                let (_, settings) = ev.options(&[ca, cb], &best.p);
+                let heldout_gap = session.gap_of_residual(&best.extra.heldout, Fold::HeldOut);
+                let replays = if ca.replay || cb.replay { n } else { 0 };
+                Ok((
+                    Scored {
+                        name: format!("{a}+{b}"),
+                        parameters: vec![
+                            (format!("{a}.{}", ca.parameter), best.p[0]),
+                            (format!("{b}.{}", cb.parameter), best.p[1]),
+                        ],
+                        screening: 0.0,
+                        fitted: true,
+                        heldout_gap,
+                        shrink: 1.0 - heldout_gap / gap_before.max(1e-12),
+                        criterion: aic(sse(&best.extra.heldout), 2),
+                        channel_gaps: own(
+                            session.channel_gaps(&best.extra.simulated, Fold::HeldOut)
+                        ),
+                        evaluations: n,
+                        settings,
+                        simulated: Some(best.extra.simulated),
+                    },
+                    replays,
+                ))
+            })
+            .collect();
+        for r in pair_results {
+            let (s, n) = r?;
+            replays += n;
+            scored.push(s);
+        }
+        scored.sort_by(|a, b| a.criterion.total_cmp(&b.criterion));
+    }
+
+    // 7. verdict
+    // ranked by the criterion (`scored` is sorted by it)
+    let explaining: Vec<&Scored> = scored.iter().filter(|s| explains(s)).collect();
+    let (verdict, chosen, alternatives) = match explaining.first() {
+        Some(best) => {
+            let rivals: Vec<&Scored> = explaining[1..]
+                .iter()
+                .copied()
+                .filter(|s| s.criterion < best.criterion + CRITERION_MARGIN)
+                .filter(|s| !s.name.contains('+'))
+                .collect();
+            if rivals.is_empty() {
+                (Verdict::Effect, Some(*best), Vec::new())
+            } else {
+                let mut alt = vec![best.name.clone()];
+                alt.extend(rivals.iter().map(|s| s.name.clone()));
+                (Verdict::Ambiguous, None, alt)
+            }
+        }
+        None => (
+            if gap_before < NOISE_GAP {
+                Verdict::None
+            } else {
+                Verdict::Unexplained
+            },
+            None,
+            Vec::new(),
+        ),
+    };
+    let final_sim = chosen
+        .and_then(|c| c.simulated.clone())
+        .unwrap_or_else(|| sim0.clone());
+    let checks = residual_checks(&session, &final_sim);
+    // `none` also needs the residual to look like noise
+    let verdict = if verdict == Verdict::None && !checks.iter().all(|c| c.white && c.independent) {
+        Verdict::Unexplained
+    } else {
+        verdict
+    };
+    let separate_by = (verdict == Verdict::Ambiguous).then(|| separating(&scored, &alternatives));
+    let unexplained_where = if verdict == Verdict::Unexplained {
+        let cmp = compare(measured, &sim0, &segs, &CompareOptions::default());
+        cmp.signatures
+            .iter()
+            .filter(|g| session::GAP_CHANNELS.contains(&g.channel.as_str()))
+            .take(3)
+            .map(|g| Where {
+                channel: g.channel.clone(),
+                class: g.class.to_string(),
+                signature: serde_json::to_value(g.kind)
+                    .ok()
+                    .and_then(|v| v.as_str().map(String::from))
+                    .unwrap_or_default(),
+                size: g.size,
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let gap_after = chosen.map_or(gap_before, |c| c.heldout_gap);
+    let seconds = [Fold::Train, Fold::HeldOut].map(|f| n_eff(f) / EFFECTIVE_HZ);
+    let pieces =
+        [Fold::Train, Fold::HeldOut].map(|f| session.folds.iter().filter(|x| **x == f).count());
+    Ok(Identification {
+        verdict,
+        effect: chosen.map(|c| c.name.clone()),
+        parameters: chosen.map(|c| c.parameters.clone()).unwrap_or_default(),
+        alternatives,
+        gap_before,
+        gap_after,
+        gap_shrink: 1.0 - gap_after / gap_before.max(1e-12),
+        channel_gaps_before: own(session.channel_gaps(&sim0, Fold::HeldOut)),
+        simulated_after: chosen.and_then(|c| c.simulated.clone()),
+        candidates: scored,
+        separate_by,
+        unexplained_where,
+        residual_checks: checks,
+        pieces,
+        seconds,
+        replays,
+        simulated_before: sim0,
+    })
+}
+
+fn own(v: Vec<(&'static str, f64)>) -> Vec<(String, f64)> {
+    v.into_iter().map(|(n, g)| (n.to_string(), g)).collect()
+}
+
+/// The residual checks of `simulated` on the held-out pieces, per gap channel, against the
+/// steering input.
+fn residual_checks(session: &Session, simulated: &Channels) -> Vec<ResidualCheck> {
+    let ranges = session.ranges(Fold::HeldOut);
+    let input = session
+        .measured
+        .column("steer_angle")
+        .expect("replay checked it");
+    session
+        .channels
+        .iter()
+        .map(|c| {
+            let m = session.measured.column(c.name).unwrap();
+            let s = simulated.column(c.name).unwrap();
+            let e: Vec<f64> = m.iter().zip(s).map(|(a, b)| a - b).collect();
+            residual_tests::check(c.name, &e, input, &ranges, session.dt)
+        })
+        .collect()
+}
+
+/// For an ambiguous verdict: the gap channel on which the alternatives' fits differ most (a
+/// manoeuvre that excites that channel separates them), in words.
+fn separating(scored: &[Scored], names: &[String]) -> String {
+    let fits: Vec<&Scored> = scored.iter().filter(|s| names.contains(&s.name)).collect();
+    let mut best: Option<(String, f64)> = None;
+    if let Some(first) = fits.first() {
+        for (k, (ch, _)) in first.channel_gaps.iter().enumerate() {
+            let v: Vec<f64> = fits.iter().map(|s| s.channel_gaps[k].1).collect();
+            let spread = v.iter().cloned().fold(f64::MIN, f64::max)
+                - v.iter().cloned().fold(f64::MAX, f64::min);
+            if best.as_ref().is_none_or(|(_, b)| spread > *b) {
+                best = Some((ch.clone(), spread));
+            }
+        }
+    }
+    let (ch, _) = best.unwrap_or(("steer_torque".into(), 0.0));
+    format!(
+        "{} fit this session about equally well; they differ most on {ch}. A session that \
+         varies what tells them apart separates them: speed at constant ay (aero against \
+         suspension), ay at constant speed (load against balance), straights (offsets), and \
+         steering-rate reversals (friction, lags).",
+        names.join(" and ")
+    )
+}
