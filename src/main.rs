@@ -106,6 +106,8 @@ enum BenchCommand {
     Loop(cli::bench_loop::BenchLoopArgs),
     /// MCAP logger: sustained messages/s, CPU share at rig load, write latency.
     Logger(cli::bench_logger::BenchLoggerArgs),
+    /// The disagreement workflow: a 10-minute session identified with every candidate.
+    Gap(cli::bench_gap::BenchGapArgs),
 }
 
 fn main() -> Result<()> {
@@ -140,6 +142,7 @@ fn main() -> Result<()> {
         Command::Bench(BenchCommand::Bus(a)) => cli::bench_bus::run(a),
         Command::Bench(BenchCommand::Loop(a)) => cli::bench_loop::run(a),
         Command::Bench(BenchCommand::Logger(a)) => cli::bench_logger::run(a),
+        Command::Bench(BenchCommand::Gap(a)) => cli::bench_gap::run(a),
         Command::BenchSource(a) => cli::bench_bus::run_source(a),
     }
 }

@@ -25,6 +25,11 @@ pub struct SynthArgs {
     /// … laps of a track file by the autonomous driver.
     #[arg(long)]
     pub track: Option<PathBuf>,
+    /// Keep the track's elevation, banking, kerbs and roughness (default: driven flat and
+    /// smooth, as the replay of `rigsim gap` assumes; with them the road itself is a hidden
+    /// effect that no candidate of the library explains).
+    #[arg(long)]
+    pub road_profile: bool,
     /// Laps to drive (with --track).
     #[arg(long, default_value_t = 1)]
     pub laps: u32,
@@ -79,8 +84,12 @@ pub fn run(a: &SynthArgs) -> anyhow::Result<()> {
             })
         }
         (None, Some(path)) => {
-            track = rigsim_track::Track::load(path)
-                .with_context(|| format!("loading track {}", path.display()))?;
+            track = if a.road_profile {
+                rigsim_track::Track::load(path)
+                    .with_context(|| format!("loading track {}", path.display()))?
+            } else {
+                crate::synth::flat_track(path)?
+            };
             Drive::Laps {
                 track: &track,
                 laps: Some(a.laps),

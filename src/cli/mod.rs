@@ -1,6 +1,7 @@
 //! The `rigsim` subcommands that belong to no single node crate.
 pub mod bench_bus;
 pub mod bench_e2e;
+pub mod bench_gap;
 pub mod bench_logger;
 pub mod bench_loop;
 pub mod demo;

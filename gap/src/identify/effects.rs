@@ -11,6 +11,7 @@
 //! steering angle that the replay prescribes) and so needs a replay per evaluation; the others
 //! act on the measurement chain only and are evaluated on the simulated channels as they are.
 
+use rigsim_physics::channels::Channels;
 use rigsim_physics::{Options, Setup};
 use rigsim_vehicle::Axle;
 
@@ -83,6 +84,9 @@ pub struct Candidate {
     pub replay: bool,
     /// The parameter's value in the start options (its neutral point for this session).
     pub start: fn(&Options, &SplitContext) -> f64,
+    /// Where the start value gives the residual no sensitivity to the parameter (a clip above
+    /// every value), a first guess from the measured session to start the fit from instead.
+    pub first_guess: Option<fn(&Channels) -> Option<f64>>,
     /// Write parameter `p` into `o` (which holds the start options) and list the keys set.
     pub apply: fn(&mut Options, &SplitContext, f64) -> Vec<Setting>,
 }
@@ -109,6 +113,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "a lag of ay, yaw rate and steering torque behind the steering that grows at low speed (a length, not a time)",
             replay: true,
             start: |o, _| o.tyre.relaxation_length_scale,
+            first_guess: None,
             apply: |o, _, p| {
                 o.tyre.relaxation = [true, true];
                 o.tyre.relaxation_length_scale = p;
@@ -129,6 +134,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "grip and steering torque off in proportion to the load transfer: grows with |ay| and with downforce",
             replay: true,
             start: |o, _| o.tyre.load_sensitivity_scale,
+            first_guess: None,
             apply: |o, _, p| {
                 o.tyre.load_sensitivity_scale = p;
                 vec![set("tyre.load_sensitivity_scale", p, "1")]
@@ -144,6 +150,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "steering torque and ay differ near the limit (saturation earlier or later), little in the linear range",
             replay: true,
             start: |o, _| o.tyre.grip_scale,
+            first_guess: None,
             apply: |o, _, p| {
                 o.tyre.grip_scale = p;
                 vec![set("tyre.grip_scale", p, "1")]
@@ -159,6 +166,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "understeer (steering per ay) changing with V²: the balance moves with speed, not with ay",
             replay: true,
             start: |_, _| 0.0,
+            first_guess: None,
             apply: |o, c, p| {
                 let s = c.aero_front_share;
                 o.front_downforce_scale *= 1.0 + p / s;
@@ -179,6 +187,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "grip and steering torque that grow with V² at both axles alike",
             replay: true,
             start: |_, _| 1.0,
+            first_guess: None,
             apply: |o, _, p| {
                 o.front_downforce_scale *= p;
                 o.rear_downforce_scale *= p;
@@ -206,6 +215,7 @@ pub fn library() -> Vec<Candidate> {
                     0.0
                 }
             },
+            first_guess: None,
             apply: |o, _, p| {
                 // Below RIGID_COMPLIANCE the column counts as rigid: the stiffer spring would
                 // ring above what the 1 ms step integrates (k/J < (2/dt)²).
@@ -231,6 +241,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "a steering-torque step of ± the friction whenever the steering rate changes sign (hysteresis)",
             replay: true,
             start: |o, _| o.steering.column_friction,
+            first_guess: None,
             apply: |o, _, p| {
                 o.steering.column_friction = p;
                 vec![set("steering.column_friction", p, "N*m")]
@@ -246,6 +257,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "steering torque off in proportion to the front lateral force (a torque gain that follows ay, not the torque sensor)",
             replay: true,
             start: |o, _| o.steering.caster_trail_offset * 1000.0,
+            first_guess: None,
             apply: |o, _, p| {
                 o.steering.caster_trail_offset = p / 1000.0;
                 vec![set("steering.caster_trail_offset", p, "mm")]
@@ -261,6 +273,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "ay and yaw rate per steering angle off at every speed, steering torque per ay unchanged",
             replay: true,
             start: |o, _| o.steering.steering_ratio_scale,
+            first_guess: None,
             apply: |o, _, p| {
                 o.steering.steering_ratio_scale = p;
                 vec![set("steering.steering_ratio_scale", p, "1")]
@@ -276,6 +289,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "understeer changing with |ay| (load transfer between axles) but not with speed",
             replay: true,
             start: |_, _| 0.0,
+            first_guess: None,
             apply: |o, c, p| {
                 let total = c.arb_front + c.arb_rear;
                 let f = (c.arb_front + p * total) / c.arb_front.max(1e-9);
@@ -298,6 +312,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "the car turns on the straights: ay and yaw rate offset where the measured steering is zero",
             replay: true,
             start: |o, _| o.measurement.get("steer_angle").offset,
+            first_guess: None,
             apply: |o, _, p| {
                 o.measurement.get_mut("steer_angle").offset = p;
                 vec![set("measurement.steer_angle.offset", p, "deg")]
@@ -313,6 +328,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "ay, yaw rate and steering torque per measured steering angle all off by one factor",
             replay: true,
             start: |o, _| o.measurement.get("steer_angle").gain,
+            first_guess: None,
             apply: |o, _, p| {
                 o.measurement.get_mut("steer_angle").gain = p;
                 vec![set("measurement.steer_angle.gain", p, "1")]
@@ -328,6 +344,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "steering torque offset everywhere, also on the straights",
             replay: false,
             start: |o, _| o.measurement.get("steer_torque").offset,
+            first_guess: None,
             apply: |o, _, p| {
                 o.measurement.get_mut("steer_torque").offset = p;
                 vec![set("measurement.steer_torque.offset", p, "N*m")]
@@ -343,6 +360,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "steering torque off by one factor, ay and yaw rate right",
             replay: false,
             start: |o, _| o.measurement.get("steer_torque").gain,
+            first_guess: None,
             apply: |o, _, p| {
                 o.measurement.get_mut("steer_torque").gain = p;
                 vec![set("measurement.steer_torque.gain", p, "1")]
@@ -358,6 +376,11 @@ pub fn library() -> Vec<Candidate> {
             signature: "measured steering torque flat-topped at a level the simulated one passes (a sensor or motor limit)",
             replay: false,
             start: |o, _| o.measurement.get("steer_torque").clip.unwrap_or(60.0),
+            // a clipped channel tops out at its limit: start at the measured peak
+            first_guess: Some(|m| {
+                let x = m.column("steer_torque")?;
+                Some(x.iter().fold(0.0f64, |p, v| p.max(v.abs())))
+            }),
             apply: |o, _, p| {
                 o.measurement.get_mut("steer_torque").clip = Some(p);
                 vec![set("measurement.steer_torque.clip", p, "N*m")]
@@ -373,6 +396,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "measured steering torque late and smoothed against the simulated one (first-order lag)",
             replay: false,
             start: |o, _| o.measurement.get("steer_torque").lag_s,
+            first_guess: None,
             apply: |o, _, p| {
                 o.measurement.get_mut("steer_torque").lag_s = p;
                 vec![set("measurement.steer_torque.lag", p, "s")]
@@ -388,6 +412,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "measured ay late by a constant time against the simulated one (pure delay)",
             replay: false,
             start: |o, _| o.measurement.get("ay").delay_s,
+            first_guess: None,
             apply: |o, _, p| {
                 o.measurement.get_mut("ay").delay_s = p;
                 vec![set("measurement.ay.delay", p, "s")]
@@ -403,6 +428,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "ay offset everywhere, also on the straights (a tilted or zeroed accelerometer)",
             replay: false,
             start: |o, _| o.measurement.get("ay").offset,
+            first_guess: None,
             apply: |o, _, p| {
                 o.measurement.get_mut("ay").offset = p;
                 vec![set("measurement.ay.offset", p, "g")]
@@ -418,6 +444,7 @@ pub fn library() -> Vec<Candidate> {
             signature: "yaw rate off by one factor, ay and steering torque right",
             replay: false,
             start: |o, _| o.measurement.get("yaw_rate").gain,
+            first_guess: None,
             apply: |o, _, p| {
                 o.measurement.get_mut("yaw_rate").gain = p;
                 vec![set("measurement.yaw_rate.gain", p, "1")]

@@ -57,6 +57,9 @@ pub const EXPLAIN_SHRINK: f64 = 0.5;
 /// a model that is already right within the replay's own error is not "corrected" by fitting
 /// that error …
 pub const EXPLAIN_DROP: f64 = 0.01;
+/// … leaves no more than this share of the gap (or no more than [`NOISE_GAP`]), so an effect
+/// that only resembles the missing one (a gain for a clip) is not named for half a fit …
+pub const REMAINDER_SHARE: f64 = 0.3;
 /// … and lowers the criterion by at least this much against the start model. It is also the
 /// margin by which the best must beat the runner-up to be named alone: Burnham & Anderson's
 /// rule of thumb, a criterion difference above 10 leaves the other model essentially no
@@ -268,43 +271,61 @@ pub fn identify(
         .sum();
     let removable = (sse(&r0) - noise_train).max(1e-12);
 
-    // 3. screening (parallel)
-    let screened: Vec<anyhow::Result<(f64, Vec<f64>, Point<Extra>)>> = lib
+    // 3. screening (parallel): from the start (or a first guess from the data), one probe step
+    type Screened = (f64, Vec<f64>, Point<Extra>, Point<Extra>, usize);
+    let start_extra = Extra {
+        heldout: h0.clone(),
+        simulated: sim0.clone(),
+    };
+    let screened: Vec<anyhow::Result<Screened>> = lib
         .par_iter()
         .map(|c| {
-            let p0 = (c.start)(&setup.options, &ev.ctx);
+            let p_opt = (c.start)(&setup.options, &ev.ctx);
+            let guess = c
+                .first_guess
+                .and_then(|g| g(measured))
+                .map(|g| g.clamp(c.bounds.0, c.bounds.1));
+            let mut replays = 0;
+            let (p0, start) = match guess {
+                Some(g) if g != p_opt => {
+                    let (r, extra) = ev.evaluate(&[c], &[g])?;
+                    replays += usize::from(c.replay);
+                    (g, Point::new(vec![g], r, extra))
+                }
+                _ => (
+                    p_opt,
+                    Point::new(vec![p_opt], r0.clone(), start_extra.clone()),
+                ),
+            };
             let mut p1 = (p0 + c.probe).clamp(c.bounds.0, c.bounds.1);
             if p1 == p0 {
                 p1 = (p0 - c.probe).clamp(c.bounds.0, c.bounds.1);
             }
             let (r1, extra) = ev.evaluate(&[c], &[p1])?;
+            replays += usize::from(c.replay);
             let j: Vec<f64> = r1
                 .iter()
-                .zip(&r0)
+                .zip(&start.r)
                 .map(|(a, b)| (a - b) / (p1 - p0))
                 .collect();
-            let pred = predicted_reduction(&j, &r0) / removable;
-            Ok((pred, j, Point::new(vec![p1], r1, extra)))
+            // what the start point already removed counts too (a first guess)
+            let pred =
+                (predicted_reduction(&j, &start.r) + (sse(&r0) - start.sse).max(0.0)) / removable;
+            Ok((pred, j, start, Point::new(vec![p1], r1, extra), replays))
         })
         .collect();
-    let screened: Vec<(f64, Vec<f64>, Point<Extra>)> =
-        screened.into_iter().collect::<anyhow::Result<_>>()?;
-    let mut replays = 1 + lib.iter().filter(|c| c.replay).count();
+    let screened: Vec<Screened> = screened.into_iter().collect::<anyhow::Result<_>>()?;
+    let mut replays = 1 + screened.iter().map(|s| s.4).sum::<usize>();
 
     // 4. fit (parallel) those that pass screening
-    let start_extra = Extra {
-        heldout: h0.clone(),
-        simulated: sim0.clone(),
-    };
     let total = lib.len();
     let done = std::sync::atomic::AtomicUsize::new(0);
     let fitted: Vec<anyhow::Result<Scored>> = lib
         .par_iter()
         .zip(&screened)
-        .map(|(c, (pred, j, probe_point))| {
-            let p0 = (c.start)(&setup.options, &ev.ctx);
-            let mut best = Point::new(vec![p0], r0.clone(), start_extra.clone());
-            let mut evals = usize::from(c.replay);
+        .map(|(c, (pred, j, start, probe_point, first))| {
+            let mut best = start.clone();
+            let mut evals = *first;
             let fitted = *pred >= SCREEN_MIN;
             if fitted {
                 let max = if c.replay {
@@ -351,8 +372,9 @@ pub fn identify(
     replays += scored
         .iter()
         .zip(&lib)
-        .filter(|(_, c)| c.replay)
-        .map(|(s, _)| s.evaluations.saturating_sub(1))
+        .zip(&screened)
+        .filter(|((_, c), _)| c.replay)
+        .map(|((s, _), sc)| s.evaluations.saturating_sub(sc.4))
         .sum::<usize>();
     scored.sort_by(|a, b| a.criterion.total_cmp(&b.criterion));
 
@@ -360,6 +382,7 @@ pub fn identify(
     let explains = |s: &Scored| {
         s.shrink >= EXPLAIN_SHRINK
             && gap_before - s.heldout_gap >= EXPLAIN_DROP
+            && s.heldout_gap <= NOISE_GAP.max(REMAINDER_SHARE * gap_before)
             && s.criterion < aic(sse(&h0), 0) - CRITERION_MARGIN
     };
     if !scored.iter().any(explains) && gap_before >= NOISE_GAP {
@@ -379,11 +402,10 @@ pub fn identify(
                 let ia = lib.iter().position(|c| c.name == a).unwrap();
                 let ib = lib.iter().position(|c| c.name == b).unwrap();
                 let (ca, cb) = (&lib[ia], &lib[ib]);
-                let p0 = vec![
-                    (ca.start)(&setup.options, &ev.ctx),
-                    (cb.start)(&setup.options, &ev.ctx),
-                ];
-                let start = Point::new(p0, r0.clone(), start_extra.clone());
+                // each from where its screening started (its first guess, if it had one)
+                let p0 = vec![screened[ia].2.p[0], screened[ib].2.p[0]];
+                let (r, extra) = ev.evaluate(&[ca, cb], &p0)?;
+                let start = Point::new(p0, r, extra);
                 let max = if ca.replay || cb.replay {
                     2 * MAX_EVALS_REPLAY
                 } else {
@@ -399,7 +421,7 @@ pub fn identify(
                 )?;
                 let (_, settings) = ev.options(&[ca, cb], &best.p);
                 let heldout_gap = session.gap_of_residual(&best.extra.heldout, Fold::HeldOut);
-                let replays = if ca.replay || cb.replay { n } else { 0 };
+                let replays = if ca.replay || cb.replay { n + 1 } else { 0 };
                 Ok((
                     Scored {
                         name: format!("{a}+{b}"),

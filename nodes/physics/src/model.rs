@@ -825,14 +825,17 @@ impl Model {
         let parts_nm = kp_total.scaled(rack_per_rad);
         let fric = |w: f64| st.column_friction * (w / st.friction_velocity).tanh();
         let column_torque = if st.column_compliance {
+            // the twisting element: a spring with damping on its rate of twist (without it
+            // the pinion's mode, ~40 Hz, would ring on undamped)
             let twist = sw - s.pinion;
-            let t_spring = st.column_stiffness * twist;
+            let t_column =
+                st.column_stiffness * twist + st.column_twist_damping * (sw_rate - s.pinion_rate);
             let jp = st.column_inertia.max(1e-4);
             let acc =
-                (t_rack + t_spring - st.column_damping * s.pinion_rate - fric(s.pinion_rate)) / jp;
+                (t_rack + t_column - st.column_damping * s.pinion_rate - fric(s.pinion_rate)) / jp;
             s.pinion_rate += h * acc;
             s.pinion = (s.pinion + h * s.pinion_rate).clamp(-pinion_limit, pinion_limit);
-            -t_spring
+            -t_column
         } else {
             t_rack - st.column_inertia * sw_acc - st.column_damping * sw_rate - fric(sw_rate)
         };

@@ -64,6 +64,8 @@ pub struct SteeringOptions {
     pub column_filter_hz: f64,
     pub column_compliance: bool,
     pub column_stiffness: f64,
+    /// Damping of the compliant column's twist (its rate of twist) [N·m·s/rad].
+    pub column_twist_damping: f64,
     pub steering_ratio_scale: f64,
     /// Extra mechanical trail [m] (kingpin ground point moved forward).
     pub caster_trail_offset: f64,
@@ -183,6 +185,12 @@ impl Options {
                     &["N*m/rad", "N*m/deg"],
                     10.0,
                     1e6,
+                )?,
+                column_twist_damping: f.scalar(
+                    "steering.column_twist_damping",
+                    &["N*m*s/rad"],
+                    0.0,
+                    1000.0,
                 )?,
                 steering_ratio_scale: f.scalar(
                     "steering.steering_ratio_scale",

@@ -359,6 +359,16 @@ fn rows() -> Vec<Row> {
             why: "acts only with column_compliance on (documented); the soft column lags the wheel",
         },
         Row {
+            option: "steering.column_twist_damping",
+            change: |o| {
+                o.steering.column_compliance = true;
+                o.steering.column_twist_damping = 20.0;
+            },
+            manoeuvre: torque_weave,
+            expect: Changes,
+            why: "acts only with column_compliance on: damping of the twist adds a rate term at the hands",
+        },
+        Row {
             option: "steering.steering_ratio_scale",
             change: |o| o.steering.steering_ratio_scale = 1.2,
             manoeuvre: ay_linear,
