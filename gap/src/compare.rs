@@ -3,23 +3,30 @@
 //! the signatures of the disagreement, ranked (the disagreement map).
 //!
 //! Definitions (both sides on the same regular grid, `measured − simulated` is the residual e):
-//! * `scale` of a channel: the RMS of the measured channel about its session mean (its session
-//!   RMS when that is tiny), so a channel near zero on a straight is not divided by ~0;
+//! * `scale` of a channel: the larger of the RMS of the measured channel about its session mean
+//!   and the channel's floor ([`scale_floor`], in the channel's unit), so a channel that hardly
+//!   moves over the session (wheel speeds at a steady speed, ~0.3 km/h about their mean) does not
+//!   turn a trivial offset into the largest disagreement;
 //! * `rms_error` = RMS(e); `nrmse` = rms_error / scale; `bias` = mean(e);
 //! * `gain`: slope of measured against simulated (least squares with an intercept), 1 = same;
 //! * `lag_s`: the delay of the measured channel behind the simulated one at the peak of their
 //!   cross-correlation (means removed) within ±[`CompareOptions::max_lag_s`], refined to a
-//!   fraction of a sample by a parabola through the peak and its neighbours; + = measured late.
+//!   fraction of a sample by a parabola through the peak and its neighbours; + = measured late;
+//! * per segment of at least [`crate::spectrum::MIN_SEGMENT_S`]: coherence, phase and gain per
+//!   frequency band ([`spectrum`]).
 //!
 //! Signatures (per channel and segment class, pooled over its segments), each with a size
 //! normalised by the channel's scale and a threshold below which it is not reported:
 //! `offset` (|bias|), `gain` (|gain − 1| × RMS of the simulated channel), `lag` (|lag| × RMS of the
-//! channel's rate of change), `speed` (the residual's share that grows with V², a least-squares
+//! channel's rate of change), `phase` (the phase per band left after the lag, see
+//! [`phase_residual`]), `speed` (the residual's share that grows with V², a least-squares
 //! fit e ≈ k·(V/100 km/h)²·sim), `load` (e ≈ k·|ay|·sim, grows with lateral load),
 //! `saturation` (the measured channel flat-tops below the simulated peak). The largest sizes
 //! first: the disagreement map.
 
 use crate::segment::{Kind, Segment};
+use crate::spectrum::{cross_spectrum, wrap_deg, Band, CrossSpectrum};
+use crate::steering::{class_metrics, ClassMetrics};
 use rigsim_physics::channels::Channels;
 use serde::Serialize;
 
@@ -75,6 +82,8 @@ pub struct SegmentComparison {
     pub end_s: f64,
     /// (channel, statistics) for every response channel both sides have.
     pub channels: Vec<(String, ChannelStats)>,
+    /// (channel, bands) for segments long enough for a spectrum; empty otherwise.
+    pub spectra: Vec<(String, Vec<Band>)>,
 }
 
 /// What kind of disagreement a signature is.
@@ -84,6 +93,8 @@ pub enum SignatureKind {
     Offset,
     Gain,
     Lag,
+    /// Frequency-dependent phase: the phase per band differs from a pure lag's −360°·f·τ.
+    Phase,
     Speed,
     Load,
     Saturation,
@@ -97,8 +108,8 @@ pub struct Signature {
     pub kind: SignatureKind,
     /// Size per unit of the channel's scale (comparable across channels).
     pub size: f64,
-    /// The estimate in the channel's unit: bias, gain − 1, lag [s], k of the speed / load fit,
-    /// or the measured peak's shortfall.
+    /// The estimate in the channel's unit: bias, gain − 1, lag [s], the largest phase residual
+    /// [deg], k of the speed / load fit, or the measured peak.
     pub value: f64,
 }
 
@@ -112,6 +123,8 @@ pub struct Comparison {
     pub signatures: Vec<Signature>,
     /// Per channel scale (channel unit).
     pub scales: Vec<(String, f64)>,
+    /// Per cornering class: steering sensitivity and torque gradient, measured and simulated.
+    pub steering: Vec<ClassMetrics>,
 }
 
 fn mean(x: &[f64]) -> f64 {
@@ -237,7 +250,35 @@ pub fn channel_stats(
     }
 }
 
-/// The scale of a measured channel (module docs).
+/// The smallest scale of a response channel, in its standard unit: about the size of a
+/// disagreement that matters (and of the sensor noise and calibration spread of a real logger).
+/// Steer torque 1 Nm; ay, ax 0.05 g; yaw rate 2 deg/s; roll 0.2 deg; wheel speeds 5 km/h;
+/// any other channel 0 (no floor).
+pub fn scale_floor(channel: &str) -> f64 {
+    match channel {
+        "steer_torque" => 1.0,
+        "ay" | "ax" => 0.05,
+        "yaw_rate" => 2.0,
+        "roll" => 0.2,
+        c if c.starts_with("wheel_speed") || c == "speed" => 5.0,
+        _ => 0.0,
+    }
+}
+
+/// The scale a channel's errors are divided by: the larger of its RMS about the session mean
+/// and [`scale_floor`]; for a channel without a floor, [`scale_of`].
+pub fn channel_scale(channel: &str, m: &[f64]) -> f64 {
+    let floor = scale_floor(channel);
+    if floor > 0.0 {
+        let mu = mean(m);
+        rms(&m.iter().map(|v| v - mu).collect::<Vec<_>>()).max(floor)
+    } else {
+        scale_of(m)
+    }
+}
+
+/// The spread of a measured channel: its RMS about the mean, or its RMS when that is tiny
+/// (without a floor; [`channel_scale`] adds it).
 pub fn scale_of(m: &[f64]) -> f64 {
     let mu = mean(m);
     let about: Vec<f64> = m.iter().map(|v| v - mu).collect();
@@ -276,7 +317,7 @@ pub fn compare(
         .collect();
     let scales: Vec<(String, f64)> = channels
         .iter()
-        .map(|c| (c.to_string(), scale_of(measured.column(c).unwrap())))
+        .map(|c| (c.to_string(), channel_scale(c, measured.column(c).unwrap())))
         .collect();
     let scale = |c: &str| {
         scales
@@ -289,10 +330,14 @@ pub fn compare(
     for seg in segments {
         let r = seg.first..=seg.last.min(t.len().saturating_sub(1));
         let mut stats = Vec::new();
+        let mut spectra = Vec::new();
         for c in &channels {
             let m = &measured.column(c).unwrap()[r.clone()];
             let s = &simulated.column(c).unwrap()[r.clone()];
             stats.push((c.to_string(), channel_stats(m, s, scale(c), dt, o)));
+            if let Some(x) = cross_spectrum(s, m, dt) {
+                spectra.push((c.to_string(), x.bands()));
+            }
         }
         out.push(SegmentComparison {
             number: seg.number,
@@ -300,6 +345,7 @@ pub fn compare(
             start_s: seg.start_s,
             end_s: seg.end_s,
             channels: stats,
+            spectra,
         });
     }
     // pooled per class
@@ -319,6 +365,7 @@ pub fn compare(
             let (mut m, mut s, mut v, mut a) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
             let mut lag_num = 0.0;
             let mut lag_den = 0.0;
+            let mut spec = CrossSpectrum::zero();
             for seg in &segs {
                 let r = seg.first..=seg.last.min(t.len().saturating_sub(1));
                 let mm = &measured.column(c).unwrap()[r.clone()];
@@ -328,6 +375,9 @@ pub fn compare(
                 let st = channel_stats(mm, ss, scale(c), dt, o);
                 lag_num += st.lag_s * st.samples as f64;
                 lag_den += st.samples as f64;
+                if let Some(x) = cross_spectrum(ss, mm, dt) {
+                    spec.add(&x);
+                }
                 m.extend_from_slice(mm);
                 s.extend_from_slice(ss);
                 if let Some(sp) = speed {
@@ -378,6 +428,9 @@ pub fn compare(
                 pooled.lag_s.abs() * rms(&rate) / sc,
                 pooled.lag_s,
             );
+            if let Some((rel, worst)) = phase_residual(&spec.bands(), pooled.lag_s) {
+                push(SignatureKind::Phase, rel * sim_rms / sc, worst);
+            }
             // e ≈ c + k1·sim + k2·d(sim)/dt + k3·x·sim for x = (V/100 km/h)² or |ay|: k3's part is
             // the share of the residual that grows with speed or load beyond an offset, a plain
             // gain and a lag; only where x itself varies (by > 5 % of its mean) can it be told.
@@ -430,5 +483,37 @@ pub fn compare(
         classes,
         signatures,
         scales,
+        steering: class_metrics(measured, simulated, segments),
     }
+}
+
+/// Coherence below which a band's phase is not used (the measured channel is then mostly not a
+/// linear response to the simulated one there).
+pub const MIN_PHASE_COHERENCE: f64 = 0.5;
+
+/// The phase left over per band once a pure lag `lag_s` is accounted for:
+/// `r = wrap(phase + 360°·f·lag)` per band of coherence ≥ [`MIN_PHASE_COHERENCE`]. A phase error
+/// r on a sine of amplitude A leaves an error of amplitude 2A·sin(|r|/2), so the size relative to
+/// the simulated channel's RMS is √(Σ share·(2 sin(|r|/2))²) over the bands (share: the band's
+/// part of the simulated variance). Returns that relative size and the largest residual [deg]
+/// (its sign: − = the measured channel later than the lag says); `None` without two usable bands
+/// (one band's phase is always a pure lag: the lag was fitted to it).
+pub fn phase_residual(bands: &[Band], lag_s: f64) -> Option<(f64, f64)> {
+    let used: Vec<&Band> = bands
+        .iter()
+        .filter(|b| b.coherence >= MIN_PHASE_COHERENCE)
+        .collect();
+    if used.len() < 2 {
+        return None;
+    }
+    let mut sum = 0.0;
+    let mut worst = 0.0f64;
+    for b in used {
+        let r = wrap_deg(b.phase_deg + 360.0 * b.f_hz * lag_s);
+        sum += b.power_share * (2.0 * (r.abs().to_radians() / 2.0).sin()).powi(2);
+        if r.abs() > worst.abs() {
+            worst = r;
+        }
+    }
+    Some((sum.sqrt(), worst))
 }

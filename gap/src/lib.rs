@@ -3,7 +3,7 @@
 //! Pure library: no bus, no clock, no device. Measured data in, standard channels
 //! ([`rigsim_physics::channels`]) on a regular grid out ([`import`]); segments and the track map
 //! ([`segment`], [`track_map`]); the measured inputs replayed through the model ([`replay`]);
-//! where and how the two disagree ([`compare`]).
+//! where and how the two disagree ([`compare`], with [`spectrum`] and [`steering`]).
 //! The `rigsim gap` commands are in [`cli`].
 
 pub mod cli;
@@ -13,6 +13,8 @@ pub mod import;
 pub mod replay;
 pub mod resample;
 pub mod segment;
+pub mod spectrum;
+pub mod steering;
 pub mod track_map;
 pub mod units;
 

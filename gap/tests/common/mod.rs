@@ -70,3 +70,31 @@ pub fn every_nth(c: &Channels, every: usize) -> Channels {
     }
     out
 }
+
+/// `ch` with column `name` replaced by `f(samples)` (a disagreement made by hand).
+pub fn with(ch: &Channels, name: &str, f: impl Fn(&[f64]) -> Vec<f64>) -> Channels {
+    let mut out = Channels::new(
+        &ch.names()
+            .iter()
+            .zip(ch.units())
+            .map(|(n, u)| (n.as_str(), u.as_str()))
+            .collect::<Vec<_>>(),
+    );
+    let cols: Vec<Vec<f64>> = ch
+        .names()
+        .iter()
+        .map(|n| {
+            let c = ch.column(n).unwrap();
+            if n == name {
+                f(c)
+            } else {
+                c.to_vec()
+            }
+        })
+        .collect();
+    for k in 0..ch.len() {
+        let row: Vec<f64> = cols.iter().map(|c| c[k]).collect();
+        out.push_row(&row);
+    }
+    out
+}
