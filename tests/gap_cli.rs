@@ -1,6 +1,6 @@
 //! `rigsim gap import | segment | replay | compare` as a user runs them (issue 18): the shipped MoTeC
 //! example through its map, a refused file that writes nothing, segments of a `rigsim sim` run and
-//! its replay.
+//! its replay and comparison (summary.json and report.html).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -120,4 +120,22 @@ fn gap_import_segment_and_replay_from_the_command_line() {
         .expect("the weave's steer_torque compared");
     assert!(torque[2]["nrmse"].as_f64().unwrap() < 0.05, "{torque}");
     assert!(cmp.join("simulated.csv").exists());
+    // the steering metrics of both sides per class
+    let steering = summary["comparison"]["steering"].as_array().unwrap();
+    let weave = steering.iter().find(|c| c["class"] == "weave").unwrap();
+    assert!(weave["measured"]["steering_torque_gradient"]["gradient"].is_f64());
+    assert!(weave["simulated"]["steering_sensitivity"]["gradient"].is_f64());
+    // the report: one page with its plots inline, nothing left of the temporary files
+    let html = std::fs::read_to_string(cmp.join("report.html")).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>") && html.trim_end().ends_with("</html>"));
+    assert!(html.matches("<svg").count() >= 5 && !html.contains("<script"));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("report.html"));
+    // stderr is a pipe here, not a terminal: no progress bar
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("replaying segment"));
+    let left: Vec<_> = std::fs::read_dir(&cmp)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("tmp"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
 }

@@ -3,10 +3,13 @@
 
 use crate::compare::{compare, CompareOptions};
 use crate::import::{import, import_to_file, ImportOptions};
-use crate::replay::{replay, Drive, Mode, ReplayOptions};
+use crate::replay::{replay, Drive, Mode, Replay, ReplayOptions};
+use crate::report::{render, ReportInput};
+use crate::segment::Segment;
 use crate::segment::{segment, SegmentOptions};
 use crate::track_map::reconstruct;
 use anyhow::Context;
+use rigsim_physics::channels::Channels;
 use rigsim_physics::{Model, Setup};
 use std::path::PathBuf;
 
@@ -31,7 +34,7 @@ pub struct CompareArgs {
     pub session: SessionArgs,
     #[command(flatten)]
     pub model: VehicleArgs,
-    /// Output directory: summary.json and simulated.csv.
+    /// Output directory: report.html, summary.json and simulated.csv.
     #[arg(long)]
     pub out: PathBuf,
     /// Print the summary as one JSON object on stdout instead of text.
@@ -246,7 +249,7 @@ fn run_compare(a: &CompareArgs) -> anyhow::Result<()> {
         mode: Mode::PerSegment,
         ..ReplayOptions::default()
     };
-    let r = replay(&mut model, &measured, Some(&segs), &o)?;
+    let r = replay_with_progress(&mut model, &measured, &segs, &o)?;
     // the simulated side as its sensors would log it (the options' measurement chain)
     let t = measured.column("t").unwrap_or(&[]);
     let dt = if t.len() > 1 {
@@ -264,9 +267,18 @@ fn run_compare(a: &CompareArgs) -> anyhow::Result<()> {
         "speed_rms_error_kmh": r.speed_rms_kmh,
         "comparison": cmp,
     }))?;
-    let tmp = a.out.join("summary.json.tmp");
-    std::fs::write(&tmp, &json)?;
-    std::fs::rename(&tmp, a.out.join("summary.json"))?;
+    let map = reconstruct(&measured);
+    let html = render(&ReportInput {
+        name: &s.file.display().to_string(),
+        measured: &measured,
+        simulated: &simulated,
+        segments: &segs,
+        comparison: &cmp,
+        map: map.as_ref(),
+        speed_rms_kmh: r.speed_rms_kmh,
+    })?;
+    write_atomically(&a.out.join("summary.json"), &json)?;
+    write_atomically(&a.out.join("report.html"), &html)?;
     if a.json {
         println!("{json}");
         return Ok(());
@@ -299,6 +311,92 @@ fn run_compare(a: &CompareArgs) -> anyhow::Result<()> {
             );
         }
     }
-    println!("wrote {}", a.out.join("summary.json").display());
+    println!(
+        "wrote {} and {}",
+        a.out.join("summary.json").display(),
+        a.out.join("report.html").display()
+    );
     Ok(())
+}
+
+/// `text` to `path` through a temporary file in the same directory and a rename: a reader sees
+/// the old file or the whole new one, never half of it.
+fn write_atomically(path: &std::path::Path, text: &str) -> anyhow::Result<()> {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("out");
+    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
+    std::fs::write(&tmp, text).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
+}
+
+/// The per-segment replay, one segment at a time, with a progress bar on stderr (hidden when
+/// stderr is not a terminal). Each segment starts from its own reset state, so this is the same
+/// as one [`replay`] over all segments; its rows are merged onto the measured grid.
+fn replay_with_progress(
+    model: &mut Model,
+    measured: &rigsim_physics::channels::Channels,
+    segs: &[Segment],
+    o: &ReplayOptions,
+) -> anyhow::Result<Replay> {
+    use std::io::IsTerminal;
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(segs.len() as u64).with_style(
+            indicatif::ProgressStyle::with_template(
+                "replaying segment {pos}/{len} {wide_bar} {elapsed} (ETA {eta})",
+            )?,
+        )
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let names: Vec<(String, String)> = names_units(&Channels::standard());
+    let mut rows: Vec<Vec<f64>> = vec![vec![0.0; names.len()]; measured.len()];
+    let mut ticks = 0;
+    for i in 0..segs.len() {
+        let one = replay(model, measured, Some(&segs[i..=i]), o)?;
+        ticks += one.ticks;
+        let cols: Vec<&[f64]> = names
+            .iter()
+            .map(|(n, _)| one.channels.column(n).expect("standard channels"))
+            .collect();
+        let last = segs[i].last.min(measured.len().saturating_sub(1));
+        for (k, row) in rows
+            .iter_mut()
+            .enumerate()
+            .take(last + 1)
+            .skip(segs[i].first)
+        {
+            for (v, c) in row.iter_mut().zip(&cols) {
+                *v = c[k];
+            }
+        }
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    let refs: Vec<(&str, &str)> = names
+        .iter()
+        .map(|(n, u)| (n.as_str(), u.as_str()))
+        .collect();
+    let mut channels = Channels::new(&refs);
+    for r in &rows {
+        channels.push_row(r);
+    }
+    let speed = channels.column("speed").unwrap_or(&[]);
+    let measured_speed = measured.column("speed").unwrap_or(&[]);
+    let se: f64 = speed
+        .iter()
+        .zip(measured_speed)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum();
+    Ok(Replay {
+        channels,
+        ticks,
+        speed_rms_kmh: (se / measured.len().max(1) as f64).sqrt(),
+    })
+}
+
+fn names_units(c: &Channels) -> Vec<(String, String)> {
+    c.names()
+        .iter()
+        .zip(c.units())
+        .map(|(n, u)| (n.clone(), u.clone()))
+        .collect()
 }

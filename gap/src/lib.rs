@@ -4,13 +4,14 @@
 //! ([`rigsim_physics::channels`]) on a regular grid out ([`import`]); segments and the track map
 //! ([`segment`], [`track_map`]); the measured inputs replayed through the model ([`replay`]);
 //! where and how the two disagree ([`compare`], with [`spectrum`] and [`steering`]).
-//! The `rigsim gap` commands are in [`cli`].
+//! The HTML report is [`report`]; the `rigsim gap` commands are in [`cli`].
 
 pub mod cli;
 pub mod compare;
 pub mod error;
 pub mod import;
 pub mod replay;
+pub mod report;
 pub mod resample;
 pub mod segment;
 pub mod spectrum;

@@ -31,9 +31,10 @@ pub enum TyreCommand {
         /// Speed [m/s] (default: the file's LONGVL).
         #[arg(long)]
         vx: Option<f64>,
-        /// PNG plot (default: the CSV path with extension .png).
+        /// SVG plot with axes, units and a legend per load (default: the CSV path with extension
+        /// .svg; opens in any browser).
         #[arg(long)]
-        png: Option<PathBuf>,
+        svg: Option<PathBuf>,
     },
     /// Convert a Magic Formula .tir file into an rFactor TBC compound (thesis App. B method).
     ToTbc {
@@ -83,9 +84,10 @@ pub fn run(cmd: TyreCommand) -> Result<()> {
             mode,
             gamma,
             vx,
-            png,
+            svg,
         } => {
             let tyre = load(&file)?;
+            let mode_no = mode;
             let mode = parse_mode(mode)?;
             let vx = vx.unwrap_or(tyre.p.LONGVL);
             let csv = curves_csv(&tyre, &fz, mode, gamma, vx)?;
@@ -96,8 +98,14 @@ pub fn run(cmd: TyreCommand) -> Result<()> {
                 fz.len(),
                 file.display()
             );
-            let png = png.unwrap_or_else(|| out.with_extension("png"));
-            write_png(&png, &tyre, &fz, mode, gamma, vx)?;
+            let svg = svg.unwrap_or_else(|| out.with_extension("svg"));
+            let title = format!(
+                "{}: MF mode {mode_no}, camber {gamma} rad, Vx {vx:.1} m/s",
+                file.file_name().map_or(file.display().to_string(), |n| n
+                    .to_string_lossy()
+                    .into_owned())
+            );
+            write_svg(&svg, &title, &tyre, &fz, mode, gamma, vx)?;
             let colours: Vec<String> = fz
                 .iter()
                 .enumerate()
@@ -110,7 +118,7 @@ pub fn run(cmd: TyreCommand) -> Result<()> {
                 .collect();
             println!(
                 "wrote {} (panels: Fy-alpha, Fx-kappa, Mz-alpha; {})",
-                png.display(),
+                svg.display(),
                 colours.join(", ")
             );
         }
@@ -223,9 +231,10 @@ pub fn curves_csv(tyre: &Tyre, loads_n: &[f64], mode: Mode, gamma: f64, vx: f64)
     Ok(s)
 }
 
-/// Draw the curves PNG via a temporary file in the same folder, then rename.
-fn write_png(
+/// Draw the curves SVG via a temporary file in the same folder, then rename.
+fn write_svg(
     path: &Path,
+    title: &str,
     tyre: &Tyre,
     loads: &[f64],
     mode: Mode,
@@ -270,18 +279,8 @@ fn write_png(
             }),
         ));
     }
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = tempfile::Builder::new()
-        .suffix(".png")
-        .tempfile_in(dir)
-        .with_context(|| format!("temporary file in {}", dir.display()))?;
-    crate::plot::plot_curves(tmp.path(), &panels)?;
-    tmp.persist(path)
-        .with_context(|| format!("renaming into {}", path.display()))?;
-    Ok(())
+    let svg = crate::plot::curves_svg(title, &panels, loads)?;
+    write_atomic(path, svg.as_bytes())
 }
 
 /// Read `Fz,kappa,alpha,gamma,phit,Vx` rows; errors name the file, line and column.

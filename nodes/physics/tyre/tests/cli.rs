@@ -70,7 +70,7 @@ fn eval_rejects_bad_input_with_line_and_column() {
 }
 
 #[test]
-fn curves_writes_csv_and_png() {
+fn curves_writes_csv_and_svg() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("curves.csv");
     run(TyreCommand::Curves {
@@ -80,14 +80,31 @@ fn curves_writes_csv_and_png() {
         mode: 121,
         gamma: 0.0,
         vx: None,
-        png: None,
+        svg: None,
     })
     .unwrap();
     let csv = std::fs::read_to_string(&out).unwrap();
     assert_eq!(csv.lines().count(), 1 + 3 * 3 * 121);
     assert!(csv.starts_with("curve,Fz,slip,Fx,Fy,Mz\n"));
-    let png = std::fs::read(dir.path().join("curves.png")).unwrap();
-    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    let svg = std::fs::read_to_string(dir.path().join("curves.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    // axes with units, panel titles, and a legend entry per load
+    for text in [
+        "Fy [N]",
+        "Fx [N]",
+        "Mz [N·m]",
+        "slip angle alpha [rad]",
+        "Lateral force",
+    ] {
+        assert!(svg.contains(text), "no '{text}' in the plot");
+    }
+    for load in ["Fz = 1200 N", "Fz = 2200 N", "Fz = 3500 N"] {
+        assert_eq!(
+            svg.matches(load).count(),
+            3,
+            "legend '{load}' in each panel"
+        );
+    }
 }
 
 #[test]
