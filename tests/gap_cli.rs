@@ -131,7 +131,7 @@ fn gap_import_segment_and_replay_from_the_command_line() {
     assert!(html.matches("<svg").count() >= 5 && !html.contains("<script"));
     assert!(String::from_utf8_lossy(&o.stdout).contains("report.html"));
     // stderr is a pipe here, not a terminal: no progress bar
-    assert!(!String::from_utf8_lossy(&o.stderr).contains("replaying segment"));
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("replaying"));
     let left: Vec<_> = std::fs::read_dir(&cmp)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())

@@ -328,25 +328,39 @@ fn write_atomically(path: &std::path::Path, text: &str) -> anyhow::Result<()> {
     std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))
 }
 
-/// The per-segment replay, one segment at a time, with a progress bar on stderr (hidden when
-/// stderr is not a terminal). Each segment starts from its own reset state, so this is the same
-/// as one [`replay`] over all segments; its rows are merged onto the measured grid.
+/// The per-segment replay with a progress bar on stderr (hidden when stderr is not a terminal).
 fn replay_with_progress(
     model: &mut Model,
-    measured: &rigsim_physics::channels::Channels,
+    measured: &Channels,
     segs: &[Segment],
     o: &ReplayOptions,
 ) -> anyhow::Result<Replay> {
     use std::io::IsTerminal;
     let bar = if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(segs.len() as u64).with_style(
-            indicatif::ProgressStyle::with_template(
-                "replaying segment {pos}/{len} {wide_bar} {elapsed} (ETA {eta})",
-            )?,
-        )
+        // measured by samples: one long segment moves the bar as much as its length
+        let n: usize = segs.iter().map(|s| s.last + 1 - s.first).sum();
+        indicatif::ProgressBar::new(n as u64).with_style(indicatif::ProgressStyle::with_template(
+            "replaying {pos}/{len} samples {wide_bar} {elapsed} (ETA {eta})",
+        )?)
     } else {
         indicatif::ProgressBar::hidden()
     };
+    let r = replay_segment_by_segment(model, measured, segs, o, |samples| bar.inc(samples as u64))?;
+    bar.finish_and_clear();
+    Ok(r)
+}
+
+/// [`replay`] in [`Mode::PerSegment`], one segment per call, `done(its samples)` after each. Each
+/// segment
+/// starts from its own reset state, so this is the same as one call over all segments; the
+/// segments' rows are merged onto the measured grid.
+pub fn replay_segment_by_segment(
+    model: &mut Model,
+    measured: &Channels,
+    segs: &[Segment],
+    o: &ReplayOptions,
+    mut done: impl FnMut(usize),
+) -> anyhow::Result<Replay> {
     let names: Vec<(String, String)> = names_units(&Channels::standard());
     let mut rows: Vec<Vec<f64>> = vec![vec![0.0; names.len()]; measured.len()];
     let mut ticks = 0;
@@ -368,9 +382,8 @@ fn replay_with_progress(
                 *v = c[k];
             }
         }
-        bar.inc(1);
+        done(last + 1 - segs[i].first);
     }
-    bar.finish_and_clear();
     let refs: Vec<(&str, &str)> = names
         .iter()
         .map(|(n, u)| (n.as_str(), u.as_str()))

@@ -84,10 +84,14 @@ pub fn render(r: &ReportInput) -> Result<String, PlotError> {
         let label = format!("{c} [{}]", unit(c));
         traces.push_str(&format!(
             "<figure>{}</figure>\n",
-            plots::trace(&label, t, m, s, r.segments)?
+            plots::trace(&label, &label, t, m, s, r.segments)?
         ));
     }
     sections.push(("Time traces, measured and simulated".to_string(), traces));
+    sections.push((
+        "A closer look: the worst segment of the largest disagreements".to_string(),
+        closer_look(r)?,
+    ));
     sections.push((
         "Coherence and phase per segment (simulated → measured)".to_string(),
         format!(
@@ -106,6 +110,69 @@ pub fn render(r: &ReportInput) -> Result<String, PlotError> {
         &sections,
     ))
 }
+
+/// Longest stretch of a segment shown in a closer look [s].
+pub const CLOSER_LOOK_S: f64 = 20.0;
+
+/// For the first [`CLOSER_LOOK_CHANNELS`] channels of the disagreement map: the segment of the
+/// signature's class where the channel's normalised RMS error is largest, its first
+/// [`CLOSER_LOOK_S`] traced (a whole session's trace of a long run shows only an envelope).
+fn closer_look(r: &ReportInput) -> Result<String, PlotError> {
+    let cmp = r.comparison;
+    let t = r.measured.column("t").unwrap_or(&[]);
+    let mut channels: Vec<(&str, &str)> = Vec::new();
+    for g in &cmp.signatures {
+        if channels.len() < CLOSER_LOOK_CHANNELS && !channels.iter().any(|(c, _)| *c == g.channel) {
+            channels.push((&g.channel, g.class));
+        }
+    }
+    if channels.is_empty() {
+        return Ok("<p>Nothing above the reporting threshold.</p>\n".into());
+    }
+    let mut h = String::new();
+    for (c, class) in channels {
+        let nrmse = |s: &crate::compare::SegmentComparison| {
+            s.channels
+                .iter()
+                .find(|(n, _)| n == c)
+                .map_or(0.0, |(_, st)| st.nrmse)
+        };
+        let worst = cmp
+            .segments
+            .iter()
+            .zip(r.segments)
+            .filter(|(_, g)| g.kind.name() == class)
+            .max_by(|a, b| nrmse(a.0).total_cmp(&nrmse(b.0)));
+        let (Some((sc, g)), Some(m), Some(s)) =
+            (worst, r.measured.column(c), r.simulated.column(c))
+        else {
+            continue;
+        };
+        let last = t
+            .partition_point(|&x| x <= g.start_s + CLOSER_LOOK_S)
+            .saturating_sub(1);
+        let last = last.min(g.last).min(t.len().saturating_sub(1));
+        if g.first >= last {
+            continue;
+        }
+        let w = g.first..=last;
+        let label = format!("{c} [{}]", r.measured.unit(c).unwrap_or(""));
+        let title = format!(
+            "{label}: segment {} ({}), {:.1}–{:.1} s, NRMSE {:.3}",
+            g.number,
+            class,
+            t[g.first],
+            t[last],
+            nrmse(sc)
+        );
+        let svg = plots::trace(&title, &label, &t[w.clone()], &m[w.clone()], &s[w], &[])?;
+        h.push_str(&format!("<figure>{svg}</figure>\n"));
+    }
+    Ok(h)
+}
+
+/// How many channels get a closer look.
+pub const CLOSER_LOOK_CHANNELS: usize = 3;
 
 /// The steering-metrics table and, per class, torque and steer angle against ay with both fits.
 fn steering_section(r: &ReportInput) -> Result<String, PlotError> {

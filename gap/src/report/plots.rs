@@ -109,10 +109,21 @@ pub fn decimate(y: &[f64]) -> Vec<usize> {
     out
 }
 
-/// Every k-th index of `n` samples so at most [`MAX_POINTS`] remain (for scatters, where the
-/// extremes [`decimate`] keeps would misrepresent the cloud).
-pub fn thin(n: usize) -> impl Iterator<Item = usize> {
-    (0..n).step_by(n.div_ceil(MAX_POINTS).max(1))
+/// At most [`MAX_POINTS`] of `n` sample indices spread evenly over the session, for scatters
+/// (the extremes [`decimate`] keeps would misrepresent the cloud). Not every k-th sample: on a
+/// periodic manoeuvre a fixed stride picks the same few phases of every cycle; the golden-ratio
+/// sequence frac(k·φ) never repeats a phase.
+pub fn thin(n: usize) -> Vec<usize> {
+    if n <= MAX_POINTS {
+        return (0..n).collect();
+    }
+    let phi = (5f64.sqrt() - 1.0) / 2.0;
+    let mut idx: Vec<usize> = (0..MAX_POINTS)
+        .map(|k| (((k as f64 * phi).fract()) * n as f64) as usize)
+        .collect();
+    idx.sort_unstable();
+    idx.dedup();
+    idx
 }
 
 /// Range of finite values, widened by 5 % (and to ±1 when flat) so lines do not sit on the frame.
@@ -194,9 +205,10 @@ pub fn track_map(map: &TrackMap, segments: &[Segment]) -> Result<String, PlotErr
     Ok(svg)
 }
 
-/// Measured and simulated time traces of one channel over the session, segment starts as thin
+/// Measured and simulated time traces of one channel, segment starts (indices into `t`) as thin
 /// grey lines. `label` is the channel name with its unit, e.g. "steer_torque [Nm]".
 pub fn trace(
+    title: &str,
     label: &str,
     t: &[f64],
     measured: &[f64],
@@ -214,7 +226,7 @@ pub fn trace(
         let root = SVGBackend::with_string(&mut svg, (1200, 320)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(&x))?;
         let mut chart = ChartBuilder::on(&root)
-            .caption(label, ("sans-serif", 17))
+            .caption(title, ("sans-serif", 17))
             .margin(10)
             .x_label_area_size(38)
             .y_label_area_size(70)
@@ -287,6 +299,7 @@ pub fn steering_scatter(
             chart
                 .draw_series(
                     thin(n)
+                        .into_iter()
                         .map(|i| Circle::new((side.ay_g[i], side.y[i]), 2, c.mix(0.35).filled())),
                 )
                 .map_err(|x| e(&x))?;
