@@ -25,7 +25,7 @@
 //! first: the disagreement map.
 
 use crate::segment::{Kind, Segment};
-use crate::spectrum::{cross_spectrum, wrap_deg, Band, CrossSpectrum};
+use crate::spectrum::{cross_spectrum, delayed, wrap_deg, Band, CrossSpectrum};
 use crate::steering::{class_metrics, ClassMetrics};
 use rigsim_physics::channels::Channels;
 use serde::Serialize;
@@ -365,7 +365,6 @@ pub fn compare(
             let (mut m, mut s, mut v, mut a) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
             let mut lag_num = 0.0;
             let mut lag_den = 0.0;
-            let mut spec = CrossSpectrum::zero();
             for seg in &segs {
                 let r = seg.first..=seg.last.min(t.len().saturating_sub(1));
                 let mm = &measured.column(c).unwrap()[r.clone()];
@@ -375,9 +374,6 @@ pub fn compare(
                 let st = channel_stats(mm, ss, scale(c), dt, o);
                 lag_num += st.lag_s * st.samples as f64;
                 lag_den += st.samples as f64;
-                if let Some(x) = cross_spectrum(ss, mm, dt) {
-                    spec.add(&x);
-                }
                 m.extend_from_slice(mm);
                 s.extend_from_slice(ss);
                 if let Some(sp) = speed {
@@ -428,7 +424,19 @@ pub fn compare(
                 pooled.lag_s.abs() * rms(&rate) / sc,
                 pooled.lag_s,
             );
-            if let Some((rel, worst)) = phase_residual(&spec.bands(), pooled.lag_s) {
+            // the phase the lag leaves: spectra of the simulated channel delayed by the lag
+            // against the measured one (not the raw phase minus 360°·f·lag per band: a band's
+            // power may be another band's tone leaking through the window, at that tone's phase)
+            let mut spec = CrossSpectrum::zero();
+            for seg in &segs {
+                let r = seg.first..=seg.last.min(t.len().saturating_sub(1));
+                let mm = &measured.column(c).unwrap()[r.clone()];
+                let ss = delayed(&simulated.column(c).unwrap()[r], pooled.lag_s / dt);
+                if let Some(x) = cross_spectrum(&ss, mm, dt) {
+                    spec.add(&x);
+                }
+            }
+            if let Some((rel, worst)) = phase_residual(&spec.bands()) {
                 push(SignatureKind::Phase, rel * sim_rms / sc, worst);
             }
             // e ≈ c + k1·sim + k2·d(sim)/dt + k3·x·sim for x = (V/100 km/h)² or |ay|: k3's part is
@@ -491,14 +499,15 @@ pub fn compare(
 /// linear response to the simulated one there).
 pub const MIN_PHASE_COHERENCE: f64 = 0.5;
 
-/// The phase left over per band once a pure lag `lag_s` is accounted for:
-/// `r = wrap(phase + 360°·f·lag)` per band of coherence ≥ [`MIN_PHASE_COHERENCE`]. A phase error
+/// The phase left over in the bands of a lag-corrected cross spectrum (the simulated channel
+/// delayed by the lag against the measured one): its phase r per band of coherence ≥
+/// [`MIN_PHASE_COHERENCE`]. A phase error
 /// r on a sine of amplitude A leaves an error of amplitude 2A·sin(|r|/2), so the size relative to
 /// the simulated channel's RMS is √(Σ share·(2 sin(|r|/2))²) over the bands (share: the band's
 /// part of the simulated variance). Returns that relative size and the largest residual [deg]
 /// (its sign: − = the measured channel later than the lag says); `None` without two usable bands
 /// (one band's phase is always a pure lag: the lag was fitted to it).
-pub fn phase_residual(bands: &[Band], lag_s: f64) -> Option<(f64, f64)> {
+pub fn phase_residual(bands: &[Band]) -> Option<(f64, f64)> {
     let used: Vec<&Band> = bands
         .iter()
         .filter(|b| b.coherence >= MIN_PHASE_COHERENCE)
@@ -509,7 +518,7 @@ pub fn phase_residual(bands: &[Band], lag_s: f64) -> Option<(f64, f64)> {
     let mut sum = 0.0;
     let mut worst = 0.0f64;
     for b in used {
-        let r = wrap_deg(b.phase_deg + 360.0 * b.f_hz * lag_s);
+        let r = wrap_deg(b.phase_deg);
         sum += b.power_share * (2.0 * (r.abs().to_radians() / 2.0).sin()).powi(2);
         if r.abs() > worst.abs() {
             worst = r;

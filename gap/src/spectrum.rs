@@ -161,6 +161,25 @@ pub fn cross_spectrum(x: &[f64], y: &[f64], dt: f64) -> Option<CrossSpectrum> {
     Some(out)
 }
 
+/// `x` delayed by `d` samples (may be fractional or negative): `y[k] = x(k − d)`, linear between
+/// samples, held at the ends. Linear interpolation's phase error is below 0.04° up to 5.5 % of the
+/// sample rate and 0.25° up to 10 % (for d = ½ sample it is exact).
+pub fn delayed(x: &[f64], d: f64) -> Vec<f64> {
+    let n = x.len();
+    (0..n)
+        .map(|k| {
+            let p = (k as f64 - d).clamp(0.0, (n.max(1) - 1) as f64);
+            let i = (p.floor() as usize).min(n.saturating_sub(2));
+            let w = p - i as f64;
+            if n < 2 {
+                x[0]
+            } else {
+                x[i] * (1.0 - w) + x[i + 1] * w
+            }
+        })
+        .collect()
+}
+
 /// Wrap an angle [deg] into (−180, 180].
 pub fn wrap_deg(a: f64) -> f64 {
     let r = a.rem_euclid(360.0);

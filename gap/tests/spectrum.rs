@@ -8,7 +8,7 @@
 
 use rigsim_gap::compare::{compare, phase_residual, CompareOptions, SignatureKind};
 use rigsim_gap::segment::{Kind, Segment};
-use rigsim_gap::spectrum::cross_spectrum;
+use rigsim_gap::spectrum::{cross_spectrum, delayed};
 use rigsim_physics::channels::Channels;
 use std::f64::consts::PI;
 
@@ -72,9 +72,64 @@ fn a_delay_has_phase_minus_360_f_tau() {
         assert!((b.coherence - 1.0).abs() < 1e-9, "{b:?}");
         assert!((b.gain - 1.0).abs() < 1e-9, "{b:?}");
     }
-    // a pure lag leaves no phase residual once the lag is known
-    let (rel, worst) = phase_residual(&bands, tau).unwrap();
-    assert!(rel < 1e-6 && worst.abs() < 1e-6, "{rel} {worst}");
+    // a pure lag leaves no phase residual once the simulated side is delayed by it (5 samples;
+    // only the first 5 samples, held at x[0] = 0 and under the Hann window's edge, differ)
+    let bands = cross_spectrum(&delayed(&x, tau / DT), &y, DT)
+        .unwrap()
+        .bands();
+    let (rel, worst) = phase_residual(&bands).unwrap();
+    assert!(rel < 0.01 && worst.abs() < 0.5, "{rel} {worst}");
+}
+
+#[test]
+fn a_delay_by_a_fraction_of_a_sample() {
+    // x delayed by 2.5 samples at 100 Hz = 25 ms: phase −360°·f·0.025 = −27° at 3 Hz, −49.5° at
+    // 5.5 Hz (at ½ sample linear interpolation's phase is exact)
+    let x = tones(800, 1.0, |_| (1.0, 0.0));
+    let bands = cross_spectrum(&x, &delayed(&x, 2.5), DT).unwrap().bands();
+    for (b, expect) in bands.iter().zip([-27.0, -49.5]) {
+        assert!(
+            (b.phase_deg - expect).abs() < 0.3,
+            "{b:?} expected {expect}"
+        );
+    }
+}
+
+/// A 0.5 Hz weave (the lowest bin of a 2 s window leaks a fifth of its power into the 1 Hz bin,
+/// in the next band) delayed by 50 ms: still a lag and no phase signature.
+#[test]
+fn a_delayed_low_frequency_weave_has_no_phase_signature() {
+    let n = 2000;
+    let mk = |tau: f64| {
+        let mut c = Channels::new(&[("t", "s"), ("speed", "km/h"), ("steer_torque", "Nm")]);
+        for k in 0..n {
+            let t = k as f64 * DT;
+            c.push_row(&[t, 120.0, 8.0 * (2.0 * PI * 0.5 * (t - tau)).sin()]);
+        }
+        c
+    };
+    let (m, sim) = (mk(0.05), mk(0.0));
+    let segs = vec![weave_segment(n)];
+    let cmp = compare(&m, &sim, &segs, &CompareOptions::default());
+    let (_, bands) = &cmp.segments[0].spectra[0];
+    assert_eq!(
+        bands.len(),
+        2,
+        "the tone's band and the leakage band: {bands:?}"
+    );
+    assert_eq!(
+        cmp.signatures[0].kind,
+        SignatureKind::Lag,
+        "{:?}",
+        cmp.signatures
+    );
+    assert!(
+        !cmp.signatures
+            .iter()
+            .any(|s| s.kind == SignatureKind::Phase),
+        "{:?}",
+        cmp.signatures
+    );
 }
 
 #[test]
@@ -97,7 +152,12 @@ fn pair(secs: f64, meas: impl Fn(f64) -> (f64, f64)) -> (Channels, Channels, Vec
     };
     let sim = mk(tones(n, 5.0, |_| (1.0, 0.0)));
     let m = mk(tones(n, 5.0, meas));
-    let seg = Segment {
+    (m, sim, vec![weave_segment(n)])
+}
+
+/// One weave segment over samples 0..n.
+fn weave_segment(n: usize) -> Segment {
+    Segment {
         number: 1,
         kind: Kind::Weave,
         first: 0,
@@ -110,8 +170,7 @@ fn pair(secs: f64, meas: impl Fn(f64) -> (f64, f64)) -> (Channels, Channels, Vec
         radius_m: None,
         direction: None,
         lobes: 8,
-    };
-    (m, sim, vec![seg])
+    }
 }
 
 #[test]
