@@ -260,8 +260,7 @@ fn run_compare(a: &CompareArgs) -> anyhow::Result<()> {
     let simulated =
         rigsim_physics::measurement::MeasurementChain::apply_to(&chain, &r.channels, dt, 0);
     let cmp = compare(&measured, &simulated, &segs, &CompareOptions::default());
-    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
-    simulated.write(&a.out.join("simulated.csv"))?;
+    // everything is made before anything is written: a failure leaves no partial output
     let json = serde_json::to_string_pretty(&serde_json::json!({
         "measured": s.file.display().to_string(),
         "speed_rms_error_kmh": r.speed_rms_kmh,
@@ -277,6 +276,8 @@ fn run_compare(a: &CompareArgs) -> anyhow::Result<()> {
         map: map.as_ref(),
         speed_rms_kmh: r.speed_rms_kmh,
     })?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("creating {}", a.out.display()))?;
+    simulated.write(&a.out.join("simulated.csv"))?;
     write_atomically(&a.out.join("summary.json"), &json)?;
     write_atomically(&a.out.join("report.html"), &html)?;
     if a.json {

@@ -285,3 +285,26 @@ figure { margin: 0.5em 0; display: inline-block; vertical-align: top; }
 .note { color: #555; font-size: 0.9em; }
 </style>
 ";
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn text_is_escaped_in_titles_and_cells() {
+        assert_eq!(
+            escape(r#"a<b & "c" 'd'>"#),
+            "a&lt;b &amp; &quot;c&quot; &#39;d&#39;&gt;"
+        );
+        let p = page("run <1>.csv", &[("A & B".into(), String::new())]);
+        assert!(p.contains("<title>run &lt;1&gt;.csv</title>") && p.contains("<h2>A &amp; B</h2>"));
+        let t = table(
+            "x",
+            &["h<".into()],
+            &[vec!["straight".into()], vec!["1.5".into()]],
+        );
+        // words left-aligned, numbers not
+        assert!(t.contains("<th>h&lt;</th>") && t.contains("<td class=\"t\">straight</td>"));
+        assert!(t.contains("<td>1.5</td>"));
+    }
+}
