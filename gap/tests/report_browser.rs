@@ -93,6 +93,40 @@ fn chromium_cmd(browser: &Path, page: &Path) -> Command {
     c
 }
 
+/// Longest a Chromium run may take [s]: a hung browser fails the test instead of holding CI.
+const BROWSER_TIMEOUT_S: u64 = 120;
+
+/// Run `cmd` with stdout and stderr into files in `dir` (a dumped DOM is larger than a pipe's
+/// buffer), killing it after [`BROWSER_TIMEOUT_S`].
+fn run_bounded(cmd: &mut Command, dir: &Path) -> std::process::Output {
+    let (out_path, err_path) = (dir.join("chromium.out"), dir.join("chromium.err"));
+    let mut child = cmd
+        .stdout(std::fs::File::create(&out_path).unwrap())
+        .stderr(std::fs::File::create(&err_path).unwrap())
+        .spawn()
+        .expect("chromium starts");
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            break s;
+        }
+        if start.elapsed().as_secs() > BROWSER_TIMEOUT_S {
+            child.kill().ok();
+            child.wait().ok();
+            panic!(
+                "chromium did not finish in {BROWSER_TIMEOUT_S} s: {}",
+                std::fs::read_to_string(&err_path).unwrap_or_default()
+            );
+        }
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    };
+    std::process::Output {
+        status,
+        stdout: std::fs::read(&out_path).unwrap(),
+        stderr: std::fs::read(&err_path).unwrap(),
+    }
+}
+
 /// Pixels of `png` within ±12 per channel of `c`.
 fn count_colour(rgba: &[u8], channels: usize, c: (u8, u8, u8)) -> usize {
     rgba.chunks(channels)
@@ -118,10 +152,10 @@ fn the_report_loads_in_chromium_and_its_plots_are_drawn() {
     let url = format!("file://{}", page.display());
 
     // (1) the DOM as the browser built it: every plot is an SVG with drawn paths and text
-    let out = chromium_cmd(&browser, &page)
-        .args(["--dump-dom", &url])
-        .output()
-        .expect("chromium runs");
+    let out = run_bounded(
+        chromium_cmd(&browser, &page).args(["--dump-dom", &url]),
+        dir.path(),
+    );
     let dom = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "chromium --dump-dom failed: {stderr}");
@@ -142,11 +176,12 @@ fn the_report_loads_in_chromium_and_its_plots_are_drawn() {
 
     // (2) the screenshot: the plots' lines are there in their colours
     let shot = dir.path().join("report.png");
-    let out = chromium_cmd(&browser, &page)
-        .arg(format!("--screenshot={}", shot.display()))
-        .args(["--hide-scrollbars", "--window-size=1400,9000", &url])
-        .output()
-        .expect("chromium runs");
+    let out = run_bounded(
+        chromium_cmd(&browser, &page)
+            .arg(format!("--screenshot={}", shot.display()))
+            .args(["--hide-scrollbars", "--window-size=1400,9000", &url]),
+        dir.path(),
+    );
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         out.status.success() && shot.exists(),
