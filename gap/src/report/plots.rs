@@ -69,14 +69,14 @@ fn err(plot: &str) -> impl Fn(&dyn std::fmt::Display) -> PlotError + '_ {
     }
 }
 
-/// Colour of a segment kind on the track map.
+/// Colour of a segment kind on the track map (none is [`MEASURED`]'s or [`SIMULATED`]'s).
 pub fn kind_colour(k: Kind) -> RGBColor {
     match k {
-        Kind::HighSpeedCorner => RGBColor(214, 39, 40),
+        Kind::HighSpeedCorner => RGBColor(227, 119, 194),
         Kind::LowSpeedCorner => RGBColor(255, 127, 14),
         Kind::Chicane => RGBColor(148, 103, 189),
         Kind::Weave => RGBColor(44, 160, 44),
-        Kind::Braking => RGBColor(140, 86, 75),
+        Kind::Braking => RGBColor(23, 190, 207),
         Kind::Straight => RGBColor(127, 127, 127),
     }
 }
@@ -140,6 +140,22 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// Width of the track map's legend, right of the map [px].
+const LEGEND_W: u32 = 170;
+
+/// Segment numbers that would print on top of each other (a second lap over the first) joined
+/// into one label, "1/18", at the first one's place: labels within `near` [m] of a kept one.
+pub fn merged_labels(labels: Vec<(usize, f64, f64)>, near: f64) -> Vec<(String, f64, f64)> {
+    let mut out: Vec<(String, f64, f64)> = Vec::new();
+    for (n, x, y) in labels {
+        match out.iter_mut().find(|(_, a, b)| (x - a).hypot(y - b) < near) {
+            Some(l) => l.0.push_str(&format!("/{n}")),
+            None => out.push((n.to_string(), x, y)),
+        }
+    }
+    out
+}
+
 /// The track map: each segment's part of the path in its kind's colour, its number at its
 /// middle; equal scales on both axes [m].
 pub fn track_map(map: &TrackMap, segments: &[Segment]) -> Result<String, PlotError> {
@@ -159,9 +175,11 @@ pub fn track_map(map: &TrackMap, segments: &[Segment]) -> Result<String, PlotErr
     }
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        // the legend right of the map, where it hides no part of the track
+        let root = SVGBackend::with_string(&mut svg, (w + LEGEND_W, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|x| e(&x))?;
-        let mut chart = ChartBuilder::on(&root)
+        let (plot, side) = root.split_horizontally(w);
+        let mut chart = ChartBuilder::on(&plot)
             .caption(
                 "Track map from speed and yaw rate (segments numbered)",
                 ("sans-serif", 18),
@@ -180,26 +198,31 @@ pub fn track_map(map: &TrackMap, segments: &[Segment]) -> Result<String, PlotErr
             }
             let c = kind_colour(s.kind);
             let pts: Vec<(f64, f64)> = (s.first..=last).map(|i| (map.x[i], map.y[i])).collect();
-            let series = chart
+            chart
                 .draw_series(LineSeries::new(pts, c.stroke_width(3)))
                 .map_err(|x| e(&x))?;
             if !kinds_drawn.contains(&s.kind) {
                 kinds_drawn.push(s.kind);
-                series
-                    .label(s.kind.name())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
             }
         }
+        let near = 0.02 * (x1 - x0).max(y1 - y0);
         chart
-            .draw_series(map.labels(segments).into_iter().map(|(n, x, y)| {
-                Text::new(
-                    n.to_string(),
-                    (x, y),
-                    ("sans-serif", 17).into_font().color(&BLACK),
-                )
-            }))
+            .draw_series(merged_labels(map.labels(segments), near).into_iter().map(
+                |(text, x, y)| {
+                    Text::new(text, (x, y), ("sans-serif", 16).into_font().color(&BLACK))
+                },
+            ))
             .map_err(|x| e(&x))?;
-        legend(&mut chart, SeriesLabelPosition::UpperRight).map_err(|x| e(&x))?;
+        for (i, k) in kinds_drawn.iter().enumerate() {
+            let y = 60 + 26 * i as i32;
+            side.draw(&PathElement::new(
+                vec![(6, y), (36, y)],
+                kind_colour(*k).stroke_width(3),
+            ))
+            .map_err(|x| e(&x))?;
+            side.draw(&Text::new(k.name(), (44, y - 8), ("sans-serif", 15)))
+                .map_err(|x| e(&x))?;
+        }
         root.present().map_err(|x| e(&x))?;
     }
     Ok(svg)
