@@ -6,7 +6,7 @@
 //! so the 3 Hz tone stays in the 1.75–3.75 Hz band and the 5.5 Hz one in the 3.75–7.75 Hz band,
 //! and every bin of a band carries the phase of that band's one tone.
 
-use rigsim_gap::compare::{compare, phase_residual, CompareOptions, SignatureKind};
+use rigsim_gap::compare::{compare, phase_residual, CompareOptions, Comparison, SignatureKind};
 use rigsim_gap::segment::{Kind, Segment};
 use rigsim_gap::spectrum::{cross_spectrum, delayed};
 use rigsim_physics::channels::Channels;
@@ -123,13 +123,7 @@ fn a_delayed_low_frequency_weave_has_no_phase_signature() {
         "{:?}",
         cmp.signatures
     );
-    assert!(
-        !cmp.signatures
-            .iter()
-            .any(|s| s.kind == SignatureKind::Phase),
-        "{:?}",
-        cmp.signatures
-    );
+    assert_no_phase_signature(&cmp);
 }
 
 #[test]
@@ -153,6 +147,16 @@ fn pair(secs: f64, meas: impl Fn(f64) -> (f64, f64)) -> (Channels, Channels, Vec
     let sim = mk(tones(n, 5.0, |_| (1.0, 0.0)));
     let m = mk(tones(n, 5.0, meas));
     (m, sim, vec![weave_segment(n)])
+}
+
+fn assert_no_phase_signature(cmp: &Comparison) {
+    assert!(
+        !cmp.signatures
+            .iter()
+            .any(|s| s.kind == SignatureKind::Phase),
+        "{:?}",
+        cmp.signatures
+    );
 }
 
 /// One weave segment over samples 0..n.
@@ -183,13 +187,7 @@ fn a_pure_delay_is_a_lag_not_a_phase_signature() {
         ("steer_torque", SignatureKind::Lag)
     );
     assert!((top.value / 0.05 - 1.0).abs() < 0.1, "{top:?}");
-    assert!(
-        !cmp.signatures
-            .iter()
-            .any(|s| s.kind == SignatureKind::Phase),
-        "{:?}",
-        cmp.signatures
-    );
+    assert_no_phase_signature(&cmp);
     // the segment's spectrum is in the comparison: two bands at −54° and −99° (as above)
     let (_, bands) = &cmp.segments[0].spectra[0];
     assert!((bands[0].phase_deg + 54.0).abs() < 1e-6 && (bands[1].phase_deg + 99.0).abs() < 1e-6);
