@@ -97,6 +97,18 @@ fn synth_then_identify_from_the_command_line() {
     let loaded = rigsim_physics::Options::load(&options).expect("the fitted options load");
     assert_eq!(loaded.measurement.get("steer_torque").gain, gain);
     assert!(out.join("identify.json").exists());
+    // the report: the verdict, the ranking, before/after traces of the three gap channels
+    let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
+    assert!(html.contains("Verdict: effect"), "verdict in the report");
+    assert!(html.contains("<td class=\"t\">steer_torque_gain</td>"));
+    assert_eq!(html.matches("<svg").count(), 3, "one trace per gap channel");
+    assert!(html.contains(">after<"), "the after line's legend");
+    let leftovers: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
 }
 
 #[test]

@@ -25,7 +25,7 @@ pub struct IdentifyArgs {
     pub rate: Option<f64>,
     #[command(flatten)]
     pub model: VehicleArgs,
-    /// Output directory: identify.json, and options.toml when an effect is found.
+    /// Output directory: identify.json, report.html, and options.toml when an effect is found.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Print one JSON object on stdout instead of text.
@@ -92,29 +92,36 @@ pub fn run(a: &IdentifyArgs) -> anyhow::Result<()> {
     let options_in = a.model.options_path();
     let setup = a.model.setup()?;
     let wall = std::time::Instant::now();
+    let bar = progress_bar();
+    let b = bar.clone();
     let o = IdentifyOptions {
         only: a.only.clone(),
-        progress: (!a.json).then_some(progress as fn(usize, usize)),
+        progress: Some(std::sync::Arc::new(move |done, total| {
+            b.set_length(total as u64);
+            b.set_position(done as u64);
+        })),
         ..IdentifyOptions::default()
     };
     let id = identify(&measured, &setup, &o)?;
+    bar.finish_and_clear();
     let wall = wall.elapsed().as_secs_f64();
-    if !a.json {
-        eprintln!();
-    }
     let mut updated = None;
     if let Some(dir) = &a.out {
+        // everything is built before anything is written; the options file (checked by the
+        // model's loader) goes first, so a refused one leaves nothing behind
+        let best = id
+            .effect
+            .as_ref()
+            .and_then(|e| id.candidates.iter().find(|c| &c.name == e));
+        let options_out = best.map(|_| dir.join("options.toml"));
+        let j = serde_json::to_string_pretty(&to_json(&id, options_out.as_deref()))?;
+        let html = report_html(&measured, &id, file, options_out.as_deref())?;
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        if let (Some(best), Some(name)) = (
-            id.candidates
-                .iter()
-                .find(|c| Some(&c.name) == id.effect.as_ref()),
-            &id.effect,
-        ) {
-            let path = dir.join("options.toml");
+        if let (Some(best), Some(path)) = (best, &options_out) {
             let date = date_utc();
             let source = format!(
-                "fitted by rigsim gap on {date}: effect {name} from {} ({} / {} training / held-out pieces); held-out gap {:.4} -> {:.4} ({:.0} % shrink)",
+                "fitted by rigsim gap on {date}: effect {} from {} ({} / {} training / held-out pieces); held-out gap {:.4} -> {:.4} ({:.0} % shrink)",
+                best.name,
                 file.display(),
                 id.pieces[0],
                 id.pieces[1],
@@ -124,23 +131,28 @@ pub fn run(a: &IdentifyArgs) -> anyhow::Result<()> {
             );
             let header = format!(
                 "Written by `rigsim gap {}` on {date}: the options of {} with the effect\n\
-                 '{name}' switched on and fitted ({}). Review it, then make it the vehicle's own\n\
+                 '{}' switched on and fitted ({}). Review it, then make it the vehicle's own\n\
                  by copying it over the vehicle's options.toml (rigsim never does that itself).\n",
                 file.display(),
                 options_in.display(),
+                best.name,
                 best.parameters
                     .iter()
                     .map(|(k, v)| format!("{k} = {v:.4}"))
                     .collect::<Vec<_>>()
                     .join(", ")
             );
-            write_options(&options_in, &path, &best.settings, &source, &header)?;
-            updated = Some(path);
+            write_options(&options_in, path, &best.settings, &source, &header)?;
+            updated = Some(path.clone());
         }
-        let j = serde_json::to_string_pretty(&to_json(&id, updated.as_deref()))?;
-        let tmp = dir.join("identify.json.tmp");
-        std::fs::write(&tmp, &j)?;
-        std::fs::rename(&tmp, dir.join("identify.json"))?;
+        for (name, body) in [
+            ("identify.json", j.as_str()),
+            ("report.html", html.as_str()),
+        ] {
+            let tmp = dir.join(format!("{name}.tmp"));
+            std::fs::write(&tmp, body).with_context(|| format!("writing {}", tmp.display()))?;
+            std::fs::rename(&tmp, dir.join(name))?;
+        }
     }
     if a.json {
         println!("{}", to_json(&id, updated.as_deref()));
@@ -150,8 +162,50 @@ pub fn run(a: &IdentifyArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn progress(done: usize, total: usize) {
-    eprint!("\rcandidates fitted: {done}/{total}");
+/// A bar on stderr while candidates are fitted, hidden when stderr is not a terminal.
+fn progress_bar() -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(0);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "screening and fitting: {pos}/{len} candidates {wide_bar} {elapsed}",
+    ) {
+        bar.set_style(style);
+    }
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    bar
+}
+
+/// `DIR/report.html`: the verdict with the comparison before and after.
+fn report_html(
+    measured: &rigsim_physics::channels::Channels,
+    id: &Identification,
+    file: &Path,
+    updated: Option<&Path>,
+) -> anyhow::Result<String> {
+    use crate::compare::{compare, CompareOptions};
+    let segs = crate::segment::segment(measured, &crate::segment::SegmentOptions::default())?;
+    let o = CompareOptions::default();
+    let before = compare(measured, &id.simulated_before, &segs, &o);
+    let after = id
+        .simulated_after
+        .as_ref()
+        .map(|a| compare(measured, a, &segs, &o));
+    let name = file.display().to_string();
+    let path = updated.map(|p| p.display().to_string());
+    Ok(crate::report::identify::render(
+        &crate::report::identify::IdentifyReport {
+            name: &name,
+            measured,
+            segments: &segs,
+            identification: id,
+            before: &before,
+            after: after.as_ref(),
+            updated_options: path.as_deref(),
+        },
+    )?)
 }
 
 /// Today's date (UTC) as YYYY-MM-DD, for provenance notes.

@@ -17,9 +17,9 @@ pub mod replay;
 pub mod report;
 pub mod resample;
 pub mod segment;
-pub mod synth;
 pub mod spectrum;
 pub mod steering;
+pub mod synth;
 pub mod track_map;
 pub mod units;
 

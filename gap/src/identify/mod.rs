@@ -194,7 +194,7 @@ impl Evaluator<'_> {
 }
 
 /// Settings of an identification.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct IdentifyOptions {
     pub segments: SegmentOptions,
     /// How the replay drives; `None`: on the measured pedals with a speed trim when the
@@ -203,7 +203,7 @@ pub struct IdentifyOptions {
     /// Candidates to consider (names); empty = the whole library.
     pub only: Vec<String>,
     /// Called after each fitted candidate with (done, total) — for a progress bar.
-    pub progress: Option<fn(usize, usize)>,
+    pub progress: Option<std::sync::Arc<dyn Fn(usize, usize) + Send + Sync>>,
 }
 
 impl Default for IdentifyOptions {
@@ -349,7 +349,7 @@ pub fn identify(
             }
             let (_, settings) = ev.options(&[c], &best.p);
             let d = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-            if let Some(f) = o.progress {
+            if let Some(f) = &o.progress {
                 f(d, total);
             }
             let heldout_gap = session.gap_of_residual(&best.extra.heldout, Fold::HeldOut);

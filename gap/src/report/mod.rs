@@ -8,6 +8,7 @@
 //! statistics; measured against simulated time traces per response channel; the spectra.
 
 pub mod html;
+pub mod identify;
 pub mod plots;
 
 use crate::compare::Comparison;

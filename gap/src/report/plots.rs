@@ -238,12 +238,38 @@ pub fn trace(
     simulated: &[f64],
     segments: &[Segment],
 ) -> Result<String, PlotError> {
+    // measured wide underneath, simulated thin on top: both stay visible where they agree
+    trace_lines(
+        title,
+        label,
+        t,
+        &[
+            (measured, MEASURED, 3, "measured"),
+            (simulated, SIMULATED, 1, "simulated"),
+        ],
+        segments,
+    )
+}
+
+/// Colour of the simulated side after an identified effect was added (the identification's
+/// before/after traces; before is [`SIMULATED`]).
+pub const SIMULATED_AFTER: RGBColor = RGBColor(44, 160, 44);
+
+/// Time traces of one channel: each line (values, colour, stroke width, legend name) drawn in
+/// order over `t`, segment starts as thin grey lines.
+pub fn trace_lines(
+    title: &str,
+    label: &str,
+    t: &[f64],
+    lines: &[(&[f64], RGBColor, u32, &str)],
+    segments: &[Segment],
+) -> Result<String, PlotError> {
     let e = err(label);
     let (t0, t1) = (
         t.first().copied().unwrap_or(0.0),
         t.last().copied().unwrap_or(1.0),
     );
-    let (y0, y1) = padded(measured.iter().chain(simulated).copied());
+    let (y0, y1) = padded(lines.iter().flat_map(|l| l.0.iter()).copied());
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (1200, 320)).into_drawing_area();
@@ -262,11 +288,7 @@ pub fn trace(
                     .map(|&ts| PathElement::new(vec![(ts, y0), (ts, y1)], RGBColor(190, 190, 190)))
             }))
             .map_err(|x| e(&x))?;
-        // measured wide underneath, simulated thin on top: both stay visible where they agree
-        for (y, c, w, name) in [
-            (measured, MEASURED, 3, "measured"),
-            (simulated, SIMULATED, 1, "simulated"),
-        ] {
+        for &(y, c, w, name) in lines {
             let pts: Vec<(f64, f64)> = decimate(y).into_iter().map(|i| (t[i], y[i])).collect();
             chart
                 .draw_series(LineSeries::new(pts, c.stroke_width(w)))
