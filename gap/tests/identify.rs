@@ -191,24 +191,55 @@ fn a_torque_ripple_is_unexplained() {
     );
 }
 
+/// `channels` without the named ones (a logger that did not record them).
+fn without(m: &Channels, drop: &[&str]) -> Channels {
+    let names: Vec<(&str, &str)> = m
+        .names()
+        .iter()
+        .zip(m.units())
+        .filter(|(n, _)| !drop.contains(&n.as_str()))
+        .map(|(n, u)| (n.as_str(), u.as_str()))
+        .collect();
+    let mut out = Channels::new(&names);
+    let cols: Vec<&[f64]> = names.iter().map(|(n, _)| m.column(n).unwrap()).collect();
+    for i in 0..m.len() {
+        out.push_row(&cols.iter().map(|c| c[i]).collect::<Vec<_>>());
+    }
+    out
+}
+
+/// Robustness: a logger at 100 Hz (the sensors' noise the same, so half the samples).
+#[test]
+fn a_100_hz_session_still_names_the_effect() {
+    let id = run(&measured(
+        |o| o.measurement.get_mut("steer_torque").gain = 0.85,
+        60.0,
+        100.0,
+        8,
+    ));
+    assert_effect(&id, "steer_torque_gain", 0.85, 1.0);
+}
+
+/// Robustness: a session without a yaw-rate channel (no gyro logged).
+#[test]
+fn a_session_without_yaw_rate_still_names_the_effect() {
+    let m = measured(
+        |o| o.measurement.get_mut("steer_angle").offset = 1.0,
+        60.0,
+        200.0,
+        9,
+    );
+    let id = run(&without(&m, &["yaw_rate"]));
+    assert_effect(&id, "steer_angle_offset", 1.0, 0.0);
+}
+
 /// Without a steering-torque channel, a slower steering ratio and a steering-angle sensor that
 /// reads high by the same factor are the same thing to ay and yaw rate (both turn the road
 /// wheels by measured angle / (1.1 × ratio)): `ambiguous`, naming both.
 #[test]
 fn steering_ratio_and_steering_sensor_gain_are_ambiguous_without_torque() {
     let m = measured(|o| o.steering.steering_ratio_scale = 1.1, 60.0, 200.0, 7);
-    let names: Vec<(&str, &str)> = m
-        .names()
-        .iter()
-        .zip(m.units())
-        .filter(|(n, _)| n.as_str() != "steer_torque")
-        .map(|(n, u)| (n.as_str(), u.as_str()))
-        .collect();
-    let mut no_torque = Channels::new(&names);
-    let cols: Vec<&[f64]> = names.iter().map(|(n, _)| m.column(n).unwrap()).collect();
-    for i in 0..m.len() {
-        no_torque.push_row(&cols.iter().map(|c| c[i]).collect::<Vec<_>>());
-    }
+    let no_torque = without(&m, &["steer_torque"]);
     let id = run(&no_torque);
     let s = summary(&id);
     assert_eq!(id.verdict, Verdict::Ambiguous, "{s}");

@@ -110,7 +110,8 @@ pub struct Scored {
     pub simulated: Option<Channels>,
 }
 
-/// Where an unexplained gap is.
+/// Where an unexplained gap is: a gap channel (largest held-out gap first), its held-out gap
+/// (`size`), and the segment class and kind of its largest disagreement-map entry.
 #[derive(Debug, Clone, Serialize)]
 pub struct Where {
     pub channel: String,
@@ -493,21 +494,37 @@ pub fn identify(
         verdict
     };
     let separate_by = (verdict == Verdict::Ambiguous).then(|| separating(&scored, &alternatives));
+    // where: the gap channels by their held-out gap, each with its largest entry of the
+    // disagreement map (the segment class and kind of disagreement)
+    let channel_gaps_before = session.channel_gaps(&sim0, Fold::HeldOut);
     let unexplained_where = if verdict == Verdict::Unexplained {
         let cmp = compare(measured, &sim0, &segs, &CompareOptions::default());
-        cmp.signatures
+        let mut by_gap = channel_gaps_before.clone();
+        by_gap.sort_by(|a, b| b.1.total_cmp(&a.1));
+        by_gap
             .iter()
-            .filter(|g| session::GAP_CHANNELS.contains(&g.channel.as_str()))
-            .take(3)
-            .map(|g| Where {
-                channel: g.channel.clone(),
-                class: g.class.to_string(),
-                signature: serde_json::to_value(g.kind)
-                    .ok()
-                    .and_then(|v| v.as_str().map(String::from))
-                    .unwrap_or_default(),
-                size: g.size,
-            })
+            .filter(|(_, g)| *g >= 0.5 * NOISE_GAP)
+            .map(
+                |(c, g)| match cmp.signatures.iter().find(|s| s.channel == *c) {
+                    Some(s) => Where {
+                        channel: c.to_string(),
+                        class: s.class.to_string(),
+                        signature: serde_json::to_value(s.kind)
+                            .ok()
+                            .and_then(|v| v.as_str().map(String::from))
+                            .unwrap_or_default(),
+                        size: *g,
+                    },
+                    None => Where {
+                        channel: c.to_string(),
+                        class: "every class".into(),
+                        signature: "none of the map's kinds (not an offset, gain, lag, phase, \
+                                    speed, load or saturation)"
+                            .into(),
+                        size: *g,
+                    },
+                },
+            )
             .collect()
     } else {
         Vec::new()
@@ -524,7 +541,7 @@ pub fn identify(
         gap_before,
         gap_after,
         gap_shrink: 1.0 - gap_after / gap_before.max(1e-12),
-        channel_gaps_before: own(session.channel_gaps(&sim0, Fold::HeldOut)),
+        channel_gaps_before: own(channel_gaps_before),
         simulated_after: chosen.and_then(|c| c.simulated.clone()),
         candidates: scored,
         separate_by,

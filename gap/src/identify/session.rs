@@ -7,7 +7,8 @@
 //! `g_c² = max(0, MSE_c − σ_c²) / scale_c²`, where MSE_c is the mean squared residual
 //! (measured − simulated), σ_c² the measurement-noise variance estimated from the measured
 //! channel itself (second differences, [`noise_variance`]) and scale_c the channel's RMS about
-//! its session mean (at least its floor, [`scale_floor`]). The gap is `sqrt(mean_c g_c²)`: the
+//! its session mean (at least its floor: [`crate::compare::channel_scale`], the same scale the
+//! comparison uses). The gap is `sqrt(mean_c g_c²)`: the
 //! disagreement beyond the sensors' noise, as a fraction of how much each channel moves,
 //! weighting the three channels alike. 0 = the model explains everything but the noise.
 
@@ -23,18 +24,6 @@ pub const GAP_CHANNELS: &[&str] = &["steer_torque", "ay", "yaw_rate"];
 /// Longest piece of a segment [s]: long segments are cut so that even a one-manoeuvre session
 /// has training and held-out pieces of every kind.
 pub const PIECE_S: f64 = 4.0;
-
-/// The smallest scale a gap channel is normalised by, in its unit (assumed: about 5 % of what
-/// each channel spans in a corner, so a channel that hardly moves in a session is not divided
-/// by ~0): 0.5 N·m, 0.05 g, 1 deg/s.
-pub fn scale_floor(channel: &str) -> f64 {
-    match channel {
-        "steer_torque" => 0.5,
-        "ay" => 0.05,
-        "yaw_rate" => 1.0,
-        _ => 1e-9,
-    }
-}
 
 /// Training or held-out.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -160,7 +149,7 @@ impl<'a> Session<'a> {
             let Some(x) = measured.column(name) else {
                 continue;
             };
-            let scale = crate::compare::scale_of(x).max(scale_floor(name));
+            let scale = crate::compare::channel_scale(name, x);
             let noise_var = [Fold::Train, Fold::HeldOut].map(|f| noise_variance(x, &s.ranges(f)));
             s.channels.push(GapChannel {
                 name,
