@@ -53,7 +53,7 @@ pub fn run(a: BenchGapArgs) -> Result<()> {
     let id = identify(&measured, &base, &IdentifyOptions::default())?;
     let wall = t1.elapsed().as_secs_f64();
     println!(
-        "identify: {} candidates, {} replays, {} + {} pieces, on {} threads: {wall:.1} s wall ({:.1}x real time per replay on average)",
+        "identify: {} candidates, {} replays, {} + {} pieces, on {} threads: {wall:.1} s wall ({:.0}x real time, all replays together)",
         id.candidates.len(),
         id.replays,
         id.pieces[0],

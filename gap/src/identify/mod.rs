@@ -68,6 +68,10 @@ pub const CRITERION_MARGIN: f64 = 10.0;
 /// A held-out gap below this is within what the replay itself reproduces on an unchanged model
 /// (its floor: 0.3–0.6 % on laps logged at 200 Hz through realistic sensors, README) [-].
 pub const NOISE_GAP: f64 = 0.02;
+/// A fit stops when its step is below this share of each parameter's bound range (0.1 %: a
+/// grip scale to ±0.001, a column friction to ±0.006 N·m). `rigsim bench gap` (10 minutes
+/// at 200 Hz, every candidate): 41 replays, 60.3 s at 1e-4; 31 replays, 45.6 s at 1e-3.
+pub const FIT_TOL: f64 = 1e-3;
 /// Evaluations per fit: replays for physics candidates, cheap sensor evaluations.
 pub const MAX_EVALS_REPLAY: usize = 6;
 pub const MAX_EVALS_SENSOR: usize = 25;
@@ -340,7 +344,7 @@ pub fn identify(
                     vec![j.clone()],
                     &[c.bounds],
                     max,
-                    1e-4,
+                    FIT_TOL,
                 )?;
                 best = b;
                 evals += n;
@@ -418,7 +422,7 @@ pub fn identify(
                     vec![screened[ia].1.clone(), screened[ib].1.clone()],
                     &[ca.bounds, cb.bounds],
                     max,
-                    1e-4,
+                    FIT_TOL,
                 )?;
                 let (_, settings) = ev.options(&[ca, cb], &best.p);
                 let heldout_gap = session.gap_of_residual(&best.extra.heldout, Fold::HeldOut);

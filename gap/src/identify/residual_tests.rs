@@ -4,8 +4,8 @@
 //! lie inside the band ±z/√N (z = 2.576 for 99 %) for white noise independent of the input.
 //!
 //! The residual is tested piece by piece (products never straddle two pieces) and pooled; lags
-//! are taken at a fixed time step ([`LAG_STEP_S`]) whatever the sample rate, so a session
-//! logged at 1 kHz is not judged on 1 ms lags only. With L lags at 99 %, about L/100 lags fall
+//! are taken at a fixed time step ([`LAG_STEP_S`]) whatever the sample rate (the residual is
+//! decimated to it), so a session logged at 1 kHz is not judged on 1 ms lags only. With L lags at 99 %, about L/100 lags fall
 //! outside by chance: a residual passes when at most [`ALLOWED_OUTSIDE`] do.
 
 use serde::Serialize;
@@ -14,9 +14,13 @@ use serde::Serialize;
 pub const Z99: f64 = 2.576;
 /// Lags tested, each side [-].
 pub const LAGS: usize = 20;
-/// Time between tested lags [s] (assumed: the channels' bandwidth is a few hertz, so 25 ms
-/// steps cover 0.5 s of memory in 20 lags).
-pub const LAG_STEP_S: f64 = 0.025;
+/// Time between tested lags [s]: 20 lags cover 1 s of memory (a car's responses to steering
+/// settle within it). Calibrated on sessions with no hidden effect (the null test): at 25 ms
+/// steps, 4 of 20 two-minute laps failed on the steering torque with 3 of 20 lags just outside
+/// the band — the replay's own floor (0.4 % of the torque's scale, from the steering
+/// pre-filter), not noise; at 50 ms the decimated residual is twice as short and that floor
+/// sits inside the band, while a 6 Hz, 1 N·m torque ripple still fails by far.
+pub const LAG_STEP_S: f64 = 0.05;
 /// Lags allowed outside the band (of 20 auto- and 41 cross-correlation lags, 0.6 expected).
 pub const ALLOWED_OUTSIDE: usize = 2;
 
@@ -145,7 +149,7 @@ mod tests {
     }
 
     /// A residual that is a smoothed copy of the input (a model error that follows it) fails
-    /// both: its autocorrelation at 25 ms is ≈ 1 and it correlates with the input.
+    /// both: its autocorrelation at 50 ms is ≈ 1 and it correlates with the input.
     #[test]
     fn a_residual_that_follows_the_input_fails() {
         let n = 20_000;

@@ -303,5 +303,5 @@ fn residual_rows(id: &Identification) -> String {
         .collect();
     table("residuals", &header, &rows)
         + "<p class=\"note\">Of the chosen model (the start model when nothing was added), on \
-           the held-out pieces, lags 25 ms apart (gap/src/identify/residual_tests.rs).</p>\n"
+           the held-out pieces, lags 50 ms apart (gap/src/identify/residual_tests.rs).</p>\n"
 }
