@@ -44,18 +44,6 @@ struct Driver {
     down_held: bool,
 }
 
-fn gear_for(model: &Model, v: f64) -> i8 {
-    let pt = &model.setup().powertrain;
-    let r = model.setup().tyres[1].p.UNLOADED_RADIUS;
-    for g in 1..=pt.ratios.len() as i8 {
-        let rpm = v / r * pt.overall_ratio(g).unwrap() * 30.0 / PI;
-        if rpm < 6200.0 {
-            return g;
-        }
-    }
-    pt.ratios.len() as i8
-}
-
 /// Run `spec` on `model` (reset to the target speed first) and return the standard channels as
 /// they are measured: the setup's measurement chain (`[measurement.*]` options) applied at the
 /// model rate before the channels are logged at `log_hz`, noise seeded with 0.
@@ -66,7 +54,7 @@ pub fn run(model: &mut Model, spec: &RunSpec) -> Channels {
 /// As [`run`], with the measurement noise seeded by `seed`.
 pub fn run_seeded(model: &mut Model, spec: &RunSpec, seed: u64) -> Channels {
     let v_target = spec.speed_kmh / 3.6;
-    let g0 = gear_for(model, v_target);
+    let g0 = model.start_gear(v_target);
     model.reset_at(v_target, g0);
     let mut d = Driver {
         int_speed: 0.0,

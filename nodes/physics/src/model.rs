@@ -306,6 +306,12 @@ impl Model {
         &self.tyres
     }
 
+    /// The gear for a rolling start at `speed_mps` (the rear wheels rolling at their unloaded
+    /// radius): [`crate::powertrain::PowertrainParams::start_gear`].
+    pub fn start_gear(&self, speed_mps: f64) -> i8 {
+        self.setup.powertrain.start_gear(speed_mps / self.p.r0[1])
+    }
+
     /// Back to standstill at the origin in 1st gear.
     pub fn reset(&mut self) {
         self.reset_at(0.0, 1);

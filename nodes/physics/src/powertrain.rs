@@ -14,6 +14,10 @@
 use crate::datafile::{DataError, DataFile};
 use std::path::Path;
 
+/// A rolling start picks the lowest gear that keeps the engine below this share of its rev
+/// limit (assumed: a driver short of the limiter, 5950 rpm of 7000).
+pub const START_GEAR_REV_SHARE: f64 = 0.85;
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct EngineParams {
     /// Full-throttle curve: engine speed [rad/s] and torque [N·m].
@@ -90,6 +94,20 @@ impl PowertrainParams {
             diff_lock_ratio: f.scalar("differential.lock_ratio", &["1"], 0.0, 1.0)?,
             diff_coupling: f.scalar("differential.coupling", &["N*m*s/rad"], 0.0, 690.0)?,
         })
+    }
+
+    /// The gear for a rolling start with the driven wheels turning at `wheel_w` [rad/s]: the
+    /// lowest that keeps the engine below [`START_GEAR_REV_SHARE`] of its rev limit (the top
+    /// gear when none does). The one gear choice of `rigsim sim`, the manoeuvres and the
+    /// replays.
+    pub fn start_gear(&self, wheel_w: f64) -> i8 {
+        let n = self.ratios.len() as i8;
+        (1..=n)
+            .find(|&g| {
+                self.overall_ratio(g)
+                    .is_some_and(|r| wheel_w * r <= START_GEAR_REV_SHARE * self.engine.rev_limit_w)
+            })
+            .unwrap_or(n.max(1))
     }
 
     /// Overall ratio (gear × final drive) of `gear` (1-based), `None` in neutral.

@@ -292,7 +292,7 @@ mod tests {
     /// With the body rolled by φ on the road, the road normal seen from the body is
     /// z_b = (0, sin φ, cos φ) (the sign of φ is the test's choice; both signs are checked). A vertical kingpin axis and a contact point t behind
     /// it (r = (−t, 0, 0)): r × Fz·z_b = (0, t·Fz·cos φ, −t·Fz·sin φ), so the moment about z is
-    /// −t·Fz·sin φ — by hand −0.03 × 3000 × sin 2° = −3.1410 N·m, where the level axes give 0.
+    /// −t·Fz·sin φ — by hand −0.03 × 3000 × sin 2° = −3.14095 N·m, where the level axes give 0.
     #[test]
     fn a_rolled_body_sees_the_road_load_tilted() {
         let (t, fz) = (0.03, 3000.0);
@@ -324,7 +324,8 @@ mod tests {
             );
             assert_eq!(level.jacking, 0.0);
         }
-        assert!((0.03f64 * 3000.0 * 2f64.to_radians().sin() - 3.1410).abs() < 1e-4);
+        // by hand: 0.03 m × 3000 N × sin 2° = 90 × 0.034899 = 3.14095 N·m
+        assert!((0.03f64 * 3000.0 * 2f64.to_radians().sin() - 3.14095).abs() < 1e-4);
     }
 
     /// The split is exact: for a general load (all six components), a steered wheel and a

@@ -10,13 +10,8 @@ use super::road::{Anchor, TrackRoad};
 use crate::inputs::Inputs;
 use crate::model::{Model, DT};
 use rigsim_schemas::{SteeringTorque, VehicleState};
+use rigsim_track::geometry::wrap_pi;
 use rigsim_track::{LapTimer, Track};
-
-/// Rolling radius used only to pick a starting gear for a rolling start [m] (assumed: typical
-/// Formula 3 rear tyre, 13" rim, ~0.30 m loaded radius).
-const START_GEAR_RADIUS_M: f64 = 0.30;
-/// A rolling start picks the lowest gear that keeps the engine below this share of its rev limit.
-const START_GEAR_REV_SHARE: f64 = 0.85;
 
 /// The model on a track.
 pub struct Sim<'a> {
@@ -46,7 +41,7 @@ impl<'a> Sim<'a> {
     }
 
     fn place_on_grid(&mut self, speed_mps: f64) {
-        let gear = start_gear(&self.model, speed_mps);
+        let gear = self.model.start_gear(speed_mps);
         self.model.reset_at(speed_mps, gear);
         self.road.set_anchor(Anchor::grid(self.track));
         self.timer.reset_position();
@@ -146,29 +141,6 @@ impl<'a> Sim<'a> {
     }
 }
 
-fn wrap_pi(a: f64) -> f64 {
-    let t = std::f64::consts::TAU;
-    let w = a.rem_euclid(t);
-    if w > std::f64::consts::PI {
-        w - t
-    } else {
-        w
-    }
-}
-
-/// Starting gear for `speed_mps`: the lowest keeping the engine under 85 % of its rev limit.
-fn start_gear(model: &Model, speed_mps: f64) -> i8 {
-    let pt = &model.setup().powertrain;
-    let wheel_w = speed_mps / START_GEAR_RADIUS_M;
-    let n = pt.ratios.len() as i8;
-    (1..=n)
-        .find(|&g| {
-            pt.overall_ratio(g)
-                .is_some_and(|r| wheel_w * r <= START_GEAR_REV_SHARE * pt.engine.rev_limit_w)
-        })
-        .unwrap_or(n.max(1))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -237,7 +209,7 @@ mod tests {
     #[test]
     fn start_gear_rises_with_speed() {
         let (model, _) = load();
-        assert_eq!(start_gear(&model, 0.0), 1);
-        assert!(start_gear(&model, 60.0) > start_gear(&model, 15.0));
+        assert_eq!(model.start_gear(0.0), 1);
+        assert!(model.start_gear(60.0) > model.start_gear(15.0));
     }
 }

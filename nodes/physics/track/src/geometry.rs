@@ -124,12 +124,18 @@ pub fn biarc(a: &Pose, b: &Pose) -> [Segment; 2] {
     ]
 }
 
+/// `a` [rad] wrapped into [−π, π): the one angle wrap of the workspace (headings of the track,
+/// the car's yaw on the track).
+pub fn wrap_pi(a: f64) -> f64 {
+    (a + PI).rem_euclid(2.0 * PI) - PI
+}
+
 /// Arc leaving (x0, y0) at heading h0 and passing through (x1, y1).
 fn arc_through(x0: f64, y0: f64, h0: f64, x1: f64, y1: f64) -> Segment {
     let (cx, cy) = (x1 - x0, y1 - y0);
     let chord = (cx * cx + cy * cy).sqrt();
     let mut theta = cy.atan2(cx) - h0; // angle from tangent to chord
-    theta = (theta + PI).rem_euclid(2.0 * PI) - PI;
+    theta = wrap_pi(theta);
     let k = 2.0 * theta.sin() / chord.max(1e-300);
     let length = if theta.abs() < 1e-9 {
         chord
@@ -140,5 +146,23 @@ fn arc_through(x0: f64, y0: f64, h0: f64, x1: f64, y1: f64) -> Segment {
         length_m: length,
         curvature_start_1pm: k,
         curvature_end_1pm: k,
+    }
+}
+
+#[cfg(test)]
+mod wrap_tests {
+    use super::*;
+
+    /// By hand: a quarter turn short of a full turn either way is a quarter turn the other
+    /// way; π itself is the range's start, −π; angles inside are untouched.
+    #[test]
+    fn wrap_pi_folds_into_minus_pi_to_pi() {
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        assert!(close(wrap_pi(1.5 * PI), -0.5 * PI));
+        assert!(close(wrap_pi(-1.5 * PI), 0.5 * PI));
+        assert!(close(wrap_pi(PI), -PI));
+        assert!(close(wrap_pi(0.5), 0.5));
+        assert!(close(wrap_pi(7.0), 7.0 - 2.0 * PI));
+        assert!(close(wrap_pi(-20.0), -20.0 + 6.0 * PI));
     }
 }

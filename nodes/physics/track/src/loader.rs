@@ -8,7 +8,7 @@ use std::path::Path;
 use crate::centreline::Centreline;
 use crate::error::TrackError;
 use crate::file_format::{RawKey, RawSegment, TrackFile};
-use crate::geometry::{biarc, Pose, Segment};
+use crate::geometry::{biarc, wrap_pi, Pose, Segment};
 use crate::profile::Profile;
 use crate::surface::{Kerb, Roughness};
 use crate::track::{Closure, SegmentInfo, Track};
@@ -254,10 +254,6 @@ fn segments_from_points(
 
 /// Picks a profile key's value and flags the fields that do not belong in that table.
 type KeyPicker = dyn Fn(&RawKey) -> (Option<f64>, [bool; 3]);
-
-fn wrap_pi(a: f64) -> f64 {
-    (a + PI).rem_euclid(2.0 * PI) - PI
-}
 
 fn build(raw: TrackFile, file: &Path) -> Result<Track, TrackError> {
     positive(file, "top level", "width_m", "m", raw.width_m)?;
