@@ -74,6 +74,8 @@ pub fn to_json(id: &Identification, updated_options: Option<&Path>) -> Value {
         "separate_by": id.separate_by,
         "unexplained_where": id.unexplained_where,
         "residual_checks": id.residual_checks,
+        "pedals": id.pedals,
+        "closest": id.closest,
         "pieces": { "train": id.pieces[0], "heldout": id.pieces[1] },
         "seconds": { "train": id.seconds[0], "heldout": id.seconds[1] },
         "replays": id.replays,
@@ -296,9 +298,25 @@ fn print_text(
         println!("  {s}");
     }
     for w in &id.unexplained_where {
+        println!("  unexplained: {}", w.describe());
+    }
+    if let Some(c) = &id.closest {
+        if let Some(s) = id.candidates.iter().find(|s| &s.name == c) {
+            println!(
+                "  closest candidate: {c} (held-out gap {:.4}, {:.0} % shrink), not named",
+                s.heldout_gap,
+                100.0 * s.shrink
+            );
+        }
+    }
+    if let Some(p) = &id.pedals {
         println!(
-            "  unexplained: {} in {} ({} signature, size {:.3})",
-            w.channel, w.class, w.signature, w.size
+            "  pedals: the model needed {:+.2} % throttle (± {:.2} %, bound {:.2} %) on {} held-out pieces: {}",
+            p.trim_pct,
+            p.se_pct,
+            p.bound_pct,
+            p.pieces,
+            if p.consistent { "consistent" } else { "inconsistent" }
         );
     }
     for c in &id.residual_checks {

@@ -36,7 +36,6 @@ use rigsim_physics::channels::Channels;
 use rigsim_physics::inputs::Drive as ModelDrive;
 use rigsim_physics::manoeuvre::fill_row;
 use rigsim_physics::{Inputs, Model, DT};
-use std::f64::consts::PI;
 
 /// Brake pressure of effort −1 [bar] (as `rigsim sim`'s speed controller).
 pub const BRAKE_BAR_PER_EFFORT: f64 = 40.0;
@@ -210,20 +209,6 @@ impl Measured<'_> {
     }
 }
 
-/// The gear the engine-speed rule wants at `v` [m/s] from rest: the lowest below 6200 rpm (as
-/// `rigsim sim` starts its runs).
-fn gear_for(model: &Model, v: f64) -> i8 {
-    let pt = &model.setup().powertrain;
-    let r = model.setup().tyres[1].p.UNLOADED_RADIUS;
-    for g in 1..=pt.ratios.len() as i8 {
-        let rpm = v / r * pt.overall_ratio(g).unwrap_or(1.0) * 30.0 / PI;
-        if rpm < 6200.0 {
-            return g;
-        }
-    }
-    pt.ratios.len() as i8
-}
-
 struct Controller {
     integ: f64,
     last_press_tick: Option<u64>,
@@ -308,7 +293,7 @@ fn run_span(
     let v0 = m.at(m.speed_kmh, ts, Hold::Linear) / 3.6;
     let g0 = match m.gear {
         Some(g) => (m.at(g, ts, Hold::Previous).round() as i8).max(1),
-        None => gear_for(model, v0),
+        None => model.start_gear(v0),
     };
     model.reset_at(v0, g0);
     let shift_ticks = (model.setup().powertrain.shift_time_s / DT).ceil() as u64 + 20;

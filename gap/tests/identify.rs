@@ -12,7 +12,7 @@
 
 mod common;
 
-use rigsim_gap::identify::{identify, Identification, IdentifyOptions, Verdict};
+use rigsim_gap::identify::{identify, Identification, IdentifyOptions, Verdict, WhereKind};
 use rigsim_gap::synth::{session, Drive};
 use rigsim_physics::channels::Channels;
 use rigsim_physics::manoeuvre::{Manoeuvre, RunSpec};
@@ -92,6 +92,21 @@ fn summary(id: &Identification) -> String {
             c.name, c.screening, c.heldout_gap, c.shrink, c.criterion, c.parameters, c.channel_gaps
         );
     }
+    if let Some(p) = &id.pedals {
+        s += &format!(
+            "  pedals: trim {:+.3} % se {:.3} % bound {:.3} % on {} pieces: {}\n",
+            p.trim_pct,
+            p.se_pct,
+            p.bound_pct,
+            p.pieces,
+            if p.consistent {
+                "consistent"
+            } else {
+                "INCONSISTENT"
+            }
+        );
+    }
+    s += &format!("  closest {:?}\n", id.closest);
     for c in &id.residual_checks {
         s += &format!(
             "  residual {} auto {} cross {} band {:.4}\n",
@@ -187,6 +202,56 @@ fn a_torque_ripple_is_unexplained() {
         id.unexplained_where
             .iter()
             .any(|w| w.channel == "steer_torque"),
+        "{s}"
+    );
+}
+
+/// An effect outside the library: half as much drag again as the model has (a car set up
+/// with more wing, or a damaged floor). At 140 km/h the model's drag is ½ρ·C_xA·v² =
+/// ½·1.225·0.65·38.9² ≈ 600 N (vehicles/f312/aero.toml), so the car has ≈ 300 N more — a
+/// few per cent of throttle at that speed. The lateral channels change with it, and a
+/// lateral candidate can partly mimic that (the aero balance was named for it, shrinking
+/// the gap 66 %, before this check). The pedals tell: the model needs less throttle than the car had to hold the
+/// same speed. The verdict must be `unexplained`, naming the pedals, never an effect.
+#[test]
+fn more_drag_is_unexplained_by_the_pedals() {
+    let spec = RunSpec {
+        manoeuvre: Manoeuvre::SineSweep {
+            amplitude_deg: 20.0,
+            freq_hz: 2.0,
+        },
+        speed_kmh: 140.0,
+        duration_s: 40.0,
+        log_hz: 200.0,
+    };
+    let id = run(&measured_manoeuvre(|o| o.drag_scale = 1.5, spec, 21));
+    let s = summary(&id);
+    assert_eq!(id.verdict, Verdict::Unexplained, "{s}");
+    let p = id
+        .pedals
+        .as_ref()
+        .expect("a session on its pedals has a pedal check");
+    // less drag in the model than in the car: it needs less throttle (negative trim)
+    assert!(!p.consistent && p.trim_pct < 0.0, "{s}");
+    assert_eq!(id.unexplained_where[0].channel, "throttle", "{s}");
+}
+
+/// An effect outside the library that a candidate mimics on the lateral channels: MF 6.1
+/// turn slip (`tyre.turn_slip`), which costs the tyres cornering force in tight corners. On
+/// a lap a 3 % slower steering ratio shrinks the gap by about 80 % — but leaves a residual
+/// that is anything but noise (nearly every autocorrelation lag outside the 99 % band on ay
+/// and yaw rate, where a right model leaves at most 6 of 20). The verdict must be `unexplained`, naming the structured channels and a
+/// closest candidate, but no effect.
+#[test]
+fn turn_slip_is_unexplained_not_a_steering_ratio() {
+    let id = run(&measured(|o| o.tyre.turn_slip = true, 60.0, 200.0, 33));
+    let s = summary(&id);
+    assert_eq!(id.verdict, Verdict::Unexplained, "{s}");
+    assert!(id.effect.is_none() && id.closest.is_some(), "{s}");
+    assert!(
+        id.unexplained_where
+            .iter()
+            .any(|w| w.kind == WhereKind::Structured),
         "{s}"
     );
 }
@@ -491,6 +556,18 @@ fn every_candidate_two_magnitudes_two_seeds() {
                     100.0 * id.gap_shrink,
                     if ok { "ok" } else { "MISS" }
                 );
+                println!(
+                    "    pedal trim {:?} %; residual lags outside (auto of 20, cross of 41): {:?}",
+                    id.pedals.as_ref().map(|p| (p.trim_pct, p.se_pct)),
+                    id.residual_checks
+                        .iter()
+                        .map(|c| (
+                            c.channel.as_str(),
+                            c.autocorrelation_outside,
+                            c.cross_correlation_outside
+                        ))
+                        .collect::<Vec<_>>()
+                );
                 if !ok {
                     failures.push(format!(
                         "{} {truth} seed {seed}\n{}",
@@ -513,8 +590,11 @@ fn null_twenty_seeds() {
     for seed in 100..120u64 {
         let id = run(&measured(|_| {}, 120.0, 200.0, seed));
         println!(
-            "seed {seed}: {:?} {:?} gap {:.4}",
-            id.verdict, id.effect, id.gap_before
+            "seed {seed}: {:?} {:?} gap {:.4} pedal trim {:?}",
+            id.verdict,
+            id.effect,
+            id.gap_before,
+            id.pedals.as_ref().map(|p| (p.trim_pct, p.se_pct))
         );
         if id.verdict != Verdict::None {
             other.push(format!("seed {seed}: {}", summary(&id)));

@@ -26,11 +26,19 @@
 //!    another single candidate's criterion is within [`CRITERION_MARGIN`] of it (`ambiguous`,
 //!    both named). Nothing explains it: `none` when the gap before is below [`NOISE_GAP`] and
 //!    the residual passes the whiteness and independence checks ([`residual_tests`]), else
-//!    `unexplained`, with the largest entries of the disagreement map as where.
+//!    `unexplained`, with the largest entries of the disagreement map as where. Whatever the
+//!    lateral channels say, a chosen model (or the start model for `none`) that needs other
+//!    pedals than the car had to hold the measured speed ([`pedal_check`]) lacks a force
+//!    along the car that no candidate has: `unexplained`, with the candidate that came
+//!    closest named as such. And an `effect` (or the best of `ambiguous`) must leave a
+//!    residual that is not structured ([`residual_tests::ResidualCheck::structured`]: more
+//!    than half the autocorrelation lags outside the band): one that shrinks the gap but leaves a response of
+//!    its own only mimics an effect the library lacks: `unexplained`, closest named.
 
 pub mod effects;
 pub mod fit;
 pub mod options_file;
+pub mod pedal_check;
 pub mod residual_tests;
 pub mod session;
 
@@ -38,6 +46,7 @@ use crate::compare::{compare, CompareOptions};
 use crate::segment::{segment, SegmentOptions};
 use effects::{library, Candidate, Setting, SplitContext};
 use fit::{minimise, predicted_reduction, Point};
+use pedal_check::{pedal_check, PedalCheck};
 use rayon::prelude::*;
 use residual_tests::ResidualCheck;
 use rigsim_physics::channels::Channels;
@@ -114,14 +123,49 @@ pub struct Scored {
     pub simulated: Option<Channels>,
 }
 
-/// Where an unexplained gap is: a gap channel (largest held-out gap first), its held-out gap
-/// (`size`), and the segment class and kind of its largest disagreement-map entry.
+/// What a [`Where`] entry is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum WhereKind {
+    /// A gap channel (largest held-out gap first): `size` its held-out gap, `class` and
+    /// `signature` the segment class and kind of its largest disagreement-map entry.
+    Gap,
+    /// The pedal check failed ([`pedal_check`]): `channel` is `throttle`, `size` the mean trim
+    /// as a fraction of full throttle, `signature` it in words.
+    Pedals,
+    /// The best candidate (`class`) shrank the gap but left this channel's residual structured
+    /// ([`ResidualCheck::structured`]): `size` the channel's held-out gap after it,
+    /// `signature` the lags outside the band.
+    Structured,
+}
+
+/// Where an unexplained gap is: a failed pedal check first, then channels a rejected
+/// candidate left structured, then the gap channels.
 #[derive(Debug, Clone, Serialize)]
 pub struct Where {
+    pub kind: WhereKind,
     pub channel: String,
     pub class: String,
     pub signature: String,
     pub size: f64,
+}
+
+impl Where {
+    /// In words, as the CLI and the report say it.
+    pub fn describe(&self) -> String {
+        match self.kind {
+            WhereKind::Pedals => format!("along the car: {}", self.signature),
+            WhereKind::Structured => format!(
+                "{} after {}: its residual is still structured, {}, so {} only mimics part \
+                 of an effect the library does not have (gap after {:.3})",
+                self.channel, self.class, self.signature, self.class, self.size
+            ),
+            WhereKind::Gap => format!(
+                "{} in {} segments ({} signature, size {:.3})",
+                self.channel, self.class, self.signature, self.size
+            ),
+        }
+    }
 }
 
 /// The whole identification.
@@ -142,8 +186,15 @@ pub struct Identification {
     pub separate_by: Option<String>,
     /// For `unexplained`: where the gap is (the largest entries of the disagreement map).
     pub unexplained_where: Vec<Where>,
-    /// The residual checks of the chosen model (the start model when nothing was added).
+    /// The residual checks of the chosen model (the best alternative for `ambiguous`; the
+    /// start model when nothing was added or a candidate was rejected).
     pub residual_checks: Vec<ResidualCheck>,
+    /// The pedal check ([`pedal_check`]) of the chosen model (the best of the alternatives,
+    /// or the start model); `None` when the session is not replayed on its pedals.
+    pub pedals: Option<PedalCheck>,
+    /// For `unexplained`: the candidate that came closest (the one rejected by the pedal or
+    /// structure check, else the best fitted by criterion), if any.
+    pub closest: Option<String>,
     /// Training / held-out pieces and seconds.
     pub pieces: [usize; 2],
     pub seconds: [f64; 2],
@@ -487,16 +538,55 @@ pub fn identify(
             Vec::new(),
         ),
     };
-    let final_sim = chosen
-        .and_then(|c| c.simulated.clone())
-        .unwrap_or_else(|| sim0.clone());
-    let checks = residual_checks(&session, &final_sim);
-    // `none` also needs the residual to look like noise
-    let verdict = if verdict == Verdict::None && !checks.iter().all(|c| c.white && c.independent) {
-        Verdict::Unexplained
-    } else {
-        verdict
+    // the model the verdict rests on: the chosen effect, the best of the alternatives, or the
+    // start model
+    let verdict_model = chosen.or(explaining.first().copied());
+    let model_sim = verdict_model
+        .and_then(|c| c.simulated.as_ref())
+        .unwrap_or(&sim0);
+    let model_checks = residual_checks(&session, model_sim);
+    // a model that needs other pedals than the car had to hold its speed lacks a force along
+    // the car that no candidate has: nothing known explains the session, whatever the lateral
+    // channels say
+    let pedals = pedal_check(&session, model_sim);
+    let pedals_fail = pedals.as_ref().is_some_and(|p| !p.consistent);
+    // an added effect must leave a residual that is not structured: one that shrinks the gap
+    // but leaves a response it does not have only mimics the missing effect
+    let structured: Vec<&ResidualCheck> = match verdict_model {
+        Some(_) => model_checks.iter().filter(|c| c.structured()).collect(),
+        None => Vec::new(),
     };
+    let verdict = match verdict {
+        _ if pedals_fail => Verdict::Unexplained,
+        Verdict::Effect | Verdict::Ambiguous if !structured.is_empty() => Verdict::Unexplained,
+        // `none` also needs the residual to look like noise
+        Verdict::None if !model_checks.iter().all(|c| c.white && c.independent) => {
+            Verdict::Unexplained
+        }
+        v => v,
+    };
+    let rejected = if verdict == Verdict::Unexplained {
+        verdict_model
+    } else {
+        None
+    };
+    let (chosen, alternatives) = if verdict == Verdict::Unexplained {
+        (None, Vec::new())
+    } else {
+        (chosen, alternatives)
+    };
+    // the checks of what is reported: the start model when a candidate was rejected
+    let checks = match rejected {
+        Some(_) => residual_checks(&session, &sim0),
+        None => model_checks.clone(),
+    };
+    let closest = (verdict == Verdict::Unexplained)
+        .then(|| {
+            rejected
+                .or(scored.iter().find(|s| s.fitted))
+                .map(|s| s.name.clone())
+        })
+        .flatten();
     let separate_by = (verdict == Verdict::Ambiguous).then(|| separating(&scored, &alternatives));
     // where: the gap channels by their held-out gap, each with its largest entry of the
     // disagreement map (the segment class and kind of disagreement)
@@ -505,29 +595,64 @@ pub fn identify(
         let cmp = compare(measured, &sim0, &segs, &CompareOptions::default());
         let mut by_gap = channel_gaps_before.clone();
         by_gap.sort_by(|a, b| b.1.total_cmp(&a.1));
-        by_gap
-            .iter()
-            .filter(|(_, g)| *g >= 0.5 * NOISE_GAP)
-            .map(
-                |(c, g)| match cmp.signatures.iter().find(|s| s.channel == *c) {
-                    Some(s) => Where {
-                        channel: c.to_string(),
-                        class: s.class.to_string(),
-                        signature: serde_json::to_value(s.kind)
-                            .ok()
-                            .and_then(|v| v.as_str().map(String::from))
-                            .unwrap_or_default(),
-                        size: *g,
-                    },
-                    None => Where {
-                        channel: c.to_string(),
-                        class: "every class".into(),
-                        signature: "none of the map's kinds (not an offset, gain, lag, phase, \
+        let along = pedals.iter().filter(|p| !p.consistent).map(|p| Where {
+            kind: WhereKind::Pedals,
+            channel: "throttle".into(),
+            class: "off the brake".into(),
+            signature: p.describe(),
+            size: p.trim_pct.abs() / 100.0,
+        });
+        let mimic = rejected.into_iter().flat_map(|r| {
+            structured
+                .iter()
+                .filter(|_| !pedals_fail)
+                .map(move |c| Where {
+                    kind: WhereKind::Structured,
+                    channel: c.channel.clone(),
+                    class: r.name.clone(),
+                    signature: format!(
+                        "{} of {} autocorrelation lags outside the 99 % band where a right \
+                         model leaves a few",
+                        c.autocorrelation_outside,
+                        residual_tests::LAGS,
+                    ),
+                    size: r
+                        .channel_gaps
+                        .iter()
+                        .find(|(n, _)| *n == c.channel)
+                        .map_or(0.0, |g| g.1),
+                })
+        });
+        along
+            .chain(mimic)
+            .chain(
+                by_gap
+                    .iter()
+                    .filter(|(_, g)| *g >= 0.5 * NOISE_GAP)
+                    .map(
+                        |(c, g)| match cmp.signatures.iter().find(|s| s.channel == *c) {
+                            Some(s) => Where {
+                                kind: WhereKind::Gap,
+                                channel: c.to_string(),
+                                class: s.class.to_string(),
+                                signature: serde_json::to_value(s.kind)
+                                    .ok()
+                                    .and_then(|v| v.as_str().map(String::from))
+                                    .unwrap_or_default(),
+                                size: *g,
+                            },
+                            None => Where {
+                                kind: WhereKind::Gap,
+                                channel: c.to_string(),
+                                class: "every class".into(),
+                                signature:
+                                    "none of the map's kinds (not an offset, gain, lag, phase, \
                                     speed, load or saturation)"
-                            .into(),
-                        size: *g,
-                    },
-                },
+                                        .into(),
+                                size: *g,
+                            },
+                        },
+                    ),
             )
             .collect()
     } else {
@@ -551,6 +676,8 @@ pub fn identify(
         separate_by,
         unexplained_where,
         residual_checks: checks,
+        pedals,
+        closest,
         pieces,
         seconds,
         replays,

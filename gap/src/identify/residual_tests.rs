@@ -24,6 +24,16 @@ pub const LAG_STEP_S: f64 = 0.05;
 /// Lags allowed outside the band (of 20 auto- and 41 cross-correlation lags, 0.6 expected).
 pub const ALLOWED_OUTSIDE: usize = 2;
 
+/// A residual with more than this share of its autocorrelation lags outside the band is
+/// *structured*: what is left is a response the model does not have, not noise with a little
+/// of the replay's floor in it. Measured on the issue-19 matrix: a right model leaves at most
+/// 6 of 20 outside (72 correct fits); a candidate that only mimics an effect outside the
+/// library leaves 18–20 of 20 on some channel (turn slip fitted as a 3 % slower steering
+/// ratio, two laps). Only the autocorrelation counts: the cross-correlation with the steering
+/// also catches a right candidate fitted 1.5 % off its change (a steering ratio 0.9212 for
+/// 0.92 left 37 of 41 input lags outside on the torque, 3 of 20 autocorrelation lags) [-].
+pub const STRUCTURED_SHARE: f64 = 0.5;
+
 /// The outcome for one channel.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ResidualCheck {
@@ -36,6 +46,13 @@ pub struct ResidualCheck {
     pub band: f64,
     pub white: bool,
     pub independent: bool,
+}
+
+impl ResidualCheck {
+    /// More than [`STRUCTURED_SHARE`] of the autocorrelation lags outside the band.
+    pub fn structured(&self) -> bool {
+        self.autocorrelation_outside as f64 > STRUCTURED_SHARE * LAGS as f64
+    }
 }
 
 /// Normalised correlation of `a` against `b` shifted by `lag` samples (b later), pooled over

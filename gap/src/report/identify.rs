@@ -70,12 +70,34 @@ pub fn render(r: &IdentifyReport) -> Result<String, PlotError> {
         summary.push_str(&format!("<p>{}</p>\n", escape(s)));
     }
     for w in &id.unexplained_where {
+        summary.push_str(&format!("<p>Unexplained: {}.</p>\n", escape(&w.describe())));
+    }
+    if let Some(c) = &id.closest {
+        if let Some(s) = id.candidates.iter().find(|s| &s.name == c) {
+            summary.push_str(&format!(
+                "<p>Closest candidate, not named: {} ({}), held-out gap {:.4}, {:.0} % \
+                 shrink.</p>\n",
+                escape(c),
+                escape(&params(&s.parameters)),
+                s.heldout_gap,
+                100.0 * s.shrink
+            ));
+        }
+    }
+    if let Some(p) = &id.pedals {
         summary.push_str(&format!(
-            "<p>Unexplained: {} in {} segments ({} signature, size {:.3}).</p>\n",
-            escape(&w.channel),
-            escape(&w.class),
-            escape(&w.signature),
-            w.size
+            "<p>Pedals: to hold the measured speed the model needed {:+.2} % throttle \
+             (± {:.2} %, bound {:.2} %) on {} held-out pieces ({:.0} s off the brake): {}.</p>\n",
+            p.trim_pct,
+            p.se_pct,
+            p.bound_pct,
+            p.pieces,
+            p.seconds,
+            if p.consistent {
+                "consistent"
+            } else {
+                "inconsistent"
+            }
         ));
     }
     if let Some(p) = r.updated_options {
