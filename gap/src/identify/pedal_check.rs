@@ -21,10 +21,13 @@ use crate::replay::{Drive, TRIM_BRAKE_ON_BAR};
 use rigsim_physics::channels::Channels;
 use serde::Serialize;
 
-/// A mean trim below this is within what the replay needs on an unchanged model [% of full
-/// throttle]. Measured (issue 19 closing note): on sessions with no hidden effect the mean
-/// trim stays within ±0.3 % (laps and manoeuvres, 200 Hz); a drag 1.5 times the model's at
-/// 140 km/h needs about −5 %.
+/// A mean trim below this is within what a right model may need [% of full throttle].
+/// Measured: on the replay of a right model the mean trim is within ±0.02 % (20 null laps,
+/// standard error ≈ 0.013 %; the 76 correct fits of the identification matrix); a drag 1.5
+/// times the model's needs −6.7 % on a 140 km/h sine sweep and −10.6 ± 2.0 % on a lap. The
+/// floor is set far above the replay's own (assumed: a real logger's throttle potentiometer
+/// and the engine's torque map are not known to better than about 1 %), so only a real force
+/// along the car fails the check.
 pub const TRIM_FLOOR_PCT: f64 = 1.0;
 /// Samples a piece needs off the brake and unclamped to count (0.5 s at 200 Hz).
 pub const MIN_SAMPLES: usize = 100;
