@@ -128,7 +128,8 @@ pub struct Scored {
 #[serde(rename_all = "lowercase")]
 pub enum WhereKind {
     /// A gap channel (largest held-out gap first): `size` its held-out gap, `class` and
-    /// `signature` the segment class and kind of its largest disagreement-map entry.
+    /// `signature` the segment class and kind of its largest disagreement-map entry (both
+    /// empty when the map has no entry for it).
     Gap,
     /// The pedal check failed ([`pedal_check`]): `channel` is `throttle`, `size` the mean trim
     /// as a fraction of full throttle, `signature` it in words.
@@ -160,9 +161,14 @@ impl Where {
                  of an effect the library does not have (gap after {:.3})",
                 self.channel, self.class, self.signature, self.class, self.size
             ),
+            WhereKind::Gap if self.class.is_empty() => format!(
+                "{}, held-out gap {:.3}, of none of the disagreement map's kinds (not an \
+                 offset, gain, lag, phase, speed, load or saturation)",
+                self.channel, self.size
+            ),
             WhereKind::Gap => format!(
-                "{} in {} segments ({} signature, size {:.3})",
-                self.channel, self.class, self.signature, self.size
+                "{}, held-out gap {:.3}, largest in {} segments, as a {} disagreement",
+                self.channel, self.size, self.class, self.signature
             ),
         }
     }
@@ -644,11 +650,8 @@ pub fn identify(
                             None => Where {
                                 kind: WhereKind::Gap,
                                 channel: c.to_string(),
-                                class: "every class".into(),
-                                signature:
-                                    "none of the map's kinds (not an offset, gain, lag, phase, \
-                                    speed, load or saturation)"
-                                        .into(),
+                                class: String::new(),
+                                signature: String::new(),
                                 size: *g,
                             },
                         },

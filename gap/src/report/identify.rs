@@ -280,7 +280,10 @@ fn traces(r: &IdentifyReport) -> Result<String, PlotError> {
     let id = r.identification;
     let t = r.measured.column("t").unwrap_or(&[]);
     let mut h = String::new();
-    for c in GAP_CHANNELS {
+    // with a pedal check, the throttle too: the simulated one is what the model needed to hold
+    // the measured speed (the measured throttle plus the replay's trim)
+    let pedals = id.pedals.is_some().then_some("throttle");
+    for c in GAP_CHANNELS.iter().copied().chain(pedals) {
         let (Some(m), Some(b)) = (r.measured.column(c), id.simulated_before.column(c)) else {
             continue;
         };
@@ -324,6 +327,7 @@ fn residual_rows(id: &Identification) -> String {
         })
         .collect();
     table("residuals", &header, &rows)
-        + "<p class=\"note\">Of the chosen model (the start model when nothing was added), on \
+        + "<p class=\"note\">Of the chosen model (the start model when nothing was added or \
+           a candidate was rejected), on \
            the held-out pieces, lags 50 ms apart (gap/src/identify/residual_tests.rs).</p>\n"
 }
