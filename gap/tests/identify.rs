@@ -70,6 +70,12 @@ fn run(m: &Channels) -> Identification {
     if std::env::var("RIGSIM_SHOW").is_ok() {
         eprintln!("{}", summary(&id));
     }
+    // whatever the session, `unexplained` always says where
+    assert!(
+        id.verdict != Verdict::Unexplained || !id.unexplained_where.is_empty(),
+        "unexplained without where\n{}",
+        summary(&id)
+    );
     id
 }
 

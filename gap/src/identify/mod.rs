@@ -138,10 +138,14 @@ pub enum WhereKind {
     /// ([`ResidualCheck::structured`]): `size` the channel's held-out gap after it,
     /// `signature` the lags outside the band.
     Structured,
+    /// The gap is within the replay's floor but this channel's residual fails the noise
+    /// checks: `size` its held-out gap, `signature` the lags outside the band.
+    Residual,
 }
 
 /// Where an unexplained gap is: a failed pedal check first, then channels a rejected
-/// candidate left structured, then the gap channels.
+/// candidate left structured, then (for a gap within the floor) the channels whose residual
+/// is not noise, then the gap channels.
 #[derive(Debug, Clone, Serialize)]
 pub struct Where {
     pub kind: WhereKind,
@@ -160,6 +164,11 @@ impl Where {
                 "{} after {}: its residual is still structured, {}, so {} only mimics part \
                  of an effect the library does not have (gap after {:.3})",
                 self.channel, self.class, self.signature, self.class, self.size
+            ),
+            WhereKind::Residual => format!(
+                "{}: a held-out gap of only {:.3}, but a residual that is not noise ({}): a \
+                 small effect that no candidate explains",
+                self.channel, self.size, self.signature
             ),
             WhereKind::Gap if self.class.is_empty() => format!(
                 "{}, held-out gap {:.3}, of none of the disagreement map's kinds (not an \
@@ -608,6 +617,29 @@ pub fn identify(
             signature: p.describe(),
             size: p.trim_pct.abs() / 100.0,
         });
+        // a gap within the replay's floor, but a residual that is not noise: the checks say
+        // where (the gap channels below would not: they are too small to list)
+        let small = rejected.is_none() && !pedals_fail && gap_before < NOISE_GAP;
+        let not_noise = checks
+            .iter()
+            .filter(move |c| small && !(c.white && c.independent))
+            .map(|c| Where {
+                kind: WhereKind::Residual,
+                channel: c.channel.clone(),
+                class: String::new(),
+                signature: format!(
+                    "{} of {} autocorrelation lags and {} of {} input cross-correlation lags \
+                     outside the 99 % band",
+                    c.autocorrelation_outside,
+                    residual_tests::LAGS,
+                    c.cross_correlation_outside,
+                    2 * residual_tests::LAGS + 1
+                ),
+                size: channel_gaps_before
+                    .iter()
+                    .find(|(n, _)| *n == c.channel)
+                    .map_or(0.0, |g| g.1),
+            });
         let mimic = rejected.into_iter().flat_map(|r| {
             structured
                 .iter()
@@ -631,6 +663,7 @@ pub fn identify(
         });
         along
             .chain(mimic)
+            .chain(not_noise)
             .chain(
                 by_gap
                     .iter()
