@@ -101,7 +101,16 @@ fn synth_then_identify_from_the_command_line() {
     let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
     assert!(html.contains("Verdict: effect"), "verdict in the report");
     assert!(html.contains("<td class=\"t\">steer_torque_gain</td>"));
-    assert_eq!(html.matches("<svg").count(), 3, "one trace per gap channel");
+    // one trace per gap channel, and the throttle when there is a pedal check (a session
+    // with pedals: measured throttle against what the model needed)
+    let pedal_trace = usize::from(!j["pedals"].is_null());
+    assert_eq!(pedal_trace, 1, "a synth session has pedals: {j:#}");
+    assert_eq!(
+        html.matches("<svg").count(),
+        3 + pedal_trace,
+        "one trace per gap channel and the throttle"
+    );
+    assert!(html.contains("throttle [%]"), "the throttle trace");
     assert!(html.contains(">after<"), "the after line's legend");
     let leftovers: Vec<_> = std::fs::read_dir(&out)
         .unwrap()
