@@ -199,7 +199,8 @@ pub struct Identification {
     pub candidates: Vec<Scored>,
     /// For `ambiguous`: what would separate the alternatives.
     pub separate_by: Option<String>,
-    /// For `unexplained`: where the gap is (the largest entries of the disagreement map).
+    /// For `unexplained`: where the gap is ([`Where`]: a failed pedal check, channels a
+    /// rejected candidate left structured, residuals that are not noise, the gap channels).
     pub unexplained_where: Vec<Where>,
     /// The residual checks of the chosen model (the best alternative for `ambiguous`; the
     /// start model when nothing was added or a candidate was rejected).
