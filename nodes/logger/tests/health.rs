@@ -35,8 +35,8 @@ fn wait_health(
 
 #[test]
 #[ignore = "quarantined: in CI the logger's zenoh link to this test's hub expired (10 s lease) \
-            in 2 of 3 runs on 2026-12-24, while it passed alone 4 of 4; .ci/run runs it on its \
-            own, up to three tries, and prints every failure"]
+            in 3 of 4 CI runs on 2026-12-24 and then alone too; cause not found; run it by hand \
+            with --ignored"]
 fn undecodable_payloads_are_counted_per_topic_in_node_health_and_the_file() {
     let rig = format!("undec{}", std::process::id());
     let dir = tempfile::tempdir().unwrap();
