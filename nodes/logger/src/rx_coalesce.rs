@@ -11,8 +11,10 @@
 //! many bytes are queued. [`RxCoalescer`] sets a high mark on each connected TCP socket of this
 //! process (all of them zenoh links: the logger opens no other), and once per drain period
 //! opens them: it lowers the mark to 1 byte, which makes the kernel signal the queued data at
-//! once (`tcp_set_rcvlowat` calls `tcp_data_ready`), and raises it again when the logger's main
-//! loop has drained its queue (that work is the window in which zenoh reads). zenoh reads the
+//! once (`tcp_set_rcvlowat` calls `tcp_data_ready`), and raises it again once the logger's main
+//! loop has drained its queue and zenoh has begun reading every socket that held bytes (the
+//! mark must stay low until then: epoll checks the mark again when the reader collects the
+//! event, see [`RxCoalescer::open_while`]). zenoh reads the
 //! bytes that are there on each wake-up whatever the mark (a non-blocking `recv` returns what is
 //! queued), so nothing is held back but the wake-up.
 //!
@@ -42,6 +44,16 @@ pub const HIGH_MARK_BYTES: i32 = 128 * 1024;
 /// Receive buffer each managed socket gets at least [bytes, as `getsockopt(SO_RCVBUF)` reports
 /// it: the kernel doubles the value asked for, and caps it at `net.core.rmem_max` × 2].
 pub const RCVBUF_BYTES: i32 = 8 * HIGH_MARK_BYTES;
+
+/// Longest an opening waits for zenoh to start reading the sockets that hold bytes [s]. zenoh's
+/// receive thread reacts within well under a millisecond when it is not held up; a reader
+/// stalled longer (a paused VM) gets the bytes at a later opening. 100 openings a lease (10 s)
+/// each this long: a link expires only if its reader cannot run for 20 ms at every one of them.
+pub const OPENING_MAX: Duration = Duration::from_millis(20);
+
+/// How often an opening looks whether the reading has begun [s]: the logger's thread sleeps in
+/// between, which leaves the CPU to zenoh's receive thread on a 2-core PC.
+const OPENING_POLL: Duration = Duration::from_micros(200);
 
 /// Sets and toggles `SO_RCVLOWAT` on TCP sockets.
 pub struct RxCoalescer {
@@ -77,25 +89,47 @@ impl RxCoalescer {
     }
 
     /// Lets queued bytes through while `work` runs: lowers the mark (the kernel wakes zenoh's
-    /// receive thread for every socket with bytes queued), runs `work`, raises the mark again.
-    /// The caller's own work is the window, so an opening costs no extra wake-up or wait. A
-    /// socket zenoh has not read by the time the mark is raised keeps its bytes for the next
-    /// opening (or until [`HIGH_MARK_BYTES`] have queued): later, never lost. Re-scans the
-    /// process's sockets once a second (new peers connect, links close).
+    /// receive thread for every socket with bytes queued), runs `work`, then waits until zenoh
+    /// has begun reading every socket that held bytes (at most [`OPENING_MAX`]), and raises the
+    /// mark again. Re-scans the process's sockets once a second (new peers connect, links close).
+    ///
+    /// Why the wait: lowering the mark only queues a readiness event; epoll checks the socket
+    /// again when the reader collects it, and with the mark already back up it finds the socket
+    /// "not readable" and drops the event (edge-triggered, so nothing repeats it). Raising the
+    /// mark as soon as `work` returned lost most openings on this VM (the reader thread is
+    /// woken but runs after a few tens of µs): a link carrying only zenoh's keep-alives was then
+    /// not read for 10 s and expired, and the logger lost its session
+    /// (`tests/rx_coalesce.rs::every_opening_wakes_a_reader_that_collects_its_event_late`).
+    /// A socket zenoh has still not read when the wait ends keeps its bytes for the next
+    /// opening (or until [`HIGH_MARK_BYTES`] have queued): later, never lost.
     pub fn open_while<R>(&mut self, work: impl FnOnce() -> R) -> R {
         if let Some(last) = self.last_scan {
             if last.is_none_or(|t| t.elapsed() >= Duration::from_secs(1)) {
                 self.rescan();
             }
         }
+        let held: Vec<i32> = self.fds.iter().map(|&fd| queued_bytes(fd)).collect();
         for &fd in &self.fds {
             set_rcvlowat(fd, 1);
         }
         let r = work();
+        let until = Instant::now() + OPENING_MAX;
+        while !self.reading_began(&held) && Instant::now() < until {
+            std::thread::sleep(OPENING_POLL);
+        }
         for &fd in &self.fds {
             set_rcvlowat(fd, HIGH_MARK_BYTES);
         }
         r
+    }
+
+    /// Whether every socket that held bytes when the opening began has been read since: it holds
+    /// fewer bytes now (zenoh, once woken, reads a socket until it is empty).
+    fn reading_began(&self, held: &[i32]) -> bool {
+        self.fds
+            .iter()
+            .zip(held)
+            .all(|(&fd, &h)| h == 0 || queued_bytes(fd) < h)
     }
 
     /// Finds the connected TCP sockets of this process and gives new ones the high mark.

@@ -162,3 +162,64 @@ fn release_lets_everything_through_and_says_whether_it_was_read() {
     );
     assert_eq!(reader.join().unwrap(), 1000);
 }
+
+/// A reader thread parked in an edge-triggered `epoll_wait` (zenoh's receive thread) that reads
+/// what is queued each time it is woken; returns the total it has read so far.
+fn spawn_reader(
+    server: TcpStream,
+) -> (
+    std::sync::Arc<std::sync::atomic::AtomicUsize>,
+    std::sync::Arc<std::sync::atomic::AtomicBool>,
+) {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    let total = std::sync::Arc::new(AtomicUsize::new(0));
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    let (t, s) = (total.clone(), stop.clone());
+    std::thread::spawn(move || {
+        let mut server = server;
+        let ep = EdgeEpoll::on(server.as_raw_fd());
+        while !s.load(Ordering::Relaxed) {
+            if ep.woke_within(50) {
+                t.fetch_add(read_queued(&mut server), Ordering::Relaxed);
+            }
+        }
+    });
+    (total, stop)
+}
+
+/// The logger opens its sockets with almost no work to do when its queues are empty, so the mark
+/// can be raised again before the woken reader collects its event; epoll then checks the socket
+/// anew, finds it below the mark and drops the event. Each opening must still hand the bytes
+/// over: else a link that carries only keep-alives is never read and expires (10 s lease) —
+/// what the logger's health test saw in CI.
+#[test]
+fn every_opening_wakes_a_reader_that_collects_its_event_late() {
+    use std::sync::atomic::Ordering;
+    let (_l, mut client, server) = connected_pair();
+    let mut c = RxCoalescer::for_sockets(&[server.as_raw_fd()]);
+    let (total, stop) = spawn_reader(server);
+    for round in 1..=20usize {
+        // A keep-alive-sized message, far under the mark: it waits for the opening.
+        client.write_all(&[0xA5; 4]).unwrap();
+        std::thread::sleep(Duration::from_millis(20));
+        assert_eq!(
+            total.load(Ordering::Relaxed),
+            4 * (round - 1),
+            "round {round}: bytes under the mark woke the reader"
+        );
+        // An opening with nothing else to do, as the logger's drain of empty queues.
+        c.open_while(|| ());
+        // The opening is over (the mark is back up): what it let through is read without
+        // another opening. 1 s of slack for a loaded machine; no timing is asserted.
+        let until = std::time::Instant::now() + Duration::from_secs(1);
+        while total.load(Ordering::Relaxed) < 4 * round && std::time::Instant::now() < until {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        assert_eq!(
+            total.load(Ordering::Relaxed),
+            4 * round,
+            "round {round}: the opening did not hand the queued bytes to the reader"
+        );
+    }
+    stop.store(true, Ordering::Relaxed);
+}
