@@ -8,8 +8,6 @@
 mod common;
 use rigsim_logger::info::read_info;
 use rigsim_schemas::{NodeHealth, SimControl, SteeringTorque, VehicleState};
-use std::io::{BufRead, BufReader};
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 /// The logger's latest health counters of `topic`, waiting up to `timeout` for one that
@@ -34,9 +32,6 @@ fn wait_health(
 }
 
 #[test]
-#[ignore = "quarantined: in CI the logger's zenoh link to this test's hub expired (10 s lease) \
-            in 3 of 4 CI runs on 2026-12-24 and then alone too; cause not found; run it by hand \
-            with --ignored"]
 fn undecodable_payloads_are_counted_per_topic_in_node_health_and_the_file() {
     let rig = format!("undec{}", std::process::id());
     let dir = tempfile::tempdir().unwrap();
@@ -46,23 +41,7 @@ fn undecodable_payloads_are_counted_per_topic_in_node_health_and_the_file() {
         .queue_on::<NodeHealth>(topics.health("logger"), 256)
         .unwrap();
 
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rigsim-logger"))
-        .args(["--rig", &rig, "--connect", &endpoint])
-        .args(["--listen", "tcp/127.0.0.1:0", "--out-dir"])
-        .arg(dir.path())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
-    loop {
-        let line = lines
-            .next()
-            .expect("logger exited before recording")
-            .unwrap();
-        if line.starts_with("recording ") {
-            break;
-        }
-    }
+    let logger = common::LoggerProcess::start(&rig, &endpoint, dir.path());
 
     let vs_key = topics.of::<VehicleState>();
     let st_key = topics.of::<SteeringTorque>();
@@ -123,20 +102,7 @@ fn undecodable_payloads_are_counted_per_topic_in_node_health_and_the_file() {
     assert_eq!(vs.undecodable, 3, "{vs:?}");
     assert_eq!(st.undecodable, 2, "{st:?}");
 
-    // SAFETY: kill() with the pid of our own child and a standard signal.
-    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
-    let mut path = None;
-    for line in lines {
-        let line = line.unwrap();
-        if let Some(rest) = line.strip_prefix("wrote ") {
-            path = Some(rest.split(" (").next().unwrap().to_string());
-        }
-    }
-    assert!(child.wait().unwrap().success());
-    let info = read_info(std::path::Path::new(
-        &path.expect("the logger names its file"),
-    ))
-    .unwrap();
+    let info = read_info(&logger.stop()).unwrap();
     // The file agrees with the health message. Valid messages are written: the one on
     // steering/torque, and on vehicle/state those sent once the logger's subscription had
     // reached this session (the first ones may have gone out before it, to nobody).

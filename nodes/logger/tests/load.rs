@@ -22,8 +22,6 @@
 mod common;
 use rigsim_logger::info::read_info;
 use rigsim_schemas::{DriverInputs, FfbStatus, SteeringTorque, VehicleState, WheelState};
-use std::io::{BufRead, BufReader};
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn run_load(seconds: u64, strict_end_to_end: bool) {
@@ -31,30 +29,7 @@ fn run_load(seconds: u64, strict_end_to_end: bool) {
     let dir = tempfile::tempdir().unwrap();
     let (node, endpoint) = common::hub("loadpub", &rig);
 
-    let mut child = Command::new(env!("CARGO_BIN_EXE_rigsim-logger"))
-        .args([
-            "--rig",
-            &rig,
-            "--connect",
-            &endpoint,
-            "--listen",
-            "tcp/127.0.0.1:0",
-            "--out-dir",
-        ])
-        .arg(dir.path())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut lines = BufReader::new(child.stdout.take().unwrap()).lines();
-    loop {
-        let line = lines
-            .next()
-            .expect("logger exited before recording")
-            .unwrap();
-        if line.starts_with("recording ") {
-            break;
-        }
-    }
+    let logger = common::LoggerProcess::start(&rig, &endpoint, dir.path());
     // Let the logger's subscription reach this session before the first put.
     std::thread::sleep(Duration::from_secs(1));
 
@@ -87,21 +62,7 @@ fn run_load(seconds: u64, strict_end_to_end: bool) {
     }
     let elapsed = start.elapsed().as_secs_f64();
     std::thread::sleep(Duration::from_secs(1));
-    // SAFETY: kill() with a valid pid of our own child and a standard signal.
-    unsafe { libc::kill(child.id() as i32, libc::SIGTERM) };
-    let mut path = None;
-    for line in lines {
-        let line = line.unwrap();
-        println!("logger: {line}");
-        if let Some(rest) = line.strip_prefix("wrote ") {
-            path = Some(rest.split(" (").next().unwrap().to_string());
-        }
-    }
-    assert!(child.wait().unwrap().success());
-    let info = read_info(std::path::Path::new(
-        &path.expect("the logger names the file it wrote"),
-    ))
-    .unwrap();
+    let info = read_info(&logger.stop()).unwrap();
     print!("{info}");
     assert!(info.complete);
     let topics = node.topics();
