@@ -1,7 +1,7 @@
 //! The road under the car, as the model sees it: a height above the world's z = 0 plane at a
 //! world (x, y) [m] and the surface normal there. Flat by default; a track crate can implement
 //! [`Road`] for bumps, elevation and banking. The model loads each tyre along the normal and
-//! keeps its forces in the road plane (model.rs, contact frame), so grade and banking act
+//! keeps its forces in the road plane (model/mod.rs, contact frame), so grade and banking act
 //! through the normal's tilt.
 
 /// Baseline of the default normal's forward differences [m]: about a quarter of the F312 tyre's

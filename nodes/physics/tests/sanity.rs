@@ -107,7 +107,7 @@ fn understeer_gradient_is_positive() {
 ///   ΔFz_i·t_i = K_t,i·φ_i = K_s,i·(φ − φ_i) + G_i,   G_i = m·ay·share_i·h_rc,i (geometric part),
 ///   Σ K_s,i·(φ − φ_i) = m·ay·(h − h_rc_axis)          (elastic part carries the rest),
 /// a linear system solved below. Whole-car mass at the CG height: the model's own simplification
-/// (its unsprung masses move with the body, module doc of model.rs). ay is the ground-plane
+/// (its unsprung masses move with the body, module doc of model/mod.rs). ay is the ground-plane
 /// lateral acceleration vx·r of the steady turn. Front share and total within 10 % (what the
 /// formula leaves out: roll-centre migration with travel, the per-wheel jacking force with
 /// unequal left/right Fy, the CG's lateral shift with roll).

@@ -1,0 +1,184 @@
+//! Corner stages of a substep: where each wheel is relative to the body (kinematics), the
+//! suspension force it pushes the body up with, and what its contact force does to the body and
+//! to the wheel (the corner's share of the body loads).
+
+use super::params::Params;
+use super::tyre_stage::TyreForces;
+use super::vec3::{add3, cross3, mul, mul_t, scale3, sub3, v3, Mat3};
+use super::{side, State};
+use crate::road::Road;
+use crate::setup::Options;
+use rigsim_vehicle::{Corner, KcSample, KcTables};
+
+/// Where the four corners are at the start of a substep (index fl, fr, rl, rr).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct CornerKinematics {
+    /// Wheel travel from design [m], + = bump: unsprung height minus the body point's height.
+    pub travel: [f64; 4],
+    /// Its rate [m/s].
+    pub travel_rate: [f64; 4],
+    /// The K&C sample at (travel, rack travel) (rack 0 on the rear).
+    pub kc: [KcSample; 4],
+    /// `sin_cos` of each wheel's steer angle (the sample's `steer_rad`).
+    pub steer_sin_cos: [(f64, f64); 4],
+    /// CG → contact point, world axes [m].
+    pub r_cw: [[f64; 3]; 4],
+    /// Road height under each contact point [m].
+    pub road_h: [f64; 4],
+    /// Unit road normal under each contact point, world axes.
+    pub normal: [[f64; 3]; 4],
+}
+
+/// Stage 2: corner kinematics. Wheel travel is the unsprung mass's height over the body point
+/// above it (the design wheel centre carried by the body: position + R·r), its rate the
+/// difference of their vertical velocities (world z of R (v + ω × r)); the K&C tables give the
+/// wheel's geometry at that travel and `rack_m` [m] of rack travel, and the road is sampled
+/// under the contact point.
+pub(super) fn kinematics(
+    p: &Params,
+    kc_tables: &KcTables,
+    s: &State,
+    rot: &Mat3,
+    rack_m: f64,
+    road: &dyn Road,
+) -> CornerKinematics {
+    let mut travel = [0.0; 4];
+    let mut travel_rate = [0.0; 4];
+    let mut samples = [None; 4];
+    let mut r_cw = [[0.0; 3]; 4]; // CG → contact point, world axes
+    let mut road_h = [0.0; 4];
+    let mut normal = [[0.0; 3]; 4]; // road normal under each contact point, world
+    for i in 0..4 {
+        let r_wc = sub3(p.design_wc[i], p.cg);
+        let wc_world = mul(rot, r_wc);
+        let zb = s.pos[2] + wc_world[2];
+        // vertical velocity of the body point: world z of R (v + ω × r)
+        let vb = mul(rot, add3(s.vel, cross3(s.omega, r_wc)));
+        travel[i] = s.zu[i] - zb;
+        travel_rate[i] = s.zu_dot[i] - vb[2];
+        let corner = Corner::ALL[i];
+        let kc = kc_tables.corner_kc(corner, travel[i], if i < 2 { rack_m } else { 0.0 });
+        // the road under the contact point
+        r_cw[i] = mul(rot, sub3(v3(&kc.contact_point_m), p.cg));
+        let (x, y) = (s.pos[0] + r_cw[i][0], s.pos[1] + r_cw[i][1]);
+        (road_h[i], normal[i]) = road.sample(x, y);
+        samples[i] = Some(kc);
+    }
+    let kc = samples.map(|k| k.unwrap());
+    CornerKinematics {
+        travel,
+        travel_rate,
+        steer_sin_cos: kc.map(|k| k.steer_rad.sin_cos()),
+        kc,
+        r_cw,
+        road_h,
+        normal,
+    }
+}
+
+/// Suspension force at wheel `i` [N], + pushes the body up (and the wheel down): preload (the
+/// design position carries the static weight), the spring through its motion ratio (front
+/// torsion spring: rocker angle × rate × rocker per travel; rear coil-over: compression × rate ×
+/// ratio), the damper through the square of its ratio, the axle's anti-roll bar on the travel
+/// difference, and the progressive bump stop or the droop strap.
+pub(super) fn suspension_force(
+    p: &Params,
+    opt: &Options,
+    kc: &KcSample,
+    geo: &CornerKinematics,
+    i: usize,
+) -> f64 {
+    let travel = &geo.travel;
+    let a = super::axle_of(i);
+    let spring = p.spring_rate[i]
+        * if p.rotational[i] {
+            kc.rocker_rad
+        } else {
+            kc.strut_compression_m
+        }
+        * kc.spring_ratio;
+    let damper = p.damper[i] * kc.damper_ratio * kc.damper_ratio * geo.travel_rate[i];
+    let other = i ^ 1;
+    let arb = p.arb[a] * (travel[i] - travel[other]);
+    let mut stop = 0.0;
+    if travel[i] > opt.bump_stop_gap {
+        let d = travel[i] - opt.bump_stop_gap;
+        stop = opt.bump_stop_rate * d * (1.0 + d / opt.bump_stop_progression);
+    } else if travel[i] < -opt.droop_limit {
+        stop = opt.bump_stop_rate * (travel[i] + opt.droop_limit);
+    }
+    p.preload[i] + spring + damper + arb + stop
+}
+
+/// The non-gravitational loads of a substep, summed over the corners (then aero).
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct BodyLoads {
+    /// Horizontal forces on the whole car, world x/y [N] (they move the total mass).
+    pub f_horizontal: [f64; 2],
+    /// Vertical force on the sprung mass, world z [N].
+    pub fz_sprung: f64,
+    /// Moment on the body about the CG, body axes [N·m].
+    pub m_body: [f64; 3],
+    /// Net vertical force on each unsprung mass, world z [N].
+    pub wheel_force: [f64; 4],
+}
+
+impl BodyLoads {
+    /// Add corner `i`: the tyre's contact force as a world vector (road-plane Fx, Fy; load along
+    /// the normal), the suspension force `f_susp` [N] and the linkage reaction
+    /// `Q = F · d(contact)/d(travel)` of the horizontal tyre force on the travel coordinate
+    /// (front view: roll centre; side view: anti-dive, or anti-squat where the drive pushes),
+    /// applied as an internal pair wheel (+Q) / body (−Q). The vertical contact force loads the
+    /// wheel; the horizontal one moves the car and acts on the body at the contact point; the
+    /// aligning moment acts about the road normal.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_corner(
+        &mut self,
+        p: &Params,
+        s: &State,
+        rot: &Mat3,
+        kc: &KcSample,
+        geo: &CornerKinematics,
+        t: &TyreForces,
+        f_susp: f64,
+        i: usize,
+        closed_loop: bool,
+    ) {
+        let (tx, ty, n) = (t.tx, t.ty, t.n);
+        let (fx, fy, fz) = (t.fx, t.fy, t.fz);
+        // the contact force in the world: tyre forces in the road plane, load along n. Its
+        // vertical part loads the wheel (and through the suspension the body); its
+        // horizontal part moves the car and acts on the body at the contact point.
+        let f_contact = add3(add3(scale3(tx, fx), scale3(ty, fy)), scale3(n, fz));
+        let f_h = [f_contact[0], f_contact[1], 0.0];
+        let f_hb = mul_t(rot, f_h);
+        let (fxb, fyb) = (f_hb[0], f_hb[1]);
+        // linkage reaction of the horizontal tyre force on the wheel-travel coordinate
+        let drive_here = i >= 2 && fx > 0.0 && closed_loop;
+        let fwd = if drive_here {
+            kc.centre_forward_per_travel
+        } else {
+            kc.contact_forward_per_travel
+        };
+        let q = side(i) * kc.contact_lateral_per_travel * fyb + fwd * fxb;
+        self.wheel_force[i] = f_contact[2] - f_susp + q;
+        self.fz_sprung += f_susp - q;
+        self.f_horizontal[0] += f_h[0];
+        self.f_horizontal[1] += f_h[1];
+        // moments on the body: horizontal contact force at the contact point (on the road),
+        // suspension force at the wheel, aligning moment about the road normal
+        let r_cw = geo.r_cw[i];
+        let r_ground = [r_cw[0], r_cw[1], geo.road_h[i].min(s.pos[2]) - s.pos[2]];
+        let mh = mul_t(rot, cross3(r_ground, f_h));
+        let mv = cross3(r_wc_xy(p.design_wc[i], p.cg), [0.0, 0.0, f_susp - q]);
+        let mzb = mul_t(rot, scale3(n, t.mz));
+        for k in 0..3 {
+            self.m_body[k] += mh[k] + mv[k] + mzb[k];
+        }
+    }
+}
+
+/// CG → wheel centre in the body's x-y plane [m] (the suspension force acts vertically there).
+fn r_wc_xy(wc: [f64; 3], cg: [f64; 3]) -> [f64; 3] {
+    [wc[0] - cg[0], wc[1] - cg[1], 0.0]
+}
