@@ -3,9 +3,9 @@
 
 use super::corner_stage::BodyLoads;
 use super::params::Params;
-use super::vec3::{add3, cross3, dot3, mul, mul_t, scale3, unit, Mat3};
 use super::State;
 use crate::setup::Options;
+use nalgebra::{Rotation3, Vector3};
 use rigsim_vehicle::data::aero::Aero;
 
 /// The aero loads of a substep.
@@ -16,11 +16,11 @@ pub(super) struct AeroForces {
     /// Drag [N], signed with the forward velocity.
     pub drag: f64,
     /// Drag force, world axes [N]: against the CG's velocity through the (still) air.
-    f_drag: [f64; 3],
+    f_drag: Vector3<f64>,
     /// Total downforce, world axes [N]: along the mean road normal under the car, downwards.
-    f_df: [f64; 3],
+    f_df: Vector3<f64>,
     /// Unit direction of the downforce in body axes.
-    df_dir_b: [f64; 3],
+    df_dir_b: Vector3<f64>,
 }
 
 /// Stage 5: downforce front/rear from the ride-height map × dynamic pressure at the forward
@@ -31,14 +31,14 @@ pub(super) fn aero(
     opt: &Options,
     aero: &Aero,
     s: &State,
-    rot: &Mat3,
-    v_w: [f64; 3],
-    normal: &[[f64; 3]; 4],
+    rot: &Rotation3<f64>,
+    v_w: Vector3<f64>,
+    normal: &[Vector3<f64>; 4],
 ) -> AeroForces {
     let vfwd = s.vel[0];
     let rh = [
-        ride_height(p, rot, s.pos[2], 0),
-        ride_height(p, rot, s.pos[2], 1),
+        ride_height(p, rot, s.pos.z, 0),
+        ride_height(p, rot, s.pos.z, 1),
     ];
     let loads = aero.loads(vfwd.abs(), rh[0], rh[1]);
     let df = [
@@ -48,20 +48,23 @@ pub(super) fn aero(
     let drag = loads.drag_n * opt.drag_scale * vfwd.signum();
     // wind axes: drag against the CG's velocity through the (still) air, downforce along
     // the mean road normal under the car
-    let v_mag = dot3(v_w, v_w).sqrt();
+    let v_mag = v_w.norm();
     let f_drag = if v_mag > 0.0 {
-        scale3(v_w, -drag.abs() / v_mag)
+        v_w * (-drag.abs() / v_mag)
     } else {
-        [0.0; 3]
+        Vector3::zeros()
     };
-    let n_mean = unit(add3(add3(normal[0], normal[1]), add3(normal[2], normal[3])));
-    let f_df = scale3(n_mean, -(df[0] + df[1]));
+    // (+z if the normals cancel, which a road under a car does not do)
+    let n_mean = ((normal[0] + normal[1]) + (normal[2] + normal[3]))
+        .try_normalize(1e-12)
+        .unwrap_or_else(Vector3::z);
+    let f_df = n_mean * -(df[0] + df[1]);
     AeroForces {
         df,
         drag,
         f_drag,
         f_df,
-        df_dir_b: mul_t(rot, scale3(n_mean, -1.0)),
+        df_dir_b: rot.inverse_transform_vector(&-n_mean),
     }
 }
 
@@ -70,23 +73,20 @@ impl AeroForces {
     /// axle's downforce as a moment about the CG (body axes).
     pub fn add_to(&self, p: &Params, loads: &mut BodyLoads) {
         let (f_drag, f_df) = (self.f_drag, self.f_df);
-        loads.f_horizontal[0] += f_drag[0] + f_df[0];
-        loads.f_horizontal[1] += f_drag[1] + f_df[1];
-        loads.fz_sprung += f_drag[2] + f_df[2];
+        loads.f_horizontal[0] += f_drag.x + f_df.x;
+        loads.f_horizontal[1] += f_drag.y + f_df.y;
+        loads.fz_sprung += f_drag.z + f_df.z;
         for a in 0..2 {
-            let r = [p.axle_x[a] - p.cg[0], 0.0, 0.0];
-            let m = cross3(r, scale3(self.df_dir_b, self.df[a]));
-            for k in 0..3 {
-                loads.m_body[k] += m[k];
-            }
+            let r = Vector3::new(p.axle_x[a] - p.cg.x, 0.0, 0.0);
+            loads.m_body += r.cross(&(self.df_dir_b * self.df[a]));
         }
     }
 }
 
 /// Ride height of axle `a` [m]: the static ride height (setup.toml) plus the body's rise at that
 /// axle over the reset state, where the car stands at its static ride heights.
-fn ride_height(p: &Params, rot: &Mat3, z_cg: f64, a: usize) -> f64 {
-    let r = [p.axle_x[a] - p.cg[0], 0.0, -p.cg[2]];
-    let z = z_cg + mul(rot, r)[2];
+fn ride_height(p: &Params, rot: &Rotation3<f64>, z_cg: f64, a: usize) -> f64 {
+    let r = Vector3::new(p.axle_x[a] - p.cg.x, 0.0, -p.cg.z);
+    let z = z_cg + (rot * r).z;
     p.ride_height0[a] + z - p.static_offset
 }

@@ -4,10 +4,10 @@
 
 use super::params::Params;
 use super::tyre_stage::TyreForces;
-use super::vec3::{add3, cross3, mul, mul_t, scale3, sub3, v3, Mat3};
 use super::{side, State};
 use crate::road::Road;
 use crate::setup::Options;
+use nalgebra::{Rotation3, Vector3};
 use rigsim_vehicle::{Corner, KcSample, KcTables};
 
 /// Where the four corners are at the start of a substep (index fl, fr, rl, rr).
@@ -22,11 +22,11 @@ pub(super) struct CornerKinematics {
     /// `sin_cos` of each wheel's steer angle (the sample's `steer_rad`).
     pub steer_sin_cos: [(f64, f64); 4],
     /// CG → contact point, world axes [m].
-    pub r_cw: [[f64; 3]; 4],
+    pub r_cw: [Vector3<f64>; 4],
     /// Road height under each contact point [m].
     pub road_h: [f64; 4],
     /// Unit road normal under each contact point, world axes.
-    pub normal: [[f64; 3]; 4],
+    pub normal: [Vector3<f64>; 4],
 }
 
 /// Stage 2: corner kinematics. Wheel travel is the unsprung mass's height over the body point
@@ -38,30 +38,31 @@ pub(super) fn kinematics(
     p: &Params,
     kc_tables: &KcTables,
     s: &State,
-    rot: &Mat3,
+    rot: &Rotation3<f64>,
     rack_m: f64,
     road: &dyn Road,
 ) -> CornerKinematics {
     let mut travel = [0.0; 4];
     let mut travel_rate = [0.0; 4];
     let mut samples = [None; 4];
-    let mut r_cw = [[0.0; 3]; 4]; // CG → contact point, world axes
+    let mut r_cw = [Vector3::zeros(); 4]; // CG → contact point, world axes
     let mut road_h = [0.0; 4];
-    let mut normal = [[0.0; 3]; 4]; // road normal under each contact point, world
+    let mut normal = [Vector3::zeros(); 4]; // road normal under each contact point, world
     for i in 0..4 {
-        let r_wc = sub3(p.design_wc[i], p.cg);
-        let wc_world = mul(rot, r_wc);
-        let zb = s.pos[2] + wc_world[2];
+        let r_wc = p.design_wc[i] - p.cg;
+        let wc_world = rot * r_wc;
+        let zb = s.pos.z + wc_world.z;
         // vertical velocity of the body point: world z of R (v + ω × r)
-        let vb = mul(rot, add3(s.vel, cross3(s.omega, r_wc)));
+        let vb = rot * (s.vel + s.omega.cross(&r_wc));
         travel[i] = s.zu[i] - zb;
-        travel_rate[i] = s.zu_dot[i] - vb[2];
+        travel_rate[i] = s.zu_dot[i] - vb.z;
         let corner = Corner::ALL[i];
         let kc = kc_tables.corner_kc(corner, travel[i], if i < 2 { rack_m } else { 0.0 });
         // the road under the contact point
-        r_cw[i] = mul(rot, sub3(v3(&kc.contact_point_m), p.cg));
-        let (x, y) = (s.pos[0] + r_cw[i][0], s.pos[1] + r_cw[i][1]);
-        (road_h[i], normal[i]) = road.sample(x, y);
+        r_cw[i] = rot * (kc.contact_point_m - p.cg);
+        let (x, y) = (s.pos.x + r_cw[i].x, s.pos.y + r_cw[i].y);
+        let (h, n) = road.sample(x, y);
+        (road_h[i], normal[i]) = (h, n.into());
         samples[i] = Some(kc);
     }
     let kc = samples.map(|k| k.unwrap());
@@ -118,7 +119,7 @@ pub(super) struct BodyLoads {
     /// Vertical force on the sprung mass, world z [N].
     pub fz_sprung: f64,
     /// Moment on the body about the CG, body axes [N·m].
-    pub m_body: [f64; 3],
+    pub m_body: Vector3<f64>,
     /// Net vertical force on each unsprung mass, world z [N].
     pub wheel_force: [f64; 4],
 }
@@ -136,7 +137,7 @@ impl BodyLoads {
         &mut self,
         p: &Params,
         s: &State,
-        rot: &Mat3,
+        rot: &Rotation3<f64>,
         kc: &KcSample,
         geo: &CornerKinematics,
         t: &TyreForces,
@@ -149,10 +150,10 @@ impl BodyLoads {
         // the contact force in the world: tyre forces in the road plane, load along n. Its
         // vertical part loads the wheel (and through the suspension the body); its
         // horizontal part moves the car and acts on the body at the contact point.
-        let f_contact = add3(add3(scale3(tx, fx), scale3(ty, fy)), scale3(n, fz));
-        let f_h = [f_contact[0], f_contact[1], 0.0];
-        let f_hb = mul_t(rot, f_h);
-        let (fxb, fyb) = (f_hb[0], f_hb[1]);
+        let f_contact = tx * fx + ty * fy + n * fz;
+        let f_h = Vector3::new(f_contact.x, f_contact.y, 0.0);
+        let f_hb = rot.inverse_transform_vector(&f_h);
+        let (fxb, fyb) = (f_hb.x, f_hb.y);
         // linkage reaction of the horizontal tyre force on the wheel-travel coordinate
         let drive_here = i >= 2 && fx > 0.0 && closed_loop;
         let fwd = if drive_here {
@@ -161,24 +162,22 @@ impl BodyLoads {
             kc.contact_forward_per_travel
         };
         let q = side(i) * kc.contact_lateral_per_travel * fyb + fwd * fxb;
-        self.wheel_force[i] = f_contact[2] - f_susp + q;
+        self.wheel_force[i] = f_contact.z - f_susp + q;
         self.fz_sprung += f_susp - q;
-        self.f_horizontal[0] += f_h[0];
-        self.f_horizontal[1] += f_h[1];
+        self.f_horizontal[0] += f_h.x;
+        self.f_horizontal[1] += f_h.y;
         // moments on the body: horizontal contact force at the contact point (on the road),
         // suspension force at the wheel, aligning moment about the road normal
         let r_cw = geo.r_cw[i];
-        let r_ground = [r_cw[0], r_cw[1], geo.road_h[i].min(s.pos[2]) - s.pos[2]];
-        let mh = mul_t(rot, cross3(r_ground, f_h));
-        let mv = cross3(r_wc_xy(p.design_wc[i], p.cg), [0.0, 0.0, f_susp - q]);
-        let mzb = mul_t(rot, scale3(n, t.mz));
-        for k in 0..3 {
-            self.m_body[k] += mh[k] + mv[k] + mzb[k];
-        }
+        let r_ground = Vector3::new(r_cw.x, r_cw.y, geo.road_h[i].min(s.pos.z) - s.pos.z);
+        let mh = rot.inverse_transform_vector(&r_ground.cross(&f_h));
+        let mv = r_wc_xy(&p.design_wc[i], &p.cg).cross(&Vector3::new(0.0, 0.0, f_susp - q));
+        let mzb = rot.inverse_transform_vector(&(n * t.mz));
+        self.m_body += mh + mv + mzb;
     }
 }
 
 /// CG → wheel centre in the body's x-y plane [m] (the suspension force acts vertically there).
-fn r_wc_xy(wc: [f64; 3], cg: [f64; 3]) -> [f64; 3] {
-    [wc[0] - cg[0], wc[1] - cg[1], 0.0]
+fn r_wc_xy(wc: &Vector3<f64>, cg: &Vector3<f64>) -> Vector3<f64> {
+    Vector3::new(wc.x - cg.x, wc.y - cg.y, 0.0)
 }

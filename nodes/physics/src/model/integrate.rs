@@ -3,9 +3,9 @@
 
 use super::corner_stage::BodyLoads;
 use super::params::Params;
-use super::vec3::{add3, cross3, mul_t, rotation, scale3, Mat3};
 use super::{State, G};
 use crate::inputs::PrescribedMotion;
+use nalgebra::{Rotation3, Vector3};
 
 /// Stage 6: advance the state by `p.h` [s] under `loads` (semi-implicit Euler: the rates first,
 /// the positions with the new rates). Translation is integrated in the world frame, where the
@@ -17,22 +17,22 @@ use crate::inputs::PrescribedMotion;
 pub(super) fn body(
     p: &Params,
     s: &mut State,
-    rot: &Mat3,
-    v_w: [f64; 3],
+    rot: &Rotation3<f64>,
+    v_w: Vector3<f64>,
     loads: &BodyLoads,
-) -> [f64; 3] {
+) -> Vector3<f64> {
     let h = p.h;
     let (f_horizontal, fz_sprung, m_body) = (loads.f_horizontal, loads.fz_sprung, loads.m_body);
-    let a_w = [
+    let a_w = Vector3::new(
         f_horizontal[0] / p.m_total,
         f_horizontal[1] / p.m_total,
         fz_sprung / p.m_sprung - G,
-    ];
-    let acc_spec = mul_t(rot, [a_w[0], a_w[1], a_w[2] + G]);
-    let v_w_new = add3(v_w, scale3(a_w, h));
+    );
+    let acc_spec = rot.inverse_transform_vector(&Vector3::new(a_w.x, a_w.y, a_w.z + G));
+    let v_w_new = v_w + a_w * h;
     let i3 = p.inertia;
-    let iw = [i3[0] * s.omega[0], i3[1] * s.omega[1], i3[2] * s.omega[2]];
-    let gyro = cross3(s.omega, iw);
+    let iw = Vector3::new(i3[0] * s.omega.x, i3[1] * s.omega.y, i3[2] * s.omega.z);
+    let gyro = s.omega.cross(&iw);
     for k in 0..3 {
         s.omega[k] += h * (m_body[k] - gyro[k]) / i3[k];
     }
@@ -44,15 +44,13 @@ pub(super) fn body(
     let (sf, cf) = s.euler[0].sin_cos();
     let ct = s.euler[1].cos().max(0.05);
     let tt = s.euler[1].tan();
-    let (pp, q, r) = (s.omega[0], s.omega[1], s.omega[2]);
+    let (pp, q, r) = (s.omega.x, s.omega.y, s.omega.z);
     s.euler[0] += h * (pp + (q * sf + r * cf) * tt);
     s.euler[1] += h * (q * cf - r * sf);
     s.euler[2] += h * (q * sf + r * cf) / ct;
-    let rot2 = rotation(s.euler);
-    s.vel = mul_t(&rot2, v_w_new);
-    for k in 0..3 {
-        s.pos[k] += h * v_w_new[k];
-    }
+    let rot2 = Rotation3::from_euler_angles(s.euler[0], s.euler[1], s.euler[2]);
+    s.vel = rot2.inverse_transform_vector(&v_w_new);
+    s.pos += v_w_new * h;
     acc_spec
 }
 
@@ -65,7 +63,7 @@ pub(super) fn impose_prescribed(
     vx_wheel: &[f64; 4],
     re: &[f64; 4],
 ) {
-    s.vel[0] = pm.speed_mps;
+    s.vel.x = pm.speed_mps;
     for i in 0..4 {
         let free = vx_wheel[i] / re[i];
         s.spin[i] = match (i, pm.front_wheel_speeds_rad_s) {

@@ -58,7 +58,6 @@ mod integrate;
 mod params;
 mod steering_stage;
 mod tyre_stage;
-mod vec3;
 mod wheel_stage;
 
 use crate::bore_torque::BoreTwist;
@@ -68,9 +67,9 @@ use crate::powertrain::{driveline, Gearbox};
 use crate::road::Road;
 use crate::setup::Setup;
 use crate::steering::{ColumnKinematics, KingpinParts};
+use nalgebra::{Rotation3, Vector3};
 use params::{params, Params};
 use rigsim_tyre::relax::SlipRelaxation;
-use vec3::{mul, rotation};
 
 /// Model tick [s].
 pub const DT: f64 = 0.001;
@@ -157,10 +156,14 @@ fn axle_of(i: usize) -> usize {
 #[derive(Debug, Clone)]
 struct State {
     t: f64,
-    pos: [f64; 3],
+    /// CG position, world [m].
+    pos: Vector3<f64>,
+    /// Roll, pitch, yaw [rad].
     euler: [f64; 3],
-    vel: [f64; 3],
-    omega: [f64; 3],
+    /// CG velocity, body axes [m/s].
+    vel: Vector3<f64>,
+    /// Body rates p, q, r [rad/s].
+    omega: Vector3<f64>,
     zu: [f64; 4],
     zu_dot: [f64; 4],
     spin: [f64; 4],
@@ -208,10 +211,10 @@ impl Model {
             |i: usize| SlipRelaxation::new(p.relax[axle_of(i)], o.tyre.relaxation[axle_of(i)]);
         let s = State {
             t: 0.0,
-            pos: [0.0; 3],
+            pos: Vector3::zeros(),
             euler: [0.0; 3],
-            vel: [0.0; 3],
-            omega: [0.0; 3],
+            vel: Vector3::zeros(),
+            omega: Vector3::zeros(),
             zu: [0.0; 4],
             zu_dot: [0.0; 4],
             spin: [0.0; 4],
@@ -275,15 +278,15 @@ impl Model {
         let s = &mut self.s;
         s.t = 0.0;
         s.euler = [0.0; 3];
-        s.vel = [speed_mps, 0.0, 0.0];
-        s.omega = [0.0; 3];
+        s.vel = Vector3::new(speed_mps, 0.0, 0.0);
+        s.omega = Vector3::zeros();
         let mut off = 0.0;
         for i in 0..4 {
             let a = axle_of(i);
             let defl = p.fz_static[i] / p.kz[a];
             s.zu[i] = p.r0[a] - defl;
             s.zu_dot[i] = 0.0;
-            off += (s.zu[i] - p.design_wc[i][2]) / 4.0;
+            off += (s.zu[i] - p.design_wc[i].z) / 4.0;
             s.spin[i] = speed_mps / (p.r0[a] - defl / 3.0);
             s.relax[i].reset();
             let tyre = &self.tyres.mf[a];
@@ -293,7 +296,7 @@ impl Model {
             s.road_prev[i] = 0.0;
             s.bore[i] = BoreTwist::default();
         }
-        s.pos = [0.0, 0.0, p.cg[2] + off];
+        s.pos = Vector3::new(0.0, 0.0, p.cg.z + off);
         s.gearbox = Gearbox::new(gear);
         s.pinion = 0.0;
         s.pinion_rate = 0.0;
@@ -387,7 +390,7 @@ impl Model {
         let p = &self.p;
         let opt = &self.setup.options;
         let s = &mut self.s;
-        let rot = rotation(s.euler);
+        let rot = Rotation3::from_euler_angles(s.euler[0], s.euler[1], s.euler[2]);
         let closed_loop = matches!(inputs.drive, Drive::ClosedLoop(_));
 
         let rack = steering_stage::pinion_and_rack(p, &opt.steering, s, sw, sw_rate);
@@ -432,7 +435,7 @@ impl Model {
             wheel_stage::spin_update(p, opt, s, i, &drive, brake_cap[i], &t);
         }
 
-        let v_w = mul(&rot, s.vel);
+        let v_w = rot * s.vel;
         let aero = aero_stage::aero(p, opt, &self.setup.vehicle.aero, s, &rot, v_w, &geo.normal);
         aero.add_to(p, &mut loads);
 
@@ -445,12 +448,12 @@ impl Model {
             steering_stage::column(p, &opt.steering, s, &rack, &on_rack, sw, sw_rate, sw_acc);
 
         // --- outputs
-        self.out.position = s.pos;
+        self.out.position = s.pos.into();
         self.out.orientation = s.euler;
-        self.out.velocity = s.vel;
-        self.out.angular_velocity = s.omega;
-        self.out.acceleration = acc_spec;
-        self.out.speed = (s.vel[0] * s.vel[0] + s.vel[1] * s.vel[1]).sqrt();
+        self.out.velocity = s.vel.into();
+        self.out.angular_velocity = s.omega.into();
+        self.out.acceleration = acc_spec.into();
+        self.out.speed = (s.vel.x * s.vel.x + s.vel.y * s.vel.y).sqrt();
         for (c, w) in corner_out.iter_mut().zip(s.spin) {
             c.spin = w; // after the wheel update (and any prescribed speed)
         }

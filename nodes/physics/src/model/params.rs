@@ -1,10 +1,10 @@
 //! The model's constants derived from a setup (SI, vehicle frame: origin on the ground at the
 //! front axle), computed once when the model is built.
 
-use super::vec3::{sub3, v3};
 use super::{axle_of, ModelError, DT, G};
 use crate::bore_torque::BoreParams;
 use crate::setup::Setup;
+use nalgebra::Vector3;
 use rigsim_tyre::relax::RelaxationParams;
 use rigsim_tyre::{Mode, TyreInput};
 use rigsim_vehicle::{Axle, Corner, Spring, Vehicle};
@@ -17,9 +17,13 @@ pub(super) struct Params {
     pub(super) m_total: f64,
     pub(super) m_sprung: f64,
     pub(super) m_unsprung: [f64; 4],
+    /// Body inertia about the CG's roll, pitch and yaw axes (diagonal) [kg·m²]; yaw includes the
+    /// unsprung masses, which yaw with the body.
     pub(super) inertia: [f64; 3],
-    pub(super) cg: [f64; 3],
-    pub(super) design_wc: [[f64; 3]; 4],
+    /// CG, vehicle frame [m].
+    pub(super) cg: Vector3<f64>,
+    /// Design wheel centres, vehicle frame [m].
+    pub(super) design_wc: [Vector3<f64>; 4],
     pub(super) spring_rate: [f64; 4],
     pub(super) rotational: [bool; 4],
     pub(super) damper: [f64; 4],
@@ -53,9 +57,8 @@ pub(super) fn params(setup: &Setup, tyres: &[rigsim_tyre::Tyre; 2]) -> Result<Pa
     let m = &v.masses;
     let refs = v.frame_refs();
     let cg = refs.cg_vehicle(m.cg_height_m);
-    let cg = [cg.x, cg.y, cg.z];
-    let mut design_wc = [[0.0; 3]; 4];
-    let mut contact = [[0.0; 3]; 4];
+    let mut design_wc = [Vector3::zeros(); 4];
+    let mut contact = [Vector3::zeros(); 4];
     let mut spring_rate = [0.0; 4];
     let mut rotational = [false; 4];
     let mut damper = [0.0; 4];
@@ -64,8 +67,8 @@ pub(super) fn params(setup: &Setup, tyres: &[rigsim_tyre::Tyre; 2]) -> Result<Pa
     let mut j_wheel = [0.0; 4];
     for (i, c) in Corner::ALL.iter().enumerate() {
         let kc = setup.kc.corner_kc(*c, 0.0, 0.0);
-        design_wc[i] = v3(&kc.wheel_centre_m);
-        contact[i] = v3(&kc.contact_point_m);
+        design_wc[i] = kc.wheel_centre_m;
+        contact[i] = kc.contact_point_m;
         spring_rate[i] = v.spring_rate_si(*c);
         rotational[i] = matches!(v.spring(*c), Spring::Rotational { .. });
         damper[i] = v.damper_coefficient_n_s_per_m(*c);
@@ -78,7 +81,7 @@ pub(super) fn params(setup: &Setup, tyres: &[rigsim_tyre::Tyre; 2]) -> Result<Pa
             m.rear_corner.wheel_spin_inertia_kg_m2
         };
     }
-    let track = [contact[0][1] - contact[1][1], contact[2][1] - contact[3][1]];
+    let track = [contact[0].y - contact[1].y, contact[2].y - contact[3].y];
     let o = &setup.options;
     let arb = [
         v.arb_roll_stiffness_n_m_per_rad(Axle::Front) * o.arb_front_scale / (track[0] * track[0]),
@@ -95,8 +98,8 @@ pub(super) fn params(setup: &Setup, tyres: &[rigsim_tyre::Tyre; 2]) -> Result<Pa
     }
     let mut izz = m.chassis_inertia_kg_m2[2];
     for i in 0..4 {
-        let r = sub3(design_wc[i], cg);
-        izz += m_unsprung[i] * (r[0] * r[0] + r[1] * r[1]);
+        let r = design_wc[i] - cg;
+        izz += m_unsprung[i] * (r.x * r.x + r.y * r.y);
     }
     let t = tyres;
     let r0 = [t[0].p.UNLOADED_RADIUS, t[1].p.UNLOADED_RADIUS];
@@ -135,7 +138,7 @@ pub(super) fn params(setup: &Setup, tyres: &[rigsim_tyre::Tyre; 2]) -> Result<Pa
         static_offset: (0..4)
             .map(|i| {
                 let a = axle_of(i);
-                (r0[a] - fz_static[i] / kz[a] - design_wc[i][2]) / 4.0
+                (r0[a] - fz_static[i] / kz[a] - design_wc[i].z) / 4.0
             })
             .sum(),
         relax: [

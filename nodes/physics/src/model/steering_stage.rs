@@ -5,10 +5,10 @@
 use super::corner_stage::CornerKinematics;
 use super::params::Params;
 use super::tyre_stage::TyreForces;
-use super::vec3::{mul_t, v3, Mat3};
 use super::{State, SteeringOut};
 use crate::setup::SteeringOptions;
 use crate::steering::{kingpin_moment, KingpinParts, TyreAxes, WheelLoads};
+use nalgebra::Rotation3;
 
 /// Where the rack is this substep.
 #[derive(Debug, Clone, Copy)]
@@ -79,17 +79,16 @@ impl RackLoads {
 /// axes are the road-frame ones seen from the (rolled, pitched) body, where the geometry is.
 pub(super) fn kingpin_on_rack(
     st: &SteeringOptions,
-    rot: &Mat3,
+    rot: &Rotation3<f64>,
     geo: &CornerKinematics,
     i: usize,
     t: &TyreForces,
 ) -> KingpinOnRack {
     let kc = &geo.kc[i];
     let (sd, cd) = geo.steer_sin_cos[i];
-    let e = v3(&kc.kingpin_axis);
-    let mut ap = v3(&kc.kingpin_ground_point_m);
-    ap[0] += cd * st.caster_trail_offset;
-    ap[1] += sd * st.caster_trail_offset;
+    let mut ap = kc.kingpin_ground_point_m;
+    ap.x += cd * st.caster_trail_offset;
+    ap.y += sd * st.caster_trail_offset;
     let parts = kingpin_moment(
         &WheelLoads {
             fx: t.fx,
@@ -102,13 +101,13 @@ pub(super) fn kingpin_on_rack(
         // the road-frame tyre axes seen from the (rolled, pitched) body, where the
         // kingpin geometry is
         &TyreAxes {
-            x: mul_t(rot, t.tx),
-            y: mul_t(rot, t.ty),
-            z: mul_t(rot, t.n),
+            x: rot.inverse_transform_vector(&t.tx).into(),
+            y: rot.inverse_transform_vector(&t.ty).into(),
+            z: rot.inverse_transform_vector(&t.n).into(),
         },
-        v3(&kc.contact_point_m),
-        ap,
-        e,
+        kc.contact_point_m.into(),
+        ap.into(),
+        kc.kingpin_axis.into(),
     );
     KingpinOnRack {
         parts,

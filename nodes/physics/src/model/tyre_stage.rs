@@ -3,10 +3,10 @@
 use super::corner_stage::CornerKinematics;
 use super::params::Params;
 use super::steering_stage::Rack;
-use super::vec3::{add3, cross3, dot3, mul, scale3, sub3, unit, v3, Mat3};
 use super::{axle_of, side, State};
 use crate::model_tyres::ModelTyres;
 use crate::setup::Options;
+use nalgebra::{Rotation3, Vector3};
 use rigsim_tyre::relax::SlipKinematics;
 use rigsim_tyre::{Mode, TyreInput};
 use rigsim_vehicle::KcSample;
@@ -24,9 +24,9 @@ const MODE_TURN_SLIP: Mode = Mode {
 pub(super) struct TyreForces {
     /// Road-plane tyre axes, world: x along the wheel's heading projected on the road, y = n × x,
     /// n the road normal.
-    pub tx: [f64; 3],
-    pub ty: [f64; 3],
-    pub n: [f64; 3],
+    pub tx: Vector3<f64>,
+    pub ty: Vector3<f64>,
+    pub n: Vector3<f64>,
     /// Contact-point velocity along `tx` [m/s].
     pub vx: f64,
     /// Loaded radius [m]: the wheel centre's height over the road, at most the unloaded radius.
@@ -60,7 +60,7 @@ pub(super) fn tyre_forces(
     opt: &Options,
     tyres: &ModelTyres,
     s: &mut State,
-    rot: &Mat3,
+    rot: &Rotation3<f64>,
     kc: &KcSample,
     geo: &CornerKinematics,
     rack: &Rack,
@@ -68,19 +68,21 @@ pub(super) fn tyre_forces(
 ) -> TyreForces {
     let h = p.h;
     let a = axle_of(i);
-    let contact = v3(&kc.contact_point_m);
-    let r_c = sub3(contact, p.cg);
+    let r_c = kc.contact_point_m - p.cg;
     // contact-point velocity, world axes
-    let v_cw = mul(rot, add3(s.vel, cross3(s.omega, r_c)));
+    let v_cw = rot * (s.vel + s.omega.cross(&r_c));
     let (sd, cd) = geo.steer_sin_cos[i];
     // road-plane tyre axes (ISO-W): x along the wheel's heading projected on the road,
     // y = n × x, z = the road normal n
     let n = geo.normal[i];
-    let heading = mul(rot, [cd, sd, 0.0]);
-    let tx = unit(sub3(heading, scale3(n, dot3(heading, n))));
-    let ty = cross3(n, tx);
-    let vx = dot3(v_cw, tx);
-    let vy = dot3(v_cw, ty);
+    let heading = rot * Vector3::new(cd, sd, 0.0);
+    // +z if the heading is (numerically) along the normal
+    let tx = (heading - n * heading.dot(&n))
+        .try_normalize(1e-12)
+        .unwrap_or_else(Vector3::z);
+    let ty = n.cross(&tx);
+    let vx = v_cw.dot(&tx);
+    let vy = v_cw.dot(&ty);
     // tyre vertical: wheel centre height over the road under the contact point
     let road_h = geo.road_h[i];
     let road_rate = (road_h - s.road_prev[i]) / h;
@@ -118,9 +120,8 @@ pub(super) fn tyre_forces(
         h,
     );
     // inclination to the road: the body's roll relative to the road normal
-    let roll_to_road = dot3([rot[0][1], rot[1][1], rot[2][1]], n)
-        .clamp(-1.0, 1.0)
-        .asin();
+    // (the body's y axis in the world is R's second column)
+    let roll_to_road = rot.matrix().column(1).dot(&n).clamp(-1.0, 1.0).asin();
     let gamma = (roll_to_road - side(i) * kc.camber_rad) * opt.tyre.camber_sensitivity;
     // The relaxed slip is κ = −Vsx/|Vx|: Fx = F(κ) opposes the sliding in either
     // direction (what the TBC tyre takes). The MF takes κ = −Vsx/Vx and flips Fx for
@@ -135,7 +136,7 @@ pub(super) fn tyre_forces(
     } else {
         0.0
     };
-    let omega_z = dot3(mul(rot, s.omega), n) + steer_rate;
+    let omega_z = (rot * s.omega).dot(&n) + steer_rate;
     // MF 6.1 turn slip φ = −ω_z/V (tyre.turn_slip), weighted by 1 − w(V): it fades to
     // zero at standstill, where φ has no limit and the bore model takes over
     // (bore_torque.rs). Turn-slip mode changes how the MF treats camber (ζ0 = 0), so it
