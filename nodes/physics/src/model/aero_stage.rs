@@ -26,6 +26,7 @@ pub(super) struct AeroForces {
 /// Stage 5: downforce front/rear from the ride-height map × dynamic pressure at the forward
 /// body velocity [N], scaled by the options, along the mean of the four road normals `normal`;
 /// drag [N] at the CG (height assumed) against its world velocity `v_w` [m/s].
+#[inline]
 pub(super) fn aero(
     p: &Params,
     opt: &Options,

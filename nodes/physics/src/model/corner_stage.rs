@@ -34,6 +34,7 @@ pub(super) struct CornerKinematics {
 /// difference of their vertical velocities (world z of R (v + ω × r)); the K&C tables give the
 /// wheel's geometry at that travel and `rack_m` [m] of rack travel, and the road is sampled
 /// under the contact point.
+#[inline]
 pub(super) fn kinematics(
     p: &Params,
     kc_tables: &KcTables,
@@ -132,6 +133,7 @@ impl BodyLoads {
     /// applied as an internal pair wheel (+Q) / body (−Q). The vertical contact force loads the
     /// wheel; the horizontal one moves the car and acts on the body at the contact point; the
     /// aligning moment acts about the road normal.
+    #[inline]
     #[allow(clippy::too_many_arguments)]
     pub fn add_corner(
         &mut self,

@@ -14,6 +14,7 @@ use nalgebra::{Rotation3, Vector3};
 /// seen from the new attitude. `rot` is the attitude and `v_w` the world CG velocity [m/s] at the
 /// start of the substep. Returns the specific force at the CG in body axes [m/s²] (what an
 /// accelerometer on the body reads).
+#[inline]
 pub(super) fn body(
     p: &Params,
     s: &mut State,

@@ -51,6 +51,9 @@
 //!    then any prescribed motion (`integrate::impose_prescribed`).
 //! 7. Steering column (`steering_stage::column`): the torque at the hands [N·m] (and the
 //!    compliant pinion's integration).
+//!
+//! The larger stage functions are `#[inline]` (each has one caller): left out of line, passing
+//! their state and results by reference cost about 2 % more instructions per step (callgrind).
 
 mod aero_stage;
 mod corner_stage;

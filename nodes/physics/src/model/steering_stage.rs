@@ -77,6 +77,7 @@ impl RackLoads {
 /// moments at its contact point about the kingpin axis of the K&C sample `kc`, with the kingpin
 /// ground point moved forward by `caster_trail_offset` [m] along the wheel's heading. The tyre
 /// axes are the road-frame ones seen from the (rolled, pitched) body, where the geometry is.
+#[inline]
 pub(super) fn kingpin_on_rack(
     st: &SteeringOptions,
     rot: &Rotation3<f64>,
@@ -121,6 +122,7 @@ pub(super) fn kingpin_on_rack(
 /// friction (at the wheel's rate and acceleration); a compliant column is a torsion spring with
 /// damping between the wheel and the pinion, whose inertia is integrated here (semi-implicit
 /// Euler over `p.h`). Returns the torque at the hands (+ = towards the left) and its breakdown.
+#[inline]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn column(
     p: &Params,

@@ -54,6 +54,7 @@ pub(super) struct TyreForces {
 /// forces, with MF turn slip and the low-speed bore torque when they are on. Updates the corner's
 /// relaxation and bore-twist states, and keeps the relaxation lengths and slip stiffness the
 /// evaluation gives for the next substep.
+#[inline]
 #[allow(clippy::too_many_arguments)]
 pub(super) fn tyre_forces(
     p: &Params,
