@@ -11,9 +11,9 @@
 //! Signs: a positive moment about the (upward) kingpin axis steers left and pushes the rack left
 //! (+), so positive column torque is towards the left (anticlockwise), as `SteeringTorque`.
 
-/// Vector helpers on `[f64; 3]` (vehicle axes).
+/// Vector helpers on `[f64; 3]` (vehicle axes) for the kingpin moment.
 #[inline]
-pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -21,7 +21,7 @@ pub fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     ]
 }
 #[inline]
-pub fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 

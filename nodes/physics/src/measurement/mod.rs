@@ -51,11 +51,6 @@ pub struct MeasurementOptions {
 }
 
 impl MeasurementOptions {
-    /// Every channel ideal.
-    pub fn ideal() -> MeasurementOptions {
-        MeasurementOptions::default()
-    }
-
     /// The spec of `channel` (ideal when not listed).
     pub fn get(&self, channel: &str) -> SensorSpec {
         self.channels
