@@ -45,7 +45,7 @@ fn percentiles(name: &str, road: &dyn Road) {
 fn bench(c: &mut Criterion) {
     percentiles("flat road", &FlatRoad);
     let track = rigsim_track::Track::load(
-        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tracks/straight.toml"),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tracks/straight.toml"),
     )
     .unwrap();
     percentiles(

@@ -40,7 +40,7 @@ pub enum FitError {
 /// MATLAB's QR for two columns).
 fn wls(x: &[f64], y: &[f64], w: &[f64]) -> Result<[f64; 2], FitError> {
     let sw: f64 = w.iter().sum();
-    if !(sw > 0.0) {
+    if sw.is_nan() || sw <= 0.0 {
         return Err(FitError::RankDeficient);
     }
     let xm = x.iter().zip(w).map(|(a, b)| a * b).sum::<f64>() / sw;

@@ -71,6 +71,8 @@ fn fractional_pure_delay() {
     };
     let xs: Vec<f64> = (0..20).map(|k| k as f64).collect();
     let ys = run(spec, &xs, 0);
+    // k is the sample number in the expected value as well as the index
+    #[allow(clippy::needless_range_loop)]
     for k in 3..20 {
         assert!((ys[k] - (k as f64 - 2.5)).abs() < 1e-12, "k={k}: {}", ys[k]);
     }

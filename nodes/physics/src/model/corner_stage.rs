@@ -83,13 +83,8 @@ pub(super) fn kinematics(
 /// torsion spring: rocker angle × rate × rocker per travel; rear coil-over: compression × rate ×
 /// ratio), the damper through the square of its ratio, the axle's anti-roll bar on the travel
 /// difference, and the progressive bump stop or the droop strap.
-pub(super) fn suspension_force(
-    p: &Params,
-    opt: &Options,
-    kc: &KcSample,
-    geo: &CornerKinematics,
-    i: usize,
-) -> f64 {
+pub(super) fn suspension_force(p: &Params, opt: &Options, geo: &CornerKinematics, i: usize) -> f64 {
+    let kc = &geo.kc[i];
     let travel = &geo.travel;
     let a = super::axle_of(i);
     let spring = p.spring_rate[i]
@@ -134,19 +129,21 @@ impl BodyLoads {
     /// wheel; the horizontal one moves the car and acts on the body at the contact point; the
     /// aligning moment acts about the road normal.
     #[inline]
+    // A stage of one substep: it reads the model's constants, options and state and the earlier
+    // stages' results, each by name; a struct bundling them only for this lint would hide which.
     #[allow(clippy::too_many_arguments)]
     pub fn add_corner(
         &mut self,
         p: &Params,
         s: &State,
         rot: &Rotation3<f64>,
-        kc: &KcSample,
         geo: &CornerKinematics,
         t: &TyreForces,
         f_susp: f64,
         i: usize,
         closed_loop: bool,
     ) {
+        let kc = &geo.kc[i];
         let (tx, ty, n) = (t.tx, t.ty, t.n);
         let (fx, fy, fz) = (t.fx, t.fy, t.fz);
         // the contact force in the world: tyre forces in the road plane, load along n. Its

@@ -73,6 +73,7 @@ use crate::steering::{ColumnKinematics, KingpinParts};
 use nalgebra::{Rotation3, Vector3};
 use params::{params, Params};
 use rigsim_tyre::relax::SlipRelaxation;
+use steering_stage::SteeringWheel;
 
 /// Model tick [s].
 pub const DT: f64 = 0.001;
@@ -144,8 +145,9 @@ pub struct ModelState {
     pub aero_n: [f64; 3],
 }
 
+/// Side of corner `i` (fl, fr, rl, rr): +1 left, −1 right.
 fn side(i: usize) -> f64 {
-    if i % 2 == 0 {
+    if i.is_multiple_of(2) {
         1.0
     } else {
         -1.0
@@ -365,8 +367,12 @@ impl Model {
         for k in 0..self.p.substeps {
             // Steering-wheel angle interpolated across substeps.
             let frac = (k + 1) as f64 / self.p.substeps as f64;
-            let sw_k = self.s.sw_prev + (sw - self.s.sw_prev) * frac;
-            self.substep(sw_k, sw_rate, sw_acc, throttle, brake_bar, inputs, road);
+            let wheel = SteeringWheel {
+                angle: self.s.sw_prev + (sw - self.s.sw_prev) * frac,
+                rate: sw_rate,
+                acc: sw_acc,
+            };
+            self.substep(&wheel, throttle, brake_bar, inputs, road);
         }
         self.s.sw_prev = sw;
         self.s.t += DT;
@@ -376,15 +382,12 @@ impl Model {
         self.out.brake_bar = brake_bar;
     }
 
-    /// One integration substep of `p.h` [s]: the stages of the module doc, in order. `sw` is the
-    /// steering-wheel angle at the end of the substep [rad], `sw_rate` / `sw_acc` its filtered
-    /// rate [rad/s] and acceleration [rad/s²]; `throttle` 0..1, `brake_bar` the line pressure.
-    #[allow(clippy::too_many_arguments)]
+    /// One integration substep of `p.h` [s]: the stages of the module doc, in order. `wheel` is
+    /// the steering wheel at the end of the substep; `throttle` 0..1, `brake_bar` the line
+    /// pressure [bar].
     fn substep(
         &mut self,
-        sw: f64,
-        sw_rate: f64,
-        sw_acc: f64,
+        wheel: &SteeringWheel,
         throttle: f64,
         brake_bar: f64,
         inputs: &Inputs,
@@ -396,7 +399,7 @@ impl Model {
         let rot = Rotation3::from_euler_angles(s.euler[0], s.euler[1], s.euler[2]);
         let closed_loop = matches!(inputs.drive, Drive::ClosedLoop(_));
 
-        let rack = steering_stage::pinion_and_rack(p, &opt.steering, s, sw, sw_rate);
+        let rack = steering_stage::pinion_and_rack(p, &opt.steering, s, wheel);
         let geo = corner_stage::kinematics(p, &self.setup.kc, s, &rot, rack.travel_m, road);
         let drive = wheel_stage::drive_torques(&self.setup.powertrain, s, throttle, closed_loop);
         let brake_cap = self.setup.brakes.wheel_torques(brake_bar);
@@ -408,11 +411,11 @@ impl Model {
         let mut re_w = [0.0; 4];
         for i in 0..4 {
             let kc = &geo.kc[i];
-            let t = tyre_stage::tyre_forces(p, opt, &self.tyres, s, &rot, kc, &geo, &rack, i);
+            let t = tyre_stage::tyre_forces(p, opt, &self.tyres, s, &rot, &geo, &rack, i);
             vx_wheel[i] = t.vx;
             re_w[i] = t.re;
-            let f_susp = corner_stage::suspension_force(p, opt, kc, &geo, i);
-            loads.add_corner(p, s, &rot, kc, &geo, &t, f_susp, i, closed_loop);
+            let f_susp = corner_stage::suspension_force(p, opt, &geo, i);
+            loads.add_corner(p, s, &rot, &geo, &t, f_susp, i, closed_loop);
             if i < 2 {
                 on_rack.add(&steering_stage::kingpin_on_rack(
                     &opt.steering,
@@ -447,8 +450,7 @@ impl Model {
             integrate::impose_prescribed(s, &pm, &vx_wheel, &re_w);
         }
 
-        self.out.steering =
-            steering_stage::column(p, &opt.steering, s, &rack, &on_rack, sw, sw_rate, sw_acc);
+        self.out.steering = steering_stage::column(p, &opt.steering, s, &rack, &on_rack, wheel);
 
         // --- outputs
         self.out.position = s.pos.into();

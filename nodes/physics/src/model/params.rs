@@ -90,7 +90,7 @@ pub(super) fn params(setup: &Setup, tyres: &[rigsim_tyre::Tyre; 2]) -> Result<Pa
     let preload: Vec<f64> = (0..4).map(|i| fz_static[i] - m_unsprung[i] * G).collect();
     let m_total = m.total_kg;
     let m_sprung = m_total - m_unsprung.iter().sum::<f64>();
-    if !(m_sprung > 0.0) {
+    if m_sprung.is_nan() || m_sprung <= 0.0 {
         return Err(bad(format!(
             "unsprung masses {:?} kg exceed the total {m_total} kg",
             m_unsprung

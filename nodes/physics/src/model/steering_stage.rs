@@ -10,6 +10,16 @@ use crate::setup::SteeringOptions;
 use crate::steering::{kingpin_moment, KingpinParts, TyreAxes, WheelLoads};
 use nalgebra::Rotation3;
 
+/// The steering wheel in a substep (the driver's or the FFB motor's position input).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct SteeringWheel {
+    /// Angle [rad], + = left, interpolated to the end of the substep.
+    pub angle: f64,
+    /// Filtered rate [rad/s] and acceleration [rad/s²] (`crate::steering::ColumnKinematics`).
+    pub rate: f64,
+    pub acc: f64,
+}
+
 /// Where the rack is this substep.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Rack {
@@ -23,21 +33,20 @@ pub(super) struct Rack {
 
 /// Stage 1: the pinion and the rack. With a rigid column the pinion is the steering wheel
 /// (clamped at the rack's end stops) and turns at its rate; with a compliant column it is the
-/// state integrated by [`column`] and only read here. `sw` [rad], `sw_rate` [rad/s].
+/// state integrated by [`column`] and only read here.
 pub(super) fn pinion_and_rack(
     p: &Params,
     st: &SteeringOptions,
     s: &mut State,
-    sw: f64,
-    sw_rate: f64,
+    wheel: &SteeringWheel,
 ) -> Rack {
     // steering_ratio_scale multiplies the steering ratio (steering-wheel angle per road-wheel
     // angle): > 1 is slower steering, less rack travel per steering-wheel radian.
     let rack_per_rad = p.pinion_r / st.steering_ratio_scale;
     let pinion_limit = p.rack_max / rack_per_rad;
     if !st.column_compliance {
-        s.pinion = sw.clamp(-pinion_limit, pinion_limit);
-        s.pinion_rate = sw_rate;
+        s.pinion = wheel.angle.clamp(-pinion_limit, pinion_limit);
+        s.pinion_rate = wheel.rate;
     }
     let rack = (s.pinion * rack_per_rad).clamp(-p.rack_max, p.rack_max);
     Rack {
@@ -123,18 +132,16 @@ pub(super) fn kingpin_on_rack(
 /// damping between the wheel and the pinion, whose inertia is integrated here (semi-implicit
 /// Euler over `p.h`). Returns the torque at the hands (+ = towards the left) and its breakdown.
 #[inline]
-#[allow(clippy::too_many_arguments)]
 pub(super) fn column(
     p: &Params,
     st: &SteeringOptions,
     s: &mut State,
     rack: &Rack,
     on_rack: &RackLoads,
-    sw: f64,
-    sw_rate: f64,
-    sw_acc: f64,
+    wheel: &SteeringWheel,
 ) -> SteeringOut {
     let h = p.h;
+    let (sw, sw_rate, sw_acc) = (wheel.angle, wheel.rate, wheel.acc);
     let rack_per_rad = rack.per_rad;
     let rack_force = on_rack.force_n;
     let t_rack = rack_force * rack_per_rad;

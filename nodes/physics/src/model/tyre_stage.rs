@@ -9,7 +9,6 @@ use crate::setup::Options;
 use nalgebra::{Rotation3, Vector3};
 use rigsim_tyre::relax::SlipKinematics;
 use rigsim_tyre::{Mode, TyreInput};
-use rigsim_vehicle::KcSample;
 
 /// The MF mode with turn slip (MFeval 122: limit checks, alpha*, turn slip).
 const MODE_TURN_SLIP: Mode = Mode {
@@ -55,6 +54,8 @@ pub(super) struct TyreForces {
 /// relaxation and bore-twist states, and keeps the relaxation lengths and slip stiffness the
 /// evaluation gives for the next substep.
 #[inline]
+// A stage of one substep: it reads the model's constants, options and state and the earlier
+// stages' results, each by name; a struct bundling them only for this lint would hide which.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn tyre_forces(
     p: &Params,
@@ -62,13 +63,13 @@ pub(super) fn tyre_forces(
     tyres: &ModelTyres,
     s: &mut State,
     rot: &Rotation3<f64>,
-    kc: &KcSample,
     geo: &CornerKinematics,
     rack: &Rack,
     i: usize,
 ) -> TyreForces {
     let h = p.h;
     let a = axle_of(i);
+    let kc = &geo.kc[i];
     let r_c = kc.contact_point_m - p.cg;
     // contact-point velocity, world axes
     let v_cw = rot * (s.vel + s.omega.cross(&r_c));

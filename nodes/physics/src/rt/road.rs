@@ -127,6 +127,21 @@ impl Road for TrackRoad<'_> {
     }
 }
 
+/// Distance of the grid before the start/finish line on a circuit [m]. As on a real grid, the
+/// car starts behind the line, so its first crossing (which starts lap timing) comes at once and
+/// the first full lap is timed.
+pub const GRID_BEHIND_LINE_M: f64 = 25.0;
+
+/// Where the car starts: [`GRID_BEHIND_LINE_M`] before the line on a circuit, the track's start
+/// pose on an open strip. (x, y, heading) in track coordinates [m, m, rad].
+pub fn grid_pose(track: &Track) -> (f64, f64, f64) {
+    if track.is_closed() {
+        track.point_at(track.length_m() - GRID_BEHIND_LINE_M, 0.0)
+    } else {
+        track.start_pose()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -214,20 +229,5 @@ mod tests {
                 "heading {heading}: analytic vs differenced normal differ by {worst}"
             );
         }
-    }
-}
-
-/// Distance of the grid before the start/finish line on a circuit [m]. As on a real grid, the
-/// car starts behind the line, so its first crossing (which starts lap timing) comes at once and
-/// the first full lap is timed.
-pub const GRID_BEHIND_LINE_M: f64 = 25.0;
-
-/// Where the car starts: [`GRID_BEHIND_LINE_M`] before the line on a circuit, the track's start
-/// pose on an open strip. (x, y, heading) in track coordinates [m, m, rad].
-pub fn grid_pose(track: &Track) -> (f64, f64, f64) {
-    if track.is_closed() {
-        track.point_at(track.length_m() - GRID_BEHIND_LINE_M, 0.0)
-    } else {
-        track.start_pose()
     }
 }
