@@ -1,0 +1,1 @@
+//! VESA MPCDI export and import (placeholder).
