@@ -157,6 +157,16 @@ pub fn inputs_for(cmd: &DriverCommand, state_tick: u64) -> DriverInputs {
 /// Upshift engine speed [rpm] (assumed: under the F312 model's ~7 000 rpm limiter).
 pub const UPSHIFT_RPM: f64 = 6600.0;
 
+/// The driver this node runs for `args`, knowing the car by `knowledge` (also what a test
+/// runs offline to compare with the node).
+pub fn driver_for(args: &NodeArgs, knowledge: &VehicleKnowledge, track: &Track) -> Result<Driver> {
+    let mut params = DriverParams::for_vehicle(knowledge, args.grip_share);
+    // The F312 model's engine is limited near 7 000 rpm, below the library's default 7 300 rpm
+    // upshift point, so the driver would stay in 1st gear: shift up at 6 600 rpm (assumed).
+    params.upshift_rpm = UPSHIFT_RPM;
+    Driver::new(params, args.driver_mode(), track).context("setting up the driver")
+}
+
 /// Runs the node until SIGINT/SIGTERM, knowing the car by the assumed [`f3_knowledge`].
 pub fn run(args: NodeArgs) -> Result<()> {
     run_with(args, &f3_knowledge(), "assumed Formula-3 figures")
@@ -169,12 +179,7 @@ pub fn run_with(args: NodeArgs, knowledge: &VehicleKnowledge, source: &str) -> R
     let track = Track::load(&args.track)
         .with_context(|| format!("loading the track {}", args.track.display()))?;
     tracing::info!("driver: car knowledge from {source}: {knowledge:?}");
-    let mut params = DriverParams::for_vehicle(knowledge, args.grip_share);
-    // The F312 model's engine is limited near 7 000 rpm, below the library's default 7 300 rpm
-    // upshift point, so the driver would stay in 1st gear: shift up at 6 600 rpm (assumed).
-    params.upshift_rpm = UPSHIFT_RPM;
-    let mut driver =
-        Driver::new(params, args.driver_mode(), &track).context("setting up the driver")?;
+    let mut driver = driver_for(&args, knowledge, &track)?;
     let node = Node::start("driver", &args.bus)?;
     let publisher = match &args.pedal_topic {
         None => node.publisher::<DriverInputs>()?,

@@ -132,8 +132,12 @@ fn low_speed_on_centre_torque_is_about_zero() {
 
 /// Steady left cornering: the column pushes the driver's hands back to the right (restoring,
 /// negative), and right cornering the other way. In steady state (wheel held still) the column's
-/// own terms vanish, so the tyre parts (aligning, trail, jacking, scrub) are the whole torque, and
-/// they equal the separately accumulated rack force times the pinion radius (7.80 mm).
+/// own terms vanish, so the tyre parts (aligning, trail, jacking, scrub) are the whole torque.
+/// Last, a bookkeeping check, not physics: the reported rack force times the pinion radius
+/// (7.80 mm) is the sum of the reported parts. Both are accumulated from the same per-corner
+/// kingpin moments, so this holds by construction whatever the moments are; it catches only a
+/// part left out of one of the two outputs. The physics here is the sign and the vanishing
+/// column terms.
 #[test]
 fn steady_cornering_torque_is_restoring_and_decomposes() {
     for sign in [1.0, -1.0] {
@@ -165,6 +169,7 @@ fn steady_cornering_torque_is_restoring_and_decomposes() {
         );
         let r_pinion = m.setup().vehicle.steering.pinion_radius_m();
         assert!((r_pinion - 7.80e-3).abs() < 1e-12);
+        // bookkeeping (see the doc): the two outputs agree
         assert!((st.rack_force_n * r_pinion - tyres).abs() < 1e-9 * tyres.abs());
     }
 }

@@ -53,17 +53,10 @@ fn drain<T: rigsim_schemas::Message>(q: &Queue<T>, out: &mut Vec<T>) {
     }
 }
 
-/// Runs physics (process) + driver (thread) in lockstep for `seconds` of sim time; returns
-/// every VehicleState and DriverInputs seen on the bus, in arrival order.
-fn run_lockstep(rig: &str, seconds: u32) -> (Vec<VehicleState>, Vec<DriverInputs>) {
-    let (hub, locators) = hub(rig);
-    let states_q = hub.queue::<VehicleState>(200_000).unwrap();
-    let inputs_q = hub.queue::<DriverInputs>(200_000).unwrap();
-    let bus = BusArgs::connecting_to(rig, &locators);
-
-    let track = root().join("tracks/default.toml");
-    let driver_args = rigsim_driver::node::NodeArgs {
-        track: track.clone(),
+/// The lap driver of the lockstep test: 80 % of the grip, lockstep, on the default track.
+fn lap_driver_args(bus: BusArgs) -> rigsim_driver::node::NodeArgs {
+    rigsim_driver::node::NodeArgs {
+        track: root().join("tracks/default.toml"),
         mode: rigsim_driver::node::ModeArg::Lap,
         speed: 80.0,
         amplitude: 30.0,
@@ -75,8 +68,20 @@ fn run_lockstep(rig: &str, seconds: u32) -> (Vec<VehicleState>, Vec<DriverInputs
         grip_share: 0.8,
         lockstep: true,
         pedal_topic: None,
-        bus: bus.clone(),
-    };
+        bus,
+    }
+}
+
+/// Runs physics (process) + driver (thread) in lockstep for `seconds` of sim time; returns
+/// every VehicleState and DriverInputs seen on the bus, in arrival order.
+fn run_lockstep(rig: &str, seconds: u32) -> (Vec<VehicleState>, Vec<DriverInputs>) {
+    let (hub, locators) = hub(rig);
+    let states_q = hub.queue::<VehicleState>(200_000).unwrap();
+    let inputs_q = hub.queue::<DriverInputs>(200_000).unwrap();
+    let bus = BusArgs::connecting_to(rig, &locators);
+
+    let track = root().join("tracks/default.toml");
+    let driver_args = lap_driver_args(bus.clone());
     // The thread ends with the test process.
     std::thread::spawn(move || rigsim_driver::node::run(driver_args).expect("driver node"));
 
@@ -158,8 +163,12 @@ fn finite(v: &VehicleState) -> bool {
     xs.iter().all(|x| x.is_finite())
 }
 
+/// What this checks: over the bus, in lockstep, every tick arrives once and in order; the run is
+/// the offline run of the same driver and model tick for tick (bit-identical states: the bus
+/// changes nothing); and the car stays on the track at racing speed. It does not lap: 30 s
+/// covers about a third of the 3.53 km lap, and a full lap in lockstep would take minutes of CI.
 #[test]
-fn physics_and_driver_drive_in_lockstep_every_tick_on_track() {
+fn physics_and_driver_in_lockstep_over_the_bus_are_the_offline_run_tick_for_tick() {
     const SECONDS: u32 = 30;
     let _serial = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let (states, _inputs) = run_lockstep("lockstep-lap", SECONDS);
@@ -225,6 +234,38 @@ fn physics_and_driver_drive_in_lockstep_every_tick_on_track() {
     let fin = by_tick[&last_tick];
     eprintln!("{SECONDS} s: {distance:.0} m driven, {:.1} km/h, gear {}, {:.0} rpm, throttle {:.2} at the end, lap {}", fin.speed_mps * 3.6, fin.gear, fin.engine_rpm, fin.throttle, fin.lap);
     assert!(distance > 1000.0, "only {distance:.0} m in {SECONDS} s");
+
+    // The same driver and model in this process, without the bus: the driver answers the state
+    // of tick k with the inputs of tick k + 1, as the node does.
+    let args = lap_driver_args(BusArgs::default());
+    let knowledge = rigsim_driver::node::f3_knowledge();
+    let mut driver = rigsim_driver::node::driver_for(&args, &knowledge, &track).unwrap();
+    let setup = Setup::load(&root().join("vehicles/f312")).unwrap();
+    let mut sim = Sim::new(Model::new(setup).unwrap(), &track, 100.0 / 3.6);
+    let policy = StalePolicy::default();
+    assert_eq!(strip(&sim.vehicle_state()), strip(by_tick[&0]));
+    for tick in 1..=last_tick {
+        let state = sim.vehicle_state();
+        let cmd = driver.step(&rigsim_driver::node::observe(&state), &track);
+        let inputs = rigsim_driver::node::inputs_for(&cmd, tick - 1);
+        sim.step(&policy.choose(Some((&inputs, 0)), None).inputs);
+        assert!(
+            strip(&sim.vehicle_state()) == strip(by_tick[&tick]),
+            "tick {tick}: the bus run differs from the offline run"
+        );
+    }
+}
+
+/// A state without what only the bus run has (its sequence number and send time).
+fn strip(v: &VehicleState) -> VehicleState {
+    VehicleState {
+        header: Header {
+            seq: 0,
+            sent_mono_ns: 0,
+            ..v.header.clone()
+        },
+        ..v.clone()
+    }
 }
 
 /// Scripted inputs for `tick` (a function of the tick only): full throttle then braking, a
@@ -297,14 +338,6 @@ fn lockstep_output_is_bit_identical_to_the_offline_run() {
     let setup = Setup::load(&root().join("vehicles/f312")).unwrap();
     let mut sim = Sim::new(Model::new(setup).unwrap(), &track, 60.0 / 3.6);
     let policy = StalePolicy::default();
-    let strip = |v: &VehicleState| VehicleState {
-        header: Header {
-            seq: 0,
-            sent_mono_ns: 0,
-            ..v.header.clone()
-        },
-        ..v.clone()
-    };
     assert_eq!(strip(&sim.vehicle_state()), strip(&by_tick[&0]));
     for tick in 1..=TICKS {
         sim.step(&policy.choose(Some((&scripted(tick), 0)), None).inputs);
