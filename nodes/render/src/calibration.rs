@@ -26,7 +26,8 @@ pub struct Region {
     /// Alpha map, gamma-encoded (see `Calibration::gamma`) with `Calibration::bit_depth` bits,
     /// row-major from the top row.
     pub alpha: Vec<u16>,
-    /// Black-level lift, encoded like `alpha`, when enabled.
+    /// Black-level lift when enabled: linear codes (gamma 1, not `Calibration::gamma`) with
+    /// `Calibration::bit_depth` bits, row-major from the top row.
     pub beta: Option<Vec<u16>>,
 }
 
@@ -35,7 +36,7 @@ pub struct Region {
 pub struct Calibration {
     /// The eye in the rig frame (m): the origin of `Region::points` (MPCDI `idealEyePoint`).
     pub eye: Point3<f64>,
-    /// Gamma embedded in the alpha and beta maps.
+    /// Gamma embedded in the alpha maps (beta maps are linear).
     pub gamma: f64,
     /// Bits per value of the alpha and beta maps (8 or 16).
     pub bit_depth: u8,
@@ -67,9 +68,12 @@ impl Calibration {
                 .map(|&a| blend::encode(a, gamma, bits))
                 .collect();
             let beta = room.blend.black_level_lift.then(|| {
+                // Linear codes (gamma 1): MPCDI consumers read beta maps as linear
+                // (Unreal nDisplay loads them at gamma 1; the reference writer gives them no
+                // gammaEmbedded).
                 blend::black_lift(room, &alpha_lin, &counts[k], n_max)
                     .into_iter()
-                    .map(|b| blend::encode(b, gamma, bits))
+                    .map(|b| blend::encode(b, 1.0, bits))
                     .collect()
             });
             let rel = points
