@@ -1,14 +1,11 @@
-//! MPCDI export, import, compare: warp and points bit-exact, alpha and beta exact, frustums
+//! MPCDI export, import, compare: points bit-exact, warp u bit-exact and v within one f32
+//! epsilon (the archive stores 1 − v, and 1 − (1 − v) rounds), alpha and beta exact, frustums
 //! and the eye exact.
 
 mod common;
 
 use rigsim_render::mpcdi::{self, Profile};
 use rigsim_render::Calibration;
-
-fn bits2(v: &[[f32; 2]]) -> Vec<[u32; 2]> {
-    v.iter().map(|a| a.map(f32::to_bits)).collect()
-}
 
 fn bits3(v: &[[f32; 3]]) -> Vec<[u32; 3]> {
     v.iter().map(|a| a.map(f32::to_bits)).collect()
@@ -42,7 +39,14 @@ fn both_profiles_round_trip() {
             assert_eq!(g.beta, c.beta);
             match profile {
                 Profile::Simulation3d => {
-                    assert_eq!(bits2(&g.warp), bits2(&c.warp));
+                    for (a, b) in g.warp.iter().zip(&c.warp) {
+                        assert_eq!(a[0].to_bits(), b[0].to_bits());
+                        assert!(
+                            (a[1].is_nan() && b[1].is_nan()) || (a[1] - b[1]).abs() <= f32::EPSILON,
+                            "{a:?} {b:?}"
+                        );
+                    }
+                    assert_eq!(g.warp.len(), c.warp.len());
                     assert!(g.points.is_empty());
                 }
                 Profile::Advanced3d => {

@@ -3,17 +3,17 @@
 //!
 //! An MPCDI file is a zip archive holding `mpcdi.xml` and, per region (projector), a geometry
 //! warp as PFM, an alpha (blend) map as PNG and, with black-level lift, a beta map as PNG.
-//! Two profiles are written:
+//! Two profiles are written, MPCDI 1.0, level 3 (per-pixel warp) or 4 (with beta maps):
 //! - `3d` (3D simulation): each region's `<frustum>` is the channel's view from the eye; the
 //!   warp holds, per projector pixel, the normalised (u, v) of that view's rendered image to
-//!   show there (third channel 0; NaN for pixels off the screen), origin top left.
+//!   show there, u from the left, v from the *bottom* (third channel 0; NaN for pixels off the
+//!   screen).
 //! - `a3` (advanced 3D): the same frustums; the warp holds, per projector pixel, the 3-D point
-//!   of the screen it lights, in metres, relative to the ideal eye point (NaN off the screen).
+//!   of the screen it lights, in metres, relative to the ideal eye point, x right, y up, z
+//!   back towards the viewer (NaN off the screen).
 //!
-//! Layout follows the reference library's reader (MPCDI 1.0: `MPCDI/display/buffer/region`,
-//! `MPCDI/files/fileset[@region]`); angles in degrees. Not checked against the spec text
-//! itself (VESA's PDF): the `level` attribute (written as 1, or 3 with beta maps) and the
-//! `originOf2DData` element are this crate's reading of it.
+//! PFM rows run bottom to top; alpha maps are gamma-encoded (`gammaEmbedded`), beta maps
+//! linear (`gammaEmbedded` 1). What each convention was checked against is in the README.
 
 mod gray_png;
 pub mod pfm;

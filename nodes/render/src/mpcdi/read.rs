@@ -5,6 +5,7 @@ use std::io::Read as _;
 use nalgebra::Point3;
 
 use super::pfm::Pfm;
+use super::write::from_archive;
 use super::{gray_png, Archive, MpcdiError, Profile};
 use crate::{Calibration, Frustum, Region};
 
@@ -65,6 +66,16 @@ pub fn read(bytes: &[u8]) -> Result<Archive, MpcdiError> {
         p => return Err(fmt_err(format!("profile {p:?}: only 3d and a3 are read"))),
     };
     let date = attr(root, "date").unwrap_or("").to_string();
+    let level: u8 = match attr(root, "level").map(|l| l.trim().parse()) {
+        Some(Ok(l @ 1..=4)) => l,
+        Some(_) => {
+            return Err(fmt_err(format!(
+                "mpcdi.xml: <MPCDI level={:?}>: expected 1, 2, 3 or 4",
+                attr(root, "level").unwrap_or("")
+            )))
+        }
+        None => return Err(fmt_err("mpcdi.xml: <MPCDI> has no level attribute")),
+    };
     let display = child(root, "display").ok_or_else(|| fmt_err("<display> missing"))?;
     let files = child(root, "files").ok_or_else(|| fmt_err("<files> missing"))?;
     let mut eye = Point3::origin();
@@ -76,7 +87,7 @@ pub fn read(bytes: &[u8]) -> Result<Archive, MpcdiError> {
             let id = attr(reg, "id")
                 .ok_or_else(|| fmt_err("a <region> has no id"))?
                 .to_string();
-            let ctx = format!("region {id}");
+            let ctx = format!("mpcdi.xml, region {id}");
             let res = |a: &str| -> Result<u32, MpcdiError> {
                 attr(reg, a)
                     .and_then(|v| v.parse().ok())
@@ -95,22 +106,25 @@ pub fn read(bytes: &[u8]) -> Result<Archive, MpcdiError> {
                 down_deg: text_f64(f, "downAngle", &ctx)?,
             };
             if let Some(cf) = child(reg, "coordinateFrame") {
-                eye = Point3::new(
+                let pos = [
                     text_f64(cf, "posx", &ctx)?,
                     text_f64(cf, "posy", &ctx)?,
                     text_f64(cf, "posz", &ctx)?,
-                );
+                ];
                 let axes: Vec<f64> = [
                     "yawx", "yawy", "yawz", "pitchx", "pitchy", "pitchz", "rollx", "rolly", "rollz",
                 ]
                 .iter()
                 .map(|k| text_f64(cf, k, &ctx))
                 .collect::<Result<_, _>>()?;
-                if axes != [0.0, 0.0, -1.0, 0.0, -1.0, 0.0, 1.0, 0.0, 0.0] {
+                if axes != [0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, -1.0] {
                     return Err(fmt_err(format!(
-                        "{ctx}: coordinateFrame axes {axes:?}: only the rig frame (roll +x, pitch −y, yaw −z) is read"
+                        "{ctx}: <coordinateFrame> axes (yaw, pitch, roll) {axes:?}: only x right, \
+                         y up, z back is read (yaw 0 −1 0, pitch 1 0 0, roll 0 0 −1)"
                     )));
                 }
+                let e = from_archive(pos);
+                eye = Point3::new(e[0], e[1], e[2]);
             }
             let fs = files
                 .children()
@@ -119,23 +133,53 @@ pub fn read(bytes: &[u8]) -> Result<Archive, MpcdiError> {
             let n = width as usize * height as usize;
             let gw = child(fs, "geometryWarpFile")
                 .ok_or_else(|| fmt_err(format!("{ctx}: <geometryWarpFile> missing")))?;
-            let pfm = Pfm::from_bytes(&get(text(gw, "path", &ctx)?)?)?;
+            let warp_path = text(gw, "path", &ctx)?;
+            let pfm = Pfm::from_bytes(&get(warp_path)?)
+                .map_err(|e| fmt_err(format!("{warp_path}: {e}")))?;
             if pfm.width != width || pfm.height != height || pfm.channels != 3 {
                 return Err(fmt_err(format!(
-                    "{ctx}: warp is {}×{}×{}, expected {width}×{height}×3",
+                    "{warp_path}: warp is {}×{}×{}, expected {width}×{height}×3 (region {id})",
                     pfm.width, pfm.height, pfm.channels
                 )));
             }
             let (mut warp, mut points) = (Vec::new(), Vec::new());
             match profile {
                 Profile::Simulation3d => {
-                    warp = pfm.data.chunks_exact(3).map(|c| [c[0], c[1]]).collect()
+                    // v from the bottom unless the file says its 2-D data starts top left.
+                    let top_left = child(gw, "originOf2DData")
+                        .and_then(|o| o.text())
+                        .is_some_and(|t| t.trim().eq_ignore_ascii_case("topLeft"));
+                    warp = pfm
+                        .data
+                        .chunks_exact(3)
+                        .map(|c| [c[0], if top_left { c[1] } else { 1.0 - c[1] }])
+                        .collect()
                 }
                 Profile::Advanced3d => {
+                    let unit = text(gw, "geometricUnit", &ctx)?;
+                    if unit != "m" {
+                        return Err(fmt_err(format!(
+                            "{ctx}: <geometryWarpFile><geometricUnit> is {unit:?}, only \"m\" is read"
+                        )));
+                    }
+                    // The reference library's reader spells it originof3DData.
+                    let origin = child(gw, "originOf3DData")
+                        .or_else(|| child(gw, "originof3DData"))
+                        .and_then(|o| o.text())
+                        .map(str::trim)
+                        .ok_or_else(|| {
+                            fmt_err(format!("{ctx}: <geometryWarpFile><originOf3DData> missing"))
+                        })?;
+                    if origin != "idealEyePoint" {
+                        return Err(fmt_err(format!(
+                            "{ctx}: <geometryWarpFile><originOf3DData> is {origin:?}, only \
+                             \"idealEyePoint\" is read"
+                        )));
+                    }
                     points = pfm
                         .data
                         .chunks_exact(3)
-                        .map(|c| [c[0], c[1], c[2]])
+                        .map(|c| [-c[2], -c[0], c[1]])
                         .collect()
                 }
             }
@@ -148,10 +192,12 @@ pub fn read(bytes: &[u8]) -> Result<Archive, MpcdiError> {
                 )));
             }
             gamma = Some(g);
-            let (aw, ah, bits, alpha) = gray_png::decode(&get(text(am, "path", &ctx)?)?)?;
+            let alpha_path = text(am, "path", &ctx)?;
+            let (aw, ah, bits, alpha) = gray_png::decode(&get(alpha_path)?)
+                .map_err(|e| fmt_err(format!("{alpha_path}: {e}")))?;
             if aw != width || ah != height || alpha.len() != n {
                 return Err(fmt_err(format!(
-                    "{ctx}: alpha map is {aw}×{ah}, expected {width}×{height}"
+                    "{alpha_path}: alpha map is {aw}×{ah}, expected {width}×{height} (region {id})"
                 )));
             }
             if bit_depth.is_some_and(|b| b != bits) {
@@ -161,11 +207,29 @@ pub fn read(bytes: &[u8]) -> Result<Archive, MpcdiError> {
             }
             bit_depth = Some(bits);
             let beta = match child(fs, "betaMap") {
+                None if level == 2 || level == 4 => {
+                    return Err(fmt_err(format!(
+                        "{ctx}: level {level} needs a <betaMap> in <fileset region=\"{id}\">"
+                    )))
+                }
                 None => None,
                 Some(bm) => {
-                    let (bw, bh, bbits, beta) = gray_png::decode(&get(text(bm, "path", &ctx)?)?)?;
+                    // Beta maps are linear here (what the reference writer implies by writing
+                    // no gammaEmbedded and nDisplay by reading them at gamma 1).
+                    let bg = match child(bm, "gammaEmbedded") {
+                        Some(_) => text_f64(bm, "gammaEmbedded", &ctx)?,
+                        None => 1.0,
+                    };
+                    if bg != 1.0 {
+                        return Err(fmt_err(format!(
+                            "{ctx}: <betaMap><gammaEmbedded> is {bg}, only 1 (linear) is read"
+                        )));
+                    }
+                    let beta_path = text(bm, "path", &ctx)?;
+                    let (bw, bh, bbits, beta) = gray_png::decode(&get(beta_path)?)
+                        .map_err(|e| fmt_err(format!("{beta_path}: {e}")))?;
                     if bw != width || bh != height || bbits != bits {
-                        return Err(fmt_err(format!("{ctx}: beta map is {bw}×{bh} at {bbits} bits, expected {width}×{height} at {bits}")));
+                        return Err(fmt_err(format!("{beta_path}: beta map is {bw}×{bh} at {bbits} bits, expected {width}×{height} at {bits} (region {id})")));
                     }
                     Some(beta)
                 }

@@ -16,6 +16,20 @@ pub(super) fn file_names(id: &str) -> (String, String, String) {
     )
 }
 
+/// Rig frame (x forward, y left, z up) → archive frame (x right, y up, z back).
+pub(super) fn to_archive(p: [f64; 3]) -> [f64; 3] {
+    [-p[1], p[2], -p[0]]
+}
+
+/// Archive frame → rig frame.
+pub(super) fn from_archive(p: [f64; 3]) -> [f64; 3] {
+    [-p[2], -p[0], p[1]]
+}
+
+fn to_archive_f32(p: [f32; 3]) -> [f32; 3] {
+    [-p[1], p[2], -p[0]]
+}
+
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -36,7 +50,10 @@ pub fn write(cal: &Calibration, profile: Profile, date: &str) -> Result<Vec<u8>,
         x,
         r#"<MPCDI profile="{}" level="{}" version="1.0" date="{}">"#,
         profile.tag(),
-        if has_beta { 3 } else { 1 },
+        // Level 3 = per-pixel warp, level 4 = per-pixel warp and beta maps (the reference
+        // library's `CreateProfile::UpdateLevel`; its `ValidateProfile` requires a beta map at
+        // levels 2 and 4). Our warps are always per pixel.
+        if has_beta { 4 } else { 3 },
         escape(date)
     );
     let _ = writeln!(x, "  <display>");
@@ -66,15 +83,18 @@ pub fn write(cal: &Calibration, profile: Profile, date: &str) -> Result<Vec<u8>,
              <upAngle>{:?}</upAngle><downAngle>{:?}</downAngle></frustum>",
             f.yaw_deg, f.pitch_deg, f.roll_deg, f.right_deg, f.left_deg, f.up_deg, f.down_deg
         );
-        // The rig frame's axes in MPCDI's terms: the roll axis points forward (+x), the pitch
-        // axis to the right (−y), the yaw axis down (−z); the position is the eye (m).
+        // The archive's frame: x right, y up, z back towards the viewer (what Unreal nDisplay's
+        // MPCDI loader assumes for a3 points; right-handed, metres). In MPCDI's airplane terms
+        // the yaw axis points down (−y), the pitch axis right (+x), the roll axis forward (−z);
+        // the position is the eye in that frame, origin below the eye on the floor.
+        let e = to_archive([cal.eye.x, cal.eye.y, cal.eye.z]);
         let _ = writeln!(
             x,
             "        <coordinateFrame><posx>{:?}</posx><posy>{:?}</posy><posz>{:?}</posz>\
-             <yawx>0</yawx><yawy>0</yawy><yawz>-1</yawz>\
-             <pitchx>0</pitchx><pitchy>-1</pitchy><pitchz>0</pitchz>\
-             <rollx>1</rollx><rolly>0</rolly><rollz>0</rollz></coordinateFrame>",
-            cal.eye.x, cal.eye.y, cal.eye.z
+             <yawx>0</yawx><yawy>-1</yawy><yawz>0</yawz>\
+             <pitchx>1</pitchx><pitchy>0</pitchy><pitchz>0</pitchz>\
+             <rollx>0</rollx><rolly>0</rolly><rollz>-1</rollz></coordinateFrame>",
+            e[0], e[1], e[2]
         );
         let _ = writeln!(x, "      </region>");
     }
@@ -93,9 +113,12 @@ pub fn write(cal: &Calibration, profile: Profile, date: &str) -> Result<Vec<u8>,
                         r.id
                     )));
                 }
+                // v from the bottom edge of the view (0) to the top (1): PyMPCDI and ossia
+                // score read 2-D warp data that way (score unless `originOf2DData` says
+                // topLeft, an element the reference library does not know).
                 r.warp
                     .iter()
-                    .flat_map(|&[u, v]| [u, v, if u.is_nan() { f32::NAN } else { 0.0 }])
+                    .flat_map(|&[u, v]| [u, 1.0 - v, if u.is_nan() { f32::NAN } else { 0.0 }])
                     .collect()
             }
             Profile::Advanced3d => {
@@ -105,7 +128,7 @@ pub fn write(cal: &Calibration, profile: Profile, date: &str) -> Result<Vec<u8>,
                         r.id
                     )));
                 }
-                r.points.iter().flatten().copied().collect()
+                r.points.iter().flat_map(|&p| to_archive_f32(p)).collect()
             }
         };
         let pfm = Pfm {
@@ -125,14 +148,12 @@ pub fn write(cal: &Calibration, profile: Profile, date: &str) -> Result<Vec<u8>,
             "      <geometryWarpFile><path>{}</path><interpolation>linear</interpolation>",
             escape(&warp_name)
         );
-        match profile {
-            Profile::Simulation3d => {
-                let _ = write!(x, "<originOf2DData>topLeft</originOf2DData>");
-            }
-            Profile::Advanced3d => {
-                let _ = write!(x, "<geometricUnit>m</geometricUnit><originOf3DData>idealEyePoint</originOf3DData>");
-            }
-        }
+        // The reference library's reader requires geometricUnit, interpolation and
+        // originOf3DData in every geometryWarpFile, whatever the profile.
+        let _ = write!(
+            x,
+            "<geometricUnit>m</geometricUnit><originOf3DData>idealEyePoint</originOf3DData>"
+        );
         let _ = writeln!(x, "</geometryWarpFile>");
         let _ = writeln!(
             x,
@@ -149,7 +170,8 @@ pub fn write(cal: &Calibration, profile: Profile, date: &str) -> Result<Vec<u8>,
             ));
             let _ = writeln!(
                 x,
-                "      <betaMap><path>{}</path><componentDepth>1</componentDepth><bitDepth>{}</bitDepth></betaMap>",
+                "      <betaMap><path>{}</path><componentDepth>1</componentDepth><bitDepth>{}</bitDepth>\
+                 <gammaEmbedded>1.0</gammaEmbedded></betaMap>",
                 escape(&beta_name),
                 cal.bit_depth
             );
