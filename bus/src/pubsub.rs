@@ -155,7 +155,7 @@ fn decode_counted<T: Message>(bytes: &[u8], key: &str, counter: &TopicCounter) -
         }
         Err(e) => {
             let n = counter.undecodable.fetch_add(1, Relaxed);
-            if n % 1000 == 0 {
+            if n.is_multiple_of(1000) {
                 tracing::warn!("{key}: dropped undecodable payload ({} so far): {e}", n + 1);
             }
             None

@@ -150,6 +150,30 @@ pub fn percentile(samples: &[f64], p: f64) -> f64 {
     v[rank.clamp(1, v.len()) - 1]
 }
 
+/// The [`rigsim_schemas::LoopStats`] of a 1 kHz loop from its windows of period errors and step
+/// costs [µs], shared by every node with a periodic loop. `input_age_ms`: age of the newest input
+/// [ms]; NaN or infinity (no input yet) is published as `None`.
+pub fn loop_stats(
+    period_err: &Window,
+    cost: &Window,
+    missed_ticks: u64,
+    late_ticks: u64,
+    input_age_ms: f64,
+) -> rigsim_schemas::LoopStats {
+    rigsim_schemas::LoopStats {
+        period_us: 1000.0,
+        period_error_p50_us: period_err.percentile(50.0),
+        period_error_p99_us: period_err.percentile(99.0),
+        period_error_max_us: period_err.max_ever(),
+        step_cost_p50_us: cost.percentile(50.0),
+        step_cost_p99_us: cost.percentile(99.0),
+        missed_ticks,
+        late_ticks,
+        // No input yet (NaN or infinity from the caller): none, not a number JSON cannot hold.
+        input_age_ms: input_age_ms.is_finite().then_some(input_age_ms),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -186,29 +210,5 @@ mod tests {
             "the tick after a stall came {:?} after it, less than one period",
             next.woke - tick.woke
         );
-    }
-}
-
-/// The [`rigsim_schemas::LoopStats`] of a 1 kHz loop from its windows of period errors and step
-/// costs [µs], shared by every node with a periodic loop. `input_age_ms`: age of the newest input
-/// [ms]; NaN or infinity (no input yet) is published as `None`.
-pub fn loop_stats(
-    period_err: &Window,
-    cost: &Window,
-    missed_ticks: u64,
-    late_ticks: u64,
-    input_age_ms: f64,
-) -> rigsim_schemas::LoopStats {
-    rigsim_schemas::LoopStats {
-        period_us: 1000.0,
-        period_error_p50_us: period_err.percentile(50.0),
-        period_error_p99_us: period_err.percentile(99.0),
-        period_error_max_us: period_err.max_ever(),
-        step_cost_p50_us: cost.percentile(50.0),
-        step_cost_p99_us: cost.percentile(99.0),
-        missed_ticks,
-        late_ticks,
-        // No input yet (NaN or infinity from the caller): none, not a number JSON cannot hold.
-        input_age_ms: input_age_ms.is_finite().then_some(input_age_ms),
     }
 }

@@ -29,6 +29,7 @@ use crate::spectrum::{cross_spectrum, delayed, wrap_deg, Band, CrossSpectrum};
 use crate::steering::{class_metrics, ClassMetrics};
 use rigsim_physics::channels::Channels;
 use serde::Serialize;
+use std::cmp::Ordering::Greater;
 
 /// Response channels compared when both sides have them (the replay prescribes steer_angle and
 /// follows speed, so those are inputs, not responses).
@@ -162,10 +163,10 @@ fn lag_samples(early: &[f64], late: &[f64], max: usize) -> f64 {
     let corr = |k: isize| -> f64 {
         let mut s = 0.0;
         let mut c = 0usize;
-        for i in 0..n {
+        for (i, e) in early.iter().enumerate().take(n) {
             let j = i as isize + k;
             if j >= 0 && (j as usize) < n {
-                s += (early[i] - me) * (late[j as usize] - ml);
+                s += (e - me) * (late[j as usize] - ml);
                 c += 1;
             }
         }
@@ -215,12 +216,19 @@ fn least_squares(basis: &[Vec<f64>], y: &[f64]) -> Option<Vec<f64>> {
     for c in 0..n {
         let p = (c..n).max_by(|&x, &y| a[x][c].abs().total_cmp(&a[y][c].abs()))?;
         a.swap(c, p);
-        if !(a[c][c].abs() > 1e-9 * diag[c].abs().max(1e-300)) {
+        // Not greater, or NaN: a singular (or broken) system.
+        if a[c][c]
+            .abs()
+            .partial_cmp(&(1e-9 * diag[c].abs().max(1e-300)))
+            != Some(Greater)
+        {
             return None;
         }
         for r in 0..n {
             if r != c {
                 let f = a[r][c] / a[c][c];
+                // Two rows of `a` at once: an index is the plain way to write it.
+                #[allow(clippy::needless_range_loop)]
                 for k in c..=n {
                     a[r][k] -= f * a[c][k];
                 }
@@ -448,7 +456,8 @@ pub fn compare(
                 }
                 let mx = mean(x);
                 let sx = rms(&x.iter().map(|v| v - mx).collect::<Vec<_>>());
-                if !(sx > 0.05 * mx.abs()) {
+                // Not greater, or NaN: too little variation to fit.
+                if sx.partial_cmp(&(0.05 * mx.abs())) != Some(Greater) {
                     return None;
                 }
                 let basis: Vec<Vec<f64>> = (0..e.len())

@@ -5,16 +5,18 @@ use proptest::prelude::*;
 use rigsim_schemas::*;
 
 fn sample_vehicle_state() -> VehicleState {
-    let mut v = VehicleState::default();
-    v.header = Header {
-        seq: 7,
-        tick: 1234,
-        sim_time_ns: 1_234_000_000,
-        sent_mono_ns: 99,
+    let mut v = VehicleState {
+        header: Header {
+            seq: 7,
+            tick: 1234,
+            sim_time_ns: 1_234_000_000,
+            sent_mono_ns: 99,
+        },
+        speed_mps: 61.3,
+        gear: 4,
+        ..Default::default()
     };
-    v.speed_mps = 61.3;
     v.corners[2].fz_n = 1520.5;
-    v.gear = 4;
     v
 }
 

@@ -127,9 +127,12 @@ fn sleep_until(due: Instant) {
     }
 }
 
+/// Publishes one encoded payload on its topic.
+type RawPut = Box<dyn Fn(&[u8]) -> Result<()>>;
+
 /// A raw publisher per topic of the rig traffic, each with its message type's delivery class.
-fn publishers(node: &Node) -> Result<HashMap<String, Box<dyn Fn(&[u8]) -> Result<()>>>> {
-    fn raw<T: Message>(p: Publisher<T>) -> Box<dyn Fn(&[u8]) -> Result<()>> {
+fn publishers(node: &Node) -> Result<HashMap<String, RawPut>> {
+    fn raw<T: Message>(p: Publisher<T>) -> RawPut {
         Box::new(move |b| p.put_raw(b))
     }
     let t = node.topics();

@@ -155,7 +155,7 @@ pub fn run(args: SynthArgs) -> Result<()> {
             })?;
         }
         if let Some(p) = &ffb {
-            if n % 10 == 0 {
+            if n.is_multiple_of(10) {
                 p.put(&mut FfbStatus {
                     header: h,
                     limit_nm: 16.0,

@@ -71,7 +71,7 @@ pub fn run(args: TapArgs) -> Result<()> {
                                 sample.key, any.name, any.header.seq, any.header.tick, any.json
                             )?;
                         }
-                        if args.count.is_some() || decoded % 64 == 0 {
+                        if args.count.is_some() || decoded.is_multiple_of(64) {
                             out.flush()?;
                         }
                     }
@@ -79,7 +79,7 @@ pub fn run(args: TapArgs) -> Result<()> {
                 Err(e) => {
                     undecodable += 1;
                     stat.undecodable += 1;
-                    if stat.undecodable == 1 || stat.undecodable % 1000 == 0 {
+                    if stat.undecodable == 1 || stat.undecodable.is_multiple_of(1000) {
                         eprintln!(
                             "tap: {}: undecodable payload ({} so far on this topic): {e}",
                             sample.key, stat.undecodable

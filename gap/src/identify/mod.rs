@@ -266,7 +266,7 @@ impl Evaluator<'_> {
 }
 
 /// Settings of an identification.
-#[derive(Clone)]
+#[derive(Clone, Default)]
 pub struct IdentifyOptions {
     pub segments: SegmentOptions,
     /// How the replay drives; `None`: on the measured pedals with a speed trim when the
@@ -276,17 +276,6 @@ pub struct IdentifyOptions {
     pub only: Vec<String>,
     /// Called after each fitted candidate with (done, total) — for a progress bar.
     pub progress: Option<std::sync::Arc<dyn Fn(usize, usize) + Send + Sync>>,
-}
-
-impl Default for IdentifyOptions {
-    fn default() -> Self {
-        IdentifyOptions {
-            segments: SegmentOptions::default(),
-            drive: None,
-            only: Vec::new(),
-            progress: None,
-        }
-    }
 }
 
 fn sse(r: &[f64]) -> f64 {

@@ -285,13 +285,13 @@ pub fn run(args: NodeArgs) -> Result<()> {
             },
         };
         wheel_out.put(&mut ws)?;
-        if tick % 10 == 0 {
+        if tick.is_multiple_of(10) {
             let mut st = pipeline.status();
             st.header = header;
             status_out.put(&mut st)?;
         }
         cost.push(t0.elapsed().as_secs_f64() * 1e6);
-        if tick % 1000 == 0 {
+        if tick.is_multiple_of(1000) {
             node.set_loop_stats(rigsim_bus::ticker::loop_stats(
                 &period_err,
                 &cost,

@@ -58,7 +58,7 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
                 ..Default::default()
             })
             .unwrap();
-        if i % 10 == 0 {
+        if i.is_multiple_of(10) {
             driver
                 .put(&mut DriverInputs {
                     steer_target_rad: Some(0.0),
@@ -126,7 +126,7 @@ fn torque_is_fresh_by_its_header_not_by_its_arrival() {
                 *last = rigsim_schemas::encode(&m);
             }
             torque.put_raw(last).unwrap();
-            if seq % 10 == 0 {
+            if seq.is_multiple_of(10) {
                 driver
                     .put(&mut DriverInputs {
                         steer_target_rad: Some(0.0),

@@ -381,7 +381,7 @@ fn writer_loop(
                     }
                     n += 1;
                     // Count in batches: one atomic add per 64 records.
-                    if n % 64 == 0 {
+                    if n.is_multiple_of(64) {
                         shared.written.fetch_add(64, Ordering::Relaxed);
                         if Instant::now() >= next_flush {
                             break;

@@ -108,7 +108,7 @@ impl RigTraffic {
             ..Default::default()
         };
         self.stamp(3, self.topics.of::<DriverInputs>(), di, tick, now_ns, out);
-        if tick % 10 == 0 {
+        if tick.is_multiple_of(10) {
             let fs = FfbStatus {
                 requested_nm: 4.0 * steer,
                 output_nm: 4.0 * steer,
@@ -118,7 +118,7 @@ impl RigTraffic {
             };
             self.stamp(4, self.topics.of::<FfbStatus>(), fs, tick, now_ns, out);
         }
-        if tick % 1000 == 0 {
+        if tick.is_multiple_of(1000) {
             let nh = NodeHealth {
                 node: "physics".into(),
                 pid: 1234,

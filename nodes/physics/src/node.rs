@@ -140,7 +140,7 @@ pub fn run(args: NodeArgs) -> Result<()> {
             sim.steering_torque()
         } else {
             SteeringTorque {
-                header: vs.header.clone(),
+                header: vs.header,
                 ..Default::default()
             }
         };
@@ -195,9 +195,8 @@ pub fn run(args: NodeArgs) -> Result<()> {
 
         let (step_now, age_ns, tick_info) = if let Some(fifo) = &input_fifo {
             while let Some(r) = fifo.try_recv() {
-                if lock.offer_inputs(r.msg.header.tick, sim.tick()) {
-                    last_inputs = Some(r.msg);
-                } else if last_inputs.is_none() {
+                // The lock is offered every input (it counts them) before the first is kept.
+                if lock.offer_inputs(r.msg.header.tick, sim.tick()) || last_inputs.is_none() {
                     last_inputs = Some(r.msg);
                 }
             }
@@ -254,7 +253,7 @@ pub fn run(args: NodeArgs) -> Result<()> {
         }
         stats.input_age_ms = age_ns.map_or(f64::INFINITY, |a| a as f64 / 1e6);
 
-        if stats.ticks % STATS_EVERY == 0 {
+        if stats.ticks.is_multiple_of(STATS_EVERY) {
             node.set_loop_stats(stats.snapshot());
             let mut w = Vec::new();
             if chosen.stale && running {

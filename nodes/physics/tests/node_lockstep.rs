@@ -262,7 +262,7 @@ fn strip(v: &VehicleState) -> VehicleState {
         header: Header {
             seq: 0,
             sent_mono_ns: 0,
-            ..v.header.clone()
+            ..v.header
         },
         ..v.clone()
     }

@@ -84,7 +84,7 @@ pub fn run_loop_bench(seconds: f64, sim: &mut Sim<'_>) -> LoopBenchReport {
     let model = run(seconds, || {
         sim.step(&inputs);
         n += 1;
-        if n % 20_000 == 0 {
+        if n.is_multiple_of(20_000) {
             sim.reset_to_grid();
         }
     });
