@@ -138,8 +138,15 @@ impl BusArgs {
         };
         let defaults = self.zenoh_config.is_none();
         let (default_listen, default_connect) = default_endpoints(take_hub && self.is_default());
+        let file_listens = match &self.zenoh_config {
+            Some(path) => safe_file_defaults(&mut config, path)?,
+            None => false,
+        };
         let listen = if self.listen.is_empty() && defaults {
             default_listen
+        } else if self.listen.is_empty() && !file_listens {
+            // A room file that names no listen endpoint: loopback, not zenoh's all interfaces.
+            vec!["tcp/127.0.0.1:0".to_string()]
         } else {
             self.listen.clone()
         };
@@ -178,6 +185,27 @@ impl BusArgs {
         };
         Ok((config, role))
     }
+}
+
+/// What a configuration file leaves unsaid is set safe (issue 21 §1): multicast scouting off
+/// unless the file turns it on (zenoh's default is on: every PC on the network would find the
+/// rig and be found). Returns whether the file (or its mode) decides the listen endpoints
+/// itself: it names some, or it is a client, which does not listen. If not, the caller listens
+/// on loopback instead of zenoh's default of every interface.
+fn safe_file_defaults(config: &mut zenoh::Config, path: &std::path::Path) -> Result<bool> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the zenoh configuration", path.display()))?;
+    let raw: serde_json::Value = json5::from_str(&text).map_err(|e| {
+        anyhow::anyhow!(
+            "{}: not a valid zenoh json5 configuration: {e}",
+            path.display()
+        )
+    })?;
+    if raw.pointer("/scouting/multicast/enabled").is_none() {
+        set(config, "scouting/multicast/enabled", "false")?;
+    }
+    let client = raw.pointer("/mode").and_then(|m| m.as_str()) == Some("client");
+    Ok(client || raw.pointer("/listen/endpoints").is_some())
 }
 
 fn set(config: &mut zenoh::Config, key: &str, json5: &str) -> Result<()> {
@@ -234,6 +262,57 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("/nonexistent.json5"));
+    }
+
+    /// The configuration file `json5` as the process would run it: (listen endpoints,
+    /// multicast scouting enabled).
+    fn from_file(json5: &str, listen: &[&str]) -> (String, String) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("room.json5");
+        std::fs::write(&path, json5).unwrap();
+        let a = BusArgs {
+            rig: "room".into(),
+            zenoh_config: Some(path),
+            listen: listen.iter().map(|s| s.to_string()).collect(),
+            ..Default::default()
+        };
+        let (c, _) = a.zenoh_config_and_role(false).unwrap();
+        (
+            c.get_json("listen/endpoints").unwrap(),
+            c.get_json("scouting/multicast/enabled").unwrap(),
+        )
+    }
+
+    #[test]
+    fn a_file_that_says_nothing_gets_loopback_and_no_multicast() {
+        // zenoh's own defaults for a peer (its DEFAULT_CONFIG.json5): listen on every interface
+        // ("tcp/[::]:0"), multicast scouting on. A room file naming only where to connect:
+        let (listen, multicast) = from_file(
+            r#"{ mode: "peer", connect: { endpoints: ["tcp/10.0.0.2:7447"] } }"#,
+            &[],
+        );
+        assert!(listen.contains("tcp/127.0.0.1:0"), "{listen}");
+        assert!(
+            !listen.contains("[::]") && !listen.contains("0.0.0.0"),
+            "{listen}"
+        );
+        assert_eq!(multicast, "false");
+        // --listen given: that, and still no multicast.
+        let (listen, multicast) = from_file("{}", &["tcp/10.0.0.1:7447"]);
+        assert!(listen.contains("tcp/10.0.0.1:7447"), "{listen}");
+        assert_eq!(multicast, "false");
+    }
+
+    #[test]
+    fn a_file_that_says_it_is_obeyed() {
+        let (listen, multicast) = from_file(
+            r#"{ listen: { endpoints: ["tcp/10.0.0.1:7447"] },
+                 scouting: { multicast: { enabled: true } } }"#,
+            &[],
+        );
+        assert!(listen.contains("tcp/10.0.0.1:7447"), "{listen}");
+        assert!(!listen.contains("127.0.0.1"), "{listen}");
+        assert_eq!(multicast, "true");
     }
 
     #[test]
