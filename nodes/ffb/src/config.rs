@@ -18,7 +18,8 @@ pub struct SignCheckConfig {
     /// Angle the wheel must move in the positive direction to pass [rad].
     pub min_angle_rad: f64,
     /// Give up (fail safe: stay at zero and report) when the wheel has not moved this far after
-    /// this long [ms].
+    /// this long [ms] (each loop step counts at most 2 ms, so a stalled loop does not fail a good
+    /// wheel: `sign_check::MAX_CHECK_DT_MS`).
     pub timeout_ms: f64,
 }
 

@@ -103,7 +103,7 @@ impl SignCheck {
     /// [Nm] (0 unless the check is running).
     pub fn step(&mut self, angle_rad: f64, dt_ms: f64) -> f64 {
         let dt = if dt_ms.is_finite() {
-            dt_ms.max(0.0)
+            dt_ms.clamp(0.0, MAX_CHECK_DT_MS)
         } else {
             0.0
         };
@@ -158,6 +158,14 @@ impl SignCheck {
         }
     }
 }
+
+/// Longest interval counted towards the check's timeout in one step [ms]. A loop held up by a
+/// loaded or paused machine must not time the check out in a few steps: the wheel has had no
+/// more readings to show its motion (and the mock wheel, which moves one tick per loop, has not
+/// moved at all), so a stall would fail a good wheel and leave the rig without force feedback
+/// until a Reset. Capped, the timeout is at least `timeout_ms / 2` loop steps, each with a
+/// fresh reading; the test torque stays small (1 N·m) however long that takes.
+pub const MAX_CHECK_DT_MS: f64 = 2.0;
 
 #[cfg(test)]
 mod tests {
@@ -224,6 +232,31 @@ mod tests {
         assert!(sc.state().failed());
         sc.restart();
         assert_eq!(sc.state(), SignCheckState::Waiting);
+    }
+
+    /// The demo's CI failure: under load the FFB loop ran late, the wall-clock time since the
+    /// check began passed its 1 s timeout while the (tick-driven) mock wheel had barely moved,
+    /// and a good wheel failed with no motion. Stalls of any length count 2 ms each.
+    #[test]
+    fn a_stalled_loop_does_not_time_the_check_out() {
+        let mut sc = SignCheck::new(cfg()); // timeout 100 ms
+        assert_eq!(sc.step(0.0, 1.0), 1.0);
+        // Ten steps 500 ms apart (5 s of wall time): 10 × 2 ms = 20 ms counted, still running.
+        for _ in 0..10 {
+            assert_eq!(sc.step(0.005, 500.0), 1.0);
+        }
+        // The wheel then shows its motion both ways: passed.
+        assert_eq!(sc.step(0.03, 500.0), -1.0);
+        assert_eq!(sc.step(0.0, 500.0), 0.0);
+        assert_eq!(sc.state(), SignCheckState::Passed);
+        // And a wheel that never moves still fails, after timeout / 2 = 50 steps.
+        let mut sc = SignCheck::new(cfg());
+        sc.step(0.0, 1.0);
+        for k in 1..=50 {
+            let t = sc.step(0.0, 500.0);
+            assert_eq!(t == 0.0, k == 50, "step {k}: {t}");
+        }
+        assert_eq!(sc.state(), SignCheckState::FailedNoMotion);
     }
 
     #[test]
