@@ -85,10 +85,27 @@ fn physics_node_obeys_sim_control_and_the_stale_input_policy() {
     let ctl = hub.publisher::<SimControl>().unwrap();
     let inputs = hub.publisher::<DriverInputs>().unwrap();
 
+    // The node's vehicles directory (the only place a load-setup request may name): a copy of
+    // the F312 ("f312") and a broken copy ("f312-bad", see 5.).
+    let vehicles = tempfile::tempdir().unwrap();
+    let copy_f312 = |name: &str| -> PathBuf {
+        let to = vehicles.path().join(name);
+        std::fs::create_dir(&to).unwrap();
+        for e in std::fs::read_dir(root().join("vehicles/f312")).unwrap() {
+            let e = e.unwrap();
+            if e.file_type().unwrap().is_file() {
+                std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+            }
+        }
+        std::os::unix::fs::symlink(root().join("vehicles/f312/tyres"), to.join("tyres")).unwrap();
+        to
+    };
+    let good = copy_f312("f312");
+    let bad = copy_f312("f312-bad");
     let mut cmd = rigsim();
     cmd.args(["node", "physics", "--start-speed", "60", "--no-realtime"])
         .arg("--vehicle")
-        .arg(root().join("vehicles/f312"))
+        .arg(&good)
         .arg("--track")
         .arg(root().join("tracks/straight.toml"))
         .args(child_bus_args(&hub));
@@ -176,18 +193,23 @@ fn physics_node_obeys_sim_control_and_the_stale_input_policy() {
         after.speed_mps
     );
 
-    // 5. LoadSetup: a broken vehicle directory is refused with the file named, the node keeps
-    //    stepping the running setup; a good one is loaded and the warning clears.
-    let dir = tempfile::tempdir().unwrap();
-    let bad = dir.path().join("f312-bad");
-    std::fs::create_dir(&bad).unwrap();
-    for e in std::fs::read_dir(root().join("vehicles/f312")).unwrap() {
-        let e = e.unwrap();
-        if e.file_type().unwrap().is_file() {
-            std::fs::copy(e.path(), bad.join(e.file_name())).unwrap();
-        }
-    }
-    std::os::unix::fs::symlink(root().join("vehicles/f312/tyres"), bad.join("tyres")).unwrap();
+    // 5. LoadSetup: a setup outside the vehicles directory is refused and nothing is read; a
+    //    broken vehicle directory is refused with the file named; the node keeps stepping the
+    //    running setup; a good one is loaded and the warning clears.
+    control(
+        &ctl,
+        SimCommand::LoadSetup {
+            path: root().join("vehicles/f312").display().to_string(),
+        },
+    );
+    let w = wait_health(&health, 20, "the refused-setup warning", |w| {
+        w.iter().any(|x| x.contains("refused"))
+    });
+    let msg = w.iter().find(|x| x.contains("refused")).unwrap();
+    assert!(
+        msg.contains("not a setup under the vehicles directory"),
+        "the refusal says why: {msg}"
+    );
     let brakes = std::fs::read_to_string(bad.join("brakes.toml")).unwrap();
     let broken = brakes.replacen("unit = \"", "unit = \"furlong", 1);
     assert_ne!(broken, brakes, "brakes.toml has no unit to break");
@@ -213,11 +235,11 @@ fn physics_node_obeys_sim_control_and_the_stale_input_policy() {
         v.header.tick > t + 100
     });
 
-    let good = root().join("vehicles/f312");
     control(
         &ctl,
         SimCommand::LoadSetup {
-            path: good.display().to_string(),
+            // relative to the vehicles directory
+            path: "f312".into(),
         },
     );
     physics

@@ -8,8 +8,10 @@
 //!   `VehicleState` (same tick) and a **zero** `SteeringTorque` every tick, so watchdogs see a
 //!   live physics and the wheel gets no torque. `Start` resumes.
 //! * `Reset`: grid (track start pose), at rest, 1st gear; tick numbers keep increasing.
-//! * `LoadSetup { path }`: loaded and the model built on a helper thread; a bad setup is
-//!   logged as an error and reported as a health warning, and the running setup stays.
+//! * `LoadSetup { path }`: only a setup under the vehicles directory (`--vehicles-dir`, default
+//!   the one holding `--vehicle`; [`crate::rt::setup_request`]); loaded and the model built on
+//!   a helper thread; a refused or bad setup is logged as an error and reported as a health
+//!   warning, and the running setup stays.
 //! * Lockstep (`--lockstep`): one tick per `Step` tick or per `DriverInputs` stamped with the
 //!   next tick (inputs taken from a FIFO, none skipped); while waiting 200 ms with nothing to
 //!   do it publishes the current state again (same tick), so late joiners and lost samples
@@ -18,6 +20,7 @@
 use crate::model::Model;
 use crate::rt::inputs::StalePolicy;
 use crate::rt::lockstep::Lockstep;
+use crate::rt::setup_request::{default_vehicles_dir, resolve_setup_request};
 use crate::rt::sim::Sim;
 use crate::rt::stats::LoopStatsAcc;
 use crate::setup::Setup;
@@ -49,6 +52,10 @@ pub struct NodeArgs {
     /// Stop after this much simulated time [s].
     #[arg(long, value_name = "S")]
     pub seconds: Option<f64>,
+    /// Directory a load-setup request may name setups under (relative names are taken from
+    /// it); anything outside is refused. Default: the directory holding `--vehicle`.
+    #[arg(long, value_name = "DIR")]
+    pub vehicles_dir: Option<PathBuf>,
     /// Don't ask for SCHED_FIFO priority and CPU pinning.
     #[arg(long)]
     pub no_realtime: bool,
@@ -67,6 +74,10 @@ type Built = std::result::Result<Model, String>;
 
 /// Runs the node until SIGINT/SIGTERM or `--seconds` of sim time.
 pub fn run(args: NodeArgs) -> Result<()> {
+    let vehicles_dir = args
+        .vehicles_dir
+        .clone()
+        .unwrap_or_else(|| default_vehicles_dir(&args.vehicle));
     let setup = Setup::load(&args.vehicle)
         .with_context(|| format!("loading the vehicle {}", args.vehicle.display()))?;
     let model = Model::new(setup)
@@ -168,13 +179,21 @@ pub fn run(args: NodeArgs) -> Result<()> {
                     tracing::info!("reset to grid at tick {}", sim.tick());
                 }
                 SimCommand::LoadSetup { path } => {
-                    let tx = built_tx.clone();
-                    std::thread::spawn(move || {
-                        let built = Setup::load(path.as_ref())
-                            .map_err(|e| e.to_string())
-                            .and_then(|s| Model::new(s).map_err(|e| e.to_string()));
-                        let _ = tx.send((path, built));
-                    });
+                    match resolve_setup_request(&path, &vehicles_dir) {
+                        Ok(dir) => {
+                            let tx = built_tx.clone();
+                            std::thread::spawn(move || {
+                                let built = Setup::load(&dir)
+                                    .map_err(|e| e.to_string())
+                                    .and_then(|s| Model::new(s).map_err(|e| e.to_string()));
+                                let _ = tx.send((path, built));
+                            });
+                        }
+                        Err(e) => {
+                            tracing::error!("setup {path} refused, the running setup stays: {e}");
+                            setup_warning = Some(format!("setup {path} refused: {e}"));
+                        }
+                    }
                 }
                 SimCommand::Step { ticks } => lock.grant(ticks),
             }

@@ -4,6 +4,7 @@
 //! * [`inputs`]: which steering-wheel angle to use, and the stale-input policy.
 //! * [`lockstep`]: when a lockstep node may advance one tick.
 //! * [`road`]: the track as the model's [`crate::Road`], in the model's frame, with per-wheel hints.
+//! * [`setup_request`]: which setups a load-setup request may name.
 //! * [`sim`]: model + track + lap timer = one tick of the node, producing the bus messages.
 //! * [`stats`]: loop statistics for `NodeHealth`.
 //! * [`os`]: real-time priority and CPU pinning (best effort, Linux).
@@ -15,6 +16,7 @@ pub mod inputs;
 pub mod lockstep;
 pub mod os;
 pub mod road;
+pub mod setup_request;
 pub mod sim;
 #[cfg(feature = "node")]
 pub mod stats;
