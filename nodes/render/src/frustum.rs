@@ -83,6 +83,16 @@ impl Frustum {
         Some(f)
     }
 
+    /// The tangents of the left, right, down and up angles (the view plane at distance 1).
+    fn tangents(&self) -> (f64, f64, f64, f64) {
+        (
+            self.left_deg.to_radians().tan(),
+            self.right_deg.to_radians().tan(),
+            self.down_deg.to_radians().tan(),
+            self.up_deg.to_radians().tan(),
+        )
+    }
+
     /// Where a direction (rig frame) appears in the rendered image, or `None` behind the eye.
     /// Values outside [0, 1] are outside the frustum.
     pub fn project(&self, dir: &Vector3<f64>) -> Option<ViewUv> {
@@ -90,14 +100,7 @@ impl Frustum {
         if v.x <= 0.0 {
             return None;
         }
-        let (tl, tr) = (
-            self.left_deg.to_radians().tan(),
-            self.right_deg.to_radians().tan(),
-        );
-        let (td, tu) = (
-            self.down_deg.to_radians().tan(),
-            self.up_deg.to_radians().tan(),
-        );
+        let (tl, tr, td, tu) = self.tangents();
         let th = -v.y / v.x;
         let tv = v.z / v.x;
         Some(((th - tl) / (tr - tl), (tu - tv) / (tu - td)))
@@ -105,14 +108,7 @@ impl Frustum {
 
     /// The direction (rig frame, forward component 1 in the view frame) shown at (u, v).
     pub fn unproject(&self, (u, v): ViewUv) -> Vector3<f64> {
-        let (tl, tr) = (
-            self.left_deg.to_radians().tan(),
-            self.right_deg.to_radians().tan(),
-        );
-        let (td, tu) = (
-            self.down_deg.to_radians().tan(),
-            self.up_deg.to_radians().tan(),
-        );
+        let (tl, tr, td, tu) = self.tangents();
         let th = tl + u * (tr - tl);
         let tv = tu - v * (tu - td);
         self.basis() * Vector3::new(1.0, -th, tv)
