@@ -11,19 +11,7 @@
 //! Signs: a positive moment about the (upward) kingpin axis steers left and pushes the rack left
 //! (+), so positive column torque is towards the left (anticlockwise), as `SteeringTorque`.
 
-/// Vector helpers on `[f64; 3]` (vehicle axes) for the kingpin moment.
-#[inline]
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-#[inline]
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
+use nalgebra::Vector3;
 
 /// Contributions to the kingpin moment of one wheel [N·m] (or, scaled, to the rack force or the
 /// column torque). `total()` is their sum.
@@ -77,9 +65,9 @@ pub struct WheelLoads {
 /// y = z × x, z the road normal), expressed in the frame of the kingpin geometry (vehicle axes).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TyreAxes {
-    pub x: [f64; 3],
-    pub y: [f64; 3],
-    pub z: [f64; 3],
+    pub x: Vector3<f64>,
+    pub y: Vector3<f64>,
+    pub z: Vector3<f64>,
 }
 
 impl TyreAxes {
@@ -88,9 +76,9 @@ impl TyreAxes {
     pub fn level(steer: f64) -> TyreAxes {
         let (s, c) = steer.sin_cos();
         TyreAxes {
-            x: [c, s, 0.0],
-            y: [-s, c, 0.0],
-            z: [0.0, 0.0, 1.0],
+            x: Vector3::new(c, s, 0.0),
+            y: Vector3::new(-s, c, 0.0),
+            z: Vector3::z(),
         }
     }
 }
@@ -102,28 +90,18 @@ impl TyreAxes {
 pub fn kingpin_moment(
     loads: &WheelLoads,
     axes: &TyreAxes,
-    contact: [f64; 3],
-    axis_point: [f64; 3],
-    axis: [f64; 3],
+    contact: Vector3<f64>,
+    axis_point: Vector3<f64>,
+    axis: Vector3<f64>,
 ) -> KingpinParts {
-    let (xw, yw, zw) = (axes.x, axes.y, axes.z);
-    let r = [
-        contact[0] - axis_point[0],
-        contact[1] - axis_point[1],
-        contact[2] - axis_point[2],
-    ];
-    let about = |f: [f64; 3]| dot(axis, cross(r, f));
-    let along = |v: [f64; 3], k: f64| [v[0] * k, v[1] * k, v[2] * k];
-    let m = [
-        loads.mx * xw[0] + loads.my * yw[0] + loads.mz * zw[0],
-        loads.mx * xw[1] + loads.my * yw[1] + loads.mz * zw[1],
-        loads.mx * xw[2] + loads.my * yw[2] + loads.mz * zw[2],
-    ];
+    let r = contact - axis_point;
+    let about = |f: Vector3<f64>| axis.dot(&r.cross(&f));
+    let m = axes.x * loads.mx + axes.y * loads.my + axes.z * loads.mz;
     KingpinParts {
-        aligning: dot(axis, m),
-        trail: about(along(yw, loads.fy)),
-        jacking: about(along(zw, loads.fz)),
-        scrub: about(along(xw, loads.fx)),
+        aligning: axis.dot(&m),
+        trail: about(axes.y * loads.fy),
+        jacking: about(axes.z * loads.fz),
+        scrub: about(axes.x * loads.fx),
     }
 }
 
@@ -217,6 +195,18 @@ impl ColumnKinematics {
 mod tests {
     use super::*;
 
+    /// Plain-array vector algebra for the independent hand computations below.
+    fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    }
+    fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+        a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+    }
+
     /// The F312 file's column filter frequency [Hz] (options.toml).
     const COLUMN_KINEMATICS_HZ: f64 = 15.0;
 
@@ -228,15 +218,15 @@ mod tests {
     #[test]
     fn lateral_force_times_mechanical_trail() {
         let th = 10f64.to_radians();
-        let axis = [-th.sin(), 0.0, th.cos()];
+        let axis = Vector3::new(-th.sin(), 0.0, th.cos());
         let p = kingpin_moment(
             &WheelLoads {
                 fy: 1000.0,
                 ..Default::default()
             },
             &TyreAxes::level(0.0),
-            [0.0, 0.8, 0.0],
-            [0.03, 0.8, 0.0],
+            [0.0, 0.8, 0.0].into(),
+            [0.03, 0.8, 0.0].into(),
             axis,
         );
         assert!((p.trail + 30.0 * th.cos()).abs() < 1e-12, "{p:?}");
@@ -248,8 +238,8 @@ mod tests {
                 ..Default::default()
             },
             &TyreAxes::level(0.0),
-            [0.0, 0.8, 0.0],
-            [0.03, 0.8, 0.0],
+            [0.0, 0.8, 0.0].into(),
+            [0.03, 0.8, 0.0].into(),
             axis,
         );
         assert!((p.aligning - 20.0 * th.cos()).abs() < 1e-12);
@@ -262,7 +252,7 @@ mod tests {
     #[test]
     fn vertical_load_through_caster_and_scrub() {
         let th = 8f64.to_radians();
-        let axis = [-th.sin(), 0.0, th.cos()];
+        let axis = Vector3::new(-th.sin(), 0.0, th.cos());
         let (s, fz) = (0.05, 3000.0);
         let p = kingpin_moment(
             &WheelLoads {
@@ -270,8 +260,8 @@ mod tests {
                 ..Default::default()
             },
             &TyreAxes::level(0.0),
-            [0.0, 0.75 + s, 0.0],
-            [0.0, 0.75, 0.0],
+            [0.0, 0.75 + s, 0.0].into(),
+            [0.0, 0.75, 0.0].into(),
             axis,
         );
         assert!((p.jacking + s * fz * th.sin()).abs() < 1e-9, "{p:?}");
@@ -282,9 +272,9 @@ mod tests {
                 ..Default::default()
             },
             &TyreAxes::level(0.0),
-            [0.0, 0.75 + s, 0.0],
-            [0.0, 0.75, 0.0],
-            [0.0, 0.0, 1.0],
+            [0.0, 0.75 + s, 0.0].into(),
+            [0.0, 0.75, 0.0].into(),
+            [0.0, 0.0, 1.0].into(),
         );
         assert!((p.scrub - s * 1000.0).abs() < 1e-9);
     }
@@ -299,9 +289,9 @@ mod tests {
         for phi in [2f64.to_radians(), -2f64.to_radians()] {
             let (sp, cp) = phi.sin_cos();
             let axes = TyreAxes {
-                x: [1.0, 0.0, 0.0],
-                y: [0.0, cp, -sp],
-                z: [0.0, sp, cp],
+                x: [1.0, 0.0, 0.0].into(),
+                y: [0.0, cp, -sp].into(),
+                z: [0.0, sp, cp].into(),
             };
             let loads = WheelLoads {
                 fz,
@@ -310,17 +300,17 @@ mod tests {
             let p = kingpin_moment(
                 &loads,
                 &axes,
-                [-t, 0.8, 0.0],
-                [0.0, 0.8, 0.0],
-                [0.0, 0.0, 1.0],
+                [-t, 0.8, 0.0].into(),
+                [0.0, 0.8, 0.0].into(),
+                [0.0, 0.0, 1.0].into(),
             );
             assert!((p.jacking + t * fz * sp).abs() < 1e-9, "{phi}: {p:?}");
             let level = kingpin_moment(
                 &loads,
                 &TyreAxes::level(0.0),
-                [-t, 0.8, 0.0],
-                [0.0, 0.8, 0.0],
-                [0.0, 0.0, 1.0],
+                [-t, 0.8, 0.0].into(),
+                [0.0, 0.8, 0.0].into(),
+                [0.0, 0.0, 1.0].into(),
             );
             assert_eq!(level.jacking, 0.0);
         }
@@ -359,7 +349,13 @@ mod tests {
             .collect();
         let r = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
         let whole = dot(e, cross(r, [f[0], f[1], f[2]])) + dot(e, [m[0], m[1], m[2]]);
-        let p = kingpin_moment(&loads, &TyreAxes::level(steer), c, a, e);
+        let p = kingpin_moment(
+            &loads,
+            &TyreAxes::level(steer),
+            c.into(),
+            a.into(),
+            e.into(),
+        );
         assert!(
             (p.total() - whole).abs() < 1e-9 * whole.abs(),
             "{p:?} vs {whole}"

@@ -264,9 +264,9 @@ fn jacking_moment_at_static_matches_caster_kpi_formula() {
                 ..Default::default()
             },
             &rigsim_physics::steering::TyreAxes::level(kc.steer_rad),
-            cp,
-            ap,
-            e,
+            cp.into(),
+            ap.into(),
+            e.into(),
         );
         let hand = -side
             * e[2]

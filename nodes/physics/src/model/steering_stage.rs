@@ -111,13 +111,13 @@ pub(super) fn kingpin_on_rack(
         // the road-frame tyre axes seen from the (rolled, pitched) body, where the
         // kingpin geometry is
         &TyreAxes {
-            x: rot.inverse_transform_vector(&t.tx).into(),
-            y: rot.inverse_transform_vector(&t.ty).into(),
-            z: rot.inverse_transform_vector(&t.n).into(),
+            x: rot.inverse_transform_vector(&t.tx),
+            y: rot.inverse_transform_vector(&t.ty),
+            z: rot.inverse_transform_vector(&t.n),
         },
-        kc.contact_point_m.into(),
-        ap.into(),
-        kc.kingpin_axis.into(),
+        kc.contact_point_m,
+        ap,
+        kc.kingpin_axis,
     );
     KingpinOnRack {
         parts,
