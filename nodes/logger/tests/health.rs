@@ -10,27 +10,6 @@ use rigsim_logger::info::read_info;
 use rigsim_schemas::{NodeHealth, SimControl, SteeringTorque, VehicleState};
 use std::time::{Duration, Instant};
 
-/// The logger's latest health counters of `topic`, waiting up to `timeout` for one that
-/// satisfies `done`.
-fn wait_health(
-    q: &rigsim_bus::Queue<NodeHealth>,
-    topic: &str,
-    timeout: Duration,
-    mut done: impl FnMut(&rigsim_schemas::TopicCounters) -> bool,
-) -> Option<rigsim_schemas::TopicCounters> {
-    let until = Instant::now() + timeout;
-    while Instant::now() < until {
-        if let Some(h) = q.recv_timeout(Duration::from_millis(200)) {
-            if let Some(c) = h.msg.topics.iter().find(|c| c.topic == topic) {
-                if done(c) {
-                    return Some(c.clone());
-                }
-            }
-        }
-    }
-    None
-}
-
 #[test]
 fn undecodable_payloads_are_counted_per_topic_in_node_health_and_the_file() {
     let rig = format!("undec{}", std::process::id());
@@ -62,7 +41,7 @@ fn undecodable_payloads_are_counted_per_topic_in_node_health_and_the_file() {
         );
         vs_raw.put_raw(&good).unwrap();
         good_sent += 1;
-        if wait_health(&health, &vs_key, Duration::from_millis(1500), |c| {
+        if common::wait_health(&health, &vs_key, Duration::from_millis(1500), |c| {
             c.received > 0
         })
         .is_some()
@@ -90,11 +69,11 @@ fn undecodable_payloads_are_counted_per_topic_in_node_health_and_the_file() {
         .put_raw(&rigsim_schemas::encode(&SteeringTorque::default()))
         .unwrap();
 
-    let vs = wait_health(&health, &vs_key, Duration::from_secs(60), |c| {
+    let vs = common::wait_health(&health, &vs_key, Duration::from_secs(60), |c| {
         c.undecodable >= 3
     })
     .expect("the logger's health never counted 3 undecodable payloads on vehicle/state");
-    let st = wait_health(&health, &st_key, Duration::from_secs(60), |c| {
+    let st = common::wait_health(&health, &st_key, Duration::from_secs(60), |c| {
         c.undecodable >= 2
     })
     .expect("the logger's health never counted 2 undecodable payloads on steering/torque");

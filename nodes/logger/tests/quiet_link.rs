@@ -33,24 +33,19 @@ fn a_quiet_link_outlives_the_lease_and_loses_nothing() {
     // Until the logger says it received one, its subscription may not have reached us yet.
     let mut sent_before_ready = 0u64;
     let until = Instant::now() + Duration::from_secs(60);
-    'ready: loop {
+    loop {
         assert!(
             Instant::now() < until,
             "the logger never received {control_key}"
         );
         control.put(&mut msg).unwrap();
         sent_before_ready += 1;
-        let wait = Instant::now() + Duration::from_millis(1500);
-        while Instant::now() < wait {
-            if let Some(h) = health.recv_timeout(Duration::from_millis(200)) {
-                if h.msg
-                    .topics
-                    .iter()
-                    .any(|c| c.topic == control_key && c.received > 0)
-                {
-                    break 'ready;
-                }
-            }
+        if common::wait_health(&health, &control_key, Duration::from_millis(1500), |c| {
+            c.received > 0
+        })
+        .is_some()
+        {
+            break;
         }
     }
 

@@ -85,3 +85,25 @@ impl Drop for LoggerProcess {
         let _ = self.child.wait();
     }
 }
+
+/// The logger's latest health counters of `topic`, waiting up to `timeout` for one that
+/// satisfies `done`.
+#[allow(dead_code)] // each test binary uses what it needs of the shared module
+pub fn wait_health(
+    q: &rigsim_bus::Queue<rigsim_schemas::NodeHealth>,
+    topic: &str,
+    timeout: std::time::Duration,
+    mut done: impl FnMut(&rigsim_schemas::TopicCounters) -> bool,
+) -> Option<rigsim_schemas::TopicCounters> {
+    let until = std::time::Instant::now() + timeout;
+    while std::time::Instant::now() < until {
+        if let Some(h) = q.recv_timeout(std::time::Duration::from_millis(200)) {
+            if let Some(c) = h.msg.topics.iter().find(|c| c.topic == topic) {
+                if done(c) {
+                    return Some(c.clone());
+                }
+            }
+        }
+    }
+    None
+}
