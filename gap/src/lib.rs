@@ -20,6 +20,7 @@ pub mod segment;
 pub mod spectrum;
 pub mod steering;
 pub mod synth;
+pub mod targets;
 pub mod track_map;
 pub mod units;
 
