@@ -34,6 +34,10 @@ pub struct IdentifyArgs {
     /// Consider only these candidates (comma separated names; default: the whole library).
     #[arg(long, value_delimiter = ',')]
     pub only: Vec<String>,
+    /// Fit to measured steering metrics instead of a session: a targets file (TOML; e.g.
+    /// targets/thesis-f312.toml), each case's manoeuvre and measured values.
+    #[arg(long, conflicts_with_all = ["file", "channel_map", "rate"])]
+    pub targets: Option<PathBuf>,
 }
 
 fn params_map(p: &[(String, f64)]) -> Value {
@@ -83,6 +87,9 @@ pub fn to_json(id: &Identification, updated_options: Option<&Path>) -> Value {
 }
 
 pub fn run(a: &IdentifyArgs) -> anyhow::Result<()> {
+    if let Some(t) = &a.targets {
+        return crate::cli_targets::run(t, a);
+    }
     let file = a.file.as_ref().context(
         "give a measured session (rigsim gap MEASURED …) or a subcommand (rigsim gap --help)",
     )?;
@@ -165,7 +172,7 @@ pub fn run(a: &IdentifyArgs) -> anyhow::Result<()> {
 }
 
 /// A bar on stderr while candidates are fitted, hidden when stderr is not a terminal.
-fn progress_bar() -> indicatif::ProgressBar {
+pub(crate) fn progress_bar() -> indicatif::ProgressBar {
     use std::io::IsTerminal;
     if !std::io::stderr().is_terminal() {
         return indicatif::ProgressBar::hidden();
@@ -211,7 +218,7 @@ fn report_html(
 }
 
 /// Today's date (UTC) as YYYY-MM-DD, for provenance notes.
-fn date_utc() -> String {
+pub(crate) fn date_utc() -> String {
     let secs = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)
         .map_or(0, |d| d.as_secs()) as i64;

@@ -9,6 +9,7 @@
 pub mod cli;
 pub mod cli_identify;
 pub mod cli_synth;
+pub mod cli_targets;
 pub mod compare;
 pub mod error;
 pub mod identify;

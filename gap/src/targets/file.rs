@@ -330,9 +330,11 @@ fn parse_manoeuvre(t: &toml::Table) -> Result<Manoeuvre, String> {
         "constant_radius" => &["radius_m"],
         "ramp_steer" => &["amplitude_deg", "rate_deg_s"],
         "step_steer" => &["amplitude_deg"],
-        _ => return Err(format!(
+        _ => {
+            return Err(format!(
             "kind '{kind}': expected weave, constant_radius, ramp_steer, step_steer or sine_sweep"
-        )),
+        ))
+        }
     };
     if let Some(k) = t
         .keys()

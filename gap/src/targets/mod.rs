@@ -3,6 +3,9 @@
 //! measured metric values; the effect library's candidates are fitted to them with
 //! leave-one-case-out validation, and the same verdict is given as for a session.
 
+pub mod evaluate;
 pub mod file;
+pub mod identify;
 
 pub use file::{Case, Metric, Reference, Target, TargetsError, TargetsFile};
+pub use identify::{identify_targets, TargetIdentification, TargetOptions};
