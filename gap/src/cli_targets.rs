@@ -106,14 +106,14 @@ fn verdict_word(v: Verdict) -> String {
 }
 
 /// The before/after table as Markdown (README, notes): per case and metric, the real car, the
-/// start model and, when an effect is named, the model with it (fitted to all cases, and
-/// predicted with the case left out).
+/// start model and the "after" model (the effect; or, not named, the best alternative or the
+/// closest candidate), fitted to all cases and predicted with the case left out.
 pub fn table_md(id: &TargetIdentification) -> String {
-    let named = id.effect.is_some();
+    let after = id.after_model.as_deref();
     let mut s = String::new();
     s.push_str(&format!(
         "Verdict: **{}**{}. Start model: χ² {:.1} over {} targets (a right model stays below {:.1} \
-         with 99 %), gap {:.1} % (RMS relative error).\n\n",
+         with 99 %), gap {:.1} % (RMS relative error){}.\n\n",
         verdict_word(id.verdict),
         id.effect
             .as_ref()
@@ -129,14 +129,27 @@ pub fn table_md(id: &TargetIdentification) -> String {
         id.chi2_before,
         id.targets,
         id.chi2_limit,
-        100.0 * id.gap_before
+        100.0 * id.gap_before,
+        match (after, id.after_named) {
+            (Some(a), false) => format!(
+                "; the \"after\" columns show {a}, {}, not named",
+                if id.alternatives.is_empty() {
+                    "the closest candidate"
+                } else {
+                    "the best of the alternatives"
+                }
+            ),
+            _ => String::new(),
+        }
     ));
     s.push_str("| case | metric | real car | before | ");
-    if named {
-        s.push_str("after (fitted to all) | after (case left out) | ");
+    if let Some(a) = after {
+        s.push_str(&format!(
+            "after: {a}, fitted to all | after: {a}, case left out | "
+        ));
     }
     s.push_str("source |\n|---|---|---|---|");
-    if named {
+    if after.is_some() {
         s.push_str("---|---|");
     }
     s.push_str("---|\n");

@@ -86,8 +86,8 @@ pub struct TableRow {
     pub uncertainty: f64,
     pub source: String,
     pub before: f64,
-    /// The chosen effect fitted to all cases, and predicted with its case left out; `None`
-    /// when no effect is named.
+    /// The model of [`TargetIdentification::after_model`] fitted to all cases, and predicted
+    /// with its case left out; `None` when there is none.
     pub after: Option<f64>,
     pub after_heldout: Option<f64>,
 }
@@ -120,6 +120,11 @@ pub struct TargetIdentification {
     pub chi2_before: f64,
     pub gap_before: f64,
     pub gap_after: f64,
+    /// The model in the table's "after" columns: the effect; for `ambiguous` the best of the
+    /// alternatives and for `unexplained` the closest candidate, neither of them named
+    /// (`after_named` false); none for `none`.
+    pub after_model: Option<String>,
+    pub after_named: bool,
     pub table: Vec<TableRow>,
     /// Ranked by criterion (best first).
     pub candidates: Vec<TargetScored>,
@@ -473,6 +478,10 @@ pub fn identify_targets(
             100.0 * spread(r)
         )
     });
+    let after_model = chosen.or_else(|| {
+        let name = alternatives.first().or(closest.as_ref())?;
+        scored.iter().find(|s| &s.name == name)
+    });
     let table = pb
         .rows
         .iter()
@@ -486,8 +495,8 @@ pub fn identify_targets(
                 uncertainty: t.uncertainty,
                 source: t.source.clone(),
                 before: v0[r.case][r.target],
-                after: chosen.map(|c| c.fit_values[r.case][r.target]),
-                after_heldout: chosen.map(|c| c.heldout_values[r.case][r.target]),
+                after: after_model.map(|c| c.fit_values[r.case][r.target]),
+                after_heldout: after_model.map(|c| c.heldout_values[r.case][r.target]),
             }
         })
         .collect();
@@ -503,6 +512,8 @@ pub fn identify_targets(
         chi2_before,
         gap_before,
         gap_after: chosen.map_or(gap_before, |c| c.heldout_gap),
+        after_model: after_model.map(|c| c.name.clone()),
+        after_named: chosen.is_some(),
         table,
         candidates: scored,
         missed,
