@@ -37,9 +37,15 @@ enum Command {
         /// Stop after this many seconds.
         #[arg(long)]
         seconds: Option<f64>,
+        /// In a room file: start this PC's share (its `[[host]]` name).
+        #[arg(long)]
+        host: Option<String>,
         #[command(flatten)]
         bus: rigsim_bus::BusArgs,
     },
+    /// A zenoh router (the room's edge): listens on explicit endpoints, routes between the
+    /// room's hosts and remote engineers.
+    Router(cli::router::RouterArgs),
     /// List the live nodes of the rig.
     Nodes(cli::nodes::NodesArgs),
     /// Print decoded messages live (or their rates).
@@ -119,8 +125,10 @@ fn main() -> Result<()> {
             file,
             check,
             seconds,
+            host,
             bus,
-        } => launch::supervisor::launch(&file, &bus, check, seconds),
+        } => launch::supervisor::launch(&file, &bus, host.as_deref(), check, seconds),
+        Command::Router(a) => cli::router::run(a),
         Command::Nodes(a) => cli::nodes::run(a),
         Command::Tyre(c) => rigsim_tyre::cli::run(c),
         Command::Vehicle(c) => rigsim_vehicle::cli::run(c),

@@ -122,19 +122,7 @@ impl BusArgs {
                     path.display()
                 )
             })?,
-            None => {
-                let mut c = zenoh::Config::default();
-                set(&mut c, "mode", "\"peer\"")?;
-                set(&mut c, "scouting/multicast/enabled", "false")?;
-                // Peers learn each other's loopback listeners from the hub and connect directly.
-                set(&mut c, "scouting/gossip/enabled", "true")?;
-                // Room for the real-time queue while the link's tx task is held up (a loaded or
-                // paused VM): 16 batches (zenoh's maximum) of up to 64 KB each, about 1 s of the
-                // rig's ~0.8 MB/s (4 101 messages/s of ~200 bytes), since the 1 kHz topics are
-                // batched, not express (see `Publisher::declare`). zenoh's default of 2: 0.15 s.
-                set(&mut c, "transport/link/tx/queue/size/real_time", "16")?;
-                c
-            }
+            None => rig_config("peer")?,
         };
         let defaults = self.zenoh_config.is_none();
         let (default_listen, default_connect) = default_endpoints(take_hub && self.is_default());
@@ -187,6 +175,70 @@ impl BusArgs {
     }
 }
 
+/// rigsim's zenoh configuration in `mode` ("peer" for nodes, "router" for a room's routers).
+fn rig_config(mode: &str) -> Result<zenoh::Config> {
+    let mut c = zenoh::Config::default();
+    set(&mut c, "mode", &format!("\"{mode}\""))?;
+    set(&mut c, "scouting/multicast/enabled", "false")?;
+    // Peers learn each other's loopback listeners from the hub and connect directly.
+    set(&mut c, "scouting/gossip/enabled", "true")?;
+    // Room for the real-time queue while the link's tx task is held up (a loaded or
+    // paused VM): 16 batches (zenoh's maximum) of up to 64 KB each, about 1 s of the
+    // rig's ~0.8 MB/s (4 101 messages/s of ~200 bytes), since the 1 kHz topics are
+    // batched, not express (see `Publisher::declare`). zenoh's default of 2: 0.15 s.
+    set(&mut c, "transport/link/tx/queue/size/real_time", "16")?;
+    Ok(c)
+}
+
+/// The configuration of a room's router (issue 21 §1): `rigsim router`, and each room host's
+/// launcher, which routes between its own nodes (peers on loopback) and the other hosts.
+/// Listens only on the explicit endpoints given ([`check_room_endpoint`]: no wildcard
+/// address), connects to `connect`; multicast scouting off.
+pub fn router_config(listen: &[String], connect: &[String]) -> Result<zenoh::Config> {
+    let mut c = rig_config("router")?;
+    for e in listen {
+        check_room_endpoint(e)?;
+    }
+    for e in connect {
+        check_endpoint(e)?;
+    }
+    set(&mut c, "listen/endpoints", &serde_json::to_string(listen)?)?;
+    set(
+        &mut c,
+        "connect/endpoints",
+        &serde_json::to_string(connect)?,
+    )?;
+    Ok(c)
+}
+
+/// An endpoint a room host listens on: a named address, never a wildcard (`0.0.0.0`, `[::]`:
+/// every interface, the outside network's too), and a fixed port (others connect to it), except
+/// on loopback, where port 0 (a free one) serves the host's own nodes.
+pub fn check_room_endpoint(e: &str) -> Result<()> {
+    check_endpoint(e)?;
+    let addr = e.split_once('/').map_or(e, |(_, a)| a);
+    let (host, port) = addr.rsplit_once(':').unwrap_or((addr, ""));
+    let host = host.trim_start_matches('[').trim_end_matches(']');
+    let wildcard = host.is_empty()
+        || host
+            .parse::<std::net::IpAddr>()
+            .is_ok_and(|ip| ip.is_unspecified());
+    if wildcard {
+        bail!(
+            "endpoint {e:?}: a wildcard address listens on every interface; name the address of \
+             the room network's interface (e.g. tcp/10.77.0.1:7447)"
+        );
+    }
+    let loopback = host == "localhost"
+        || host
+            .parse::<std::net::IpAddr>()
+            .is_ok_and(|ip| ip.is_loopback());
+    if port.parse::<u16>().map_or(true, |p| p == 0) && !loopback {
+        bail!("endpoint {e:?}: a room endpoint needs a fixed port (1–65535) for the others to connect to");
+    }
+    Ok(())
+}
+
 /// What a configuration file leaves unsaid is set safe (issue 21 §1): multicast scouting off
 /// unless the file turns it on (zenoh's default is on: every PC on the network would find the
 /// rig and be found). Returns whether the file (or its mode) decides the listen endpoints
@@ -231,6 +283,31 @@ fn check_endpoint(e: &str) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn room_endpoints_are_named_addresses_with_fixed_ports() {
+        for ok in [
+            "tcp/10.77.0.1:7447",
+            "tcp/127.0.0.1:0",
+            "udp/[fd00::1]:7447",
+        ] {
+            check_room_endpoint(ok).unwrap();
+        }
+        for (bad, why) in [
+            ("tcp/0.0.0.0:7447", "wildcard"),
+            ("tcp/[::]:7447", "wildcard"),
+            ("tcp/:7447", "wildcard"),
+            ("tcp/10.77.0.1:0", "fixed port"),
+            ("tcp/10.77.0.1", "missing :<port>"),
+        ] {
+            let e = check_room_endpoint(bad).unwrap_err().to_string();
+            assert!(e.contains(why), "{bad}: {e}");
+        }
+        let e = router_config(&["tcp/0.0.0.0:7447".into()], &[])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("wildcard"), "{e}");
+    }
 
     #[test]
     fn bad_options_are_named() {

@@ -26,7 +26,9 @@ pub mod signals;
 pub mod ticker;
 
 pub use clock::mono_now_ns;
-pub use config::{hub_port_free, BusArgs, HubRole, DEFAULT_HUB};
+pub use config::{
+    check_room_endpoint, hub_port_free, router_config, BusArgs, HubRole, DEFAULT_HUB,
+};
 pub use counters::{CounterRegistry, TopicCounter};
 pub use logging::init_logging;
 pub use node::{live_nodes, Node, HEALTH_PERIOD};

@@ -44,6 +44,31 @@ impl Node {
         validate_name("node name", name)?;
         let topics = Topics::new(&args.rig).map_err(|e| anyhow!("--rig: {e}"))?;
         let session = open_session(name, args)?;
+        Node::with_session(name, topics, session)
+    }
+
+    /// As [`Node::start`], as a zenoh router (a room host's launcher, `rigsim router`: see
+    /// [`crate::config::router_config`]) listening on `listen` and connecting to `connect`.
+    pub fn start_router(
+        name: &str,
+        rig: &str,
+        listen: &[String],
+        connect: &[String],
+    ) -> Result<Node> {
+        validate_name("node name", name)?;
+        let topics = Topics::new(rig).map_err(|e| anyhow!("--rig: {e}"))?;
+        let config = crate::config::router_config(listen, connect)?;
+        let session = zenoh::open(config).wait().map_err(|e| {
+            anyhow!(
+                "opening the zenoh router {name} on {}: {e} (is the endpoint already in use, or \
+                 not an address of this PC?)",
+                listen.join(", ")
+            )
+        })?;
+        Node::with_session(name, topics, session)
+    }
+
+    fn with_session(name: &str, topics: Topics, session: zenoh::Session) -> Result<Node> {
         let token = session
             .liveliness()
             .declare_token(topics.alive(name))

@@ -45,7 +45,9 @@ pub fn measure(seconds: f64, vehicle: &Path, track: &Path) -> Result<E2eFigures>
             ],
             restart: Restart::Never,
             bus_args: true,
+            host: None,
         }],
+        hosts: vec![],
         source: None,
     };
     // No `connect`: this process is the hub, on a free loopback port, and the node connects to it.

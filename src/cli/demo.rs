@@ -64,6 +64,7 @@ fn node(name: &str, args: Vec<String>) -> NodeSpec {
         args,
         restart: Restart::OnFailure,
         bus_args: true,
+        host: None,
     }
 }
 
@@ -133,6 +134,7 @@ pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
         rig: a.bus.rig.clone(),
         bus: Default::default(),
         nodes,
+        hosts: vec![],
         source: None,
     }
 }

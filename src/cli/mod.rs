@@ -7,5 +7,6 @@ pub mod bench_loop;
 pub mod demo;
 pub mod driver_node;
 pub mod nodes;
+pub mod router;
 pub mod synth;
 pub mod tap;

@@ -24,6 +24,11 @@ pub struct TapArgs {
     /// Print per-topic message rates once a second instead of the messages.
     #[arg(long)]
     pub rates: bool,
+    /// With --rates: per topic, the one-way delay from the sender's header time to receipt,
+    /// p50 and p99 [µs]. Meaningful only where sender and tap share one monotonic clock: the
+    /// same PC (or network namespaces of one machine), not across PCs.
+    #[arg(long, requires = "rates")]
+    pub delay: bool,
     #[command(flatten)]
     pub bus: BusArgs,
 }
@@ -34,6 +39,8 @@ struct TopicStat {
     window: u64,
     undecodable: u64,
     last_type: &'static str,
+    /// This window's delays [ns] (`--delay`).
+    delays: Vec<i64>,
 }
 
 pub fn run(args: TapArgs) -> Result<()> {
@@ -53,9 +60,13 @@ pub fn run(args: TapArgs) -> Result<()> {
         && args.count.is_none_or(|c| decoded < c)
     {
         if let Some(sample) = queue.recv_timeout(Duration::from_millis(50)) {
+            let received = rigsim_bus::mono_now_ns();
             let stat = stats.entry(sample.key.clone()).or_default();
             match decode_any(&sample.payload) {
                 Ok(any) => {
+                    if args.delay {
+                        stat.delays.push(received - any.header.sent_mono_ns);
+                    }
                     decoded += 1;
                     stat.total += 1;
                     stat.window += 1;
@@ -90,15 +101,31 @@ pub fn run(args: TapArgs) -> Result<()> {
         }
         if args.rates && last_report.elapsed() >= Duration::from_secs(1) {
             let dt = last_report.elapsed().as_secs_f64();
+            let delay_head = if args.delay {
+                format!(" {:>9} {:>9}", "p50 µs", "p99 µs")
+            } else {
+                String::new()
+            };
             writeln!(
                 out,
-                "{:<48} {:>10} {:>10} {:>8}  type",
+                "{:<48} {:>10} {:>10} {:>8}{delay_head}  type",
                 "topic", "msg/s", "total", "bad"
             )?;
             for (k, s) in stats.iter_mut() {
+                let delay = if args.delay {
+                    s.delays.sort_unstable();
+                    let q = |f: f64| {
+                        s.delays
+                            .get(((s.delays.len() as f64 - 1.0) * f).round() as usize)
+                            .map_or("-".to_string(), |d| format!("{:.0}", *d as f64 / 1e3))
+                    };
+                    format!(" {:>9} {:>9}", q(0.5), q(0.99))
+                } else {
+                    String::new()
+                };
                 writeln!(
                     out,
-                    "{:<48} {:>10.1} {:>10} {:>8}  {}",
+                    "{:<48} {:>10.1} {:>10} {:>8}{delay}  {}",
                     k,
                     s.window as f64 / dt,
                     s.total,
@@ -106,6 +133,7 @@ pub fn run(args: TapArgs) -> Result<()> {
                     s.last_type
                 )?;
                 s.window = 0;
+                s.delays.clear();
             }
             writeln!(out)?;
             out.flush()?;

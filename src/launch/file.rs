@@ -15,7 +15,22 @@
 //! [[node]]
 //! name = "dash"
 //! program = "/opt/dash/bin/dash"      # or any program (gets the bus options appended unless
-//! bus_args = false                    #  bus_args = false)
+//! bus_args = false                    #  bus_args = false); "rigsim": this same binary
+//! ```
+//!
+//! A room of PCs (issue 21 §1) adds `[[host]]` entries, and every node names its host;
+//! `rigsim launch FILE --host NAME` on each PC starts that PC's share:
+//!
+//! ```toml
+//! [[host]]
+//! name = "cockpit"
+//! listen = ["tcp/10.77.0.1:7447"]     # explicit addresses of the room network, no wildcard
+//! connect = []                        # other hosts' listen endpoints it dials
+//!
+//! [[node]]
+//! name = "physics"
+//! host = "cockpit"
+//! node = "physics"
 //! ```
 
 use anyhow::{bail, Context, Result};
@@ -31,6 +46,9 @@ pub struct LaunchFile {
     pub bus: BusSection,
     #[serde(rename = "node", default)]
     pub nodes: Vec<NodeSpec>,
+    /// The PCs of a room (empty: one PC).
+    #[serde(rename = "host", default, skip_serializing_if = "Vec::is_empty")]
+    pub hosts: Vec<HostSpec>,
     /// The file this was read from ([`LaunchFile::load`]): the launcher gives it to the logger,
     /// which attaches it to every session (`--launch-file`).
     #[serde(skip)]
@@ -49,6 +67,20 @@ pub struct BusSection {
     #[serde(default)]
     pub connect: Vec<String>,
     pub zenoh_config: Option<PathBuf>,
+}
+
+/// One PC of a room. Its launcher is a zenoh router (`rigsim_bus::router_config`): it
+/// listens on `listen` for the other hosts, dials `connect`, and its own nodes reach it on
+/// loopback; a host with no nodes is only a router (the room's edge).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct HostSpec {
+    pub name: String,
+    /// Endpoints the host listens on: named addresses with fixed ports, never a wildcard.
+    pub listen: Vec<String>,
+    /// Other hosts' endpoints it connects to (one side of each link is enough).
+    #[serde(default)]
+    pub connect: Vec<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
@@ -75,6 +107,9 @@ pub struct NodeSpec {
     /// Append `--rig/--connect` to the program's arguments (default true).
     #[serde(default = "yes")]
     pub bus_args: bool,
+    /// The `[[host]]` it runs on (room files only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub host: Option<String>,
 }
 
 fn yes() -> bool {
@@ -121,7 +156,8 @@ impl LaunchFile {
         };
         rigsim_schemas::topics::validate_name("rig id", &self.rig)
             .map_err(|e| anyhow::anyhow!("{}: field `rig`: {e}", path.display()))?;
-        if self.nodes.is_empty() {
+        self.validate_hosts(text, path)?;
+        if self.nodes.is_empty() && self.hosts.is_empty() {
             bail!(
                 "{}: no [[node]] entries: a launch file must start at least one node",
                 path.display()
@@ -158,11 +194,87 @@ impl LaunchFile {
     }
 }
 
+impl LaunchFile {
+    /// Room files: host names valid and unique, endpoints explicit, every node on a host that
+    /// exists (and no node names a host in a one-PC file).
+    fn validate_hosts(&self, text: &str, path: &Path) -> Result<()> {
+        let at = |i: usize, field: &str| {
+            let line = line_of(text, "[[host]]", i)
+                .map(|l| format!(", line {l}"))
+                .unwrap_or_default();
+            format!(
+                "{}{line}: [[host]] #{} field `{field}`",
+                path.display(),
+                i + 1
+            )
+        };
+        let mut seen = std::collections::BTreeSet::new();
+        for (i, h) in self.hosts.iter().enumerate() {
+            rigsim_schemas::topics::validate_name("host name", &h.name)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", at(i, "name")))?;
+            if !seen.insert(h.name.clone()) {
+                bail!("{}: host name {:?} is used twice", at(i, "name"), h.name);
+            }
+            if h.listen.is_empty() {
+                bail!(
+                    "{}: empty: a room host listens on at least one address of the room network",
+                    at(i, "listen")
+                );
+            }
+            for e in &h.listen {
+                rigsim_bus::check_room_endpoint(e)
+                    .map_err(|err| anyhow::anyhow!("{}: {err}", at(i, "listen")))?;
+            }
+            for e in &h.connect {
+                rigsim_bus::check_room_endpoint(e)
+                    .map_err(|err| anyhow::anyhow!("{}: {err}", at(i, "connect")))?;
+            }
+        }
+        for (i, n) in self.nodes.iter().enumerate() {
+            let line = line_of(text, "[[node]]", i)
+                .map(|l| format!(", line {l}"))
+                .unwrap_or_default();
+            let at = format!("{}{line}: [[node]] #{} field `host`", path.display(), i + 1);
+            match &n.host {
+                None if !self.hosts.is_empty() => bail!(
+                    "{at}: missing: in a room file every node names its host (one of {})",
+                    self.host_names()
+                ),
+                Some(h) if self.hosts.is_empty() => {
+                    bail!("{at}: {h:?}, but the file has no [[host]] entries")
+                }
+                Some(h) if !self.hosts.iter().any(|x| &x.name == h) => {
+                    bail!(
+                        "{at}: no [[host]] named {h:?}; expected one of {}",
+                        self.host_names()
+                    )
+                }
+                _ => {}
+            }
+        }
+        Ok(())
+    }
+
+    /// The hosts' names, comma separated (for messages).
+    pub fn host_names(&self) -> String {
+        self.hosts
+            .iter()
+            .map(|h| h.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// Line number (1-based) of the `i`-th `[[node]]` header.
 fn line_of_node(text: &str, i: usize) -> Option<usize> {
+    line_of(text, "[[node]]", i)
+}
+
+/// Line number (1-based) of the `i`-th `header` line.
+fn line_of(text: &str, header: &str, i: usize) -> Option<usize> {
     text.lines()
         .enumerate()
-        .filter(|(_, l)| l.trim_start().starts_with("[[node]]"))
+        .filter(|(_, l)| l.trim_start().starts_with(header))
         .nth(i)
         .map(|(n, _)| n + 1)
 }
@@ -184,6 +296,42 @@ mod tests {
         assert_eq!(f.rig, "r");
         assert_eq!(f.nodes[0].restart, Restart::OnFailure);
         assert!(f.nodes[0].bus_args);
+    }
+
+    #[test]
+    fn room_files_name_every_nodes_host_and_explicit_endpoints() {
+        let room = "[[host]]\nname = \"cockpit\"\nlisten = [\"tcp/10.77.0.1:7447\"]\n\
+                    [[host]]\nname = \"edge\"\nlisten = [\"tcp/10.77.0.9:7447\"]\n\
+                    connect = [\"tcp/10.77.0.1:7447\"]\n\
+                    [[node]]\nname = \"physics\"\nnode = \"physics\"\nhost = \"cockpit\"\n";
+        let f = parse(room).unwrap();
+        assert_eq!(f.host_names(), "cockpit, edge");
+        let e = parse(&room.replace(
+            "tcp/10.77.0.1:7447\"]\n[[host]]",
+            "tcp/0.0.0.0:7447\"]\n[[host]]",
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("launch/x.toml, line 1: [[host]] #1 field `listen`")
+                && e.contains("wildcard"),
+            "{e}"
+        );
+        let e = parse(&room.replace("host = \"cockpit\"", "host = \"render\""))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 8: [[node]] #1 field `host`: no [[host]] named \"render\"; expected one of cockpit, edge"),
+            "{e}"
+        );
+        let e = parse(&room.replace("host = \"cockpit\"\n", ""))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("field `host`: missing"), "{e}");
+        let e = parse("[[node]]\nname = \"a\"\nnode = \"synth\"\nhost = \"x\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("no [[host]] entries"), "{e}");
     }
 
     #[test]

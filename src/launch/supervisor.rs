@@ -63,6 +63,16 @@ impl Rig {
     /// Opens the hub and starts every node of `file`. `overrides` (from the command line) win
     /// over the file's `[bus]` section.
     pub fn start(file: &LaunchFile, overrides: &BusArgs) -> Result<Rig> {
+        if !file.hosts.is_empty() {
+            anyhow::bail!(
+                "{}: a room file: give --host NAME (one of {}) to start that PC's share",
+                file.source
+                    .as_deref()
+                    .unwrap_or(std::path::Path::new("launch file"))
+                    .display(),
+                file.host_names()
+            );
+        }
         let rig =
             if overrides.rig.is_empty() || overrides.rig == rigsim_schemas::topics::DEFAULT_RIG {
                 file.rig.clone()
@@ -136,6 +146,79 @@ impl Rig {
             connect: child_connect,
             listen: vec![],
         };
+        Rig::with_hub(hub, bus_for_children, file, |_| true)
+    }
+
+    /// Starts the share of room host `host` (issue 21 §1): the launcher is a zenoh router
+    /// listening on the host's endpoints (and a free loopback port for its own nodes) and
+    /// dialling its `connect` list; its nodes connect to it on loopback. Only the rig id of
+    /// `overrides` applies: the room file sets the endpoints.
+    pub fn start_host(file: &LaunchFile, host: &str, overrides: &BusArgs) -> Result<Rig> {
+        let source = file
+            .source
+            .as_deref()
+            .unwrap_or(std::path::Path::new("launch file"))
+            .display()
+            .to_string();
+        let Some(h) = file.hosts.iter().find(|h| h.name == host) else {
+            anyhow::bail!(
+                "{source}: no [[host]] named {host:?}; expected one of {}",
+                if file.hosts.is_empty() {
+                    "(none: not a room file)".to_string()
+                } else {
+                    file.host_names()
+                }
+            );
+        };
+        if !overrides.listen.is_empty()
+            || !overrides.connect.is_empty()
+            || overrides.zenoh_config.is_some()
+        {
+            anyhow::bail!("{source}: --listen, --connect and --zenoh-config do not apply with --host: the room file sets each host's endpoints");
+        }
+        let rig =
+            if overrides.rig.is_empty() || overrides.rig == rigsim_schemas::topics::DEFAULT_RIG {
+                file.rig.clone()
+            } else {
+                overrides.rig.clone()
+            };
+        let mut listen = h.listen.clone();
+        listen.push("tcp/127.0.0.1:0".into());
+        let hub = Node::start_router(&format!("launcher-{host}"), &rig, &listen, &h.connect)
+            .with_context(|| format!("starting host {host}'s router"))?;
+        let locals: Vec<String> = hub
+            .locators()
+            .into_iter()
+            .filter(|l| l.starts_with("tcp/127.0.0.1:"))
+            .collect();
+        say(format!(
+            "host {host}: router on {} (its nodes on {}), dialling {}",
+            h.listen.join(", "),
+            locals.join(", "),
+            if h.connect.is_empty() {
+                "nobody".to_string()
+            } else {
+                h.connect.join(", ")
+            }
+        ));
+        let bus_for_children = BusArgs {
+            rig,
+            zenoh_config: None,
+            connect: locals,
+            listen: vec![],
+        };
+        Rig::with_hub(hub, bus_for_children, file, |n| {
+            n.host.as_deref() == Some(host)
+        })
+    }
+
+    /// Starts the nodes of `file` that `mine` picks, their bus options `bus_for_children`.
+    fn with_hub(
+        hub: Node,
+        bus_for_children: BusArgs,
+        file: &LaunchFile,
+        mine: impl Fn(&NodeSpec) -> bool,
+    ) -> Result<Rig> {
         let exe = std::env::current_exe().context("finding the rigsim executable")?;
         let mut r = Rig {
             hub,
@@ -144,7 +227,7 @@ impl Rig {
             exe,
             launch_file: file.source.clone(),
         };
-        for spec in &file.nodes {
+        for spec in file.nodes.iter().filter(|n| mine(n)) {
             let mut m = Managed {
                 spec: spec.clone(),
                 child: None,
@@ -167,6 +250,8 @@ impl Rig {
                 c.arg("node").arg(builtin);
                 c
             }
+            // `program = "rigsim"`: this same binary (a room host's tools, e.g. `rigsim tap`)
+            (None, Some(p)) if p.as_os_str() == "rigsim" => Command::new(&self.exe),
             (None, Some(p)) => Command::new(p),
             (None, None) => unreachable!("validated by LaunchFile"),
         };
@@ -295,7 +380,8 @@ impl Rig {
     /// Supervises until `stop` turns true, a node-free state is reached, or `deadline` passes.
     pub fn supervise(&mut self, stop: &AtomicBool, deadline: Option<Instant>) {
         while !stop.load(Ordering::Relaxed) && deadline.is_none_or(|d| Instant::now() < d) {
-            if !self.supervise_once() {
+            // a router-only host (the room's edge) has no nodes and runs until stopped
+            if !self.supervise_once() && !self.nodes.is_empty() {
                 say("no node left running");
                 break;
             }
@@ -384,6 +470,7 @@ fn placeholder() -> Managed {
             args: vec![],
             restart: Restart::Never,
             bus_args: false,
+            host: None,
         },
         child: None,
         started: Instant::now(),
@@ -407,10 +494,38 @@ fn describe(status: ExitStatus) -> String {
 pub fn launch(
     file_path: &std::path::Path,
     overrides: &BusArgs,
+    host: Option<&str>,
     check_only: bool,
     seconds: Option<f64>,
 ) -> Result<()> {
     let file = LaunchFile::load(file_path)?;
+    if check_only && !file.hosts.is_empty() {
+        for h in &file.hosts {
+            let nodes: Vec<&str> = file
+                .nodes
+                .iter()
+                .filter(|n| n.host.as_deref() == Some(h.name.as_str()))
+                .map(|n| n.name.as_str())
+                .collect();
+            say(format!(
+                "{}: host {} listens on {}, dials {}: {}",
+                file_path.display(),
+                h.name,
+                h.listen.join(", "),
+                if h.connect.is_empty() {
+                    "-".to_string()
+                } else {
+                    h.connect.join(", ")
+                },
+                if nodes.is_empty() {
+                    "router only".to_string()
+                } else {
+                    nodes.join(", ")
+                }
+            ));
+        }
+        return Ok(());
+    }
     if check_only {
         say(format!(
             "{}: OK, {} node(s): {}",
@@ -428,7 +543,10 @@ pub fn launch(
     for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
         signal_hook::flag::register(sig, stop.clone())?;
     }
-    let mut rig = Rig::start(&file, overrides)?;
+    let mut rig = match host {
+        Some(h) => Rig::start_host(&file, h, overrides)?,
+        None => Rig::start(&file, overrides)?,
+    };
     let deadline = seconds.map(|s| Instant::now() + Duration::from_secs_f64(s));
     rig.supervise(&stop, deadline);
     for o in rig.stop() {

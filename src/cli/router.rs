@@ -1,0 +1,44 @@
+//! `rigsim router`: a zenoh router in this binary (issue 21 §1), for the room's edge: the one
+//! way in from outside. It listens only on the explicit endpoints given (no wildcard address)
+//! and routes between the room's hosts and whoever connects to it.
+
+use anyhow::Result;
+use rigsim_bus::Node;
+use std::time::{Duration, Instant};
+
+#[derive(Debug, Clone, clap::Args)]
+pub struct RouterArgs {
+    /// Endpoints to listen on, named addresses with fixed ports, e.g. the room side and the
+    /// outside side: `tcp/10.77.0.9:7447,tcp/192.168.1.20:7447`.
+    #[arg(long, value_delimiter = ',', required = true)]
+    pub listen: Vec<String>,
+    /// The room hosts' endpoints to connect to.
+    #[arg(long, value_delimiter = ',')]
+    pub connect: Vec<String>,
+    /// Rig id (the router routes any key; the id names its liveliness token).
+    #[arg(long, default_value = rigsim_schemas::topics::DEFAULT_RIG, env = "RIGSIM_RIG")]
+    pub rig: String,
+    /// Stop after this many seconds.
+    #[arg(long)]
+    pub seconds: Option<f64>,
+}
+
+pub fn run(a: RouterArgs) -> Result<()> {
+    let node = Node::start_router("router", &a.rig, &a.listen, &a.connect)?;
+    println!(
+        "router: listening on {}, connecting to {}",
+        node.locators().join(", "),
+        if a.connect.is_empty() {
+            "-".to_string()
+        } else {
+            a.connect.join(", ")
+        }
+    );
+    let until = a
+        .seconds
+        .map(|s| Instant::now() + Duration::from_secs_f64(s));
+    while node.running() && until.is_none_or(|u| Instant::now() < u) {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    Ok(())
+}

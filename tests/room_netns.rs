@@ -1,0 +1,386 @@
+//! Issue 21 §1: the room of `launch/room.toml`, run from that file, on one machine: a network
+//! namespace per PC (cockpit, render, engineering, edge) on one bridge (10.77.0.0/24, the
+//! file's addresses) and one for a remote engineer, who reaches only the edge (10.78.0.0/24;
+//! namespaces do not forward, so the edge's router is the only way in). Each host runs
+//! `rigsim launch launch/room.toml --host NAME` in its namespace.
+//!
+//! Needs root and `ip` (iproute2): the test says so and does nothing where it cannot make
+//! namespaces. Only the namespaces' own addresses and loopback are used.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+const HOSTS: [(&str, &str); 4] = [
+    ("cockpit", "10.77.0.1"),
+    ("render", "10.77.0.2"),
+    ("engineering", "10.77.0.3"),
+    ("edge", "10.77.0.9"),
+];
+const EDGE_OUTSIDE: &str = "tcp/10.78.0.1:7447";
+
+fn ip(args: &[&str]) -> Result<(), String> {
+    let out = Command::new("ip")
+        .args(args)
+        .output()
+        .map_err(|e| format!("ip: {e}"))?;
+    if out.status.success() {
+        Ok(())
+    } else {
+        Err(format!(
+            "ip {}: {}",
+            args.join(" "),
+            String::from_utf8_lossy(&out.stderr).trim()
+        ))
+    }
+}
+
+/// The namespaces and links, removed (with every process in them) on drop.
+struct Room {
+    prefix: String,
+    launchers: Vec<(String, Child)>,
+    dir: tempfile::TempDir,
+}
+
+impl Room {
+    fn ns(&self, host: &str) -> String {
+        format!("{}-{host}", self.prefix)
+    }
+
+    /// The bridge and the namespaces; `Err` says why they cannot be made here.
+    fn build() -> Result<Room, String> {
+        // interface names are at most 15 bytes: a short prefix unique to this test process
+        let prefix = format!("rs{}", std::process::id() % 100_000);
+        let dir = tempfile::tempdir().map_err(|e| e.to_string())?;
+        let room = Room {
+            prefix: prefix.clone(),
+            launchers: Vec::new(),
+            dir,
+        };
+        let sw = room.ns("sw");
+        ip(&["netns", "add", &sw])?;
+        ip(&["-n", &sw, "link", "add", "br0", "type", "bridge"])?;
+        ip(&["-n", &sw, "link", "set", "br0", "up"])?;
+        for (i, (host, addr)) in HOSTS.iter().enumerate() {
+            let ns = room.ns(host);
+            let (h, s) = (format!("{prefix}h{i}"), format!("{prefix}s{i}"));
+            ip(&["netns", "add", &ns])?;
+            ip(&["-n", &ns, "link", "set", "lo", "up"])?;
+            ip(&["link", "add", &h, "type", "veth", "peer", "name", &s])?;
+            ip(&["link", "set", &h, "netns", &ns])?;
+            ip(&["link", "set", &s, "netns", &sw])?;
+            ip(&["-n", &ns, "link", "set", &h, "name", "eth0"])?;
+            ip(&[
+                "-n",
+                &ns,
+                "addr",
+                "add",
+                &format!("{addr}/24"),
+                "dev",
+                "eth0",
+            ])?;
+            ip(&["-n", &ns, "link", "set", "eth0", "up"])?;
+            ip(&["-n", &sw, "link", "set", &s, "master", "br0"])?;
+            ip(&["-n", &sw, "link", "set", &s, "up"])?;
+        }
+        let (edge, remote) = (room.ns("edge"), room.ns("remote"));
+        let (a, b) = (format!("{prefix}r0"), format!("{prefix}r1"));
+        ip(&["netns", "add", &remote])?;
+        ip(&["-n", &remote, "link", "set", "lo", "up"])?;
+        ip(&["link", "add", &a, "type", "veth", "peer", "name", &b])?;
+        ip(&["link", "set", &a, "netns", &edge])?;
+        ip(&["link", "set", &b, "netns", &remote])?;
+        ip(&["-n", &edge, "link", "set", &a, "name", "eth1"])?;
+        ip(&["-n", &remote, "link", "set", &b, "name", "eth0"])?;
+        ip(&["-n", &edge, "addr", "add", "10.78.0.1/24", "dev", "eth1"])?;
+        ip(&["-n", &remote, "addr", "add", "10.78.0.2/24", "dev", "eth0"])?;
+        ip(&["-n", &edge, "link", "set", "eth1", "up"])?;
+        ip(&["-n", &remote, "link", "set", "eth0", "up"])?;
+        // the launch file's relative paths, with the logger's logs/ in the test's own directory
+        let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+        for d in ["vehicles", "tracks", "nodes", "launch"] {
+            std::os::unix::fs::symlink(repo.join(d), room.dir.path().join(d))
+                .map_err(|e| e.to_string())?;
+        }
+        Ok(room)
+    }
+
+    /// `rigsim ARGS` in namespace `ns`, from the room's directory.
+    fn command(&self, ns: &str, args: &[&str]) -> Command {
+        let mut c = Command::new("ip");
+        c.args(["netns", "exec", ns, env!("CARGO_BIN_EXE_rigsim")])
+            .args(args)
+            .current_dir(self.dir.path())
+            .env("NO_COLOR", "1")
+            .stdin(Stdio::null());
+        c
+    }
+
+    fn start(&mut self, host: &str) {
+        let log = std::fs::File::create(self.log(host)).unwrap();
+        let child = self
+            .command(
+                &self.ns(host),
+                &["launch", "launch/room.toml", "--host", host],
+            )
+            .stdout(log.try_clone().unwrap())
+            .stderr(log)
+            .spawn()
+            .unwrap();
+        self.launchers.push((host.to_string(), child));
+    }
+
+    fn log(&self, host: &str) -> PathBuf {
+        self.dir.path().join(format!("{host}.log"))
+    }
+
+    /// `rigsim nodes` of the remote engineer, through the edge: the live node names.
+    fn nodes_from_remote(&self) -> Vec<String> {
+        let out = self
+            .command(
+                &self.ns("remote"),
+                &["nodes", "--rig", "room", "--connect", EDGE_OUTSIDE],
+            )
+            .output()
+            .unwrap();
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .skip(1)
+            .filter_map(|l| l.split_whitespace().next().map(String::from))
+            .collect()
+    }
+
+    /// The logger's received count of `topic`, from its health message, tapped by the remote
+    /// engineer through the edge.
+    fn logger_received(&self, topic: &str) -> Option<u64> {
+        let out = self
+            .command(
+                &self.ns("remote"),
+                &[
+                    "tap",
+                    "health/logger",
+                    "--rig",
+                    "room",
+                    "--connect",
+                    EDGE_OUTSIDE,
+                    "--json",
+                    "--count",
+                    "1",
+                    "--seconds",
+                    "5",
+                ],
+            )
+            .output()
+            .ok()?;
+        let line = String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .next()?
+            .to_string();
+        let v: serde_json::Value = serde_json::from_str(&line).ok()?;
+        v["msg"]["topics"]
+            .as_array()?
+            .iter()
+            .find(|t| t["topic"] == format!("rigsim/room/{topic}"))?["received"]
+            .as_u64()
+    }
+
+    /// Stops host `host`'s launcher (SIGTERM: it stops its nodes) and waits for it.
+    fn stop(&mut self, host: &str) {
+        if let Some(i) = self.launchers.iter().position(|(h, _)| h == host) {
+            let (_, mut c) = self.launchers.remove(i);
+            // `ip netns exec` execs rigsim: the child is the launcher itself
+            unsafe { libc::kill(c.id() as i32, libc::SIGTERM) };
+            let until = Instant::now() + Duration::from_secs(15);
+            while Instant::now() < until {
+                if let Ok(Some(_)) = c.try_wait() {
+                    return;
+                }
+                std::thread::sleep(Duration::from_millis(50));
+            }
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+impl Drop for Room {
+    fn drop(&mut self) {
+        let hosts: Vec<String> = self.launchers.iter().map(|(h, _)| h.clone()).collect();
+        for h in hosts {
+            self.stop(&h);
+        }
+        for ns in ["remote", "sw", "cockpit", "render", "engineering", "edge"] {
+            let ns = self.ns(ns);
+            // anything still running in it, then the namespace (its links go with it)
+            if let Ok(out) = Command::new("ip").args(["netns", "pids", &ns]).output() {
+                for pid in String::from_utf8_lossy(&out.stdout).split_whitespace() {
+                    if let Ok(p) = pid.parse::<i32>() {
+                        unsafe { libc::kill(p, libc::SIGKILL) };
+                    }
+                }
+            }
+            let _ = ip(&["netns", "del", &ns]);
+        }
+    }
+}
+
+fn wait_for(what: &str, timeout: Duration, mut ok: impl FnMut() -> bool) {
+    let until = Instant::now() + timeout;
+    while Instant::now() < until {
+        if ok() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(250));
+    }
+    panic!("timed out after {timeout:?} waiting for {what}");
+}
+
+const RIG_NODES: [&str; 5] = ["physics", "driver", "inputs", "ffb", "logger"];
+
+/// The one-way delay of vehicle states from the physics node's publisher to a `rigsim tap
+/// --rates --delay` in namespace `ns` connected to `endpoint` (CLOCK_MONOTONIC is one clock for
+/// every namespace of a machine): the median over 5 one-second windows of each window's p50
+/// and p99 [µs].
+fn state_delay_us(room: &Room, ns: &str, endpoint: &str) -> (f64, f64) {
+    let out = room
+        .command(
+            ns,
+            &[
+                "tap",
+                "vehicle/state",
+                "--rig",
+                "room",
+                "--connect",
+                endpoint,
+                "--rates",
+                "--delay",
+                "--seconds",
+                "6.5",
+            ],
+        )
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    let windows: Vec<(f64, f64)> = text
+        .lines()
+        .filter(|l| l.starts_with("rigsim/room/vehicle/state"))
+        .filter_map(|l| {
+            let f: Vec<&str> = l.split_whitespace().collect();
+            Some((f.get(4)?.parse().ok()?, f.get(5)?.parse().ok()?))
+        })
+        .skip(1) // the first window covers the tap's start
+        .collect();
+    assert!(windows.len() >= 3, "tap in {ns}: {text}");
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    (
+        median(windows.iter().map(|w| w.0).collect()),
+        median(windows.iter().map(|w| w.1).collect()),
+    )
+}
+
+#[test]
+fn the_room_runs_across_namespaces_survives_a_lost_host_and_a_broken_link() {
+    if unsafe { libc::geteuid() } != 0 {
+        eprintln!("SKIPPED: network namespaces need root (the test runs as root here and in CI)");
+        return;
+    }
+    let mut room = match Room::build() {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("SKIPPED: cannot make network namespaces here: {e}");
+            return;
+        }
+    };
+    for (host, _) in HOSTS {
+        room.start(host);
+    }
+
+    // 1. the remote engineer, through the edge only, sees every node of every host
+    wait_for(
+        "every node seen from the remote namespace",
+        Duration::from_secs(60),
+        || {
+            let n = room.nodes_from_remote();
+            RIG_NODES.iter().all(|x| n.iter().any(|m| m == x))
+                && HOSTS
+                    .iter()
+                    .all(|(h, _)| n.iter().any(|m| *m == format!("launcher-{h}")))
+        },
+    );
+    // the render host's view gets the vehicle state at the physics rate (1 kHz), one link away
+    wait_for("the view's rate line", Duration::from_secs(20), || {
+        std::fs::read_to_string(room.log("render"))
+            .unwrap_or_default()
+            .lines()
+            .filter(|l| l.contains("rigsim/room/vehicle/state"))
+            .filter_map(|l| l.split_whitespace().nth(2)?.parse::<f64>().ok())
+            .any(|rate| rate > 900.0)
+    });
+    // figures for the note: one-way delay of the vehicle state to a tap on the cockpit (where
+    // physics runs) and on the render host (through both hosts' routers and the link)
+    let local = state_delay_us(&room, &room.ns("cockpit"), "tcp/10.77.0.1:7447");
+    let across = state_delay_us(&room, &room.ns("render"), "tcp/10.77.0.2:7447");
+    println!(
+        "vehicle state physics -> tap: on the cockpit p50 {:.0} µs p99 {:.0} µs; on the render \
+         host p50 {:.0} µs p99 {:.0} µs (one hop across the room: +{:.0} µs at p50)",
+        local.0,
+        local.1,
+        across.0,
+        across.1,
+        across.0 - local.0
+    );
+
+    // 2. the render host goes: physics and FFB keep running, and the states keep flowing
+    room.stop("render");
+    wait_for("the render host gone", Duration::from_secs(20), || {
+        let n = room.nodes_from_remote();
+        !n.iter()
+            .any(|m| m == "launcher-render" || m.starts_with("tap-"))
+            && ["physics", "ffb"].iter().all(|x| n.iter().any(|m| m == x))
+    });
+    let before = room
+        .logger_received("vehicle/state")
+        .expect("logger health");
+    std::thread::sleep(Duration::from_secs(2));
+    let after = room
+        .logger_received("vehicle/state")
+        .expect("logger health");
+    // 2 s at 1 kHz; at least half of it, for a loaded machine
+    assert!(after >= before + 1000, "logger: {before} -> {after}");
+
+    // 3. the engineering PC's link down for longer than zenoh's 10 s lease, then up again: its
+    // router reconnects by itself and its logger records again, no node restarted
+    let link = format!("{}s2", room.prefix);
+    ip(&["-n", &room.ns("sw"), "link", "set", &link, "down"]).unwrap();
+    std::thread::sleep(Duration::from_secs(12));
+    wait_for(
+        "the engineering host out of sight",
+        Duration::from_secs(10),
+        || !room.nodes_from_remote().iter().any(|m| m == "logger"),
+    );
+    ip(&["-n", &room.ns("sw"), "link", "set", &link, "up"]).unwrap();
+    let up = Instant::now();
+    wait_for("the logger back", Duration::from_secs(30), || {
+        room.nodes_from_remote().iter().any(|m| m == "logger")
+    });
+    println!(
+        "engineering link up -> logger seen again from the remote: {:.1} s",
+        up.elapsed().as_secs_f64()
+    );
+    let before = room
+        .logger_received("vehicle/state")
+        .expect("logger health");
+    std::thread::sleep(Duration::from_secs(2));
+    let after = room
+        .logger_received("vehicle/state")
+        .expect("logger health");
+    assert!(
+        after >= before + 1000,
+        "logger after the link: {before} -> {after}"
+    );
+    let eng = std::fs::read_to_string(room.log("engineering")).unwrap();
+    assert!(eng.matches("started logger").count() == 1, "{eng}");
+}
