@@ -46,6 +46,9 @@ enum Command {
     /// A zenoh router (the room's edge): listens on explicit endpoints, routes between the
     /// room's hosts and remote engineers.
     Router(cli::router::RouterArgs),
+    /// The room's certificate authority and certificates for the edge's TLS.
+    #[command(subcommand)]
+    Certs(cli::certs::CertsCommand),
     /// List the live nodes of the rig.
     Nodes(cli::nodes::NodesArgs),
     /// Print decoded messages live (or their rates).
@@ -129,6 +132,7 @@ fn main() -> Result<()> {
             bus,
         } => launch::supervisor::launch(&file, &bus, host.as_deref(), check, seconds),
         Command::Router(a) => cli::router::run(a),
+        Command::Certs(c) => cli::certs::run(c),
         Command::Nodes(a) => cli::nodes::run(a),
         Command::Tyre(c) => rigsim_tyre::cli::run(c),
         Command::Vehicle(c) => rigsim_vehicle::cli::run(c),

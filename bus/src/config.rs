@@ -194,13 +194,25 @@ fn rig_config(mode: &str) -> Result<zenoh::Config> {
 /// launcher, which routes between its own nodes (peers on loopback) and the other hosts.
 /// Listens only on the explicit endpoints given ([`check_room_endpoint`]: no wildcard
 /// address), connects to `connect`; multicast scouting off.
-pub fn router_config(listen: &[String], connect: &[String]) -> Result<zenoh::Config> {
+pub fn router_config(
+    listen: &[String],
+    connect: &[String],
+    tls: Option<&EdgeTls>,
+) -> Result<zenoh::Config> {
     let mut c = rig_config("router")?;
     for e in listen {
         check_room_endpoint(e)?;
     }
     for e in connect {
         check_endpoint(e)?;
+    }
+    let tls_listen = listen.iter().any(|e| e.starts_with("tls/"));
+    match tls {
+        Some(t) => edge_tls(&mut c, t)?,
+        None if tls_listen => {
+            bail!("a tls/ listen endpoint needs the room's certificates (--tls DIR)")
+        }
+        None => {}
     }
     set(&mut c, "listen/endpoints", &serde_json::to_string(listen)?)?;
     set(
@@ -209,6 +221,105 @@ pub fn router_config(listen: &[String], connect: &[String]) -> Result<zenoh::Con
         &serde_json::to_string(connect)?,
     )?;
     Ok(c)
+}
+
+/// The edge router's TLS side (issue 21 §2): its certificate and key, the room's CA, and the
+/// engineers' certificate common names (empty: any certificate the room's CA signed).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EdgeTls {
+    pub ca: std::path::PathBuf,
+    pub certificate: std::path::PathBuf,
+    pub private_key: std::path::PathBuf,
+    pub engineers: Vec<String>,
+}
+
+/// TLS with mutual authentication on the router's `tls/` endpoints (a client without a
+/// certificate of the room's CA is refused at the handshake), and access control: whoever
+/// comes in over TLS (the engineers) may declare subscribers and liveliness queries on the
+/// telemetry keys ([`rigsim_schemas::topics::TELEMETRY`]) and receive those, nothing else;
+/// the room's own TCP links may do anything.
+fn edge_tls(c: &mut zenoh::Config, t: &EdgeTls) -> Result<()> {
+    for (what, p) in [
+        ("CA certificate", &t.ca),
+        ("certificate", &t.certificate),
+        ("private key", &t.private_key),
+    ] {
+        if !p.is_file() {
+            bail!(
+                "the edge's {what} {} does not exist (rigsim certs makes it)",
+                p.display()
+            );
+        }
+    }
+    let path = |p: &std::path::Path| serde_json::to_string(&p.display().to_string());
+    set(c, "transport/link/tls/root_ca_certificate", &path(&t.ca)?)?;
+    set(
+        c,
+        "transport/link/tls/listen_certificate",
+        &path(&t.certificate)?,
+    )?;
+    set(
+        c,
+        "transport/link/tls/listen_private_key",
+        &path(&t.private_key)?,
+    )?;
+    set(c, "transport/link/tls/enable_mtls", "true")?;
+    set(
+        c,
+        "access_control",
+        &serde_json::to_string(&access_control(&t.engineers))?,
+    )?;
+    Ok(())
+}
+
+/// The edge's access-control rules (zenoh's `access_control` section): default deny.
+pub fn access_control(engineers: &[String]) -> serde_json::Value {
+    let telemetry: Vec<String> = rigsim_schemas::topics::TELEMETRY
+        .iter()
+        .map(|k| format!("{}/*/{k}", rigsim_schemas::topics::ROOT))
+        .collect();
+    let mut engineer = serde_json::json!({ "id": "engineers", "link_protocols": ["tls"] });
+    if !engineers.is_empty() {
+        engineer["cert_common_names"] = serde_json::json!(engineers);
+    }
+    serde_json::json!({
+        "enabled": true,
+        "default_permission": "deny",
+        "rules": [
+            {
+                "id": "room-all",
+                "messages": ["put", "delete", "declare_subscriber", "query", "reply",
+                             "declare_queryable", "liveliness_token", "liveliness_query",
+                             "declare_liveliness_subscriber"],
+                "flows": ["ingress", "egress"],
+                "permission": "allow",
+                "key_exprs": ["**"],
+            },
+            {
+                "id": "engineers-ask",
+                "messages": ["declare_subscriber", "liveliness_query",
+                             "declare_liveliness_subscriber"],
+                "flows": ["ingress"],
+                "permission": "allow",
+                "key_exprs": telemetry,
+            },
+            {
+                "id": "engineers-receive",
+                "messages": ["put", "delete", "reply", "liveliness_token"],
+                "flows": ["egress"],
+                "permission": "allow",
+                "key_exprs": telemetry,
+            },
+        ],
+        "subjects": [
+            { "id": "room", "link_protocols": ["tcp", "udp"] },
+            engineer,
+        ],
+        "policies": [
+            { "rules": ["room-all"], "subjects": ["room"] },
+            { "rules": ["engineers-ask", "engineers-receive"], "subjects": ["engineers"] },
+        ],
+    })
 }
 
 /// An endpoint a room host listens on: a named address, never a wildcard (`0.0.0.0`, `[::]`:
@@ -271,8 +382,8 @@ fn check_endpoint(e: &str) -> Result<()> {
     let Some((proto, addr)) = e.split_once('/') else {
         bail!("endpoint {e:?}: expected <protocol>/<address>:<port>, e.g. tcp/127.0.0.1:7447");
     };
-    if !matches!(proto, "tcp" | "udp") {
-        bail!("endpoint {e:?}: this build of rigsim has only the tcp and udp transports");
+    if !matches!(proto, "tcp" | "udp" | "tls") {
+        bail!("endpoint {e:?}: this build of rigsim has only the tcp, udp and tls transports");
     }
     if !addr.contains(':') {
         bail!("endpoint {e:?}: missing :<port>");
@@ -303,7 +414,7 @@ mod tests {
             let e = check_room_endpoint(bad).unwrap_err().to_string();
             assert!(e.contains(why), "{bad}: {e}");
         }
-        let e = router_config(&["tcp/0.0.0.0:7447".into()], &[])
+        let e = router_config(&["tcp/0.0.0.0:7447".into()], &[], None)
             .unwrap_err()
             .to_string();
         assert!(e.contains("wildcard"), "{e}");
@@ -323,7 +434,7 @@ mod tests {
             .zenoh_config()
             .unwrap_err()
             .to_string()
-            .contains("tcp and udp"));
+            .contains("tcp, udp and tls"));
         let b = BusArgs {
             rig: "a/b".into(),
             ..Default::default()

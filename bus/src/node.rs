@@ -54,10 +54,11 @@ impl Node {
         rig: &str,
         listen: &[String],
         connect: &[String],
+        tls: Option<&crate::config::EdgeTls>,
     ) -> Result<Node> {
         validate_name("node name", name)?;
         let topics = Topics::new(rig).map_err(|e| anyhow!("--rig: {e}"))?;
-        let config = crate::config::router_config(listen, connect)?;
+        let config = crate::config::router_config(listen, connect, tls)?;
         let session = zenoh::open(config).wait().map_err(|e| {
             anyhow!(
                 "opening the zenoh router {name} on {}: {e} (is the endpoint already in use, or \

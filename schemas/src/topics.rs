@@ -41,6 +41,12 @@ pub fn validate_name(what: &'static str, value: &str) -> Result<(), InvalidName>
     }
 }
 
+/// The telemetry a remote engineer may read (issue 21 §2), as key suffixes under
+/// `rigsim/<rig>/`: the vehicle's state, the FFB's status, the nodes' health, and their
+/// liveliness (`rigsim nodes`). Not control, steering torque, the wheel or driver inputs, or
+/// setups: an engineer declares nothing on those, not even a subscriber.
+pub const TELEMETRY: &[&str] = &["vehicle/**", "ffb/status", "health/**", "alive/**"];
+
 impl Topics {
     pub fn new(rig: &str) -> Result<Self, InvalidName> {
         validate_name("rig id", rig)?;

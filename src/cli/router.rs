@@ -3,7 +3,8 @@
 //! and routes between the room's hosts and whoever connects to it.
 
 use anyhow::Result;
-use rigsim_bus::Node;
+use rigsim_bus::{EdgeTls, Node};
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 #[derive(Debug, Clone, clap::Args)]
@@ -18,13 +19,38 @@ pub struct RouterArgs {
     /// Rig id (the router routes any key; the id names its liveliness token).
     #[arg(long, default_value = rigsim_schemas::topics::DEFAULT_RIG, env = "RIGSIM_RIG")]
     pub rig: String,
+    /// The room's certificates (`rigsim certs`): DIR/ca.pem and DIR/NAME.pem, DIR/NAME.key
+    /// (NAME: --cert-name). Needed for `tls/` endpoints: mutual TLS, and access control that
+    /// lets TLS clients (engineers) only read telemetry.
+    #[arg(long, value_name = "DIR")]
+    pub tls: Option<PathBuf>,
+    /// The router's own certificate's name in --tls DIR.
+    #[arg(long, default_value = "edge")]
+    pub cert_name: String,
+    /// Engineers' certificate names allowed in (default: any certificate of the room's CA).
+    #[arg(long, value_delimiter = ',')]
+    pub engineer: Vec<String>,
     /// Stop after this many seconds.
     #[arg(long)]
     pub seconds: Option<f64>,
 }
 
+/// The edge's TLS settings from a certificates directory.
+pub fn edge_tls(dir: &std::path::Path, name: &str, engineers: &[String]) -> EdgeTls {
+    EdgeTls {
+        ca: dir.join("ca.pem"),
+        certificate: dir.join(format!("{name}.pem")),
+        private_key: dir.join(format!("{name}.key")),
+        engineers: engineers.to_vec(),
+    }
+}
+
 pub fn run(a: RouterArgs) -> Result<()> {
-    let node = Node::start_router("router", &a.rig, &a.listen, &a.connect)?;
+    let tls = a
+        .tls
+        .as_deref()
+        .map(|d| edge_tls(d, &a.cert_name, &a.engineer));
+    let node = Node::start_router("router", &a.rig, &a.listen, &a.connect, tls.as_ref())?;
     println!(
         "router: listening on {}, connecting to {}",
         node.locators().join(", "),

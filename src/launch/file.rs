@@ -81,6 +81,14 @@ pub struct HostSpec {
     /// Other hosts' endpoints it connects to (one side of each link is enough).
     #[serde(default)]
     pub connect: Vec<String>,
+    /// For `tls/` listen endpoints (the edge): the room's certificates directory (`rigsim
+    /// certs`), holding ca.pem and `<host name>.pem`/`.key`; TLS clients are then engineers
+    /// who may only read telemetry.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tls: Option<PathBuf>,
+    /// Engineers' certificate names let in (empty: any certificate of the room's CA).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub engineers: Vec<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]

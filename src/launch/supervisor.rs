@@ -184,8 +184,18 @@ impl Rig {
             };
         let mut listen = h.listen.clone();
         listen.push("tcp/127.0.0.1:0".into());
-        let hub = Node::start_router(&format!("launcher-{host}"), &rig, &listen, &h.connect)
-            .with_context(|| format!("starting host {host}'s router"))?;
+        let tls = h
+            .tls
+            .as_deref()
+            .map(|d| crate::cli::router::edge_tls(d, host, &h.engineers));
+        let hub = Node::start_router(
+            &format!("launcher-{host}"),
+            &rig,
+            &listen,
+            &h.connect,
+            tls.as_ref(),
+        )
+        .with_context(|| format!("starting host {host}'s router"))?;
         let locals: Vec<String> = hub
             .locators()
             .into_iter()
