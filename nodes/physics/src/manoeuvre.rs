@@ -53,6 +53,18 @@ pub fn run(model: &mut Model, spec: &RunSpec) -> Channels {
 
 /// As [`run`], with the measurement noise seeded by `seed`.
 pub fn run_seeded(model: &mut Model, spec: &RunSpec, seed: u64) -> Channels {
+    run_observed(model, spec, seed, &mut |_| true)
+}
+
+/// As [`run_seeded`], calling `observe` with the model's true state after every 1 ms tick (for
+/// what the channels do not carry, e.g. body sideslip or world position). The run stops early,
+/// after logging the tick, when `observe` returns `false`.
+pub fn run_observed(
+    model: &mut Model,
+    spec: &RunSpec,
+    seed: u64,
+    observe: &mut dyn FnMut(&ModelState) -> bool,
+) -> Channels {
     let v_target = spec.speed_kmh / 3.6;
     let g0 = model.start_gear(v_target);
     model.reset_at(v_target, g0);
@@ -99,6 +111,9 @@ pub fn run_seeded(model: &mut Model, spec: &RunSpec, seed: u64) -> Channels {
         sensors.apply_row(&mut row);
         if k % every == 0 {
             ch.push_row(&row);
+        }
+        if !observe(model.state()) {
+            break;
         }
     }
     ch
