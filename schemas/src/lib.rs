@@ -77,5 +77,7 @@ macro_rules! for_each_message {
         $m!($crate::SimControl);
         $m!($crate::NodeHealth);
         $m!($crate::BenchProbe);
+        $m!($crate::SweepJob);
+        $m!($crate::SweepResult);
     };
 }

@@ -56,7 +56,38 @@ fn samples() -> Vec<Vec<u8>> {
             padding: vec![1; 200],
             ..Default::default()
         }),
+        encode(&sample_sweep_job()),
+        encode(&SweepResult {
+            header: Header::default(),
+            sweep: "s".into(),
+            index: 3,
+            worker: "w".into(),
+            reply: SweepReply::Refused("no vehicle f312".into()),
+        }),
     ]
+}
+
+fn sample_sweep_job() -> SweepJob {
+    SweepJob {
+        header: Header::default(),
+        sweep: "thesis-table-6-7".into(),
+        index: 1,
+        spec: SweepJobSpec {
+            vehicle: "f312".into(),
+            vehicle_digest: 0x1234_5678_9abc_def0,
+            manoeuvre: SweepManoeuvre::Weave {
+                amplitude_rad: 0.2,
+                freq_hz: 0.5,
+            },
+            speed_mps: 58.3,
+            duration_s: 10.0,
+            spin_sideslip_rad: 0.17,
+            settings: vec![SweepSetting {
+                param: SweepParam::RearSpringRate,
+                value: 105_000.0,
+            }],
+        },
+    }
 }
 
 /// Decodes `bytes` as every message type; returns how many accepted it.
@@ -77,6 +108,8 @@ fn accepted_by(bytes: &[u8]) -> usize {
 fn every_type_round_trips() {
     let v = sample_vehicle_state();
     assert_eq!(decode::<VehicleState>(&encode(&v)).unwrap(), v);
+    let j = sample_sweep_job();
+    assert_eq!(decode::<SweepJob>(&encode(&j)).unwrap(), j);
     for bytes in samples() {
         // Each sample is accepted by exactly its own type.
         assert_eq!(accepted_by(&bytes), 1);
@@ -133,7 +166,7 @@ fn wrong_type_and_version_are_refused_by_name() {
 #[test]
 fn every_schema_exports_json_schema() {
     let all = registry::all_schemas();
-    assert_eq!(all.len(), 8);
+    assert_eq!(all.len(), 10);
     let mut ids: Vec<u16> = all.iter().map(|s| s.id).collect();
     ids.sort();
     ids.dedup();
@@ -160,7 +193,7 @@ proptest! {
     }
 
     #[test]
-    fn truncated_messages_are_refused(which in 0usize..8, cut in 0usize..1000) {
+    fn truncated_messages_are_refused(which in 0usize..10, cut in 0usize..1000) {
         let bytes = &samples()[which];
         let cut = cut % bytes.len();
         prop_assert_eq!(accepted_by(&bytes[..cut]), 0);
@@ -168,7 +201,7 @@ proptest! {
     }
 
     #[test]
-    fn bit_flips_are_refused(which in 0usize..8, bit in 0usize..100_000) {
+    fn bit_flips_are_refused(which in 0usize..10, bit in 0usize..100_000) {
         let mut bytes = samples()[which].clone();
         let bit = bit % (bytes.len() * 8);
         bytes[bit / 8] ^= 1 << (bit % 8);

@@ -135,6 +135,90 @@ impl Cases for NodeHealth {
     }
 }
 
+impl Cases for SweepJob {
+    fn cases() -> Vec<Self> {
+        let spec = |manoeuvre| SweepJobSpec {
+            vehicle: "f312".into(),
+            vehicle_digest: 7,
+            manoeuvre,
+            speed_mps: 58.0,
+            duration_s: 10.0,
+            spin_sideslip_rad: 0.17,
+            settings: vec![
+                SweepSetting {
+                    param: SweepParam::FrontDownforceScale,
+                    value: 0.5,
+                },
+                SweepSetting {
+                    param: SweepParam::SteerAmplitudeScale,
+                    value: 0.45,
+                },
+            ],
+        };
+        [
+            SweepManoeuvre::Weave {
+                amplitude_rad: 0.2,
+                freq_hz: 0.5,
+            },
+            SweepManoeuvre::RampSteer {
+                amplitude_rad: 0.2,
+                rate_rad_s: 0.1,
+            },
+            SweepManoeuvre::StepSteer { amplitude_rad: 0.1 },
+            SweepManoeuvre::ConstantRadius { radius_m: -100.0 },
+            SweepManoeuvre::SineSweep {
+                amplitude_rad: 0.1,
+                freq_hz: 3.0,
+            },
+        ]
+        .into_iter()
+        .enumerate()
+        .map(|(i, m)| Self {
+            header: Header::default(),
+            sweep: "s".into(),
+            index: i as u32,
+            spec: spec(m),
+        })
+        .collect()
+    }
+}
+
+impl Cases for SweepResult {
+    fn cases() -> Vec<Self> {
+        let summary = |outcome, metrics: Option<f64>| SweepRunSummary {
+            outcome,
+            simulated_s: 10.0,
+            max_abs_ay_mps2: 15.0,
+            max_abs_sideslip_rad: 0.02,
+            max_abs_yaw_rate_rad_s: 0.3,
+            steering_sensitivity_deg_per_g: metrics,
+            steering_torque_gradient_nm_per_g: metrics,
+            channels_digest: 1,
+        };
+        [
+            SweepReply::Done(summary(SweepOutcome::Success, Some(2.5))),
+            SweepReply::Done(summary(
+                SweepOutcome::Spin {
+                    t_s: 2.0,
+                    sideslip_rad: 0.2,
+                },
+                None,
+            )),
+            SweepReply::Done(summary(SweepOutcome::Diverged { t_s: 1.0 }, None)),
+            SweepReply::Refused("other vehicle data".into()),
+        ]
+        .into_iter()
+        .map(|reply| Self {
+            header: Header::default(),
+            sweep: "s".into(),
+            index: 0,
+            worker: "w".into(),
+            reply,
+        })
+        .collect()
+    }
+}
+
 impl Cases for BenchProbe {
     fn cases() -> Vec<Self> {
         vec![

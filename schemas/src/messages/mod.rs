@@ -7,6 +7,7 @@ mod ffb_status;
 mod node_health;
 mod sim_control;
 mod steering_torque;
+mod sweep;
 mod vehicle_state;
 mod wheel_state;
 
@@ -17,6 +18,10 @@ pub use ffb_status::{FfbStatus, WatchdogState};
 pub use node_health::{LoopStats, NodeHealth, TopicCounters};
 pub use sim_control::{SimCommand, SimControl};
 pub use steering_torque::SteeringTorque;
+pub use sweep::{
+    SweepJob, SweepJobSpec, SweepManoeuvre, SweepOutcome, SweepParam, SweepReply, SweepResult,
+    SweepRunSummary, SweepSetting,
+};
 pub use vehicle_state::{Corner, CornerState, VehicleState};
 pub use wheel_state::WheelState;
 
