@@ -1,0 +1,286 @@
+//! The sweep's table, as the thesis's Table 6.7: one row per run, the swept parameters in the
+//! units the sweep file used, "Solution" Yes/No (did the car complete the motion), then what the
+//! run measured. Text for the terminal, CSV and JSON for tools.
+
+use crate::file::Sweep;
+use crate::pool::RunResult;
+use rigsim_schemas::{SweepManoeuvre, SweepOutcome};
+use serde::Serialize;
+use std::fmt::Write;
+
+/// Standard gravity [m/s²], for lateral accelerations shown in g.
+const G: f64 = 9.80665;
+
+/// A number as the file wrote it: at most 6 decimals, no trailing zeros (17.000000000000004
+/// prints as 17).
+pub fn num(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".into()
+    } else {
+        s.into()
+    }
+}
+
+/// One row of the table in display units.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// 1-based run number.
+    pub run: usize,
+    /// Parameter values in the file's units, column order.
+    pub values: Vec<f64>,
+    /// "Yes" when the motion was completed.
+    pub solution: &'static str,
+    /// "success", "spin at 2.41 s", "diverged at ...", or "error: ...".
+    pub outcome: String,
+    pub max_abs_ay_g: Option<f64>,
+    pub max_abs_sideslip_deg: Option<f64>,
+    pub max_abs_yaw_rate_deg_s: Option<f64>,
+    pub steering_sensitivity_deg_per_g: Option<f64>,
+    pub steering_torque_gradient_nm_per_g: Option<f64>,
+    pub channels_digest: Option<String>,
+}
+
+/// The table of a finished sweep.
+#[derive(Debug, Clone, Serialize)]
+pub struct Table {
+    pub sweep: String,
+    pub vehicle: String,
+    /// The run, in words (manoeuvre, speed, duration).
+    pub run: String,
+    pub spin_sideslip_deg: f64,
+    /// "name [unit]" of each parameter column.
+    pub columns: Vec<String>,
+    pub rows: Vec<Row>,
+}
+
+fn describe(s: &Sweep) -> String {
+    let d = |r: f64| num(r.to_degrees());
+    let m = match s.manoeuvre {
+        SweepManoeuvre::Weave {
+            amplitude_rad,
+            freq_hz,
+        } => format!("weave {} deg at {} Hz", d(amplitude_rad), num(freq_hz)),
+        SweepManoeuvre::RampSteer {
+            amplitude_rad,
+            rate_rad_s,
+        } => format!(
+            "ramp steer to {} deg at {} deg/s",
+            d(amplitude_rad),
+            d(rate_rad_s)
+        ),
+        SweepManoeuvre::StepSteer { amplitude_rad } => {
+            format!("step steer {} deg", d(amplitude_rad))
+        }
+        SweepManoeuvre::ConstantRadius { radius_m } => {
+            format!("constant radius {} m", num(radius_m))
+        }
+        SweepManoeuvre::SineSweep {
+            amplitude_rad,
+            freq_hz,
+        } => format!("sine sweep {} deg to {} Hz", d(amplitude_rad), num(freq_hz)),
+    };
+    format!(
+        "{m}, {} km/h, {} s",
+        num((s.speed_mps * 3.6 * 1e6).round() / 1e6),
+        num(s.duration_s)
+    )
+}
+
+impl Table {
+    pub fn new(sweep: &Sweep, results: &[RunResult]) -> Table {
+        let rows = sweep
+            .rows
+            .iter()
+            .zip(results)
+            .enumerate()
+            .map(|(i, (row, r))| {
+                let values = row
+                    .iter()
+                    .zip(&sweep.columns)
+                    .map(|(v, c)| v / c.factor)
+                    .collect();
+                match r {
+                    Ok(s) => Row {
+                        run: i + 1,
+                        values,
+                        solution: if s.outcome == SweepOutcome::Success {
+                            "Yes"
+                        } else {
+                            "No"
+                        },
+                        outcome: match s.outcome {
+                            SweepOutcome::Success => "success".into(),
+                            SweepOutcome::Spin { t_s, .. } => format!("spin at {t_s:.2} s"),
+                            SweepOutcome::Diverged { t_s } => format!("diverged at {t_s:.3} s"),
+                        },
+                        max_abs_ay_g: Some(s.max_abs_ay_mps2 / G),
+                        max_abs_sideslip_deg: Some(s.max_abs_sideslip_rad.to_degrees()),
+                        max_abs_yaw_rate_deg_s: Some(s.max_abs_yaw_rate_rad_s.to_degrees()),
+                        steering_sensitivity_deg_per_g: s.steering_sensitivity_deg_per_g,
+                        steering_torque_gradient_nm_per_g: s.steering_torque_gradient_nm_per_g,
+                        channels_digest: Some(format!("{:016x}", s.channels_digest)),
+                    },
+                    Err(e) => Row {
+                        run: i + 1,
+                        values,
+                        solution: "-",
+                        outcome: format!("error: {e}"),
+                        max_abs_ay_g: None,
+                        max_abs_sideslip_deg: None,
+                        max_abs_yaw_rate_deg_s: None,
+                        steering_sensitivity_deg_per_g: None,
+                        steering_torque_gradient_nm_per_g: None,
+                        channels_digest: None,
+                    },
+                }
+            })
+            .collect();
+        Table {
+            sweep: sweep.name.clone(),
+            vehicle: sweep.vehicle.clone(),
+            run: describe(sweep),
+            spin_sideslip_deg: sweep.spin_sideslip_rad.to_degrees(),
+            columns: sweep
+                .columns
+                .iter()
+                .map(|c| format!("{} [{}]", c.name, c.unit))
+                .collect(),
+            rows,
+        }
+    }
+
+    const METRIC_HEADERS: [&'static str; 5] = [
+        "max|ay| [g]",
+        "max|beta| [deg]",
+        "max|r| [deg/s]",
+        "SS [deg/g]",
+        "TG [Nm/g]",
+    ];
+
+    fn metric_cells(r: &Row) -> [String; 5] {
+        let f = |v: Option<f64>, d: usize| v.map_or("-".into(), |v| format!("{v:.d$}"));
+        [
+            f(r.max_abs_ay_g, 2),
+            f(r.max_abs_sideslip_deg, 2),
+            f(r.max_abs_yaw_rate_deg_s, 1),
+            f(r.steering_sensitivity_deg_per_g, 3),
+            f(r.steering_torque_gradient_nm_per_g, 3),
+        ]
+    }
+
+    /// Plain-text table, columns aligned.
+    pub fn text(&self) -> String {
+        let mut head = vec!["#".to_string()];
+        head.extend(self.columns.iter().cloned());
+        head.push("Solution".into());
+        head.push("outcome".into());
+        head.extend(Self::METRIC_HEADERS.iter().map(|s| s.to_string()));
+        let mut cells: Vec<Vec<String>> = vec![head];
+        for r in &self.rows {
+            let mut c = vec![r.run.to_string()];
+            c.extend(r.values.iter().map(|v| num(*v)));
+            c.push(r.solution.into());
+            c.push(r.outcome.clone());
+            c.extend(Self::metric_cells(r));
+            cells.push(c);
+        }
+        let n = cells[0].len();
+        let widths: Vec<usize> = (0..n)
+            .map(|j| {
+                cells
+                    .iter()
+                    .map(|r| r[j].chars().count())
+                    .max()
+                    .unwrap_or(0)
+            })
+            .collect();
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "sweep {} on {}: {}; spin when |body sideslip| > {} deg",
+            self.sweep,
+            self.vehicle,
+            self.run,
+            num(self.spin_sideslip_deg)
+        );
+        for r in &cells {
+            let line: Vec<String> = r
+                .iter()
+                .zip(&widths)
+                .map(|(c, w)| format!("{c:<w$}"))
+                .collect();
+            let _ = writeln!(out, "{}", line.join("  ").trim_end());
+        }
+        let yes = self.rows.iter().filter(|r| r.solution == "Yes").count();
+        let _ = writeln!(
+            out,
+            "{} runs: {yes} completed the motion, {} did not",
+            self.rows.len(),
+            self.rows.len() - yes
+        );
+        out
+    }
+
+    /// CSV: one header line (names with units), one line per run.
+    pub fn csv(&self) -> String {
+        let mut head = vec!["run".to_string()];
+        head.extend(self.columns.iter().cloned());
+        head.extend(
+            [
+                "solution",
+                "outcome",
+                "max_abs_ay [g]",
+                "max_abs_sideslip [deg]",
+                "max_abs_yaw_rate [deg/s]",
+                "steering_sensitivity [deg/g]",
+                "steering_torque_gradient [Nm/g]",
+                "channels_digest",
+            ]
+            .map(String::from),
+        );
+        let quote = |s: &str| {
+            if s.contains([',', '"', '\n']) {
+                format!("\"{}\"", s.replace('"', "\"\""))
+            } else {
+                s.to_string()
+            }
+        };
+        let opt = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:?}"));
+        let mut out = head.iter().map(|h| quote(h)).collect::<Vec<_>>().join(",");
+        out.push('\n');
+        for r in &self.rows {
+            let mut c = vec![r.run.to_string()];
+            c.extend(r.values.iter().map(|v| num(*v)));
+            c.push(r.solution.into());
+            c.push(quote(&r.outcome));
+            c.push(opt(r.max_abs_ay_g));
+            c.push(opt(r.max_abs_sideslip_deg));
+            c.push(opt(r.max_abs_yaw_rate_deg_s));
+            c.push(opt(r.steering_sensitivity_deg_per_g));
+            c.push(opt(r.steering_torque_gradient_nm_per_g));
+            c.push(r.channels_digest.clone().unwrap_or_default());
+            out.push_str(&c.join(","));
+            out.push('\n');
+        }
+        out
+    }
+
+    pub fn json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("the table serialises")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::num;
+
+    #[test]
+    fn numbers_print_as_written() {
+        assert_eq!(num(17.000000000000004), "17");
+        assert_eq!(num(24.5), "24.5");
+        assert_eq!(num(-0.0000001), "0");
+        assert_eq!(num(0.45), "0.45");
+    }
+}
