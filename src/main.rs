@@ -69,6 +69,11 @@ enum Command {
     /// MCAP log tools: info, export to CSV, recover a crashed file, replay.
     #[command(subcommand)]
     Log(rigsim_logger::cli::LogCommand),
+    /// Setup sweep: every run of a sweep file, in parallel here or on `rigsim worker`s, as a
+    /// table like the thesis's Table 6.7 (success / spin) with a plot.
+    Sweep(cli::sweep::SweepArgs),
+    /// Answer sweep jobs from `rigsim sweep --remote` on the bus (one per PC of a room).
+    Worker(cli::worker::WorkerArgs),
     /// Run the whole rig on this PC with no hardware, then print a summary.
     Demo(cli::demo::DemoArgs),
     /// Run one node in this process.
@@ -132,6 +137,8 @@ fn main() -> Result<()> {
         Command::Ffb(c) => rigsim_ffb::cli::run(c),
         Command::Inputs(c) => rigsim_inputs::cli::run(c),
         Command::Log(c) => rigsim_logger::cli::run(c),
+        Command::Sweep(a) => cli::sweep::run(a),
+        Command::Worker(a) => cli::worker::run(a),
         Command::Demo(a) => cli::demo::run(a),
         Command::Node(NodeCommand::Synth(a)) => cli::synth::run(a),
         Command::Node(NodeCommand::Physics(a)) => rigsim_physics::node::run(a),

@@ -7,5 +7,8 @@ pub mod bench_loop;
 pub mod demo;
 pub mod driver_node;
 pub mod nodes;
+pub mod sweep;
+pub mod sweep_remote;
 pub mod synth;
 pub mod tap;
+pub mod worker;
