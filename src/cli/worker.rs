@@ -66,7 +66,8 @@ impl Vehicles {
     }
 }
 
-fn answer(vehicles: &Vehicles, worker: &str, bytes: &[u8]) -> Vec<u8> {
+/// The encoded reply to one query's payload, and a line saying what was done.
+fn answer(vehicles: &Vehicles, worker: &str, bytes: &[u8]) -> (Vec<u8>, String) {
     let (sweep, index, reply) = match codec::decode::<SweepJob>(bytes) {
         Err(e) => (String::new(), 0, SweepReply::Refused(format!("job: {e}"))),
         Ok(job) => {
@@ -80,13 +81,19 @@ fn answer(vehicles: &Vehicles, worker: &str, bytes: &[u8]) -> Vec<u8> {
             (job.sweep, job.index, reply)
         }
     };
-    codec::encode(&SweepResult {
+    let what = match &reply {
+        SweepReply::Done(s) => format!("{:?}", s.outcome),
+        SweepReply::Refused(why) => format!("refused: {why}"),
+    };
+    let line = format!("{worker}: sweep {sweep:?} job {index}: {what}");
+    let bytes = codec::encode(&SweepResult {
         header: Default::default(),
         sweep,
         index,
         worker: worker.into(),
         reply,
-    })
+    });
+    (bytes, line)
 }
 
 pub fn run(a: WorkerArgs) -> Result<()> {
@@ -131,9 +138,10 @@ pub fn run(a: WorkerArgs) -> Result<()> {
             s.spawn(move || {
                 while let Ok(q) = rx.recv() {
                     let bytes = q.payload().map(|p| p.to_bytes().into_owned());
-                    let out = answer(vehicles, name, bytes.as_deref().unwrap_or_default());
-                    if let Err(e) = q.reply(q.key_expr().clone(), out).wait() {
-                        tracing::warn!("worker {name}: reply not sent: {e}");
+                    let (out, line) = answer(vehicles, name, bytes.as_deref().unwrap_or_default());
+                    match q.reply(q.key_expr().clone(), out).wait() {
+                        Ok(()) => println!("{line}"),
+                        Err(e) => tracing::warn!("worker {name}: reply not sent: {e}"),
                     }
                 }
             });
