@@ -113,6 +113,8 @@ enum BenchCommand {
     Logger(cli::bench_logger::BenchLoggerArgs),
     /// The disagreement workflow: a 10-minute session identified with every candidate.
     Gap(cli::bench_gap::BenchGapArgs),
+    /// Setup sweeps: runs per second in-process and with 1 and 2 local workers over zenoh.
+    Sweep(cli::bench_sweep::BenchSweepArgs),
 }
 
 fn main() -> Result<()> {
@@ -150,6 +152,7 @@ fn main() -> Result<()> {
         Command::Bench(BenchCommand::Loop(a)) => cli::bench_loop::run(a),
         Command::Bench(BenchCommand::Logger(a)) => cli::bench_logger::run(a),
         Command::Bench(BenchCommand::Gap(a)) => cli::bench_gap::run(a),
+        Command::Bench(BenchCommand::Sweep(a)) => cli::bench_sweep::run(a),
         Command::BenchSource(a) => cli::bench_bus::run_source(a),
     }
 }

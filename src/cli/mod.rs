@@ -4,6 +4,7 @@ pub mod bench_e2e;
 pub mod bench_gap;
 pub mod bench_logger;
 pub mod bench_loop;
+pub mod bench_sweep;
 pub mod demo;
 pub mod driver_node;
 pub mod nodes;

@@ -7,6 +7,9 @@ use rigsim_schemas::{SweepJobSpec, SweepRunSummary};
 /// A run's result as the table takes it: the summary, or why the run could not be made.
 pub type RunResult = Result<SweepRunSummary, String>;
 
+/// The progress bar type [`run_all`] takes (`ProgressBar::hidden()` for none).
+pub use indicatif::ProgressBar;
+
 /// A progress bar over `n` runs on stderr, hidden when stderr is not a terminal (a test, a log).
 pub fn progress_bar(n: usize, what: &str) -> indicatif::ProgressBar {
     use std::io::IsTerminal;
