@@ -150,3 +150,29 @@ fn copy_dir(from: &Path, to: &Path) {
         }
     }
 }
+
+#[test]
+fn no_worker_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("s.toml");
+    std::fs::write(&file, SWEEP).unwrap();
+    let rig = unique_rig("sweep-none");
+    let hub = hub(&rig);
+    let out = rigsim()
+        .current_dir(root())
+        .arg("sweep")
+        .arg(&file)
+        .args(child_bus_args(&hub))
+        .args(["--remote", "--wait-workers", "1"])
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("0 sweep worker(s) on rig") && err.contains("start `rigsim worker"),
+        "{err}"
+    );
+    assert!(!dir.path().join("out").exists(), "nothing is written");
+}
