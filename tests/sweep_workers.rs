@@ -176,3 +176,46 @@ fn no_worker_is_a_clear_error() {
     );
     assert!(!dir.path().join("out").exists(), "nothing is written");
 }
+
+/// Eight 60 s runs (about 0.3 s each here); one of the two workers is killed (SIGKILL, a crash)
+/// after its first answer. Its unanswered jobs go to the other worker: the table is complete and
+/// equal to the in-process one.
+#[test]
+fn a_worker_dying_mid_sweep_loses_no_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("s.toml");
+    let long = SWEEP
+        .replace("value = 3.0, unit = \"s\"", "value = 60.0, unit = \"s\"")
+        .replace(
+            "values = [100, 100, 0, 150]",
+            "values = [100, 100, 0, 150, 50, 60, 70, 80]",
+        )
+        .replace(
+            "values = [100, 45, 100, 100]",
+            "values = [100, 45, 100, 100, 100, 100, 100, 100]",
+        );
+    std::fs::write(&file, long).unwrap();
+    let rig = unique_rig("sweep-crash");
+    let hub = hub(&rig);
+    let vehicles = root().join("vehicles");
+    let _keeps = worker(&hub, "keeps", &vehicles);
+    let mut dies = worker(&hub, "dies", &vehicles);
+    let mut args = child_bus_args(&hub);
+    args.extend([
+        "--workers".into(),
+        "2".into(),
+        "--job-timeout".into(),
+        "60".into(),
+    ]);
+    let remote = std::thread::scope(|s| {
+        let h = s.spawn(|| sweep_json(&file, &args));
+        dies.wait_line(Duration::from_secs(60), |l| l.starts_with("dies: sweep"))
+            .expect("the doomed worker answered no job");
+        dies.child.kill().unwrap();
+        h.join().unwrap()
+    });
+    let local = sweep_json(&file, &[]);
+    assert_eq!(remote, local);
+    let t: serde_json::Value = serde_json::from_str(&remote).unwrap();
+    assert_eq!(t["rows"].as_array().unwrap().len(), 8);
+}

@@ -165,9 +165,12 @@ fn ask(
         .timeout(timeout)
         .wait()
         .map_err(|e| anyhow!("query: {e}"))?;
-    let reply = replies
-        .recv()
-        .map_err(|_| anyhow!("no reply within {:.0} s", timeout.as_secs_f64()))?;
+    let reply = replies.recv().map_err(|_| {
+        anyhow!(
+            "no reply (the worker left, or {:.0} s passed)",
+            timeout.as_secs_f64()
+        )
+    })?;
     let sample = reply
         .result()
         .map_err(|e| anyhow!("error reply: {:?}", e.payload().to_bytes()))?;
