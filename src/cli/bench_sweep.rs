@@ -61,8 +61,12 @@ pub fn run(a: BenchSweepArgs) -> Result<()> {
             p.sweep.duration_s
         );
     };
+    // Other processes' load shapes these figures on a small PC: print it with them.
+    let load = std::fs::read_to_string("/proc/loadavg")
+        .map(|l| l.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_else(|_| "unknown".into());
     println!(
-        "sweep {} ({} jobs repeated to {n}), {} cores on this PC",
+        "sweep {} ({} jobs repeated to {n}), {} cores on this PC, load average {load}",
         p.sweep.name,
         p.sweep.rows.len(),
         std::thread::available_parallelism().map_or(1, |c| c.get())
