@@ -53,6 +53,19 @@ pub fn run(model: &mut Model, spec: &RunSpec) -> Channels {
 
 /// As [`run`], with the measurement noise seeded by `seed`.
 pub fn run_seeded(model: &mut Model, spec: &RunSpec, seed: u64) -> Channels {
+    run_driven(model, spec, seed, false)
+}
+
+/// As [`run`] with the forward motion prescribed instead of driven (thesis §5.1.7, how the
+/// thesis's SimMechanics model was run): the car's forward speed is held at the target and the
+/// wheels roll freely ([`Inputs::prescribed`]); no throttle, brake or gearshift. The model for a
+/// lateral-only tyre (`options.tyre.lateral_only`), which gives no tractive force.
+pub fn run_prescribed(model: &mut Model, spec: &RunSpec) -> Channels {
+    run_driven(model, spec, 0, true)
+}
+
+/// The manoeuvre with the speed PI driver (`prescribed` false) or the forward speed imposed.
+fn run_driven(model: &mut Model, spec: &RunSpec, seed: u64, prescribed: bool) -> Channels {
     let v_target = spec.speed_kmh / 3.6;
     let g0 = model.start_gear(v_target);
     model.reset_at(v_target, g0);
@@ -87,7 +100,11 @@ pub fn run_seeded(model: &mut Model, spec: &RunSpec, seed: u64) -> Channels {
         };
         let up = s.engine_rpm > 6500.0 && s.gear < 6;
         let down = s.engine_rpm < 4000.0 && s.gear > 1;
-        let mut inp = Inputs::closed(sw, throttle, brake);
+        let mut inp = if prescribed {
+            Inputs::prescribed(sw, v_target)
+        } else {
+            Inputs::closed(sw, throttle, brake)
+        };
         if let Drive::ClosedLoop(c) = &mut inp.drive {
             c.gear_up = up && !d.up_held;
             c.gear_down = down && !d.down_held;

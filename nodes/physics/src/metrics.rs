@@ -23,6 +23,17 @@ pub struct Selection {
     pub min_ay_g: Option<f64>,
 }
 
+impl Selection {
+    /// The indices of the samples `(t [s], ay [g])` the selection keeps, in order.
+    pub fn indices(&self, t: &[f64], ay_g: &[f64]) -> Vec<usize> {
+        (0..t.len().min(ay_g.len()))
+            .filter(|&i| self.from_s.is_none_or(|f| t[i] >= f))
+            .filter(|&i| self.to_s.is_none_or(|f| t[i] <= f))
+            .filter(|&i| self.min_ay_g.is_none_or(|m| ay_g[i].abs() >= m))
+            .collect()
+    }
+}
+
 /// One metric: `y = offset + gradient · ay`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Line {
@@ -78,11 +89,7 @@ pub fn steering_metrics(
     sel: Selection,
     file: &str,
 ) -> Result<SteeringMetrics, MetricsError> {
-    let keep: Vec<usize> = (0..t.len())
-        .filter(|&i| sel.from_s.is_none_or(|f| t[i] >= f))
-        .filter(|&i| sel.to_s.is_none_or(|f| t[i] <= f))
-        .filter(|&i| sel.min_ay_g.is_none_or(|m| ay_g[i].abs() >= m))
-        .collect();
+    let keep = sel.indices(t, ay_g);
     if keep.is_empty() {
         return Err(MetricsError::NoSamples {
             file: file.into(),

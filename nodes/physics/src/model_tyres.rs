@@ -110,6 +110,7 @@ mod tests {
             turn_slip: true,
             bore_torque: true,
             low_speed_blend_mps: 1.5,
+            lateral_only: false,
         }
     }
     fn mu(t: &Tyre, fz: f64) -> f64 {

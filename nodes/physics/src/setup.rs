@@ -50,6 +50,12 @@ pub struct TyreOptions {
     pub bore_torque: bool,
     /// Blend speed between the bore model (standstill) and MF turn slip [m/s].
     pub low_speed_blend_mps: f64,
+    /// Lateral-only tyre, like the thesis's SimMechanics model (§5.1.9): the tyre is evaluated
+    /// at zero slip ratio and gives its lateral force and aligning moment only (Fx, Mx, My = 0).
+    /// The car then has no tractive force: drive it with prescribed forward motion
+    /// ([`crate::manoeuvre::run_prescribed`], thesis §5.1.7). Optional key `tyre.lateral_only`,
+    /// default off (the model is then bit-identical to one without the option).
+    pub lateral_only: bool,
 }
 
 /// Steering-column options (`[steering]`), SI.
@@ -148,6 +154,7 @@ impl Options {
                     0.1,
                     10.0,
                 )?,
+                lateral_only: f.has("tyre.lateral_only") && f.boolean("tyre.lateral_only")?,
             },
             front_downforce_scale: scale("aero.front_downforce_scale")?,
             rear_downforce_scale: scale("aero.rear_downforce_scale")?,

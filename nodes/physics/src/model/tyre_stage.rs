@@ -131,6 +131,13 @@ pub(super) fn tyre_forces(
     // forward while the car crept backward was pushed further back by the tyre: a car
     // parked in neutral on a flat road ran away in reverse (80 m/s after 5 s).
     let kappa_mf = if vx < 0.0 { -slip.kappa } else { slip.kappa };
+    // A lateral-only tyre (tyre.lateral_only, the thesis's SimMechanics model) sees no
+    // longitudinal slip; its Fx, Mx and My are dropped below.
+    let (kappa_mf, kappa_tbc) = if opt.tyre.lateral_only {
+        (0.0, 0.0)
+    } else {
+        (kappa_mf, slip.kappa)
+    };
     // The wheel's rotation rate about the road normal: the body's yaw about it plus the
     // steering rate of this wheel (rack rate × steer per rack).
     let steer_rate = if i < 2 {
@@ -174,9 +181,14 @@ pub(super) fn tyre_forces(
         (_, false) => (0.0, 0.0, 0.0, 0.0, 0.0),
         (None, true) => (f.fx, f.fy, f.mx, f.my, f.mz),
         (Some(tbc), true) => {
-            let t = tbc[a].evaluate(fz, slip.kappa, slip.alpha_rad, gamma);
+            let t = tbc[a].evaluate(fz, kappa_tbc, slip.alpha_rad, gamma);
             (t.fx, t.fy, 0.0, 0.0, t.mz)
         }
+    };
+    let (fx, mx, my) = if opt.tyre.lateral_only {
+        (0.0, 0.0, 0.0)
+    } else {
+        (fx, mx, my)
     };
     // contact-patch bore torque at parking speed and standstill (bore_torque.rs)
     let mz = if opt.tyre.bore_torque {
@@ -201,7 +213,7 @@ pub(super) fn tyre_forces(
         rl,
         re,
         alpha: slip.alpha_rad,
-        kappa: slip.kappa,
+        kappa: kappa_tbc,
         gamma,
         fz,
         fx,
