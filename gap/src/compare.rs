@@ -141,7 +141,7 @@ fn rms(x: &[f64]) -> f64 {
 }
 
 /// Least-squares slope of y against x (with an intercept); 1 when x does not vary.
-fn slope(x: &[f64], y: &[f64]) -> f64 {
+pub(crate) fn slope(x: &[f64], y: &[f64]) -> f64 {
     let (mx, my) = (mean(x), mean(y));
     let sxx: f64 = x.iter().map(|v| (v - mx).powi(2)).sum();
     if sxx <= 1e-12 * (x.len() as f64) {

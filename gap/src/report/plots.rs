@@ -321,9 +321,28 @@ pub fn steering_scatter(
     measured: &ScatterSide,
     simulated: &ScatterSide,
 ) -> Result<String, PlotError> {
+    steering_scatter_series(
+        title,
+        y_label,
+        unit,
+        &[
+            ("measured", MEASURED, measured),
+            ("simulated", SIMULATED, simulated),
+        ],
+    )
+}
+
+/// As [`steering_scatter`] with any number of named, coloured sides (`rigsim study`: one per
+/// model variant), drawn in order.
+pub fn steering_scatter_series(
+    title: &str,
+    y_label: &str,
+    unit: &str,
+    series: &[(&str, RGBColor, &ScatterSide)],
+) -> Result<String, PlotError> {
     let e = err(title);
-    let (x0, x1) = padded(measured.ay_g.iter().chain(simulated.ay_g).copied());
-    let (y0, y1) = padded(measured.y.iter().chain(simulated.y).copied());
+    let (x0, x1) = padded(series.iter().flat_map(|s| s.2.ay_g.iter()).copied());
+    let (y0, y1) = padded(series.iter().flat_map(|s| s.2.y.iter()).copied());
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (590, 430)).into_drawing_area();
@@ -336,10 +355,7 @@ pub fn steering_scatter(
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(|x| e(&x))?;
         mesh(&mut chart, (x0, x1), (y0, y1), "ay [g]", y_label).map_err(|x| e(&x))?;
-        for (side, c, name) in [
-            (measured, MEASURED, "measured"),
-            (simulated, SIMULATED, "simulated"),
-        ] {
+        for &(name, c, side) in series {
             let n = side.y.len().min(side.ay_g.len());
             chart
                 .draw_series(
