@@ -19,6 +19,7 @@ pub mod resample;
 pub mod segment;
 pub mod spectrum;
 pub mod steering;
+pub mod study;
 pub mod synth;
 pub mod targets;
 pub mod track_map;
