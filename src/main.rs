@@ -57,6 +57,10 @@ enum Command {
     /// The disagreement workflow: `rigsim gap MEASURED` names the effect the model is missing;
     /// the subcommands import, segment, replay and compare.
     Gap(rigsim_gap::cli::GapArgs),
+    /// Studies: `rigsim study thesis --out DIR` runs the thesis's three cases with rigsim's
+    /// model variants beside the thesis's values (tables as its 6.1–6.6, plots, report.html).
+    #[command(subcommand)]
+    Study(rigsim_gap::study::cli::StudyCommand),
     /// Hidden-effect data: the model with a "truth" options file, driven by a manoeuvre or the
     /// autonomous driver, logged through the truth's measurement chain.
     Synth(rigsim_gap::cli_synth::SynthArgs),
@@ -128,6 +132,7 @@ fn main() -> Result<()> {
         Command::Sim(a) => rigsim_physics::cli::run_sim(&a),
         Command::Metrics(a) => rigsim_physics::cli::run_metrics(&a),
         Command::Gap(a) => rigsim_gap::cli::run_gap(a),
+        Command::Study(c) => rigsim_gap::study::cli::run(c),
         Command::Synth(a) => rigsim_gap::cli_synth::run(&a),
         Command::Ffb(c) => rigsim_ffb::cli::run(c),
         Command::Inputs(c) => rigsim_inputs::cli::run(c),
