@@ -237,6 +237,14 @@ fn rows() -> Vec<Row> {
             why: "at 2.5 m/s the bore model acts only when the blend speed is above it",
         },
         Row {
+            option: "tyre.lateral_only",
+            change: |o| o.tyre.lateral_only = !o.tyre.lateral_only,
+            manoeuvre: coast_speed,
+            expect: Up,
+            why: "without the tyres' Fx and My, engine braking and rolling resistance no longer \
+                  slow the coasting car, only the aero drag does",
+        },
+        Row {
             option: "aero.front_downforce_scale",
             change: |o| o.front_downforce_scale = 1.5,
             manoeuvre: front_load,
