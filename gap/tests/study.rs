@@ -313,6 +313,26 @@ fn the_report_and_json_hold_the_tables_plots_and_approximations() {
     }
     // two scatter plots per case
     assert_eq!(html.matches("<svg").count(), 4);
+    // a fit-check note for each robust gradient more than 20 % from its least-squares one
+    let far = study()
+        .cases
+        .iter()
+        .flat_map(|c| &c.runs)
+        .flat_map(|r| {
+            [
+                (
+                    r.metrics.steering_sensitivity.gradient,
+                    r.least_squares_sensitivity,
+                ),
+                (
+                    r.metrics.steering_torque_gradient.gradient,
+                    r.least_squares_torque_gradient,
+                ),
+            ]
+        })
+        .filter(|(robust, ls)| ((robust - ls) / ls).abs() > 0.2)
+        .count();
+    assert_eq!(html.matches("Fit check:").count(), far);
     // nothing else left in the directory (no temporary files)
     assert_eq!(std::fs::read_dir(&out).unwrap().count(), 2);
     let text = output::text(study());
