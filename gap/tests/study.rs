@@ -1,6 +1,6 @@
-//! `rigsim study thesis` (issue 22 §1) on a small targets file written here: two short cases
-//! with made-up "real car" and "thesis" values whose differences are computed by hand, so the
-//! tables can be checked without the thesis's numbers or long runs.
+//! `rigsim study thesis` (issue 22 §1) on a small targets file (tests/data/study-short.toml):
+//! two short cases with made-up "real car" and "thesis" values whose differences are computed
+//! by hand, so the tables can be checked without the thesis's numbers or long runs.
 mod common;
 
 use rigsim_gap::cli::VehicleArgs;
@@ -13,81 +13,9 @@ use rigsim_physics::{Inputs, Model, Setup};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-/// Case 1 (weave): real 5.0 deg/g and 8.0 N*m/g; "model A" 6.0 and 6.0. Case 2 (corner): real
-/// sensitivity 10.0 only; "model B" 7.5 deg/g and 3.0 N*m/g (no real torque gradient).
-const TARGETS: &str = r#"
-[[case]]
-name = "weave"
-title = "Short weave"
-source = "test"
-manoeuvre = { kind = "weave", amplitude_deg = 10.0, freq_hz = 0.5 }
-speed_kmh = 150.0
-duration_s = 5.0
-metrics_from_s = 1.0
-approximation = "A test weave."
-[[case.target]]
-metric = "steering_sensitivity"
-value = 5.0
-unit = "deg/g"
-uncertainty = 0.1
-source = "made up"
-[[case.target]]
-metric = "steering_torque_gradient"
-value = 8.0
-unit = "N*m/g"
-uncertainty = 0.1
-source = "made up"
-[[case.reference]]
-model = "model A"
-metric = "steering_sensitivity"
-value = 6.0
-unit = "deg/g"
-source = "made up"
-[[case.reference]]
-model = "model A"
-metric = "steering_torque_gradient"
-value = 6.0
-unit = "N*m/g"
-source = "made up"
-
-[[case]]
-name = "corner"
-title = "Short corner"
-source = "test"
-manoeuvre = { kind = "constant_radius", radius_m = 80.0 }
-speed_kmh = 120.0
-duration_s = 6.0
-metrics_from_s = 1.0
-approximation = "A test corner."
-[[case.target]]
-metric = "steering_sensitivity"
-value = 10.0
-unit = "deg/g"
-uncertainty = 0.1
-source = "made up"
-[[case.reference]]
-model = "model B"
-metric = "steering_sensitivity"
-value = 7.5
-unit = "deg/g"
-source = "made up"
-[[case.reference]]
-model = "model B"
-metric = "steering_torque_gradient"
-value = 3.0
-unit = "N*m/g"
-source = "made up"
-"#;
-
+/// The small targets file: its header says what it holds and the differences by hand.
 fn targets_path() -> PathBuf {
-    static P: OnceLock<PathBuf> = OnceLock::new();
-    P.get_or_init(|| {
-        let dir = tempfile::tempdir().unwrap().keep();
-        let p = dir.join("targets.toml");
-        std::fs::write(&p, TARGETS).unwrap();
-        p
-    })
-    .clone()
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/study-short.toml")
 }
 
 fn setup() -> Setup {
@@ -360,9 +288,10 @@ fn a_bad_vehicle_or_targets_file_is_refused_and_nothing_is_written() {
     let e = run(args(&dir.path().join("nope"), &targets_path(), &out)).unwrap_err();
     assert!(format!("{e:#}").contains("nope"), "{e:#}");
     let bad = dir.path().join("bad.toml");
+    let text = std::fs::read_to_string(targets_path()).unwrap();
     std::fs::write(
         &bad,
-        TARGETS.replace("speed_kmh = 150.0", "speed_kmh = 1500.0"),
+        text.replace("speed_kmh = 150.0", "speed_kmh = 1500.0"),
     )
     .unwrap();
     let e = run(args(&common::vehicle_dir(), &bad, &out)).unwrap_err();
