@@ -1,8 +1,9 @@
 //! Issue 21 §1: the room of `launch/room.toml`, run from that file, on one machine: a network
 //! namespace per PC (cockpit, render, engineering, edge) on one bridge (10.77.0.0/24, the
 //! file's addresses) and one for a remote engineer, who reaches only the edge (10.78.0.0/24;
-//! namespaces do not forward, so the edge's router is the only way in). Each host runs
-//! `rigsim launch launch/room.toml --host NAME` in its namespace.
+//! namespaces do not forward, so the edge's router is the only way in), over TLS with a
+//! certificate `rigsim certs` made. Each host runs `rigsim launch launch/room.toml --host NAME`
+//! in its namespace.
 //!
 //! Needs root and `ip` (iproute2): the test says so and does nothing where it cannot make
 //! namespaces. Only the namespaces' own addresses and loopback are used.
@@ -17,7 +18,9 @@ const HOSTS: [(&str, &str); 4] = [
     ("engineering", "10.77.0.3"),
     ("edge", "10.77.0.9"),
 ];
-const EDGE_OUTSIDE: &str = "tcp/10.78.0.1:7447";
+/// The remote engineer's zenoh client file (`rigsim certs issue --client-config`), in the room's
+/// directory: TLS to the edge's outside address.
+const ENGINEER: &str = "alice/alice.json5";
 
 fn ip(args: &[&str]) -> Result<(), String> {
     let out = Command::new("ip")
@@ -102,6 +105,44 @@ impl Room {
             std::os::unix::fs::symlink(repo.join(d), room.dir.path().join(d))
                 .map_err(|e| e.to_string())?;
         }
+        // the room's certificates, as the launch file's comment says to make them
+        for args in [
+            &["certs", "ca", "--out", "certs"][..],
+            &[
+                "certs",
+                "issue",
+                "edge",
+                "--ca",
+                "certs",
+                "--san",
+                "10.78.0.1",
+                "--out",
+                "certs",
+            ],
+            &[
+                "certs",
+                "issue",
+                "alice",
+                "--ca",
+                "certs",
+                "--client-config",
+                "tls/10.78.0.1:7447",
+                "--out",
+                "alice",
+            ],
+        ] {
+            let out = Command::new(env!("CARGO_BIN_EXE_rigsim"))
+                .args(args)
+                .current_dir(room.dir.path())
+                .output()
+                .map_err(|e| e.to_string())?;
+            if !out.status.success() {
+                return Err(format!(
+                    "rigsim {args:?}: {}",
+                    String::from_utf8_lossy(&out.stderr)
+                ));
+            }
+        }
         Ok(room)
     }
 
@@ -134,12 +175,12 @@ impl Room {
         self.dir.path().join(format!("{host}.log"))
     }
 
-    /// `rigsim nodes` of the remote engineer, through the edge: the live node names.
+    /// `rigsim nodes` of the remote engineer, through the edge over TLS: the live node names.
     fn nodes_from_remote(&self) -> Vec<String> {
         let out = self
             .command(
                 &self.ns("remote"),
-                &["nodes", "--rig", "room", "--connect", EDGE_OUTSIDE],
+                &["nodes", "--rig", "room", "--zenoh-config", ENGINEER],
             )
             .output()
             .unwrap();
@@ -161,8 +202,8 @@ impl Room {
                     "health/logger",
                     "--rig",
                     "room",
-                    "--connect",
-                    EDGE_OUTSIDE,
+                    "--zenoh-config",
+                    ENGINEER,
                     "--json",
                     "--count",
                     "1",
@@ -332,6 +373,46 @@ fn the_room_runs_across_namespaces_survives_a_lost_host_and_a_broken_link() {
         across.1,
         across.0 - local.0
     );
+
+    // a remote subscriber that stops reading does not slow the rig: the edge drops for it
+    let mut stalled = room
+        .command(
+            &room.ns("remote"),
+            &[
+                "tap",
+                "vehicle/state",
+                "--rig",
+                "room",
+                "--zenoh-config",
+                ENGINEER,
+                "--json",
+            ],
+        )
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(Duration::from_secs(3));
+    unsafe { libc::kill(stalled.id() as i32, libc::SIGSTOP) };
+    std::thread::sleep(Duration::from_secs(3));
+    let before = room
+        .logger_received("vehicle/state")
+        .expect("logger health");
+    std::thread::sleep(Duration::from_secs(4));
+    let after = room
+        .logger_received("vehicle/state")
+        .expect("logger health");
+    // 4 s at 1 kHz while the remote tap is stopped; at least half of it, for a loaded machine
+    assert!(
+        after >= before + 2000,
+        "logger while a remote tap is stopped: {before} -> {after}"
+    );
+    println!(
+        "while a remote subscriber was stopped: the engineering logger received {} vehicle states between two of its health reports 4 s apart",
+        after - before
+    );
+    let _ = stalled.kill();
+    let _ = stalled.wait();
 
     // 2. the render host goes: physics and FFB keep running, and the states keep flowing
     room.stop("render");

@@ -237,6 +237,12 @@ impl LaunchFile {
                 rigsim_bus::check_room_endpoint(e)
                     .map_err(|err| anyhow::anyhow!("{}: {err}", at(i, "connect")))?;
             }
+            if h.tls.is_none() && h.listen.iter().any(|e| e.starts_with("tls/")) {
+                bail!(
+                    "{}: a tls/ endpoint needs `tls = \"<certificates directory>\"` (rigsim certs)",
+                    at(i, "tls")
+                );
+            }
         }
         for (i, n) in self.nodes.iter().enumerate() {
             let line = line_of(text, "[[node]]", i)
