@@ -29,28 +29,21 @@ struct Edge {
 /// The edge router on free loopback ports: TCP for the room (as a room host's router, its
 /// nodes connect to it) and TLS for the engineers.
 fn edge(rig: &str, ca: &Path) -> Edge {
-    let mut r = rigsim();
-    r.args([
-        "router",
+    let ca = ca.display().to_string();
+    let (router, endpoints) = start_router(&[
         "--rig",
         rig,
         "--listen",
         "tcp/127.0.0.1:0,tls/127.0.0.1:0",
         "--tls",
-    ])
-    .arg(ca);
-    let router = Proc::spawn(r);
-    let line = router
-        .wait_line(Duration::from_secs(20), |l| {
-            l.starts_with("router: listening on")
-        })
-        .expect("the router says where it listens");
+        &ca,
+    ]);
     let endpoint = |proto: &str| {
-        line.trim_start_matches("router: listening on ")
-            .split([',', ' '])
+        endpoints
+            .iter()
             .find(|e| e.starts_with(proto))
-            .unwrap_or_else(|| panic!("a {proto} endpoint in {line}"))
-            .to_string()
+            .unwrap_or_else(|| panic!("a {proto} endpoint in {endpoints:?}"))
+            .clone()
     };
     Edge {
         tcp: endpoint("tcp/"),
@@ -158,14 +151,12 @@ fn an_engineer_reads_telemetry_only_and_a_stranger_is_refused() {
     .arg("--zenoh-config")
     .arg(&alice);
     let mut tap = Proc::spawn(tap);
-    for i in 0..5 {
-        let line = tap
-            .next_stdout(Duration::from_secs(30))
-            .unwrap_or_else(|| panic!("alice saw {i} of 5 vehicle states"));
-        let v: serde_json::Value = serde_json::from_str(&line).unwrap();
-        assert_eq!(v["topic"], format!("rigsim/{rig}/vehicle/state"));
-    }
-    assert!(tap.wait_exit(Duration::from_secs(10)).unwrap().success());
+    tap_sees(
+        &mut tap,
+        5,
+        &format!("rigsim/{rig}/vehicle/state"),
+        "alice's tap",
+    );
 
     // forbidden subscription: the steering torque is published (by the synthetic node) but
     // alice's subscriber is never declared to the rig, so nothing arrives

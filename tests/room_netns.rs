@@ -225,6 +225,19 @@ impl Room {
             .as_u64()
     }
 
+    /// How many vehicle states the logger receives over `seconds`, between two reads of its
+    /// health (each sent once a second, so the span is `seconds` ± 1 s).
+    fn logger_receives_over(&self, seconds: u64) -> u64 {
+        let before = self
+            .logger_received("vehicle/state")
+            .expect("logger health");
+        std::thread::sleep(Duration::from_secs(seconds));
+        let after = self
+            .logger_received("vehicle/state")
+            .expect("logger health");
+        after.saturating_sub(before)
+    }
+
     /// Stops host `host`'s launcher (SIGTERM: it stops its nodes) and waits for it.
     fn stop(&mut self, host: &str) {
         if let Some(i) = self.launchers.iter().position(|(h, _)| h == host) {
@@ -395,21 +408,15 @@ fn the_room_runs_across_namespaces_survives_a_lost_host_and_a_broken_link() {
     std::thread::sleep(Duration::from_secs(3));
     unsafe { libc::kill(stalled.id() as i32, libc::SIGSTOP) };
     std::thread::sleep(Duration::from_secs(3));
-    let before = room
-        .logger_received("vehicle/state")
-        .expect("logger health");
-    std::thread::sleep(Duration::from_secs(4));
-    let after = room
-        .logger_received("vehicle/state")
-        .expect("logger health");
+    let n = room.logger_receives_over(4);
     // 4 s at 1 kHz while the remote tap is stopped; at least half of it, for a loaded machine
     assert!(
-        after >= before + 2000,
-        "logger while a remote tap is stopped: {before} -> {after}"
+        n >= 2000,
+        "logger while a remote tap is stopped: {n} states in 4 s"
     );
     println!(
-        "while a remote subscriber was stopped: the engineering logger received {} vehicle states between two of its health reports 4 s apart",
-        after - before
+        "while a remote subscriber was stopped: the engineering logger received {n} vehicle \
+         states between two of its health reports 4 s apart"
     );
     let _ = stalled.kill();
     let _ = stalled.wait();
@@ -422,15 +429,12 @@ fn the_room_runs_across_namespaces_survives_a_lost_host_and_a_broken_link() {
             .any(|m| m == "launcher-render" || m.starts_with("tap-"))
             && ["physics", "ffb"].iter().all(|x| n.iter().any(|m| m == x))
     });
-    let before = room
-        .logger_received("vehicle/state")
-        .expect("logger health");
-    std::thread::sleep(Duration::from_secs(2));
-    let after = room
-        .logger_received("vehicle/state")
-        .expect("logger health");
+    let n = room.logger_receives_over(2);
     // 2 s at 1 kHz; at least half of it, for a loaded machine
-    assert!(after >= before + 1000, "logger: {before} -> {after}");
+    assert!(
+        n >= 1000,
+        "logger after the render host went: {n} states in 2 s"
+    );
 
     // 3. the engineering PC's link down for longer than zenoh's 10 s lease, then up again: its
     // router reconnects by itself and its logger records again, no node restarted
@@ -447,20 +451,17 @@ fn the_room_runs_across_namespaces_survives_a_lost_host_and_a_broken_link() {
     wait_for("the logger back", Duration::from_secs(30), || {
         room.nodes_from_remote().iter().any(|m| m == "logger")
     });
-    println!(
-        "engineering link up -> logger seen again from the remote: {:.1} s",
-        up.elapsed().as_secs_f64()
+    let seen = up.elapsed().as_secs_f64();
+    // and records again: states flowing at (at least half) the physics rate
+    wait_for(
+        "the logger receiving states again",
+        Duration::from_secs(40),
+        || room.logger_receives_over(2) >= 1000,
     );
-    let before = room
-        .logger_received("vehicle/state")
-        .expect("logger health");
-    std::thread::sleep(Duration::from_secs(2));
-    let after = room
-        .logger_received("vehicle/state")
-        .expect("logger health");
-    assert!(
-        after >= before + 1000,
-        "logger after the link: {before} -> {after}"
+    println!(
+        "engineering link up -> logger seen again from the remote after {seen:.1} s, receiving \
+         states again (checked over 2 s) after {:.1} s",
+        up.elapsed().as_secs_f64()
     );
     let eng = std::fs::read_to_string(room.log("engineering")).unwrap();
     assert!(eng.matches("started logger").count() == 1, "{eng}");

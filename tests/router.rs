@@ -4,26 +4,13 @@
 
 mod common;
 use common::*;
-use std::time::Duration;
 
 #[test]
 fn a_node_and_a_tap_meet_through_the_router() {
     let rig = unique_rig("router");
-    let mut router = rigsim();
-    router.args(["router", "--rig", &rig, "--listen", "tcp/127.0.0.1:0"]);
-    let router = Proc::spawn(router);
-    let line = router
-        .wait_line(Duration::from_secs(20), |l| {
-            l.starts_with("router: listening on")
-        })
-        .expect("the router says where it listens");
-    let endpoint = line
-        .trim_start_matches("router: listening on ")
-        .split([',', ' '])
-        .next()
-        .unwrap()
-        .to_string();
-    assert!(endpoint.starts_with("tcp/127.0.0.1:"), "{line}");
+    let (router, endpoints) = start_router(&["--rig", &rig, "--listen", "tcp/127.0.0.1:0"]);
+    let endpoint = endpoints[0].clone();
+    assert!(endpoint.starts_with("tcp/127.0.0.1:"), "{endpoints:?}");
     let mut synth = rigsim();
     synth.args([
         "node",
@@ -53,14 +40,12 @@ fn a_node_and_a_tap_meet_through_the_router() {
         &endpoint,
     ]);
     let mut tap = Proc::spawn(tap);
-    for i in 0..5 {
-        let line = tap
-            .next_stdout(Duration::from_secs(30))
-            .unwrap_or_else(|| panic!("tap saw {i} of 5 messages through the router"));
-        let v: serde_json::Value = serde_json::from_str(&line).unwrap();
-        assert_eq!(v["topic"], format!("rigsim/{rig}/vehicle/state"));
-    }
-    assert!(tap.wait_exit(Duration::from_secs(10)).unwrap().success());
+    tap_sees(
+        &mut tap,
+        5,
+        &format!("rigsim/{rig}/vehicle/state"),
+        "a tap through the router",
+    );
     drop(synth);
     drop(router);
 }

@@ -44,17 +44,12 @@ fn a_node_and_tap_started_by_hand_find_each_other() {
         "30",
     ]);
     let mut tap = Proc::spawn(tap);
-    for i in 0..5 {
-        let line = tap
-            .next_stdout(Duration::from_secs(30))
-            .unwrap_or_else(|| panic!("tap saw {i} of 5 messages from the node"));
-        let v: serde_json::Value = serde_json::from_str(&line).unwrap();
-        assert_eq!(v["topic"], format!("rigsim/{rig}/vehicle/state"));
-    }
-    assert!(tap
-        .wait_exit(Duration::from_secs(10))
-        .expect("tap exits after --count")
-        .success());
+    tap_sees(
+        &mut tap,
+        5,
+        &format!("rigsim/{rig}/vehicle/state"),
+        "the tap started by hand",
+    );
     if port_held_by_a_rigsim_process {
         eprintln!("note: another rigsim process held the hub port; both joined it");
     }

@@ -230,3 +230,43 @@ pub fn launch_for(file: &std::path::Path, rig: &str, seconds: u32) -> Proc {
     ]);
     Proc::spawn(cmd)
 }
+
+/// `rigsim router ARGS` started, and the endpoints it says it listens on ("router: listening on
+/// A, B, connecting to …").
+pub fn start_router<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> (Proc, Vec<String>) {
+    let mut cmd = rigsim();
+    cmd.arg("router").args(args);
+    let router = Proc::spawn(cmd);
+    let line = router
+        .wait_line(Duration::from_secs(20), |l| {
+            l.starts_with("router: listening on")
+        })
+        .expect("the router says where it listens");
+    let endpoints = line
+        .trim_start_matches("router: listening on ")
+        .split(", connecting to")
+        .next()
+        .unwrap_or_default()
+        .split(", ")
+        .map(String::from)
+        .collect();
+    (router, endpoints)
+}
+
+/// Reads `n` JSON lines of `rigsim tap --json --count n` from `tap`, each on `topic`, and
+/// checks that it then exits successfully; `what` names the tap in failures.
+pub fn tap_sees(tap: &mut Proc, n: usize, topic: &str, what: &str) {
+    for i in 0..n {
+        let line = tap
+            .next_stdout(Duration::from_secs(30))
+            .unwrap_or_else(|| panic!("{what} saw {i} of {n} messages"));
+        let v: serde_json::Value = serde_json::from_str(&line).unwrap();
+        assert_eq!(v["topic"], topic, "{what}");
+    }
+    assert!(
+        tap.wait_exit(Duration::from_secs(10))
+            .expect("tap exits after --count")
+            .success(),
+        "{what}"
+    );
+}

@@ -517,22 +517,8 @@ pub fn identify(
     // 7. verdict
     // ranked by the criterion (`scored` is sorted by it)
     let explaining: Vec<&Scored> = scored.iter().filter(|s| explains(s)).collect();
-    let (verdict, chosen, alternatives) = match explaining.first() {
-        Some(best) => {
-            let rivals: Vec<&Scored> = explaining[1..]
-                .iter()
-                .copied()
-                .filter(|s| s.criterion < best.criterion + CRITERION_MARGIN)
-                .filter(|s| !s.name.contains('+'))
-                .collect();
-            if rivals.is_empty() {
-                (Verdict::Effect, Some(*best), Vec::new())
-            } else {
-                let mut alt = vec![best.name.clone()];
-                alt.extend(rivals.iter().map(|s| s.name.clone()));
-                (Verdict::Ambiguous, None, alt)
-            }
-        }
+    let (verdict, chosen, alternatives) = match choose(&explaining, |s| (&s.name, s.criterion)) {
+        Some(v) => v,
         None => (
             if gap_before < NOISE_GAP {
                 Verdict::None
@@ -708,6 +694,31 @@ pub fn identify(
         seconds,
         replays,
         simulated_before: sim0,
+    })
+}
+
+/// From the candidates that explain the gap, ranked best first by their criterion (`key`: name
+/// and criterion): the best is the `effect` unless another single candidate (not a pair,
+/// "a+b") comes within [`CRITERION_MARGIN`] of it (`ambiguous`, the best and those named).
+/// `None` when none explains.
+pub(crate) fn choose<'a, T>(
+    explaining: &[&'a T],
+    key: impl Fn(&T) -> (&String, f64),
+) -> Option<(Verdict, Option<&'a T>, Vec<String>)> {
+    let best = *explaining.first()?;
+    let (best_name, best_criterion) = key(best);
+    let rivals: Vec<&String> = explaining[1..]
+        .iter()
+        .map(|s| key(s))
+        .filter(|(n, c)| *c < best_criterion + CRITERION_MARGIN && !n.contains('+'))
+        .map(|(n, _)| n)
+        .collect();
+    Some(if rivals.is_empty() {
+        (Verdict::Effect, Some(best), Vec::new())
+    } else {
+        let mut alt = vec![best_name.clone()];
+        alt.extend(rivals.into_iter().cloned());
+        (Verdict::Ambiguous, None, alt)
     })
 }
 

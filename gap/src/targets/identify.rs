@@ -26,7 +26,7 @@ use super::evaluate::{chi2_99, gap, relative_error, residual, rows, values, Row}
 use super::file::{Case, Metric};
 use crate::identify::effects::{library, Candidate, Setting, SplitContext};
 use crate::identify::fit::{minimise, predicted_reduction, Point};
-use crate::identify::{Verdict, CRITERION_MARGIN, EXPLAIN_SHRINK, FIT_TOL, SCREEN_MIN};
+use crate::identify::{choose, Verdict, CRITERION_MARGIN, EXPLAIN_SHRINK, FIT_TOL, SCREEN_MIN};
 use rayon::prelude::*;
 use rigsim_physics::{Options, Setup};
 use serde::Serialize;
@@ -400,22 +400,8 @@ pub fn identify_targets(
     } else {
         scored.iter().filter(|s| explains(s)).collect()
     };
-    let (verdict, chosen, alternatives) = match explaining.first() {
-        Some(best) => {
-            let rivals: Vec<&TargetScored> = explaining[1..]
-                .iter()
-                .copied()
-                .filter(|s| s.criterion < best.criterion + CRITERION_MARGIN)
-                .filter(|s| !s.name.contains('+'))
-                .collect();
-            if rivals.is_empty() {
-                (Verdict::Effect, Some(*best), Vec::new())
-            } else {
-                let mut alt = vec![best.name.clone()];
-                alt.extend(rivals.iter().map(|s| s.name.clone()));
-                (Verdict::Ambiguous, None, alt)
-            }
-        }
+    let (verdict, chosen, alternatives) = match choose(&explaining, |s| (&s.name, s.criterion)) {
+        Some(v) => v,
         None if start_is_right => (Verdict::None, None, Vec::new()),
         None => (Verdict::Unexplained, None, Vec::new()),
     };
