@@ -265,7 +265,9 @@ fn an_engineer_reads_telemetry_only_and_a_stranger_is_refused() {
     drop(s);
 
     // refused at the handshake: another CA's certificate, and no certificate at all
-    let e = open(&mallory).err().expect("mallory is refused");
+    let Err(e) = open(&mallory) else {
+        panic!("mallory (another CA's certificate) was let in")
+    };
     assert!(e.contains("Unable to connect"), "{e}");
     let anonymous = dir.path().join("anonymous.json5");
     let text = std::fs::read_to_string(&alice).unwrap();
@@ -279,8 +281,8 @@ fn an_engineer_reads_telemetry_only_and_a_stranger_is_refused() {
         .map(|l| format!("{l}\n"))
         .collect();
     std::fs::write(&anonymous, text).unwrap();
-    let e = open(&anonymous)
-        .err()
-        .expect("a client without a certificate is refused");
+    let Err(e) = open(&anonymous) else {
+        panic!("a client without a certificate was let in")
+    };
     assert!(e.contains("Unable to connect"), "{e}");
 }
