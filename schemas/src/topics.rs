@@ -44,8 +44,20 @@ pub fn validate_name(what: &'static str, value: &str) -> Result<(), InvalidName>
 /// The telemetry a remote engineer may read (issue 21 §2), as key suffixes under
 /// `rigsim/<rig>/`: the vehicle's state, the FFB's status, the nodes' health, and their
 /// liveliness (`rigsim nodes`). Not control, steering torque, the wheel or driver inputs, or
-/// setups: an engineer declares nothing on those, not even a subscriber.
-pub const TELEMETRY: &[&str] = &["vehicle/**", "ffb/status", "health/**", "alive/**"];
+/// setups: an engineer declares nothing on those, not even a subscriber. `json/**` is the JSON
+/// mirror of the others (`rigsim node mirror`, issue 21 §3), for clients without a decoder of
+/// the envelope (Python): it republishes only these keys, so it shows nothing more.
+pub const TELEMETRY: &[&str] = &[
+    "vehicle/**",
+    "ffb/status",
+    "health/**",
+    "alive/**",
+    "json/**",
+];
+
+/// First chunk after `rigsim/<rig>/` of the JSON mirror's keys: `rigsim/<rig>/json/<suffix>`
+/// carries the message of `rigsim/<rig>/<suffix>` as JSON text.
+pub const JSON_MIRROR: &str = "json";
 
 impl Topics {
     pub fn new(rig: &str) -> Result<Self, InvalidName> {
@@ -128,6 +140,11 @@ mod tests {
         assert_eq!(t.user_selector(""), "rigsim/rig-1/**");
         assert_eq!(t.suffix_of("rigsim/rig-1/wheel/state"), Some("wheel/state"));
         assert_eq!(t.suffix_of("rigsim/rig-10/wheel/state"), None);
+    }
+
+    #[test]
+    fn the_json_mirror_is_telemetry() {
+        assert!(TELEMETRY.contains(&format!("{JSON_MIRROR}/**").as_str()));
     }
 
     #[test]
