@@ -114,6 +114,8 @@ enum NodeCommand {
     Inputs(rigsim_inputs::node::NodeArgs),
     /// Records every topic to MCAP.
     Logger(rigsim_logger::node::NodeArgs),
+    /// The telemetry as JSON on `rigsim/<rig>/json/...`, decimated (Python clients).
+    Mirror(cli::mirror::MirrorArgs),
 }
 
 #[derive(Subcommand)]
@@ -165,6 +167,7 @@ fn main() -> Result<()> {
         Command::Node(NodeCommand::Ffb(a)) => rigsim_ffb::node::run(a),
         Command::Node(NodeCommand::Inputs(a)) => rigsim_inputs::node::run(a),
         Command::Node(NodeCommand::Logger(a)) => rigsim_logger::node::run(a),
+        Command::Node(NodeCommand::Mirror(a)) => cli::mirror::run(a),
         Command::Bench(BenchCommand::Bus(a)) => cli::bench_bus::run(a),
         Command::Bench(BenchCommand::Loop(a)) => cli::bench_loop::run(a),
         Command::Bench(BenchCommand::Logger(a)) => cli::bench_logger::run(a),

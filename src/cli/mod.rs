@@ -8,6 +8,7 @@ pub mod bench_sweep;
 pub mod certs;
 pub mod demo;
 pub mod driver_node;
+pub mod mirror;
 pub mod nodes;
 pub mod router;
 pub mod sweep;

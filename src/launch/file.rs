@@ -125,7 +125,9 @@ fn yes() -> bool {
 }
 
 /// Built-in nodes `rigsim node <name>` can run.
-pub const BUILTIN_NODES: &[&str] = &["synth", "physics", "driver", "ffb", "inputs", "logger"];
+pub const BUILTIN_NODES: &[&str] = &[
+    "synth", "physics", "driver", "ffb", "inputs", "logger", "mirror",
+];
 
 impl LaunchFile {
     /// Reads and validates a launch file. Errors name the file, and the line and field where the
