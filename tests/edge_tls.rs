@@ -2,8 +2,8 @@
 //! rig is the test's hub (a zenoh peer) with a synthetic node; the edge router connects to it
 //! and listens on `tls/` with the certificates `rigsim certs` made. An engineer's client (the
 //! zenoh file `rigsim certs issue --client-config` wrote) may subscribe to telemetry and
-//! nothing else; whatever it publishes never reaches the rig; no certificate, or one of another
-//! CA, is refused at the handshake.
+//! nothing else, the JSON mirror of the telemetry (issue 21 §3) included; whatever it publishes
+//! never reaches the rig; no certificate, or one of another CA, is refused at the handshake.
 
 mod common;
 use common::*;
@@ -134,6 +134,19 @@ fn an_engineer_reads_telemetry_only_and_a_stranger_is_refused() {
         &edge.tcp,
     ]);
     let _synth = Proc::spawn(synth);
+    // the JSON mirror of the telemetry, in the room (20 Hz per topic)
+    let mut mirror = rigsim();
+    mirror.args([
+        "node",
+        "mirror",
+        "--rig",
+        &rig,
+        "--rate",
+        "20",
+        "--connect",
+        &edge.tcp,
+    ]);
+    let _mirror = Proc::spawn(mirror);
 
     // allowed: the vehicle state, through the edge, with alice's certificate
     let mut tap = rigsim();
@@ -169,8 +182,13 @@ fn an_engineer_reads_telemetry_only_and_a_stranger_is_refused() {
         .declare_subscriber(format!("rigsim/{rig}/vehicle/state"))
         .wait()
         .unwrap();
+    let json = s
+        .declare_subscriber(format!("rigsim/{rig}/json/**"))
+        .wait()
+        .unwrap();
     let until = Instant::now() + Duration::from_secs(3);
     let mut got_states = 0;
+    let mut json_topics: Vec<(String, String)> = Vec::new();
     while Instant::now() < until {
         if states
             .recv_timeout(Duration::from_millis(50))
@@ -180,10 +198,31 @@ fn an_engineer_reads_telemetry_only_and_a_stranger_is_refused() {
         {
             got_states += 1;
         }
+        while let Ok(Some(m)) = json.try_recv() {
+            let v: serde_json::Value = serde_json::from_slice(&m.payload().to_bytes()).unwrap();
+            let topic = v["topic"].as_str().unwrap_or_default().to_string();
+            json_topics.push((m.key_expr().to_string(), topic));
+        }
     }
     assert!(
         got_states > 100,
         "alice's allowed subscriber got {got_states} states in 3 s"
+    );
+    // the mirror's JSON of the vehicle state reaches her, and only telemetry is mirrored (the
+    // synthetic node's steering torque is not)
+    let json_states = json_topics
+        .iter()
+        .filter(|(k, t)| *k == format!("rigsim/{rig}/json/vehicle/state") && t == "vehicle/state")
+        .count();
+    assert!(
+        json_states >= 10,
+        "alice got {json_states} JSON vehicle states in 3 s from a 20 Hz mirror: {json_topics:?}"
+    );
+    assert!(
+        json_topics
+            .iter()
+            .all(|(_, t)| t == "vehicle/state" || t.starts_with("health/")),
+        "the mirror showed alice more than telemetry: {json_topics:?}"
     );
     assert!(
         torque.try_recv().ok().flatten().is_none(),
