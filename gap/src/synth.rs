@@ -13,13 +13,10 @@
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use rigsim_driver::node::{inputs_for, observe};
-use rigsim_driver::{Driver, DriverMode, DriverParams};
 use rigsim_physics::channels::Channels;
+use rigsim_physics::lap_drive::LapDrive;
 use rigsim_physics::manoeuvre::{self, fill_row, RunSpec};
 use rigsim_physics::measurement::MeasurementChain;
-use rigsim_physics::rt::inputs::StalePolicy;
-use rigsim_physics::rt::sim::Sim;
 use rigsim_physics::{Model, Setup, DT};
 use rigsim_track::Track;
 
@@ -109,14 +106,8 @@ fn laps(
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5EED_D21F_u64);
     let (lo, hi) = GRIP_SHARE_RANGE;
     let grip_share = lo + (hi - lo) * rand::Rng::gen::<f64>(&mut rng);
-    let knowledge =
-        rigsim_physics::driver_knowledge::driver_knowledge(&setup).map_err(anyhow::Error::msg)?;
-    let mut params = DriverParams::for_vehicle(&knowledge, grip_share);
-    params.upshift_rpm = rigsim_driver::node::UPSHIFT_RPM;
-    let mut driver = Driver::new(params, DriverMode::Lap, track)?;
     let chain_options = setup.options.measurement.clone();
-    let mut sim = Sim::new(Model::new(setup)?, track, 100.0 / 3.6);
-    let policy = StalePolicy::default();
+    let mut drive = LapDrive::new(setup, track, grip_share, 100.0 / 3.6)?;
     let mut ch = Channels::standard();
     let mut row = vec![0.0; ch.names().len()];
     let mut sensors = MeasurementChain::new(&chain_options, ch.names(), DT, seed);
@@ -127,20 +118,15 @@ fn laps(
     let mut smooth = 0.0;
     let b = 1.0 - (-DT / WOBBLE_SMOOTH_S).exp();
     for k in 0..(seconds * 1000.0).round() as u64 {
-        let vs = sim.vehicle_state();
-        let cmd = driver.step(&observe(&vs), track);
-        let di = inputs_for(&cmd, vs.header.tick);
-        let mut inputs = policy.choose(Some((&di, 0)), None).inputs;
         wobble = a * wobble + kick.sample(&mut rng);
         smooth += b * (wobble - smooth);
-        inputs.steering_wheel_rad += smooth;
-        sim.step(&inputs);
-        fill_row(&mut row, sim.model().state());
+        drive.step_with(|inputs| inputs.steering_wheel_rad += smooth);
+        fill_row(&mut row, drive.sim().model().state());
         sensors.apply_row(&mut row);
         if k % every == 0 {
             ch.push_row(&row);
         }
-        if n_laps.is_some_and(|n| sim.laps() >= n) {
+        if n_laps.is_some_and(|n| drive.sim().laps() >= n) {
             break;
         }
     }

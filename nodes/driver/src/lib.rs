@@ -11,15 +11,21 @@
 //!   ([`speed_profile`]), tracked with feed-forward + proportional control.
 //! - Gears: rpm thresholds ([`gears`]).
 //! - Manoeuvres ([`DriverMode`]): weave, constant radius, step steer.
+//!
+//! [`wire`] converts the bus messages (`VehicleState` in, `DriverInputs` out) without the bus;
+//! [`node`] (feature `node`, on by default) is the driver on the bus. Without the feature the
+//! crate builds without zenoh (the physics crate's `driver` feature, the sweep crate).
 
 mod driver;
 pub mod gears;
 pub mod io;
 pub mod modes;
+#[cfg(feature = "node")]
 pub mod node;
 pub mod params;
 pub mod speed_profile;
 pub mod steering;
+pub mod wire;
 
 pub use driver::{Driver, DriverError};
 pub use io::{DriverCommand, DriverObservation, DriverStatus};

@@ -16,10 +16,11 @@
 //! `rigsim` binary, which links the physics crate) computes it from the vehicle files and calls
 //! [`run_with`]; the standalone `rigsim-driver` uses [`f3_knowledge`] (assumed Formula-3 figures).
 
-use crate::{Driver, DriverCommand, DriverMode, DriverObservation, DriverParams, VehicleKnowledge};
+pub use crate::wire::{inputs_for, observe, UPSHIFT_RPM};
+use crate::{Driver, DriverCommand, DriverMode, DriverParams, VehicleKnowledge};
 use anyhow::{Context, Result};
 use rigsim_bus::{BusArgs, Node, Ticker};
-use rigsim_schemas::{DriverInputs, Header, SimCommand, SimControl, VehicleState};
+use rigsim_schemas::{DriverInputs, SimCommand, SimControl, VehicleState};
 use rigsim_track::Track;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -121,41 +122,6 @@ pub fn f3_knowledge() -> VehicleKnowledge {
         steering_ratio: 1.0 / 12.0,
     }
 }
-
-/// The driver's view of a `VehicleState`.
-pub fn observe(vs: &VehicleState) -> DriverObservation {
-    DriverObservation {
-        x_m: vs.position_m[0],
-        y_m: vs.position_m[1],
-        yaw_rad: vs.orientation_rad[2],
-        speed_mps: vs.speed_mps,
-        yaw_rate_radps: vs.angular_velocity_rad_s[2],
-        lat_accel_mps2: vs.acceleration_mps2[1],
-        gear: vs.gear as i32,
-        engine_rpm: vs.engine_rpm,
-        time_s: vs.header.sim_time_ns as f64 * 1e-9,
-    }
-}
-
-/// The `DriverInputs` answering the state of `state_tick` (seq / send time: the publisher's).
-pub fn inputs_for(cmd: &DriverCommand, state_tick: u64) -> DriverInputs {
-    DriverInputs {
-        header: Header {
-            tick: state_tick + 1,
-            sim_time_ns: (state_tick as i64 + 1) * 1_000_000,
-            ..Header::default()
-        },
-        throttle: cmd.throttle,
-        brake_bar: cmd.brake_bar,
-        gear_up: cmd.shift_up,
-        gear_down: cmd.shift_down,
-        steer_target_rad: Some(cmd.steering_wheel_angle_rad),
-        ..DriverInputs::default()
-    }
-}
-
-/// Upshift engine speed [rpm] (assumed: under the F312 model's ~7 000 rpm limiter).
-pub const UPSHIFT_RPM: f64 = 6600.0;
 
 /// The driver this node runs for `args`, knowing the car by `knowledge` (also what a test
 /// runs offline to compare with the node).

@@ -22,15 +22,19 @@
 //! * [`channels`]: the standard-channels CSV (runs and measured data).
 //! * [`robustfit`], [`metrics`]: MATLAB-compatible robust fit and the steering metrics.
 //! * [`manoeuvre`], [`cli`]: scripted manoeuvres and the `rigsim sim` / `rigsim metrics` commands.
+//! * `driver_knowledge`, `lap_drive` (feature `driver`, in `node`): what the autonomous driver
+//!   knows of the car, and the driver lapping a track offline (the lockstep nodes' stepping).
 
 pub mod bore_torque;
 pub mod brakes;
 pub mod channels;
 pub mod cli;
 mod datafile;
-#[cfg(feature = "node")]
+#[cfg(feature = "driver")]
 pub mod driver_knowledge;
 pub mod inputs;
+#[cfg(feature = "driver")]
+pub mod lap_drive;
 pub mod manoeuvre;
 pub mod measurement;
 pub mod messages;
