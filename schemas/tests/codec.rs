@@ -86,6 +86,7 @@ fn sample_sweep_job() -> SweepJob {
                 param: SweepParam::RearSpringRate,
                 value: 105_000.0,
             }],
+            track: None,
         },
     }
 }

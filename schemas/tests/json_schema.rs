@@ -137,7 +137,7 @@ impl Cases for NodeHealth {
 
 impl Cases for SweepJob {
     fn cases() -> Vec<Self> {
-        let spec = |manoeuvre| SweepJobSpec {
+        let spec = |manoeuvre, track| SweepJobSpec {
             vehicle: "f312".into(),
             vehicle_digest: 7,
             manoeuvre,
@@ -154,6 +154,7 @@ impl Cases for SweepJob {
                     value: 0.45,
                 },
             ],
+            track,
         };
         [
             SweepManoeuvre::Weave {
@@ -170,6 +171,14 @@ impl Cases for SweepJob {
                 amplitude_rad: 0.1,
                 freq_hz: 3.0,
             },
+            SweepManoeuvre::Lap {
+                grip_share: 0.8,
+                laps: None,
+            },
+            SweepManoeuvre::Lap {
+                grip_share: 0.8,
+                laps: Some(2),
+            },
         ]
         .into_iter()
         .enumerate()
@@ -177,7 +186,13 @@ impl Cases for SweepJob {
             header: Header::default(),
             sweep: "s".into(),
             index: i as u32,
-            spec: spec(m),
+            spec: spec(
+                m,
+                matches!(m, SweepManoeuvre::Lap { .. }).then(|| SweepTrack {
+                    path: "tracks/default.toml".into(),
+                    digest: 9,
+                }),
+            ),
         })
         .collect()
     }
@@ -185,7 +200,7 @@ impl Cases for SweepJob {
 
 impl Cases for SweepResult {
     fn cases() -> Vec<Self> {
-        let summary = |outcome, metrics: Option<f64>| SweepRunSummary {
+        let summary = |outcome, metrics: Option<f64>, lap| SweepRunSummary {
             outcome,
             simulated_s: 10.0,
             max_abs_ay_mps2: 15.0,
@@ -194,17 +209,36 @@ impl Cases for SweepResult {
             steering_sensitivity_deg_per_g: metrics,
             steering_torque_gradient_nm_per_g: metrics,
             channels_digest: 1,
+            lap,
+        };
+        let lap = |best_lap_s| {
+            Some(SweepLapSummary {
+                distance_m: 3500.0,
+                laps: 1,
+                best_lap_s,
+                max_abs_offset_m: 4.0,
+            })
         };
         [
-            SweepReply::Done(summary(SweepOutcome::Success, Some(2.5))),
+            SweepReply::Done(summary(SweepOutcome::Success, Some(2.5), None)),
             SweepReply::Done(summary(
                 SweepOutcome::Spin {
                     t_s: 2.0,
                     sideslip_rad: 0.2,
                 },
                 None,
+                None,
             )),
-            SweepReply::Done(summary(SweepOutcome::Diverged { t_s: 1.0 }, None)),
+            SweepReply::Done(summary(SweepOutcome::Diverged { t_s: 1.0 }, None, None)),
+            SweepReply::Done(summary(SweepOutcome::Success, None, lap(Some(95.0)))),
+            SweepReply::Done(summary(
+                SweepOutcome::OffTrack {
+                    t_s: 12.0,
+                    lateral_offset_m: -7.5,
+                },
+                None,
+                lap(None),
+            )),
             SweepReply::Refused("other vehicle data".into()),
         ]
         .into_iter()

@@ -19,8 +19,8 @@ pub use node_health::{LoopStats, NodeHealth, TopicCounters};
 pub use sim_control::{SimCommand, SimControl};
 pub use steering_torque::SteeringTorque;
 pub use sweep::{
-    SweepJob, SweepJobSpec, SweepManoeuvre, SweepOutcome, SweepParam, SweepReply, SweepResult,
-    SweepRunSummary, SweepSetting,
+    SweepJob, SweepJobSpec, SweepLapSummary, SweepManoeuvre, SweepOutcome, SweepParam, SweepReply,
+    SweepResult, SweepRunSummary, SweepSetting, SweepTrack,
 };
 pub use vehicle_state::{Corner, CornerState, VehicleState};
 pub use wheel_state::WheelState;

@@ -11,7 +11,8 @@ use crate::Header;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
-/// A scripted steering input, as rigsim-physics `manoeuvre::Manoeuvre` but in SI.
+/// What a run does: a scripted steering input on an open, flat road (as rigsim-physics
+/// `manoeuvre::Manoeuvre` but in SI), or laps of a track with the autonomous driver.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub enum SweepManoeuvre {
     /// Sinusoidal steering of `amplitude_rad` (steering wheel) at `freq_hz` from t = 1 s.
@@ -24,6 +25,22 @@ pub enum SweepManoeuvre {
     ConstantRadius { radius_m: f64 },
     /// Linear chirp of `amplitude_rad` from 0.1 Hz to `freq_hz` over the run, from t = 1 s.
     SineSweep { amplitude_rad: f64, freq_hz: f64 },
+    /// The autonomous driver laps the job's [`SweepJobSpec::track`] from a rolling start at the
+    /// job's speed, for the job's duration or until `laps` timed laps are done (the out-lap from
+    /// the grid is not timed). It plans its speed at `grip_share` (0..1) of the car's grip, a
+    /// fixed share: no variability, so a job always gives the same result.
+    Lap { grip_share: f64, laps: Option<u32> },
+}
+
+/// The track of a lap run, which a worker loads from its own disk.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct SweepTrack {
+    /// The track file's path relative to the working directory, inside its `tracks/` directory
+    /// (e.g. `tracks/default.toml`).
+    pub path: String,
+    /// Digest of the file's bytes (rigsim-sweep `track_digest`): a worker whose copy differs
+    /// refuses the job.
+    pub digest: u64,
 }
 
 /// A setup quantity a sweep changes.
@@ -62,7 +79,7 @@ pub struct SweepJobSpec {
     /// copy differs refuses the job instead of answering with other physics.
     pub vehicle_digest: u64,
     pub manoeuvre: SweepManoeuvre,
-    /// Target speed of the speed-holding driver [m/s].
+    /// Target speed of the speed-holding driver; for a lap, the rolling start speed [m/s].
     pub speed_mps: f64,
     /// Run length [s].
     pub duration_s: f64,
@@ -70,6 +87,8 @@ pub struct SweepJobSpec {
     pub spin_sideslip_rad: f64,
     /// The setup changes, applied to the vehicle's own setup; at most one per parameter.
     pub settings: Vec<SweepSetting>,
+    /// The track of a [`SweepManoeuvre::Lap`]; `None` for the scripted manoeuvres.
+    pub track: Option<SweepTrack>,
 }
 
 /// How a run ended.
@@ -81,13 +100,32 @@ pub enum SweepOutcome {
     Spin { t_s: f64, sideslip_rad: f64 },
     /// The state became non-finite at `t_s` [s] (a numerical failure, not a vehicle behaviour).
     Diverged { t_s: f64 },
+    /// A lap run left the track: from `t_s` [s] the car's centre of gravity stayed further from
+    /// the centreline than the half-width plus the run's margin (rigsim-sweep `outcome.rs`) for
+    /// the run's hold time; `lateral_offset_m` [m, + left] is the offset when that was judged.
+    OffTrack { t_s: f64, lateral_offset_m: f64 },
+}
+
+/// What a lap run covered.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+pub struct SweepLapSummary {
+    /// Distance along the centreline from the grid to where the run ended [m] (progress in lap
+    /// distance, backwards counted negative).
+    pub distance_m: f64,
+    /// Timed laps completed (line to line).
+    pub laps: u32,
+    /// The fastest timed lap [s]; `None` when no lap was completed.
+    pub best_lap_s: Option<f64>,
+    /// Largest |lateral offset| of the centre of gravity from the centreline [m].
+    pub max_abs_offset_m: f64,
 }
 
 /// What a run found.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct SweepRunSummary {
     pub outcome: SweepOutcome,
-    /// Simulated time until the run ended (the full duration, or the spin) [s].
+    /// Simulated time until the run ended (the full duration, the laps, the spin or the
+    /// off-track) [s].
     pub simulated_s: f64,
     /// Largest |lateral acceleration| at the CG [m/s²].
     pub max_abs_ay_mps2: f64,
@@ -96,13 +134,15 @@ pub struct SweepRunSummary {
     /// Largest |yaw rate| [rad/s].
     pub max_abs_yaw_rate_rad_s: f64,
     /// Steering sensitivity (thesis §3.3: steering-wheel angle per lateral acceleration) of a
-    /// completed run [deg/g] — the thesis's unit, kept at this edge; `None` after a spin or when
-    /// the fit had too few samples.
+    /// completed run [deg/g] — the thesis's unit, kept at this edge; `None` after a spin, when
+    /// the fit had too few samples, and for a lap (not fitted over a lap's mixed speeds).
     pub steering_sensitivity_deg_per_g: Option<f64>,
     /// Steering torque gradient of a completed run [N·m/g]; `None` as above.
     pub steering_torque_gradient_nm_per_g: Option<f64>,
     /// Digest of every logged channel value's bits: equal digests, equal runs.
     pub channels_digest: u64,
+    /// A lap run's distance and lap times; `None` for a scripted manoeuvre.
+    pub lap: Option<SweepLapSummary>,
 }
 
 /// A worker's answer to one job.
@@ -126,7 +166,7 @@ pub struct SweepJob {
 impl_message!(
     SweepJob,
     id = 8,
-    version = 1,
+    version = 2,
     name = "rigsim.SweepJob",
     topic = "sweep/job",
     delivery = Reliable
@@ -145,7 +185,7 @@ pub struct SweepResult {
 impl_message!(
     SweepResult,
     id = 9,
-    version = 1,
+    version = 2,
     name = "rigsim.SweepResult",
     topic = "sweep/result",
     delivery = Reliable
