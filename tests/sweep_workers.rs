@@ -1,6 +1,7 @@
 //! Issue 22 §2: a sweep spread over two local `rigsim worker` processes gives the same table as
 //! the in-process run (bit-identical: the JSON carries every run's channel digest), both
-//! workers take part, and a worker whose vehicle data differs refuses instead of answering.
+//! workers take part, and a worker whose vehicle data differs refuses instead of answering. Lap
+//! jobs (the autonomous driver on a track) run on workers too, from the worker's own tracks/.
 //! Bus: the test process is the hub on a free loopback port, a unique rig id, no multicast.
 
 mod common;
@@ -33,8 +34,13 @@ values = [100, 45, 100, 100]
 "#;
 
 fn worker(hub: &rigsim_bus::Node, name: &str, vehicles: &Path) -> Proc {
+    worker_in(hub, name, vehicles, &root())
+}
+
+/// A worker started in `cwd` (where it finds tracks/).
+fn worker_in(hub: &rigsim_bus::Node, name: &str, vehicles: &Path, cwd: &Path) -> Proc {
     let mut cmd = rigsim();
-    cmd.current_dir(root())
+    cmd.current_dir(cwd)
         .args(["worker", "--name", name, "--threads", "1", "--vehicles-dir"])
         .arg(vehicles)
         .args(child_bus_args(hub));
@@ -218,4 +224,66 @@ fn a_worker_dying_mid_sweep_loses_no_run() {
     assert_eq!(remote, local);
     let t: serde_json::Value = serde_json::from_str(&remote).unwrap();
     assert_eq!(t["rows"].as_array().unwrap().len(), 8);
+}
+
+/// Two 5 s laps of the default circuit (rear downforce 100 % and 50 %).
+const LAP_SWEEP: &str = r#"name = "lap-workers"
+vehicle = "f312"
+combine = "rows"
+[run]
+manoeuvre = "lap"
+track = "tracks/default.toml"
+speed = { value = 100.0, unit = "km/h", source = "test" }
+duration = { value = 5.0, unit = "s", source = "test" }
+[[parameter]]
+name = "rear_downforce"
+unit = "%"
+values = [100, 50]
+"#;
+
+/// A lap sweep on a worker gives the in-process table; a worker whose tracks/default.toml
+/// differs (one comment line added) refuses the lap jobs.
+#[test]
+fn lap_jobs_run_on_workers_and_other_track_data_refuses() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("lap.toml");
+    std::fs::write(&file, LAP_SWEEP).unwrap();
+    let vehicles = root().join("vehicles");
+    let local = sweep_json(&file, &[]);
+    {
+        let hub = hub(&unique_rig("sweep-lap"));
+        let _w = worker(&hub, "lapper", &vehicles);
+        let mut args = child_bus_args(&hub);
+        args.extend(["--workers".into(), "1".into()]);
+        assert_eq!(
+            sweep_json(&file, &args),
+            local,
+            "the remote lap table differs"
+        );
+    }
+    let t: serde_json::Value = serde_json::from_str(&local).unwrap();
+    assert!(t["rows"][0]["distance_m"].as_f64().unwrap() > 0.0, "{t}");
+
+    let other = dir.path().join("other");
+    std::fs::create_dir_all(other.join("tracks")).unwrap();
+    let text = std::fs::read_to_string(root().join("tracks/default.toml")).unwrap();
+    std::fs::write(
+        other.join("tracks/default.toml"),
+        format!("{text}\n# edited on this PC\n"),
+    )
+    .unwrap();
+    let hub = hub(&unique_rig("sweep-lap-other"));
+    let _w = worker_in(&hub, "stale-track", &vehicles, &other);
+    let mut args = child_bus_args(&hub);
+    args.extend(["--workers".into(), "1".into()]);
+    let t: serde_json::Value = serde_json::from_str(&sweep_json(&file, &args)).unwrap();
+    for r in t["rows"].as_array().unwrap() {
+        let o = r["outcome"].as_str().unwrap();
+        assert!(
+            o.contains("refused")
+                && o.contains("track tracks/default.toml")
+                && o.contains("differs from the caller's"),
+            "{o}"
+        );
+    }
 }

@@ -75,14 +75,14 @@ pub fn run(a: BenchSweepArgs) -> Result<()> {
     let mut walls = Vec::new();
     for _ in 0..repeats {
         let t = Instant::now();
-        one.install(|| run_all(&p.base, &p.jobs, &hidden));
+        one.install(|| run_all(&p.base, p.track.as_ref(), &p.jobs, &hidden));
         walls.push(t.elapsed().as_secs_f64());
     }
     report("in-process, 1 thread", walls);
     let mut walls = Vec::new();
     for _ in 0..repeats {
         let t = Instant::now();
-        run_all(&p.base, &p.jobs, &hidden);
+        run_all(&p.base, p.track.as_ref(), &p.jobs, &hidden);
         walls.push(t.elapsed().as_secs_f64());
     }
     report(

@@ -1,12 +1,13 @@
 //! `rigsim sweep FILE`: every run of a sweep file (issue 22 §2), in this process on all cores
-//! (default) or spread over `rigsim worker`s on the bus (`--remote`, `--workers N`). Prints the
+//! (default) or spread over `rigsim worker`s on the bus (`--remote`, `--workers N`). A lap
+//! sweep's track is read from the working directory's `tracks/`. Prints the
 //! table (like the thesis's Table 6.7) and writes it with the plot into `--out`.
 
 use crate::cli::sweep_remote::{run_remote, wait_for_workers};
 use anyhow::{anyhow, Context, Result};
 use rigsim_bus::{BusArgs, Node};
 use rigsim_sweep::pool::progress_bar;
-use rigsim_sweep::{plan, run_all, Base, RunResult, Sweep, Table};
+use rigsim_sweep::{plan, run_all, Base, RunResult, Sweep, Table, TrackBase};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -14,8 +15,9 @@ use std::time::{Duration, Instant};
 pub struct SweepArgs {
     /// Sweep file (TOML), e.g. sweeps/thesis-table-6-7.toml.
     pub file: PathBuf,
-    /// Directory for table.txt, table.csv, table.json and sideslip.svg (written only when every
-    /// run has finished). Without it only the table is printed.
+    /// Directory for table.txt, table.csv, table.json and sideslip.svg (and a lap sweep's
+    /// distance.svg), written only when every run has finished. Without it only the table is
+    /// printed.
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// The directory holding the vehicle directory the sweep file names.
@@ -53,10 +55,12 @@ pub enum Where<'a> {
     },
 }
 
-/// The sweep file, its vehicle and job list, ready to run.
+/// The sweep file, its vehicle (and a lap sweep's track) and job list, ready to run.
 pub struct Prepared {
     pub sweep: Sweep,
     pub base: Base,
+    /// A lap sweep's track, from the working directory's tracks/.
+    pub track: Option<TrackBase>,
     pub jobs: Vec<rigsim_schemas::SweepJobSpec>,
 }
 
@@ -64,8 +68,24 @@ pub fn prepare(file: &std::path::Path, vehicles_dir: &std::path::Path) -> Result
     let sweep = Sweep::load(file).map_err(|e| anyhow!("{e}"))?;
     let base =
         Base::load(vehicles_dir, &sweep.vehicle).map_err(|e| anyhow!("{}: {e}", file.display()))?;
-    let jobs = plan::jobs(&sweep, &base).map_err(|e| anyhow!("{}: {e}", file.display()))?;
-    Ok(Prepared { sweep, base, jobs })
+    let track = match &sweep.track {
+        None => None,
+        Some(path) => {
+            let root = std::env::current_dir().context("the working directory")?;
+            Some(
+                TrackBase::load(&root, path)
+                    .map_err(|e| anyhow!("{}: run.track: {e}", file.display()))?,
+            )
+        }
+    };
+    let jobs = plan::jobs(&sweep, &base, track.as_ref())
+        .map_err(|e| anyhow!("{}: {e}", file.display()))?;
+    Ok(Prepared {
+        sweep,
+        base,
+        track,
+        jobs,
+    })
 }
 
 /// Runs every job of `p` where asked; results in job order.
@@ -73,7 +93,7 @@ pub fn execute(p: &Prepared, at: &Where) -> Result<Vec<RunResult>> {
     match at {
         Where::Here => {
             let bar = progress_bar(p.jobs.len(), &p.sweep.name);
-            Ok(run_all(&p.base, &p.jobs, &bar))
+            Ok(run_all(&p.base, p.track.as_ref(), &p.jobs, &bar))
         }
         Where::Workers {
             bus,

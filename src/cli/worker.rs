@@ -1,7 +1,9 @@
 //! `rigsim worker`: answers setup-sweep jobs (issue 22 §2) as a zenoh queryable, so a sweep can
-//! be spread over a room's PCs. Each job names a vehicle directory; the worker loads it from its
-//! **own disk** (`--vehicles-dir`, default `vehicles`) and refuses a job whose vehicle-data
-//! digest differs from its copy's, so no PC answers with other physics than the caller's. It runs
+//! be spread over a room's PCs. Each job names a vehicle directory (and a lap job a track file
+//! under `tracks/`); the worker loads them from its **own disk** (`--vehicles-dir`, default
+//! `vehicles`; tracks from its working directory's `tracks/`) and refuses a job whose vehicle-
+//! data or track digest differs from its copy's, so no PC answers with other physics than the
+//! caller's. It runs
 //! the job with the same `rigsim_sweep::run_job` as an in-process sweep.
 //!
 //! On the bus: a liveliness token `rigsim/<rig>/sweep/worker/<name>/<threads>` (how callers find
@@ -12,10 +14,10 @@ use anyhow::{anyhow, Context, Result};
 use rigsim_bus::zenoh::Wait;
 use rigsim_bus::{BusArgs, Node};
 use rigsim_schemas::{codec, SweepJob, SweepReply, SweepResult};
-use rigsim_sweep::{run_job, Base};
+use rigsim_sweep::{run_job, Base, TrackBase};
 use std::collections::HashMap;
 use std::path::PathBuf;
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::Duration;
 
 #[derive(clap::Args, Debug)]
@@ -43,37 +45,81 @@ pub fn job_suffix(name: &str) -> String {
     format!("sweep/job/{name}")
 }
 
-/// Loaded vehicles, by name; a vehicle is read again when a job's digest differs from the copy
-/// in memory (the files may have been updated on disk since).
-struct Vehicles {
-    dir: PathBuf,
-    loaded: Mutex<HashMap<String, std::sync::Arc<Base>>>,
+/// What a worker keeps loaded (vehicles by name, tracks by path), each with the digest of its
+/// files; an entry is read again when a job's digest differs from the copy in memory (the files
+/// may have been updated on disk since).
+struct Cache<T> {
+    loaded: Mutex<HashMap<String, Arc<T>>>,
+    digest: fn(&T) -> u64,
 }
 
-impl Vehicles {
-    fn get(&self, name: &str, digest: u64) -> Result<std::sync::Arc<Base>, String> {
-        if let Some(b) = self.loaded.lock().expect("poisoned").get(name) {
-            if b.digest == digest {
-                return Ok(b.clone());
+impl<T> Cache<T> {
+    fn new(digest: fn(&T) -> u64) -> Cache<T> {
+        Cache {
+            loaded: Mutex::new(HashMap::new()),
+            digest,
+        }
+    }
+
+    fn get(
+        &self,
+        key: &str,
+        digest: u64,
+        load: impl FnOnce() -> Result<T, String>,
+    ) -> Result<Arc<T>, String> {
+        if let Some(v) = self.loaded.lock().expect("poisoned").get(key) {
+            if (self.digest)(v) == digest {
+                return Ok(v.clone());
             }
         }
-        let b = std::sync::Arc::new(Base::load(&self.dir, name).map_err(|e| e.to_string())?);
+        let v = Arc::new(load()?);
         self.loaded
             .lock()
             .expect("poisoned")
-            .insert(name.into(), b.clone());
-        Ok(b)
+            .insert(key.into(), v.clone());
+        Ok(v)
+    }
+}
+
+/// The vehicles (from `dir`) and lap tracks (from `root`'s tracks/) this worker has loaded.
+struct Loaded {
+    dir: PathBuf,
+    root: PathBuf,
+    vehicles: Cache<Base>,
+    tracks: Cache<TrackBase>,
+}
+
+impl Loaded {
+    fn vehicle(&self, name: &str, digest: u64) -> Result<Arc<Base>, String> {
+        self.vehicles.get(name, digest, || {
+            Base::load(&self.dir, name).map_err(|e| e.to_string())
+        })
+    }
+
+    fn track(&self, path: &str, digest: u64) -> Result<Arc<TrackBase>, String> {
+        self.tracks.get(path, digest, || {
+            TrackBase::load(&self.root, path).map_err(|e| e.to_string())
+        })
     }
 }
 
 /// The encoded reply to one query's payload, and a line saying what was done.
-fn answer(vehicles: &Vehicles, worker: &str, bytes: &[u8]) -> (Vec<u8>, String) {
+fn answer(loaded: &Loaded, worker: &str, bytes: &[u8]) -> (Vec<u8>, String) {
     let (sweep, index, reply) = match codec::decode::<SweepJob>(bytes) {
         Err(e) => (String::new(), 0, SweepReply::Refused(format!("job: {e}"))),
         Ok(job) => {
-            let reply = match vehicles.get(&job.spec.vehicle, job.spec.vehicle_digest) {
-                Err(e) => SweepReply::Refused(e),
-                Ok(base) => match run_job(&base, &job.spec) {
+            let track = job
+                .spec
+                .track
+                .as_ref()
+                .map(|t| loaded.track(&t.path, t.digest))
+                .transpose();
+            let reply = match (
+                loaded.vehicle(&job.spec.vehicle, job.spec.vehicle_digest),
+                track,
+            ) {
+                (Err(e), _) | (_, Err(e)) => SweepReply::Refused(e),
+                (Ok(base), Ok(track)) => match run_job(&base, track.as_deref(), &job.spec) {
                     Ok(s) => SweepReply::Done(s),
                     Err(e) => SweepReply::Refused(e.to_string()),
                 },
@@ -110,9 +156,11 @@ pub fn run(a: WorkerArgs) -> Result<()> {
         .vehicles_dir
         .canonicalize()
         .with_context(|| format!("--vehicles-dir {}", a.vehicles_dir.display()))?;
-    let vehicles = Vehicles {
+    let loaded = Loaded {
         dir: vehicles_dir.clone(),
-        loaded: Mutex::new(HashMap::new()),
+        root: std::env::current_dir().context("the working directory")?,
+        vehicles: Cache::new(|b: &Base| b.digest),
+        tracks: Cache::new(|t: &TrackBase| t.digest),
     };
     let session = node.session();
     let queryable = session
@@ -134,11 +182,11 @@ pub fn run(a: WorkerArgs) -> Result<()> {
     std::thread::scope(|s| -> Result<()> {
         for _ in 0..threads {
             let rx = rx.clone();
-            let (vehicles, name) = (&vehicles, &name);
+            let (loaded, name) = (&loaded, &name);
             s.spawn(move || {
                 while let Ok(q) = rx.recv() {
                     let bytes = q.payload().map(|p| p.to_bytes().into_owned());
-                    let (out, line) = answer(vehicles, name, bytes.as_deref().unwrap_or_default());
+                    let (out, line) = answer(loaded, name, bytes.as_deref().unwrap_or_default());
                     match q.reply(q.key_expr().clone(), out).wait() {
                         Ok(()) => println!("{line}"),
                         Err(e) => tracing::warn!("worker {name}: reply not sent: {e}"),

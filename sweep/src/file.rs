@@ -8,11 +8,17 @@
 //! combine = "rows"                 # "rows": the i-th values form run i; "grid": every combination
 //!
 //! [run]
-//! manoeuvre = "weave"              # weave | ramp-steer | step-steer | constant-radius | sine-sweep
+//! manoeuvre = "weave"              # weave | ramp-steer | step-steer | constant-radius | sine-sweep | lap
 //! amplitude = { value = 12.0, unit = "deg", source = "..." }
 //! frequency = { value = 0.5, unit = "Hz", source = "..." }
 //! speed = { value = 210.0, unit = "km/h", source = "..." }
 //! duration = { value = 10.0, unit = "s", source = "..." }
+//! # a lap with the autonomous driver instead (see `lap.rs`):
+//! # manoeuvre = "lap"
+//! # track = "tracks/default.toml"  # under the working directory's tracks/
+//! # laps = 1                       # optional: stop after this many timed laps
+//! # grip_share = { value = 80, unit = "%", source = "..." }   # optional, default 80 %
+//! # speed = rolling start speed, duration = the longest the run may take
 //!
 //! [outcome]                        # optional
 //! spin_sideslip = { value = 10.0, unit = "deg", source = "..." }
@@ -95,7 +101,10 @@ pub struct Sweep {
     /// Vehicle directory name under the vehicles directory.
     pub vehicle: String,
     pub manoeuvre: SweepManoeuvre,
-    /// [m/s].
+    /// A lap's track file, as the file wrote it (relative to the working directory, inside its
+    /// `tracks/`; resolved and checked by `lap::TrackBase::load`); `None` for a manoeuvre.
+    pub track: Option<String>,
+    /// The manoeuvre's target speed, or a lap's rolling start speed [m/s].
     pub speed_mps: f64,
     /// [s].
     pub duration_s: f64,
@@ -125,6 +134,9 @@ struct RawRun {
     frequency: Option<RawQuantity>,
     rate: Option<RawQuantity>,
     radius: Option<RawQuantity>,
+    track: Option<Spanned<String>>,
+    laps: Option<Spanned<i64>>,
+    grip_share: Option<RawQuantity>,
     speed: RawQuantity,
     duration: RawQuantity,
 }
@@ -248,6 +260,7 @@ fn manoeuvre(f: &SourceFile, r: &RawRun) -> Result<SweepManoeuvre, LoadError> {
                 (1e-3, 100.0),
             )?,
         },
+        "lap" => lap_manoeuvre(f, r)?,
         "constant-radius" => SweepManoeuvre::ConstantRadius {
             radius_m: {
                 let q = required(f, "run.radius", &r.radius, kind)?;
@@ -266,10 +279,45 @@ fn manoeuvre(f: &SourceFile, r: &RawRun) -> Result<SweepManoeuvre, LoadError> {
             return Err(f.error(
                 "run.manoeuvre",
                 Some(r.manoeuvre.span()),
-                format!("manoeuvre `{other}` unknown; expected weave, ramp-steer, step-steer, constant-radius or sine-sweep"),
+                format!("manoeuvre `{other}` unknown; expected weave, ramp-steer, step-steer, constant-radius, sine-sweep or lap"),
             ))
         }
     })
+}
+
+/// The driver's default grip share: the driver node's `--grip-share` default (0.8).
+pub const DEFAULT_GRIP_SHARE: f64 = 0.8;
+/// Most timed laps a lap run may ask for.
+pub const MAX_LAPS: i64 = 1000;
+
+fn lap_manoeuvre(f: &SourceFile, r: &RawRun) -> Result<SweepManoeuvre, LoadError> {
+    if r.track.is_none() {
+        return Err(f.error(
+            "run.track",
+            None,
+            "the lap manoeuvre needs `track`, a track file under the working directory's tracks/ (e.g. \"tracks/default.toml\")",
+        ));
+    }
+    let laps = match &r.laps {
+        None => None,
+        Some(n) => {
+            let v = *n.get_ref();
+            if !(1..=MAX_LAPS).contains(&v) {
+                return Err(f.error(
+                    "run.laps",
+                    Some(n.span()),
+                    format!("laps = {v}: expected a whole number of timed laps, 1..={MAX_LAPS}"),
+                ));
+            }
+            Some(v as u32)
+        }
+    };
+    // A share of the grip the driver plans with: above 0 and at most the whole of it.
+    let grip_share = match &r.grip_share {
+        None => DEFAULT_GRIP_SHARE,
+        Some(q) => quantity(f, "run.grip_share", q, Dim::Fraction.units(), (0.05, 1.0))?,
+    };
+    Ok(SweepManoeuvre::Lap { grip_share, laps })
 }
 
 fn column(f: &SourceFile, i: usize, p: &RawParam) -> Result<Column, LoadError> {
@@ -364,6 +412,20 @@ impl Sweep {
             )
         })?;
         let manoeuvre = manoeuvre(&f, &raw.run)?;
+        let lap = matches!(manoeuvre, SweepManoeuvre::Lap { .. });
+        for (key, given) in [
+            ("run.track", raw.run.track.is_some()),
+            ("run.laps", raw.run.laps.is_some()),
+            ("run.grip_share", raw.run.grip_share.is_some()),
+        ] {
+            if given && !lap {
+                return Err(f.error_at_key(
+                    key,
+                    format!("`{}` is only for manoeuvre = \"lap\"", &key[4..]),
+                ));
+            }
+        }
+        let track = raw.run.track.as_ref().map(|t| t.get_ref().clone());
         let speed_mps = quantity(&f, "run.speed", &raw.run.speed, SPEED_UNITS, (1.0, 120.0))?;
         let duration_s = quantity(
             &f,
@@ -393,6 +455,13 @@ impl Sweep {
                     &format!("parameter[{i}].name"),
                     Some(p.name.span()),
                     format!("parameter `{}` is given twice", c.name),
+                ));
+            }
+            if lap && c.param == SweepParam::SteerAmplitudeScale {
+                return Err(f.error(
+                    &format!("parameter[{i}].name"),
+                    Some(p.name.span()),
+                    "steer_amplitude scales a scripted manoeuvre's steering; a lap's driver steers itself",
                 ));
             }
             columns.push(c);
@@ -448,6 +517,7 @@ impl Sweep {
             name,
             vehicle,
             manoeuvre,
+            track,
             speed_mps,
             duration_s,
             spin_sideslip_rad,

@@ -17,14 +17,13 @@
 //! run so the margin is visible. Sideslip is only judged above [`MIN_SPEED_MPS`], where it is
 //! defined.
 //!
-//! **Off-track** needs track edges; the sweep runs scripted manoeuvres on an open, flat road, so
-//! no run is classified off-track (see the crate README: a lap sweep with the autonomous driver
-//! is not built yet).
+//! **Off-track** needs track edges, so only lap runs judge it ([`crate::off_track`]); the
+//! scripted manoeuvres run on an open, flat road with no edges.
 //!
 //! **Diverged**: a non-finite state: a numerical failure of the model, reported as such and never
 //! counted as a vehicle behaviour.
 
-use rigsim_schemas::SweepOutcome;
+use rigsim_schemas::{SweepLapSummary, SweepOutcome, SweepRunSummary};
 
 /// Default spin threshold on |body sideslip| [rad] (10°; see the module doc).
 pub const DEFAULT_SPIN_SIDESLIP_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
@@ -103,6 +102,29 @@ impl Tracker {
 
     pub fn outcome(&self) -> SweepOutcome {
         self.outcome
+    }
+
+    /// The run's summary from what this tracker saw, with `outcome` (this tracker's, or a lap's
+    /// off-track verdict), the steering metrics `(sensitivity [deg/g], torque gradient [Nm/g])`
+    /// of a completed manoeuvre, the digest of the run's channels and a lap's summary.
+    pub fn summary(
+        &self,
+        outcome: SweepOutcome,
+        metrics: Option<(f64, f64)>,
+        channels_digest: u64,
+        lap: Option<SweepLapSummary>,
+    ) -> SweepRunSummary {
+        SweepRunSummary {
+            outcome,
+            simulated_s: self.last_t,
+            max_abs_ay_mps2: self.max_abs_ay,
+            max_abs_sideslip_rad: self.max_abs_sideslip,
+            max_abs_yaw_rate_rad_s: self.max_abs_yaw_rate,
+            steering_sensitivity_deg_per_g: metrics.map(|m| m.0),
+            steering_torque_gradient_nm_per_g: metrics.map(|m| m.1),
+            channels_digest,
+            lap,
+        }
     }
 }
 

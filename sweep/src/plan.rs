@@ -1,16 +1,37 @@
-//! The job list of a sweep: one [`SweepJobSpec`] per row, on the caller's copy of the vehicle.
+//! The job list of a sweep: one [`SweepJobSpec`] per row, on the caller's copy of the vehicle
+//! (and, for a lap sweep, of the track).
 
 use crate::file::{Column, Sweep};
+use crate::lap::TrackBase;
 use crate::run::Base;
-use rigsim_schemas::{SweepJobSpec, SweepParam, SweepSetting};
+use rigsim_schemas::{SweepJobSpec, SweepParam, SweepSetting, SweepTrack};
 use rigsim_vehicle::Spring;
 
 /// Every run of `sweep` on `base`, in row order. Refuses a spring unit that does not fit the
-/// vehicle's spring on that axle (a rotational rate for a coil spring, or the other way round).
-pub fn jobs(sweep: &Sweep, base: &Base) -> Result<Vec<SweepJobSpec>, String> {
+/// vehicle's spring on that axle (a rotational rate for a coil spring, or the other way round),
+/// and a lap sweep without its track loaded (`track`: the sweep file's track, `None` for a
+/// manoeuvre).
+pub fn jobs(
+    sweep: &Sweep,
+    base: &Base,
+    track: Option<&TrackBase>,
+) -> Result<Vec<SweepJobSpec>, String> {
     for c in &sweep.columns {
         check_spring_kind(c, base)?;
     }
+    let track = match (&sweep.track, track) {
+        (None, _) => None,
+        (Some(want), Some(t)) if *want == t.path => Some(SweepTrack {
+            path: t.path.clone(),
+            digest: t.digest,
+        }),
+        (Some(want), t) => {
+            return Err(format!(
+                "the sweep laps {want}, but {} is loaded",
+                t.map_or("no track".into(), |t| t.path.clone())
+            ))
+        }
+    };
     Ok(sweep
         .rows
         .iter()
@@ -30,6 +51,7 @@ pub fn jobs(sweep: &Sweep, base: &Base) -> Result<Vec<SweepJobSpec>, String> {
                     value,
                 })
                 .collect(),
+            track: track.clone(),
         })
         .collect())
 }

@@ -1,5 +1,6 @@
 //! In-process parallel execution: every job on rayon's pool, a progress bar on stderr.
 
+use crate::lap::TrackBase;
 use crate::run::{run_job, Base};
 use rayon::prelude::*;
 use rigsim_schemas::{SweepJobSpec, SweepRunSummary};
@@ -27,11 +28,17 @@ pub fn progress_bar(n: usize, what: &str) -> indicatif::ProgressBar {
 }
 
 /// Runs every job on rayon's global pool, results in job order.
-pub fn run_all(base: &Base, jobs: &[SweepJobSpec], bar: &indicatif::ProgressBar) -> Vec<RunResult> {
+/// `track`: a lap sweep's track (`None` for manoeuvres).
+pub fn run_all(
+    base: &Base,
+    track: Option<&TrackBase>,
+    jobs: &[SweepJobSpec],
+    bar: &indicatif::ProgressBar,
+) -> Vec<RunResult> {
     let out = jobs
         .par_iter()
         .map(|j| {
-            let r = run_job(base, j).map_err(|e| e.to_string());
+            let r = run_job(base, track, j).map_err(|e| e.to_string());
             bar.inc(1);
             r
         })

@@ -1,10 +1,12 @@
 //! One run of a sweep: the vehicle's setup with the job's changes, driven through the job's
 //! manoeuvre by the speed-holding driver (rigsim-physics `manoeuvre.rs`), followed tick by tick
-//! by the [`Tracker`]. Deterministic: the same job on the same vehicle data gives a bit-identical
+//! by the [`Tracker`] — or, for a lap job, round the job's track by the autonomous driver
+//! ([`crate::lap`]). Deterministic: the same job on the same vehicle data gives a bit-identical
 //! [`SweepRunSummary`] in any process on any thread (no clock, no shared state, no noise: the
 //! measurement chain's noise is seeded with 0 and the F312's options have none).
 
 use crate::digest::{vehicle_digest, Fnv};
+use crate::lap::{run_lap, TrackBase};
 use crate::outcome::{Sample, Tracker};
 use rigsim_physics::manoeuvre::{run_observed, Manoeuvre, RunSpec};
 use rigsim_physics::metrics::{steering_metrics, Selection};
@@ -31,6 +33,14 @@ pub enum JobError {
     #[error("vehicle {vehicle}: this copy's data differs from the caller's (digest {ours:016x}, the job's {theirs:016x}); copy the same vehicle directory to every PC")]
     OtherData {
         vehicle: String,
+        ours: u64,
+        theirs: u64,
+    },
+    #[error("track {track}: {message}")]
+    Track { track: String, message: String },
+    #[error("track {track}: this copy's file differs from the caller's (digest {ours:016x}, the job's {theirs:016x}); copy the same tracks/ to every PC")]
+    OtherTrack {
+        track: String,
         ours: u64,
         theirs: u64,
     },
@@ -112,8 +122,9 @@ fn with_rate(spring: Spring, si: f64) -> Spring {
 }
 
 /// The physics crate's run of a job: its manoeuvre (amplitude scaled by the job's
-/// `SteerAmplitudeScale`, degrees at this edge as manoeuvre.rs takes them), speed and duration.
-pub fn run_spec(spec: &SweepJobSpec) -> RunSpec {
+/// `SteerAmplitudeScale`, degrees at this edge as manoeuvre.rs takes them), speed and duration;
+/// `None` for a lap job, which has no scripted steering ([`crate::lap`] runs it).
+pub fn run_spec(spec: &SweepJobSpec) -> Option<RunSpec> {
     let k = spec
         .settings
         .iter()
@@ -147,17 +158,54 @@ pub fn run_spec(spec: &SweepJobSpec) -> RunSpec {
             amplitude_deg: deg(amplitude_rad),
             freq_hz,
         },
+        // a lap has no scripted steering: crate::lap runs it
+        SweepManoeuvre::Lap { .. } => return None,
     };
-    RunSpec {
+    Some(RunSpec {
         manoeuvre,
         speed_kmh: spec.speed_mps * 3.6,
         duration_s: spec.duration_s,
         log_hz: LOG_HZ,
-    }
+    })
 }
 
-/// Runs one job on `base` (which must be the job's vehicle: its digest is checked).
-pub fn run_job(base: &Base, spec: &SweepJobSpec) -> Result<SweepRunSummary, JobError> {
+/// Checks that `track` is the lap job's track (path and digest).
+fn check_track<'a>(
+    track: Option<&'a TrackBase>,
+    spec: &SweepJobSpec,
+) -> Result<&'a TrackBase, JobError> {
+    let Some(want) = &spec.track else {
+        return Err(JobError::Setting(
+            "a lap job without a track (SweepJobSpec.track)".into(),
+        ));
+    };
+    let Some(have) = track.filter(|t| t.path == want.path) else {
+        return Err(JobError::Track {
+            track: want.path.clone(),
+            message: format!(
+                "not loaded here (loaded: {})",
+                track.map_or("none".into(), |t| t.path.clone())
+            ),
+        });
+    };
+    if have.digest != want.digest {
+        return Err(JobError::OtherTrack {
+            track: want.path.clone(),
+            ours: have.digest,
+            theirs: want.digest,
+        });
+    }
+    Ok(have)
+}
+
+/// Runs one job on `base` (which must be the job's vehicle: its digest is checked) and, for a
+/// lap job, on `track` (which must be the job's track: path and digest are checked; `None` for
+/// scripted manoeuvres).
+pub fn run_job(
+    base: &Base,
+    track: Option<&TrackBase>,
+    spec: &SweepJobSpec,
+) -> Result<SweepRunSummary, JobError> {
     if spec.vehicle != base.name {
         return Err(JobError::Vehicle {
             vehicle: spec.vehicle.clone(),
@@ -171,10 +219,13 @@ pub fn run_job(base: &Base, spec: &SweepJobSpec) -> Result<SweepRunSummary, JobE
             theirs: spec.vehicle_digest,
         });
     }
+    let Some(run) = run_spec(spec) else {
+        return run_lap(base, check_track(track, spec)?, spec);
+    };
     let setup = apply(&base.setup, &spec.settings)?;
     let mut model = Model::new(setup).map_err(|e| JobError::Model(e.to_string()))?;
     let mut tracker = Tracker::new(spec.spin_sideslip_rad);
-    let ch = run_observed(&mut model, &run_spec(spec), 0, &mut |s: &ModelState| {
+    let ch = run_observed(&mut model, &run, 0, &mut |s: &ModelState| {
         tracker.observe(&Sample {
             t: s.t,
             vx: s.velocity[0],
@@ -208,14 +259,15 @@ pub fn run_job(base: &Base, spec: &SweepJobSpec) -> Result<SweepRunSummary, JobE
         }
         _ => None,
     };
-    Ok(SweepRunSummary {
+    Ok(tracker.summary(
         outcome,
-        simulated_s: tracker.last_t,
-        max_abs_ay_mps2: tracker.max_abs_ay,
-        max_abs_sideslip_rad: tracker.max_abs_sideslip,
-        max_abs_yaw_rate_rad_s: tracker.max_abs_yaw_rate,
-        steering_sensitivity_deg_per_g: metrics.map(|m| m.steering_sensitivity.gradient),
-        steering_torque_gradient_nm_per_g: metrics.map(|m| m.steering_torque_gradient.gradient),
-        channels_digest: h.finish(),
-    })
+        metrics.map(|m| {
+            (
+                m.steering_sensitivity.gradient,
+                m.steering_torque_gradient.gradient,
+            )
+        }),
+        h.finish(),
+        None,
+    ))
 }

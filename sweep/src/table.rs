@@ -32,13 +32,20 @@ pub struct Row {
     pub values: Vec<f64>,
     /// "Yes" when the motion was completed.
     pub solution: &'static str,
-    /// "success", "spin at 2.41 s", "diverged at ...", or "error: ...".
+    /// "success", "spin at 2.41 s", "off track at 12.30 s", "diverged at ...", or "error: ...".
     pub outcome: String,
     pub max_abs_ay_g: Option<f64>,
     pub max_abs_sideslip_deg: Option<f64>,
     pub max_abs_yaw_rate_deg_s: Option<f64>,
     pub steering_sensitivity_deg_per_g: Option<f64>,
     pub steering_torque_gradient_nm_per_g: Option<f64>,
+    /// A lap run's distance along the centreline [m].
+    pub distance_m: Option<f64>,
+    /// A lap run's timed laps and fastest of them [s].
+    pub laps: Option<u32>,
+    pub best_lap_s: Option<f64>,
+    /// A lap run's largest |offset| of the CG from the centreline [m].
+    pub max_abs_offset_m: Option<f64>,
     pub channels_digest: Option<String>,
 }
 
@@ -50,6 +57,8 @@ pub struct Table {
     /// The run, in words (manoeuvre, speed, duration).
     pub run: String,
     pub spin_sideslip_deg: f64,
+    /// A lap sweep (the lap columns replace the steering metrics).
+    pub lap: bool,
     /// "name [unit]" of each parameter column.
     pub columns: Vec<String>,
     pub rows: Vec<Row>,
@@ -80,6 +89,16 @@ fn describe(s: &Sweep) -> String {
             amplitude_rad,
             freq_hz,
         } => format!("sine sweep {} deg to {} Hz", d(amplitude_rad), num(freq_hz)),
+        SweepManoeuvre::Lap { grip_share, laps } => {
+            return format!(
+                "laps of {} by the autonomous driver at {} % of the grip from a rolling start at {} km/h, {} s{}",
+                s.track.as_deref().unwrap_or("?"),
+                num(grip_share * 100.0),
+                num((s.speed_mps * 3.6 * 1e6).round() / 1e6),
+                num(s.duration_s),
+                laps.map_or(String::new(), |n| format!(" or {n} timed lap(s)"))
+            )
+        }
     };
     format!(
         "{m}, {} km/h, {} s",
@@ -114,12 +133,19 @@ impl Table {
                             SweepOutcome::Success => "success".into(),
                             SweepOutcome::Spin { t_s, .. } => format!("spin at {t_s:.2} s"),
                             SweepOutcome::Diverged { t_s } => format!("diverged at {t_s:.3} s"),
+                            SweepOutcome::OffTrack { t_s, .. } => {
+                                format!("off track at {t_s:.2} s")
+                            }
                         },
                         max_abs_ay_g: Some(s.max_abs_ay_mps2 / G),
                         max_abs_sideslip_deg: Some(s.max_abs_sideslip_rad.to_degrees()),
                         max_abs_yaw_rate_deg_s: Some(s.max_abs_yaw_rate_rad_s.to_degrees()),
                         steering_sensitivity_deg_per_g: s.steering_sensitivity_deg_per_g,
                         steering_torque_gradient_nm_per_g: s.steering_torque_gradient_nm_per_g,
+                        distance_m: s.lap.map(|l| l.distance_m),
+                        laps: s.lap.map(|l| l.laps),
+                        best_lap_s: s.lap.and_then(|l| l.best_lap_s),
+                        max_abs_offset_m: s.lap.map(|l| l.max_abs_offset_m),
                         channels_digest: Some(format!("{:016x}", s.channels_digest)),
                     },
                     Err(e) => Row {
@@ -132,6 +158,10 @@ impl Table {
                         max_abs_yaw_rate_deg_s: None,
                         steering_sensitivity_deg_per_g: None,
                         steering_torque_gradient_nm_per_g: None,
+                        distance_m: None,
+                        laps: None,
+                        best_lap_s: None,
+                        max_abs_offset_m: None,
                         channels_digest: None,
                     },
                 }
@@ -142,6 +172,7 @@ impl Table {
             vehicle: sweep.vehicle.clone(),
             run: describe(sweep),
             spin_sideslip_deg: sweep.spin_sideslip_rad.to_degrees(),
+            lap: matches!(sweep.manoeuvre, SweepManoeuvre::Lap { .. }),
             columns: sweep
                 .columns
                 .iter()
@@ -158,16 +189,41 @@ impl Table {
         "SS [deg/g]",
         "TG [Nm/g]",
     ];
+    /// A lap sweep's columns after max|r| (no steering metrics over a lap).
+    const LAP_HEADERS: [&'static str; 4] =
+        ["max|offset| [m]", "distance [m]", "laps", "best lap [s]"];
 
-    fn metric_cells(r: &Row) -> [String; 5] {
+    fn headers(&self) -> Vec<&'static str> {
+        let mut h = Self::METRIC_HEADERS[..3].to_vec();
+        if self.lap {
+            h.extend(Self::LAP_HEADERS);
+        } else {
+            h.extend(&Self::METRIC_HEADERS[3..]);
+        }
+        h
+    }
+
+    fn metric_cells(&self, r: &Row) -> Vec<String> {
         let f = |v: Option<f64>, d: usize| v.map_or("-".into(), |v| format!("{v:.d$}"));
-        [
+        let mut c = vec![
             f(r.max_abs_ay_g, 2),
             f(r.max_abs_sideslip_deg, 2),
             f(r.max_abs_yaw_rate_deg_s, 1),
-            f(r.steering_sensitivity_deg_per_g, 3),
-            f(r.steering_torque_gradient_nm_per_g, 3),
-        ]
+        ];
+        if self.lap {
+            c.extend([
+                f(r.max_abs_offset_m, 2),
+                f(r.distance_m, 0),
+                r.laps.map_or("-".into(), |n| n.to_string()),
+                f(r.best_lap_s, 3),
+            ]);
+        } else {
+            c.extend([
+                f(r.steering_sensitivity_deg_per_g, 3),
+                f(r.steering_torque_gradient_nm_per_g, 3),
+            ]);
+        }
+        c
     }
 
     /// Plain-text table, columns aligned.
@@ -176,14 +232,14 @@ impl Table {
         head.extend(self.columns.iter().cloned());
         head.push("Solution".into());
         head.push("outcome".into());
-        head.extend(Self::METRIC_HEADERS.iter().map(|s| s.to_string()));
+        head.extend(self.headers().iter().map(|s| s.to_string()));
         let mut cells: Vec<Vec<String>> = vec![head];
         for r in &self.rows {
             let mut c = vec![r.run.to_string()];
             c.extend(r.values.iter().map(|v| num(*v)));
             c.push(r.solution.into());
             c.push(r.outcome.clone());
-            c.extend(Self::metric_cells(r));
+            c.extend(self.metric_cells(r));
             cells.push(c);
         }
         let n = cells[0].len();
@@ -199,11 +255,19 @@ impl Table {
         let mut out = String::new();
         let _ = writeln!(
             out,
-            "sweep {} on {}: {}; spin when |body sideslip| > {} deg",
+            "sweep {} on {}: {}; spin when |body sideslip| > {} deg{}",
             self.sweep,
             self.vehicle,
             self.run,
-            num(self.spin_sideslip_deg)
+            num(self.spin_sideslip_deg),
+            if self.lap {
+                format!(
+                    "; off track when the CG is beyond the edge by half the wider axle track for {} s",
+                    num(crate::off_track::OFF_TRACK_HOLD_S)
+                )
+            } else {
+                String::new()
+            }
         );
         for r in &cells {
             let line: Vec<String> = r
@@ -236,6 +300,10 @@ impl Table {
                 "max_abs_yaw_rate [deg/s]",
                 "steering_sensitivity [deg/g]",
                 "steering_torque_gradient [Nm/g]",
+                "max_abs_offset [m]",
+                "distance [m]",
+                "laps",
+                "best_lap [s]",
                 "channels_digest",
             ]
             .map(String::from),
@@ -260,6 +328,10 @@ impl Table {
             c.push(opt(r.max_abs_yaw_rate_deg_s));
             c.push(opt(r.steering_sensitivity_deg_per_g));
             c.push(opt(r.steering_torque_gradient_nm_per_g));
+            c.push(opt(r.max_abs_offset_m));
+            c.push(opt(r.distance_m));
+            c.push(r.laps.map_or(String::new(), |n| n.to_string()));
+            c.push(opt(r.best_lap_s));
             c.push(r.channels_digest.clone().unwrap_or_default());
             out.push_str(&c.join(","));
             out.push('\n');

@@ -49,8 +49,8 @@ values = [100, 0]
 fn no_rear_downforce_spins_the_base_balance_does_not() {
     let s = sweep(BALANCE);
     let b = base();
-    let jobs = plan::jobs(&s, &b).unwrap();
-    let r: Vec<_> = run_all(&b, &jobs, &indicatif::ProgressBar::hidden())
+    let jobs = plan::jobs(&s, &b, None).unwrap();
+    let r: Vec<_> = run_all(&b, None, &jobs, &indicatif::ProgressBar::hidden())
         .into_iter()
         .map(Result::unwrap)
         .collect();
@@ -75,12 +75,12 @@ fn no_rear_downforce_spins_the_base_balance_does_not() {
 fn runs_are_deterministic() {
     let s = sweep(BALANCE);
     let b = base();
-    let jobs = plan::jobs(&s, &b).unwrap();
-    let one = run_job(&b, &jobs[0]).unwrap();
-    let again = run_job(&b, &jobs[0]).unwrap();
+    let jobs = plan::jobs(&s, &b, None).unwrap();
+    let one = run_job(&b, None, &jobs[0]).unwrap();
+    let again = run_job(&b, None, &jobs[0]).unwrap();
     assert_eq!(one, again);
     let many: Vec<_> = [jobs[1].clone(), jobs[0].clone(), jobs[0].clone()].to_vec();
-    let pooled = run_all(&b, &many, &indicatif::ProgressBar::hidden());
+    let pooled = run_all(&b, None, &many, &indicatif::ProgressBar::hidden());
     assert_eq!(pooled[1].as_ref().unwrap(), &one);
     assert_eq!(pooled[2].as_ref().unwrap(), &one);
     assert_ne!(
@@ -94,9 +94,9 @@ fn runs_are_deterministic() {
 fn other_vehicle_data_is_refused() {
     let s = sweep(BALANCE);
     let b = base();
-    let mut job = plan::jobs(&s, &b).unwrap().remove(0);
+    let mut job = plan::jobs(&s, &b, None).unwrap().remove(0);
     job.vehicle_digest ^= 1;
-    let e = run_job(&b, &job).unwrap_err().to_string();
+    let e = run_job(&b, None, &job).unwrap_err().to_string();
     assert!(e.contains("differs from the caller's"), "{e}");
 }
 
@@ -137,8 +137,8 @@ fn spring_settings_set_the_vehicle_springs() {
 fn thesis_table_rows_follow_vehicle_dynamics() {
     let s = Sweep::load(&root().join("sweeps/thesis-table-6-7.toml")).unwrap();
     let b = base();
-    let jobs = plan::jobs(&s, &b).unwrap();
-    let r: Vec<_> = run_all(&b, &jobs, &indicatif::ProgressBar::hidden())
+    let jobs = plan::jobs(&s, &b, None).unwrap();
+    let r: Vec<_> = run_all(&b, None, &jobs, &indicatif::ProgressBar::hidden())
         .into_iter()
         .map(Result::unwrap)
         .collect();

@@ -136,7 +136,7 @@ fn spring_unit_must_fit_the_vehicle_spring_kind() {
     ))
     .unwrap();
     let base = Base::load(&root().join("vehicles"), "f312").unwrap();
-    let e = plan::jobs(&s, &base).unwrap_err();
+    let e = plan::jobs(&s, &base, None).unwrap_err();
     assert!(
         e.contains("front spring, which is rotational") && e.contains("N*m/deg"),
         "{e}"
