@@ -5,10 +5,10 @@
 //! ([`EdgeWatch`]). The driver plans at the job's fixed grip share with no variability, so a
 //! job gives bit-identical results in any process.
 //!
-//! The driver does not yet complete every lap it starts (it may run wide or slow where a
-//! faster line exists): a lap sweep with a fixed duration measures how far each setup gets and
-//! whether it stays on the road in that time, and gives a lap time only where a lap was
-//! completed.
+//! The driver follows the centreline (no racing line) and does not lap every car (it can spin
+//! or run wide with a car it misjudges): a lap sweep with a fixed duration measures how far each
+//! setup gets and whether it stays on the road in that time, and gives a lap time only where a
+//! timed lap was completed.
 
 use crate::digest::Fnv;
 use crate::off_track::{margin_m, EdgeWatch, OFF_TRACK_HOLD_S};
