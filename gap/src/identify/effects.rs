@@ -99,6 +99,22 @@ fn set(key: &str, value: f64, unit: &'static str) -> Setting {
     }
 }
 
+/// `start` with each of `cands` set to its parameter in `p` (one each), and the options-file
+/// keys they set: what every evaluation of a candidate (or pair) runs.
+pub fn with_candidates(
+    start: &Options,
+    ctx: &SplitContext,
+    cands: &[&Candidate],
+    p: &[f64],
+) -> (Options, Vec<Setting>) {
+    let mut o = start.clone();
+    let mut settings = Vec::new();
+    for (c, v) in cands.iter().zip(p) {
+        settings.extend((c.apply)(&mut o, ctx, *v));
+    }
+    (o, settings)
+}
+
 /// The library, in report order: physics first, then the measurement chain.
 pub fn library() -> Vec<Candidate> {
     use Family::*;

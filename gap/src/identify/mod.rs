@@ -239,12 +239,7 @@ struct Evaluator<'a> {
 impl Evaluator<'_> {
     /// The options with `cands` set to `p` (one parameter each).
     fn options(&self, cands: &[&Candidate], p: &[f64]) -> (Options, Vec<Setting>) {
-        let mut o = self.setup.options.clone();
-        let mut settings = Vec::new();
-        for (c, v) in cands.iter().zip(p) {
-            settings.extend((c.apply)(&mut o, &self.ctx, *v));
-        }
-        (o, settings)
+        effects::with_candidates(&self.setup.options, &self.ctx, cands, p)
     }
 
     fn evaluate(&self, cands: &[&Candidate], p: &[f64]) -> anyhow::Result<(Vec<f64>, Extra)> {

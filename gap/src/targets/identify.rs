@@ -160,12 +160,7 @@ impl Problem<'_> {
     }
 
     fn options(&self, cands: &[&Candidate], p: &[f64]) -> (Options, Vec<Setting>) {
-        let mut o = self.setup.options.clone();
-        let mut settings = Vec::new();
-        for (c, v) in cands.iter().zip(p) {
-            settings.extend((c.apply)(&mut o, &self.ctx, *v));
-        }
-        (o, settings)
+        crate::identify::effects::with_candidates(&self.setup.options, &self.ctx, cands, p)
     }
 
     fn values(&self, cands: &[&Candidate], p: &[f64]) -> anyhow::Result<Vec<Vec<f64>>> {
