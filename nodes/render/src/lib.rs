@@ -16,9 +16,11 @@ pub mod calibration;
 pub mod cylinder;
 pub mod error;
 pub mod frustum;
+pub mod image;
 pub mod mpcdi;
 pub mod projector;
 pub mod room;
+pub mod scene;
 pub mod screen_file;
 pub mod warp;
 
@@ -26,5 +28,6 @@ pub use calibration::{Calibration, Region};
 pub use cylinder::Cylinder;
 pub use error::ScreenFileError;
 pub use frustum::Frustum;
+pub use image::Image;
 pub use projector::{Mount, Projector};
 pub use room::{BlendSettings, Room};
