@@ -1,4 +1,6 @@
-//! Screen and projector geometry of the rig's projection room (pure: no GPU, no window, no bus).
+//! Screen and projector geometry of the rig's projection room (pure: no GPU, no window, no bus),
+//! the warp-and-blend pass on the CPU ([`warp_pass`]), and the wgpu renderer ([`gpu`], feature
+//! `gpu`, on by default).
 //!
 //! The thesis's room (§2.2.4–2.2.5) projects the driver's view with three short-throw projectors
 //! onto one curved screen; a commercial warper did the warping and blending there. This crate
@@ -16,6 +18,8 @@ pub mod calibration;
 pub mod cylinder;
 pub mod error;
 pub mod frustum;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 pub mod image;
 pub mod mpcdi;
 pub mod projector;
@@ -23,6 +27,7 @@ pub mod room;
 pub mod scene;
 pub mod screen_file;
 pub mod warp;
+pub mod warp_pass;
 
 pub use calibration::{Calibration, Region};
 pub use cylinder::Cylinder;

@@ -1,0 +1,16 @@
+//! The wgpu renderer, headless: channel views drawn from meshes, then the warp-and-blend pass
+//! per projector, read back as [`Image`](crate::Image)s (feature `gpu`).
+//!
+//! Vulkan only; on a machine without a GPU, Mesa's software driver lavapipe
+//! (`apt-get install mesa-vulkan-drivers`) serves, as in CI.
+
+mod context;
+mod readback;
+mod renderer;
+mod view;
+mod warp;
+
+pub use context::{Gpu, GpuError};
+pub use renderer::Renderer;
+pub use view::{GpuMesh, ViewPass, VIEW_FORMAT};
+pub use warp::{WarpPass, OUTPUT_FORMAT};

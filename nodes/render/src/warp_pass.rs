@@ -1,0 +1,195 @@
+//! The warp-and-blend pass on the CPU: the reference the GPU pass (`gpu::warp`) is checked
+//! against (issue 20 §3), and a fallback where no GPU is at hand.
+//!
+//! # The pass (the GPU shader `gpu/warp.wgsl` does the same)
+//!
+//! For each projector pixel `i` (row-major from the top) of a [`Region`]:
+//!
+//! 1. `(u, v) = region.warp[i]`. If either is NaN (the pixel lights no screen) the output is
+//!    black: `(0, 0, 0, 255)`.
+//! 2. The view (`W × H` texels, 8-bit codes `c`) is sampled **bilinearly at texel coordinates
+//!    `(u·W − 0.5, v·H − 0.5)`** (texel centres at half-integers, as a GPU's linear sampler
+//!    with normalised coordinates does): the four texels around it weighted by the fractional
+//!    parts, indices clamped to the image (**clamp to edge**). The result `s` is in code units
+//!    (0–255), per R, G, B.
+//! 3. `a = region.alpha[i] / (2^bit_depth − 1)`, the blend weight as stored (gamma-encoded).
+//! 4. Output code = `round(a · s)` (to nearest, halves up), alpha channel 255.
+//!
+//! # Why codes times encoded alpha is right
+//!
+//! The views are rendered into an 8-bit **Unorm** target whose codes are already in the
+//! projector's power-law encoding: the view shader writes `linear^(1/γ)` with γ =
+//! [`Calibration::gamma`](crate::Calibration::gamma) (2.2), and the projector decodes
+//! `code^γ`. The alpha maps carry `w^(1/γ)` with the same γ (MPCDI `gammaEmbedded`). So
+//! `code · alpha = linear^(1/γ) · w^(1/γ) = (linear · w)^(1/γ) = encode(linear · w)`: the
+//! projector emits `linear · w`, and overlapping projectors' weights sum to one in light. This
+//! holds only for a pure power law: an sRGB target (linear segment near black, decoded by the
+//! sampler before filtering) would make the product differ from `encode(linear · w)` near black
+//! and would need a decode–multiply–encode per pixel; with a Unorm target in the projector's
+//! own encoding the pass is one multiply. (Bilinear filtering then interpolates encoded values,
+//! as commercial warpers do; the view is rendered at about the projector's resolution, so the
+//! difference from filtering in light is small.)
+//!
+//! Black-level lift (`Region::beta`, off for the room) is not applied by this pass.
+
+use rayon::prelude::*;
+
+use crate::blend::max_code;
+use crate::calibration::Region;
+use crate::image::Image;
+
+/// Warps and blends a channel's rendered `view` for `region`'s projector: a
+/// `region.width × region.height` image (see the module doc for the exact pass). `bit_depth` is
+/// the alpha map's ([`Calibration::bit_depth`](crate::Calibration::bit_depth)). Rows run in
+/// parallel (rayon).
+pub fn warp_blend_cpu(view: &Image, region: &Region, bit_depth: u8) -> Image {
+    let (w, h) = (region.width as usize, region.height as usize);
+    assert_eq!(region.warp.len(), w * h, "warp map size");
+    assert_eq!(region.alpha.len(), w * h, "alpha map size");
+    assert_eq!(
+        view.rgba8.len(),
+        view.width as usize * view.height as usize * 4,
+        "view size"
+    );
+    let scale = 1.0 / max_code(bit_depth) as f32;
+    let mut out = Image::black(region.width, region.height);
+    out.rgba8
+        .par_chunks_exact_mut(w * 4)
+        .enumerate()
+        .for_each(|(y, row)| {
+            for (x, px) in row.chunks_exact_mut(4).enumerate() {
+                let i = y * w + x;
+                let [u, v] = region.warp[i];
+                if u.is_nan() || v.is_nan() {
+                    continue; // already black, alpha 255
+                }
+                let a = f32::from(region.alpha[i]) * scale;
+                let s = sample_bilinear(view, u, v);
+                for c in 0..3 {
+                    px[c] = (a * s[c] + 0.5).floor().clamp(0.0, 255.0) as u8;
+                }
+            }
+        });
+    out
+}
+
+/// Bilinear sample of `view`'s R, G, B codes at normalised `(u, v)` (texel coordinates
+/// `(u·W − 0.5, v·H − 0.5)`, clamp to edge), in code units 0–255.
+pub fn sample_bilinear(view: &Image, u: f32, v: f32) -> [f32; 3] {
+    let (wv, hv) = (view.width as i64, view.height as i64);
+    let sx = u * wv as f32 - 0.5;
+    let sy = v * hv as f32 - 0.5;
+    let (x0f, y0f) = (sx.floor(), sy.floor());
+    let (fx, fy) = (sx - x0f, sy - y0f);
+    let clamp_x = |x: i64| x.clamp(0, wv - 1) as usize;
+    let clamp_y = |y: i64| y.clamp(0, hv - 1) as usize;
+    let (x0, y0) = (x0f as i64, y0f as i64);
+    let (xa, xb) = (clamp_x(x0), clamp_x(x0 + 1));
+    let (ya, yb) = (clamp_y(y0), clamp_y(y0 + 1));
+    let stride = view.width as usize * 4;
+    let texel = |x: usize, y: usize, c: usize| f32::from(view.rgba8[y * stride + x * 4 + c]);
+    let mut s = [0.0f32; 3];
+    for (c, sc) in s.iter_mut().enumerate() {
+        let top = texel(xa, ya, c) * (1.0 - fx) + texel(xb, ya, c) * fx;
+        let bottom = texel(xa, yb, c) * (1.0 - fx) + texel(xb, yb, c) * fx;
+        *sc = top * (1.0 - fy) + bottom * fy;
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::blend::encode;
+    use crate::frustum::Frustum;
+
+    /// A `w × h` region whose every pixel has warp `uv` and alpha code `alpha`.
+    fn region(w: u32, h: u32, uv: [f32; 2], alpha: u16) -> Region {
+        let n = (w * h) as usize;
+        Region {
+            id: "test".into(),
+            width: w,
+            height: h,
+            frustum: Frustum {
+                yaw_deg: 0.0,
+                pitch_deg: 0.0,
+                roll_deg: 0.0,
+                left_deg: -30.0,
+                right_deg: 30.0,
+                up_deg: 20.0,
+                down_deg: -20.0,
+            },
+            warp: vec![uv; n],
+            points: vec![[0.0; 3]; n],
+            alpha: vec![alpha; n],
+            beta: None,
+        }
+    }
+
+    fn uniform(w: u32, h: u32, code: u8) -> Image {
+        let mut im = Image::black(w, h);
+        for px in im.rgba8.chunks_exact_mut(4) {
+            px[..3].copy_from_slice(&[code; 3]);
+        }
+        im
+    }
+
+    #[test]
+    fn uniform_view_times_half_weight_in_light() {
+        // Weight 0.5 in light, 16-bit, γ 2.2: 0.5^(1/2.2) = 0.729740, · 65535 = 47823.5 → 47824.
+        let a = encode(0.5, 2.2, 16);
+        assert_eq!(a, 47824);
+        let out = warp_blend_cpu(&uniform(8, 4, 200), &region(3, 2, [0.3, 0.6], a), 16);
+        // 200 · 47824 / 65535 = 145.95 → 146, on every pixel; the projector then emits
+        // (146/255)^2.2 ≈ 0.293 ≈ 0.5 · (200/255)^2.2 = 0.293 of full light.
+        for y in 0..2 {
+            for x in 0..3 {
+                assert_eq!(out.pixel(x, y), [146, 146, 146, 255]);
+            }
+        }
+    }
+
+    #[test]
+    fn off_screen_pixels_are_black() {
+        let mut r = region(2, 1, [0.5, 0.5], 65535);
+        r.warp[1] = [f32::NAN, f32::NAN];
+        let out = warp_blend_cpu(&uniform(4, 4, 90), &r, 16);
+        assert_eq!(out.pixel(0, 0), [90, 90, 90, 255]);
+        assert_eq!(out.pixel(1, 0), [0, 0, 0, 255]);
+    }
+
+    /// A 4 × 2 view: red ramps along x (0, 100, 200, 250), green along y (0, 80), blue 0.
+    fn ramp() -> Image {
+        let mut im = Image::black(4, 2);
+        for y in 0..2 {
+            for x in 0..4 {
+                let i = (y * 4 + x) * 4;
+                im.rgba8[i] = [0, 100, 200, 250][x];
+                im.rgba8[i + 1] = [0, 80][y];
+            }
+        }
+        im
+    }
+
+    #[test]
+    fn ramp_is_interpolated_between_texel_centres() {
+        // u = 0.4375: x = 0.4375 · 4 − 0.5 = 1.25, a quarter from texel 1 (100) to 2 (200):
+        // 125. v = 0.5: y = 0.5 · 2 − 0.5 = 0.5, halfway from row 0 (0) to row 1 (80): 40.
+        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.4375, 0.5], 65535), 16);
+        assert_eq!(out.pixel(0, 0), [125, 40, 0, 255]);
+        // Halved alpha code at 8 bits: 128/255 · (125, 40) = (62.75, 20.08) → (63, 20).
+        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.4375, 0.5], 128), 8);
+        assert_eq!(out.pixel(0, 0), [63, 20, 0, 255]);
+    }
+
+    #[test]
+    fn samples_beyond_the_edge_clamp_to_the_edge_texels() {
+        // u = 0.99: x = 3.46, between texel 3 and a clamped texel 3: 250. v = 0.1: y = −0.3,
+        // between a clamped row 0 and row 0: 0. u = 0.05: x = −0.3 → texel 0: 0; v = 0.95:
+        // y = 1.4 → row 1: 80.
+        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.99, 0.1], 65535), 16);
+        assert_eq!(out.pixel(0, 0), [250, 0, 0, 255]);
+        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.05, 0.95], 65535), 16);
+        assert_eq!(out.pixel(0, 0), [0, 80, 0, 255]);
+    }
+}
