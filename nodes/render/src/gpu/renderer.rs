@@ -61,22 +61,12 @@ impl Renderer {
     /// Draws `meshes` into every channel's view, channel `k` with `view_projections[k]`
     /// (clip ← the meshes' frame), and waits for it.
     pub fn render_views(&self, meshes: &[&GpuMesh], view_projections: &[Matrix4<f32>]) {
-        let mut encoder = self.encoder();
-        self.views
-            .record(&self.gpu, &mut encoder, meshes, view_projections);
-        self.gpu.queue.submit([encoder.finish()]);
-        self.gpu.wait();
+        self.views.render(&self.gpu, meshes, view_projections);
     }
 
     /// The channel views as last rendered.
     pub fn read_views(&self) -> Vec<Image> {
-        let mut encoder = self.encoder();
-        for ch in &self.views.channels {
-            ch.readback.copy(&mut encoder, &ch.colour);
-        }
-        self.gpu.queue.submit([encoder.finish()]);
-        let r: Vec<_> = self.views.channels.iter().map(|c| &c.readback).collect();
-        read_all(&self.gpu, &r)
+        self.views.read(&self.gpu)
     }
 
     /// The warp-and-blend pass over the views as last rendered: one image per projector.

@@ -4,8 +4,9 @@
 use nalgebra::Matrix4;
 use wgpu::util::DeviceExt;
 
-use super::readback::Readback;
+use super::readback::{read_all, Readback};
 use super::Gpu;
+use crate::image::Image;
 use crate::scene::Mesh;
 
 /// The views' colour format: 8-bit codes in the projector's power-law encoding, written by the
@@ -233,6 +234,29 @@ impl ViewPass {
             b: e(linear[2]),
             a: 1.0,
         };
+    }
+
+    /// Draws (see [`ViewPass::record`]), submits and waits.
+    pub fn render(&self, gpu: &Gpu, meshes: &[&GpuMesh], view_projections: &[Matrix4<f32>]) {
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        self.record(gpu, &mut encoder, meshes, view_projections);
+        gpu.queue.submit([encoder.finish()]);
+        gpu.wait();
+    }
+
+    /// Reads every channel's view back (after its drawing was submitted).
+    pub fn read(&self, gpu: &Gpu) -> Vec<Image> {
+        let mut encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None });
+        for ch in &self.channels {
+            ch.readback.copy(&mut encoder, &ch.colour);
+        }
+        gpu.queue.submit([encoder.finish()]);
+        let r: Vec<_> = self.channels.iter().map(|c| &c.readback).collect();
+        read_all(gpu, &r)
     }
 
     /// Records, per channel `k`, a clear to the sky and every mesh drawn with
