@@ -13,6 +13,7 @@
 //! Frame everywhere: the rig frame, metres, x forward, y left, z up (ISO 8855-like), origin as
 //! the screen file says (`rig/screen-f312-room.toml`: on the floor below the eye).
 
+pub mod bench;
 pub mod blend;
 pub mod calibration;
 pub mod cylinder;

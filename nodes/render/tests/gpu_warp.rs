@@ -8,42 +8,10 @@ mod common;
 use std::time::Instant;
 
 use nalgebra::Matrix4;
+use rigsim_render::bench::test_card;
 use rigsim_render::gpu::Renderer;
-use rigsim_render::scene::{Mesh, Vertex};
 use rigsim_render::warp_pass::warp_blend_cpu;
 use rigsim_render::Calibration;
-
-/// A test card in clip space (drawn with the identity matrix): 32 × 20 cells, each its own
-/// quad with a different colour at each corner (smooth gradients inside, sharp steps between
-/// cells), so the sampler is checked on both. Colours from a fixed integer hash.
-fn test_card() -> Mesh {
-    let (nx, ny) = (32, 20);
-    let mut mesh = Mesh::default();
-    let colour = |i: u32| {
-        let h = i.wrapping_mul(2_654_435_761).rotate_left(13) ^ 0x9e37_79b9;
-        let c = |s: u32| ((h >> s) & 0xff) as f32 / 255.0;
-        [c(0), c(8), c(16)]
-    };
-    for j in 0..ny {
-        for i in 0..nx {
-            let x = |i: u32| -1.0 + 2.0 * i as f32 / nx as f32;
-            let y = |j: u32| -1.0 + 2.0 * j as f32 / ny as f32;
-            let base = mesh.vertices.len() as u32;
-            for (k, (a, b)) in [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)]
-                .into_iter()
-                .enumerate()
-            {
-                mesh.vertices.push(Vertex {
-                    position: [x(a), y(b), 0.5],
-                    colour: colour((j * nx + i) * 4 + k as u32),
-                });
-            }
-            mesh.indices
-                .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
-        }
-    }
-    mesh
-}
 
 #[test]
 fn gpu_warp_matches_the_cpu_reference_within_one_lsb_mean_and_four_max() {
@@ -52,7 +20,9 @@ fn gpu_warp_matches_the_cpu_reference_within_one_lsb_mean_and_four_max() {
     println!("calibration: {:.1} s", t.elapsed().as_secs_f64());
     let renderer = Renderer::new_headless(&cal, 1280, 800).unwrap_or_else(|e| panic!("{e}"));
     println!("adapter: {}", renderer.adapter_name());
-    let card = renderer.upload(&test_card());
+    // The card's 32 × 20 cells (1280 triangles): gradients inside each, sharp steps between
+    // them, so the sampler is checked on both.
+    let card = renderer.upload(&test_card(32, 20));
     let vps = vec![Matrix4::identity(); cal.regions.len()];
     renderer.render_views(&[&card], &vps);
     let views = renderer.read_views();

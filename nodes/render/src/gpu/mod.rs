@@ -5,6 +5,7 @@
 //! (`apt-get install mesa-vulkan-drivers`) serves, as in CI.
 
 mod context;
+mod parts;
 mod readback;
 mod renderer;
 mod view;

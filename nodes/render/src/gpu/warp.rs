@@ -1,6 +1,7 @@
 //! The warp-and-blend pass on the GPU, per projector (`warp.wgsl`); the pass itself is defined
 //! once, in [`crate::warp_pass`].
 
+use super::parts::{colour_attachment, pipeline, texture_desc};
 use super::readback::Readback;
 use super::view::VIEW_FORMAT;
 use super::Gpu;
@@ -57,32 +58,7 @@ impl WarpPass {
                 },
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("warp"),
-            bind_group_layouts: &[Some(&layout)],
-            immediate_size: 0,
-        });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("warp"),
-            layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs"),
-                compilation_options: Default::default(),
-                buffers: &[],
-            },
-            primitive: wgpu::PrimitiveState::default(),
-            depth_stencil: None,
-            multisample: Default::default(),
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs"),
-                compilation_options: Default::default(),
-                targets: &[Some(OUTPUT_FORMAT.into())],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = pipeline(device, "warp", &module, &layout, &[], None, OUTPUT_FORMAT);
         // Bilinear, clamp to edge: the CPU reference's sampling.
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("view"),
@@ -135,15 +111,7 @@ impl WarpPass {
             });
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("warp"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &p.output_view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
+                color_attachments: &[colour_attachment(&p.output_view, wgpu::Color::BLACK)],
                 depth_stencil_attachment: None,
                 timestamp_writes: None,
                 occlusion_query_set: None,
@@ -158,22 +126,8 @@ impl WarpPass {
 
 impl ProjectorTarget {
     fn new(gpu: &Gpu, region: &Region, bit_depth: u8) -> ProjectorTarget {
-        let size = wgpu::Extent3d {
-            width: region.width,
-            height: region.height,
-            depth_or_array_layers: 1,
-        };
-        let desc = |label, format, usage| wgpu::TextureDescriptor {
-            label: Some(label),
-            size,
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format,
-            usage,
-            view_formats: &[],
-            texture_binding_view_dimension: None,
-        };
+        let desc =
+            |label, format, usage| texture_desc(label, region.width, region.height, format, usage);
         let map = gpu.device.create_texture_with_data(
             &gpu.queue,
             &desc(

@@ -1,0 +1,201 @@
+//! Render timings for `rigsim bench render` (issue 20 §3): the CPU reference warp for all
+//! projectors, and with feature `gpu` the GPU warp pass and a whole frame. Figures only; nothing
+//! here judges them.
+
+use std::fmt;
+use std::time::{Duration, Instant};
+
+use crate::calibration::Calibration;
+use crate::image::Image;
+use crate::scene::{Mesh, Vertex};
+use crate::warp_pass::warp_blend_cpu;
+
+/// A test card in clip space (draw it with the identity matrix): `nx × ny` cells over the
+/// whole view, each its own quad with a different colour at each corner (gradients inside,
+/// sharp steps between cells), colours from a fixed integer hash. Depth 0.5.
+pub fn test_card(nx: u32, ny: u32) -> Mesh {
+    let mut mesh = Mesh::default();
+    let colour = |i: u32| {
+        let h = i.wrapping_mul(2_654_435_761).rotate_left(13) ^ 0x9e37_79b9;
+        let c = |s: u32| ((h >> s) & 0xff) as f32 / 255.0;
+        [c(0), c(8), c(16)]
+    };
+    let x = |i: u32| -1.0 + 2.0 * i as f32 / nx as f32;
+    let y = |j: u32| -1.0 + 2.0 * j as f32 / ny as f32;
+    for j in 0..ny {
+        for i in 0..nx {
+            let base = mesh.vertices.len() as u32;
+            let corners = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)];
+            for (k, (a, b)) in corners.into_iter().enumerate() {
+                mesh.vertices.push(Vertex {
+                    position: [x(a), y(b), 0.5],
+                    colour: colour((j * nx + i) * 4 + k as u32),
+                });
+            }
+            mesh.indices
+                .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+        }
+    }
+    mesh
+}
+
+/// Median and fastest of a set of timings.
+#[derive(Debug, Clone, Copy)]
+pub struct Timing {
+    pub median: Duration,
+    pub min: Duration,
+}
+
+impl Timing {
+    /// Runs `f` `rounds` times (after one untimed warm-up).
+    pub fn measure(rounds: usize, mut f: impl FnMut()) -> Timing {
+        f();
+        let mut t: Vec<Duration> = (0..rounds.max(1))
+            .map(|_| {
+                let s = Instant::now();
+                f();
+                s.elapsed()
+            })
+            .collect();
+        t.sort();
+        Timing {
+            median: t[t.len() / 2],
+            min: t[0],
+        }
+    }
+}
+
+impl fmt::Display for Timing {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "median {:.2} ms (min {:.2} ms)",
+            self.median.as_secs_f64() * 1e3,
+            self.min.as_secs_f64() * 1e3
+        )
+    }
+}
+
+/// The figures of one run.
+#[derive(Debug, Clone)]
+pub struct RenderBench {
+    /// Projectors × their resolution, e.g. "3 × 1280 × 800".
+    pub outputs: String,
+    /// Channel view resolution (px).
+    pub view: (u32, u32),
+    /// rayon's threads for the CPU pass.
+    pub threads: usize,
+    /// CPU reference warp and blend, all projectors.
+    pub cpu_warp: Timing,
+    /// The GPU figures, or why there are none.
+    pub gpu: Result<GpuBench, String>,
+}
+
+/// GPU figures.
+#[derive(Debug, Clone)]
+pub struct GpuBench {
+    pub adapter: String,
+    /// The warp pass for all projectors, submitted and waited for, no readback.
+    pub warp: Timing,
+    /// The warp pass with the projectors' outputs read back.
+    pub warp_readback: Timing,
+    /// A whole frame: a per-frame mesh rewritten, all views drawn, warp, readback.
+    pub frame: Timing,
+}
+
+impl fmt::Display for RenderBench {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "outputs {}, views {} × {} px",
+            self.outputs, self.view.0, self.view.1
+        )?;
+        writeln!(
+            f,
+            "CPU warp+blend, all outputs ({} threads): {}",
+            self.threads, self.cpu_warp
+        )?;
+        match &self.gpu {
+            Ok(g) => {
+                writeln!(f, "GPU adapter: {}", g.adapter)?;
+                writeln!(f, "GPU warp pass, all outputs: {}", g.warp)?;
+                writeln!(f, "GPU warp pass + readback: {}", g.warp_readback)?;
+                write!(f, "GPU whole frame (views + warp + readback): {}", g.frame)
+            }
+            Err(e) => write!(f, "GPU: none ({e})"),
+        }
+    }
+}
+
+/// Times the passes for `calibration` with channel views of `view_w × view_h`, `rounds` times
+/// each. The CPU pass warps a synthetic view (its time does not depend on the content); the
+/// GPU frame draws [`test_card`] (1280 triangles) until the scene meshes exist.
+pub fn run(calibration: &Calibration, view_w: u32, view_h: u32, rounds: usize) -> RenderBench {
+    let view = gradient(view_w, view_h);
+    let cpu_warp = Timing::measure(rounds, || {
+        for r in &calibration.regions {
+            std::hint::black_box(warp_blend_cpu(&view, r, calibration.bit_depth));
+        }
+    });
+    let r0 = &calibration.regions[0];
+    RenderBench {
+        outputs: format!(
+            "{} × {} × {}",
+            calibration.regions.len(),
+            r0.width,
+            r0.height
+        ),
+        view: (view_w, view_h),
+        threads: rayon::current_num_threads(),
+        cpu_warp,
+        gpu: gpu_bench(calibration, view_w, view_h, rounds),
+    }
+}
+
+#[cfg(feature = "gpu")]
+fn gpu_bench(
+    calibration: &Calibration,
+    view_w: u32,
+    view_h: u32,
+    rounds: usize,
+) -> Result<GpuBench, String> {
+    use nalgebra::Matrix4;
+    let renderer = crate::gpu::Renderer::new_headless(calibration, view_w, view_h)
+        .map_err(|e| e.to_string())?;
+    let world = renderer.upload(&test_card(32, 20));
+    let small = test_card(4, 2);
+    let mut car = renderer.upload(&small);
+    let vps = vec![Matrix4::identity(); calibration.regions.len()];
+    renderer.render_views(&[&world, &car], &vps);
+    let warp = Timing::measure(rounds, || renderer.warp_no_readback());
+    let warp_readback = Timing::measure(rounds, || {
+        std::hint::black_box(renderer.warp());
+    });
+    let frame = Timing::measure(rounds, || {
+        car.update(&renderer.gpu, &small);
+        std::hint::black_box(renderer.frame(&[&world, &car], &vps));
+    });
+    Ok(GpuBench {
+        adapter: renderer.adapter_name(),
+        warp,
+        warp_readback,
+        frame,
+    })
+}
+
+#[cfg(not(feature = "gpu"))]
+fn gpu_bench(_: &Calibration, _: u32, _: u32, _: usize) -> Result<GpuBench, String> {
+    Err("built without feature `gpu`".into())
+}
+
+/// A smooth colour ramp, `w × h`.
+fn gradient(w: u32, h: u32) -> Image {
+    let mut im = Image::black(w, h);
+    for (i, px) in im.rgba8.chunks_exact_mut(4).enumerate() {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        px[0] = (x * 255 / w.max(1)) as u8;
+        px[1] = (y * 255 / h.max(1)) as u8;
+        px[2] = ((x + y) % 256) as u8;
+    }
+    im
+}
