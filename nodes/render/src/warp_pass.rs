@@ -52,21 +52,23 @@ pub fn warp_blend_cpu(view: &Image, region: &Region, bit_depth: u8) -> Image {
         "view size"
     );
     let scale = 1.0 / max_code(bit_depth) as f32;
+    let texels = view.rgba8.as_chunks::<4>().0;
     let mut out = Image::black(region.width, region.height);
     out.rgba8
         .par_chunks_exact_mut(w * 4)
-        .enumerate()
-        .for_each(|(y, row)| {
-            for (x, px) in row.chunks_exact_mut(4).enumerate() {
-                let i = y * w + x;
-                let [u, v] = region.warp[i];
+        .zip(region.warp.par_chunks_exact(w))
+        .zip(region.alpha.par_chunks_exact(w))
+        .for_each(|((row, warp), alpha)| {
+            let pixels = row.as_chunks_mut::<4>().0.iter_mut();
+            for ((px, &[u, v]), &a) in pixels.zip(warp).zip(alpha) {
                 if u.is_nan() || v.is_nan() {
                     continue; // already black, alpha 255
                 }
-                let a = f32::from(region.alpha[i]) * scale;
-                let s = sample_bilinear(view, u, v);
+                let a = f32::from(a) * scale;
+                let s = sample(texels, view.width, view.height, u, v);
                 for c in 0..3 {
-                    px[c] = (a * s[c] + 0.5).floor().clamp(0.0, 255.0) as u8;
+                    // a · s ≥ 0, so the cast truncates to the floor (and saturates at 255).
+                    px[c] = (a * s[c] + 0.5) as u8;
                 }
             }
         });
@@ -76,23 +78,40 @@ pub fn warp_blend_cpu(view: &Image, region: &Region, bit_depth: u8) -> Image {
 /// Bilinear sample of `view`'s R, G, B codes at normalised `(u, v)` (texel coordinates
 /// `(u·W − 0.5, v·H − 0.5)`, clamp to edge), in code units 0–255.
 pub fn sample_bilinear(view: &Image, u: f32, v: f32) -> [f32; 3] {
-    let (wv, hv) = (view.width as i64, view.height as i64);
-    let sx = u * wv as f32 - 0.5;
-    let sy = v * hv as f32 - 0.5;
-    let (x0f, y0f) = (sx.floor(), sy.floor());
-    let (fx, fy) = (sx - x0f, sy - y0f);
-    let clamp_x = |x: i64| x.clamp(0, wv - 1) as usize;
-    let clamp_y = |y: i64| y.clamp(0, hv - 1) as usize;
-    let (x0, y0) = (x0f as i64, y0f as i64);
-    let (xa, xb) = (clamp_x(x0), clamp_x(x0 + 1));
-    let (ya, yb) = (clamp_y(y0), clamp_y(y0 + 1));
-    let stride = view.width as usize * 4;
-    let texel = |x: usize, y: usize, c: usize| f32::from(view.rgba8[y * stride + x * 4 + c]);
+    sample(view.rgba8.as_chunks::<4>().0, view.width, view.height, u, v)
+}
+
+/// [`sample_bilinear`] written for speed (3 × 1280 × 800 samples a frame): the texel coordinate
+/// is first clamped to [−1, W] (beyond that both neighbours clamp to the same edge texel, so
+/// nothing changes), which makes it non-negative after adding 1, so a cast truncates it to the
+/// floor (`f32::floor` is a library call on baseline x86-64).
+#[inline]
+fn sample(texels: &[[u8; 4]], width: u32, height: u32, u: f32, v: f32) -> [f32; 3] {
+    let (wv, hv) = (width as f32, height as f32);
+    let sx = (u * wv - 0.5).clamp(-1.0, wv);
+    let sy = (v * hv - 0.5).clamp(-1.0, hv);
+    let x0 = (sx + 1.0) as i32 - 1;
+    let y0 = (sy + 1.0) as i32 - 1;
+    let (fx, fy) = (sx - x0 as f32, sy - y0 as f32);
+    let (max_x, max_y) = (width as i32 - 1, height as i32 - 1);
+    let (xa, xb) = (
+        x0.clamp(0, max_x) as usize,
+        (x0 + 1).clamp(0, max_x) as usize,
+    );
+    let (ya, yb) = (
+        y0.clamp(0, max_y) as usize,
+        (y0 + 1).clamp(0, max_y) as usize,
+    );
+    let stride = width as usize;
+    let (top, bottom) = (&texels[ya * stride..], &texels[yb * stride..]);
+    let (t00, t10, t01, t11) = (top[xa], top[xb], bottom[xa], bottom[xb]);
     let mut s = [0.0f32; 3];
     for (c, sc) in s.iter_mut().enumerate() {
-        let top = texel(xa, ya, c) * (1.0 - fx) + texel(xb, ya, c) * fx;
-        let bottom = texel(xa, yb, c) * (1.0 - fx) + texel(xb, yb, c) * fx;
-        *sc = top * (1.0 - fy) + bottom * fy;
+        let (a, b) = (f32::from(t00[c]), f32::from(t10[c]));
+        let top = a + (b - a) * fx;
+        let (a, b) = (f32::from(t01[c]), f32::from(t11[c]));
+        let bottom = a + (b - a) * fx;
+        *sc = top + (bottom - top) * fy;
     }
     s
 }
