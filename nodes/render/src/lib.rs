@@ -18,6 +18,7 @@ pub mod blend;
 pub mod calibration;
 pub mod cylinder;
 pub mod error;
+pub mod frames;
 pub mod frustum;
 #[cfg(feature = "gpu")]
 pub mod gpu;
