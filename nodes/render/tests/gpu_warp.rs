@@ -18,7 +18,10 @@ fn gpu_warp_matches_the_cpu_reference_within_one_lsb_mean_and_four_max() {
     let t = Instant::now();
     let cal = Calibration::compute(&common::room()).expect("calibration");
     println!("calibration: {:.1} s", t.elapsed().as_secs_f64());
-    let renderer = Renderer::new_headless(&cal, 1280, 800).unwrap_or_else(|e| panic!("{e}"));
+    // Views of 1000 × 700, not the projectors' 1280 × 800: the pass must scale by the view's
+    // size, and a row of 4000 bytes is no multiple of 256, so the views' readback must undo
+    // the row padding (or the CPU pass would see sheared views).
+    let renderer = Renderer::new_headless(&cal, 1000, 700).unwrap_or_else(|e| panic!("{e}"));
     println!("adapter: {}", renderer.adapter_name());
     // The card's 32 × 20 cells (1280 triangles): gradients inside each, sharp steps between
     // them, so the sampler is checked on both.
@@ -26,6 +29,7 @@ fn gpu_warp_matches_the_cpu_reference_within_one_lsb_mean_and_four_max() {
     let vps = vec![Matrix4::identity(); cal.regions.len()];
     renderer.render_views(&[&card], &vps);
     let views = renderer.read_views();
+    assert_eq!((views[0].width, views[0].height), (1000, 700));
     let gpu = renderer.warp();
     assert_eq!(gpu.len(), 3);
     for ((region, view), g) in cal.regions.iter().zip(&views).zip(&gpu) {

@@ -78,3 +78,18 @@ impl Gpu {
             .expect("GPU device lost");
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_adapter_says_what_to_install() {
+        let e = GpuError::NoAdapter("no adapters found".into());
+        assert_eq!(
+            e.to_string(),
+            "no Vulkan adapter: install mesa-vulkan-drivers (Mesa's software driver, lavapipe) \
+             or a GPU's Vulkan driver (no adapters found)"
+        );
+    }
+}
