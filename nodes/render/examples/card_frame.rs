@@ -5,23 +5,13 @@
 //! `cargo run -p rigsim-render --example card_frame -- [screen file] [out dir]`
 //! (defaults: rig/screen-f312-room.toml and a new temporary directory). Needs a Vulkan adapter.
 
-use std::path::PathBuf;
+mod args;
 
 use nalgebra::Matrix4;
-use rigsim_render::{bench, frames, gpu::Renderer, Calibration, Room};
+use rigsim_render::{bench, frames, gpu::Renderer};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
-    let file = PathBuf::from(
-        args.next()
-            .unwrap_or_else(|| "rig/screen-f312-room.toml".into()),
-    );
-    let out = match args.next() {
-        Some(d) => PathBuf::from(d),
-        None => std::env::temp_dir().join(format!("rigsim-render-card-{}", std::process::id())),
-    };
-    std::fs::create_dir_all(&out)?;
-    let cal = Calibration::compute(&Room::load(&file)?).ok_or("a projector lights no screen")?;
+    let (cal, out) = args::calibration_and_out_dir("card")?;
     let r0 = &cal.regions[0];
     let renderer = Renderer::new_headless(&cal, r0.width, r0.height)?;
     println!("adapter: {}", renderer.adapter_name());

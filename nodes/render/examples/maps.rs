@@ -6,23 +6,12 @@
 //! `<name>_warp.png` (8-bit RGB: red = u, green = v of the rendered view, black off the screen),
 //! plus `room-3d.mpcdi` and `room-a3.mpcdi`.
 
-use std::path::PathBuf;
+mod args;
 
-use rigsim_render::{mpcdi, Calibration, Room};
+use rigsim_render::mpcdi;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
-    let file = PathBuf::from(
-        args.next()
-            .unwrap_or_else(|| "rig/screen-f312-room.toml".into()),
-    );
-    let out = match args.next() {
-        Some(d) => PathBuf::from(d),
-        None => std::env::temp_dir().join(format!("rigsim-render-maps-{}", std::process::id())),
-    };
-    std::fs::create_dir_all(&out)?;
-    let room = Room::load(&file)?;
-    let cal = Calibration::compute(&room).ok_or("a projector lights no screen")?;
+    let (cal, out) = args::calibration_and_out_dir("maps")?;
     for r in &cal.regions {
         let f = std::fs::File::create(out.join(format!("{}_alpha.png", r.id)))?;
         let mut enc = png::Encoder::new(std::io::BufWriter::new(f), r.width, r.height);

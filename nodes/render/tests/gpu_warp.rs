@@ -34,7 +34,10 @@ fn gpu_warp_matches_the_cpu_reference_within_one_lsb_mean_and_four_max() {
     assert_eq!(gpu.len(), 3);
     // The whole frame in one submission (views, warp, readback) gives the same images as the
     // steps one at a time.
-    assert!(renderer.frame(&[&card], &vps) == gpu, "frame() differs from render_views + warp");
+    assert!(
+        renderer.frame(&[&card], &vps) == gpu,
+        "frame() differs from render_views + warp"
+    );
     for ((region, view), g) in cal.regions.iter().zip(&views).zip(&gpu) {
         let c = warp_blend_cpu(view, region, cal.bit_depth);
         assert_eq!((g.width, g.height), (1280, 800));
