@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 use crate::calibration::Calibration;
 use crate::image::Image;
 use crate::scene::{Mesh, Vertex};
-use crate::warp_pass::warp_blend_cpu;
+use crate::warp_pass::warp_blend_cpu_into;
 
 /// A test card in clip space (draw it with the identity matrix): `nx × ny` cells over the
 /// whole view, each its own quad with a different colour at each corner (gradients inside,
@@ -132,10 +132,17 @@ impl fmt::Display for RenderBench {
 /// GPU frame draws [`test_card`] (1280 triangles) until the scene meshes exist.
 pub fn run(calibration: &Calibration, view_w: u32, view_h: u32, rounds: usize) -> RenderBench {
     let view = gradient(view_w, view_h);
+    // Into images kept between frames, as a frame loop would.
+    let mut outs: Vec<Image> = calibration
+        .regions
+        .iter()
+        .map(|r| Image::black(r.width, r.height))
+        .collect();
     let cpu_warp = Timing::measure(rounds, || {
-        for r in &calibration.regions {
-            std::hint::black_box(warp_blend_cpu(&view, r, calibration.bit_depth));
+        for (r, out) in calibration.regions.iter().zip(&mut outs) {
+            warp_blend_cpu_into(&view, r, calibration.bit_depth, out);
         }
+        std::hint::black_box(&outs);
     });
     let r0 = &calibration.regions[0];
     RenderBench {

@@ -43,9 +43,22 @@ use crate::image::Image;
 /// the alpha map's ([`Calibration::bit_depth`](crate::Calibration::bit_depth)). Rows run in
 /// parallel (rayon).
 pub fn warp_blend_cpu(view: &Image, region: &Region, bit_depth: u8) -> Image {
+    let mut out = Image::black(region.width, region.height);
+    warp_blend_cpu_into(view, region, bit_depth, &mut out);
+    out
+}
+
+/// [`warp_blend_cpu`] into an image of the region's size that a frame loop keeps (every pixel
+/// is written, so its old content does not matter).
+pub fn warp_blend_cpu_into(view: &Image, region: &Region, bit_depth: u8, out: &mut Image) {
     let (w, h) = (region.width as usize, region.height as usize);
     assert_eq!(region.warp.len(), w * h, "warp map size");
     assert_eq!(region.alpha.len(), w * h, "alpha map size");
+    assert_eq!(
+        (out.width, out.height),
+        (region.width, region.height),
+        "output size"
+    );
     assert_eq!(
         view.rgba8.len(),
         view.width as usize * view.height as usize * 4,
@@ -53,7 +66,6 @@ pub fn warp_blend_cpu(view: &Image, region: &Region, bit_depth: u8) -> Image {
     );
     let scale = 1.0 / max_code(bit_depth) as f32;
     let texels = view.rgba8.as_chunks::<4>().0;
-    let mut out = Image::black(region.width, region.height);
     out.rgba8
         .par_chunks_exact_mut(w * 4)
         .zip(region.warp.par_chunks_exact(w))
@@ -62,17 +74,20 @@ pub fn warp_blend_cpu(view: &Image, region: &Region, bit_depth: u8) -> Image {
             let pixels = row.as_chunks_mut::<4>().0.iter_mut();
             for ((px, &[u, v]), &a) in pixels.zip(warp).zip(alpha) {
                 if u.is_nan() || v.is_nan() {
-                    continue; // already black, alpha 255
+                    *px = [0, 0, 0, 255];
+                    continue;
                 }
                 let a = f32::from(a) * scale;
                 let s = sample(texels, view.width, view.height, u, v);
-                for c in 0..3 {
-                    // a · s ≥ 0, so the cast truncates to the floor (and saturates at 255).
-                    px[c] = (a * s[c] + 0.5) as u8;
-                }
+                // a · s ≥ 0, so the cast truncates to the floor (and saturates at 255).
+                *px = [
+                    (a * s[0] + 0.5) as u8,
+                    (a * s[1] + 0.5) as u8,
+                    (a * s[2] + 0.5) as u8,
+                    255,
+                ];
             }
         });
-    out
 }
 
 /// Bilinear sample of `view`'s R, G, B codes at normalised `(u, v)` (texel coordinates
