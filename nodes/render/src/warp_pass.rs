@@ -190,6 +190,10 @@ mod tests {
         let out = warp_blend_cpu(&uniform(4, 4, 90), &r, 16);
         assert_eq!(out.pixel(0, 0), [90, 90, 90, 255]);
         assert_eq!(out.pixel(1, 0), [0, 0, 0, 255]);
+        // Into a kept image: every pixel is written, the off-screen one black again.
+        let mut kept = uniform(2, 1, 77);
+        warp_blend_cpu_into(&uniform(4, 4, 90), &r, 16, &mut kept);
+        assert_eq!(kept, out);
     }
 
     /// A 4 × 2 view: red ramps along x (0, 100, 200, 250), green along y (0, 80), blue 0.
