@@ -260,6 +260,16 @@ impl Room {
 
 impl Drop for Room {
     fn drop(&mut self) {
+        // a failed test keeps its hosts' logs for the diagnosis (the temporary directory goes)
+        if std::thread::panicking() || std::env::var_os("RIGSIM_KEEP_ROOM_LOGS").is_some() {
+            let keep = std::env::temp_dir().join(format!("room-netns-failed-{}", self.prefix));
+            if std::fs::create_dir_all(&keep).is_ok() {
+                for (h, _) in &self.launchers {
+                    let _ = std::fs::copy(self.log(h), keep.join(format!("{h}.log")));
+                }
+                eprintln!("the hosts' logs are kept in {}", keep.display());
+            }
+        }
         let hosts: Vec<String> = self.launchers.iter().map(|(h, _)| h.clone()).collect();
         for h in hosts {
             self.stop(&h);
@@ -451,8 +461,15 @@ fn the_room_runs_across_namespaces_and_survives_a_lost_host() {
 /// liveliness token), but in some runs it then receives no vehicle state within 40 s (2 of 4
 /// runs here; the other two received again 1–4 s after the link returned). With the edge
 /// dialling only the cockpit, the logger even stayed visible from the remote while its link was
-/// down. The cause, somewhere in how the routers clean up and re-declare after a lost link, is
-/// not found yet. `cargo test -p rigsim --test room_netns -- --ignored` runs it.
+/// down. What the hosts' debug logs show (`RIGSIM_KEEP_ROOM_LOGS=1 RUST_LOG=info,zenoh=info,
+/// zenoh_transport=debug,zenoh::net::runtime=debug` keeps them): when the engineering router
+/// closes its transport to the edge on the lease (10 s after the link went down), it logs
+/// nothing at all for the next 10 s, and its RX tasks stand still meanwhile, so its own
+/// loopback link to the logger expires too and the logger's subscriber and token are dropped;
+/// the cockpit router closes its transport to the engineering router twice, 5 s apart
+/// ("Unable to push non droppable network message", zenoh's 5 s `wait_before_close`). So a
+/// zenoh router on a dead link stalls for a lease; the cause inside zenoh 1.10.2 is not found.
+/// `cargo test -p rigsim --test room_netns -- --ignored` runs it.
 #[test]
 #[ignore = "intermittent: the logger is seen again but in some runs receives nothing (doc comment)"]
 fn a_room_link_down_for_longer_than_the_lease_comes_back() {
