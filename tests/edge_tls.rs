@@ -3,7 +3,8 @@
 //! and listens on `tls/` with the certificates `rigsim certs` made. An engineer's client (the
 //! zenoh file `rigsim certs issue --client-config` wrote) may subscribe to telemetry and
 //! nothing else, the JSON mirror of the telemetry (issue 21 §3) included; whatever it publishes
-//! never reaches the rig; no certificate, or one of another CA, is refused at the handshake.
+//! never reaches the rig; a room host's certificate over the same TLS endpoint is the rig (its
+//! control message arrives); no certificate, or one of another CA, is refused at the handshake.
 
 mod common;
 use common::*;
@@ -37,6 +38,8 @@ fn edge(rig: &str, ca: &Path) -> Edge {
         "tcp/127.0.0.1:0,tls/127.0.0.1:0",
         "--tls",
         &ca,
+        "--room-host",
+        "render",
     ]);
     let endpoint = |proto: &str| {
         endpoints
@@ -290,6 +293,38 @@ fn an_engineer_reads_telemetry_only_and_a_stranger_is_refused() {
         from_alice.is_empty(),
         "alice's puts reached the rig: {from_alice:?}"
     );
+    // a room host (the router knows "render" as one) over the same TLS endpoint is the rig:
+    // its control message arrives
+    let render_dir = dir.path().join("render");
+    certs(&[
+        "issue",
+        "render",
+        "--ca",
+        ca.to_str().unwrap(),
+        "--client-config",
+        &edge.tls,
+        "--out",
+        render_dir.to_str().unwrap(),
+    ]);
+    let render = open(&render_dir.join("render.json5")).expect("the render host's session");
+    std::thread::sleep(Duration::from_millis(500));
+    render
+        .put(
+            format!("rigsim/{rig}/control"),
+            b"from-a-room-host".to_vec(),
+        )
+        .wait()
+        .unwrap();
+    let until = Instant::now() + Duration::from_secs(3);
+    let mut from_render = 0;
+    while Instant::now() < until && from_render == 0 {
+        if let Ok(Some(m)) = seen.recv_timeout(Duration::from_millis(50)) {
+            if m.payload().to_bytes().as_ref() == b"from-a-room-host" {
+                from_render += 1;
+            }
+        }
+    }
+    assert_eq!(from_render, 1, "the render host's control message over TLS");
     // her queryable on control is not declared to the rig: a query there finds nobody
     let replies: Vec<_> = hub
         .session()

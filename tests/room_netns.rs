@@ -18,6 +18,9 @@ const HOSTS: [(&str, &str); 4] = [
     ("engineering", "10.77.0.3"),
     ("edge", "10.77.0.9"),
 ];
+/// A machine on the room network that is not one of the rig's hosts (its namespace is made,
+/// nothing of the room runs in it).
+const INTRUDER: (&str, &str) = ("intruder", "10.77.0.66");
 /// The remote engineer's zenoh client file (`rigsim certs issue --client-config`), in the room's
 /// directory: TLS to the edge's outside address.
 const ENGINEER: &str = "alice/alice.json5";
@@ -65,7 +68,7 @@ impl Room {
         ip(&["netns", "add", &sw])?;
         ip(&["-n", &sw, "link", "add", "br0", "type", "bridge"])?;
         ip(&["-n", &sw, "link", "set", "br0", "up"])?;
-        for (i, (host, addr)) in HOSTS.iter().enumerate() {
+        for (i, (host, addr)) in HOSTS.iter().chain([&INTRUDER]).enumerate() {
             let ns = room.ns(host);
             let (h, s) = (format!("{prefix}h{i}"), format!("{prefix}s{i}"));
             ip(&["netns", "add", &ns])?;
@@ -106,34 +109,51 @@ impl Room {
             std::os::unix::fs::symlink(repo.join(d), room.dir.path().join(d))
                 .map_err(|e| e.to_string())?;
         }
-        // the room's certificates, as the launch file's comment says to make them
+        // the room's certificates, as the launch file's comment says to make them (one
+        // directory for all: every namespace sees the same files), and two for the intruder:
+        // bob, an engineer of the room's CA, and a "cockpit" of another CA
+        let issue = |name: &'static str, ca: &'static str, extra: &[&'static str]| {
+            let mut a = vec!["certs", "issue", name, "--ca", ca];
+            a.extend_from_slice(extra);
+            a
+        };
         for args in [
-            &["certs", "ca", "--out", "certs"][..],
-            &[
+            vec!["certs", "ca", "--out", "certs"],
+            issue(
+                "cockpit",
                 "certs",
-                "issue",
+                &["--san", "10.77.0.1", "--out", "certs"],
+            ),
+            issue("render", "certs", &["--san", "10.77.0.2", "--out", "certs"]),
+            issue(
+                "engineering",
+                "certs",
+                &["--san", "10.77.0.3", "--out", "certs"],
+            ),
+            issue(
                 "edge",
-                "--ca",
                 "certs",
-                "--san",
-                "10.78.0.1",
-                "--out",
-                "certs",
-            ],
-            &[
-                "certs",
-                "issue",
+                &["--san", "10.77.0.9", "--san", "10.78.0.1", "--out", "certs"],
+            ),
+            issue(
                 "alice",
-                "--ca",
                 "certs",
-                "--client-config",
-                "tls/10.78.0.1:7447",
-                "--out",
-                "alice",
-            ],
+                &["--client-config", "tls/10.78.0.1:7447", "--out", "alice"],
+            ),
+            issue(
+                "bob",
+                "certs",
+                &["--client-config", "tls/10.77.0.1:7447", "--out", "bob"],
+            ),
+            vec!["certs", "ca", "--out", "other-ca"],
+            issue(
+                "cockpit",
+                "other-ca",
+                &["--client-config", "tls/10.77.0.1:7447", "--out", "mallory"],
+            ),
         ] {
             let out = Command::new(env!("CARGO_BIN_EXE_rigsim"))
-                .args(args)
+                .args(&args)
                 .current_dir(room.dir.path())
                 .output()
                 .map_err(|e| e.to_string())?;
@@ -274,7 +294,15 @@ impl Drop for Room {
         for h in hosts {
             self.stop(&h);
         }
-        for ns in ["remote", "sw", "cockpit", "render", "engineering", "edge"] {
+        for ns in [
+            "remote",
+            "sw",
+            "cockpit",
+            "render",
+            "engineering",
+            "edge",
+            INTRUDER.0,
+        ] {
             let ns = self.ns(ns);
             // anything still running in it, then the namespace (its links go with it)
             if let Ok(out) = Command::new("ip").args(["netns", "pids", &ns]).output() {
@@ -300,7 +328,7 @@ fn wait_for(what: &str, timeout: Duration, mut ok: impl FnMut() -> bool) {
     panic!("timed out after {timeout:?} waiting for {what}");
 }
 
-const RIG_NODES: [&str; 5] = ["physics", "driver", "inputs", "ffb", "logger"];
+const RIG_NODES: [&str; 6] = ["physics", "driver", "inputs", "ffb", "logger", "mirror"];
 
 /// The one-way delay of vehicle states from the physics node's publisher to a `rigsim tap
 /// --rates --delay` in namespace `ns` connected to `endpoint` (CLOCK_MONOTONIC is one clock for
@@ -393,9 +421,10 @@ fn the_room_runs_across_namespaces_and_survives_a_lost_host() {
             .any(|rate| rate > 900.0)
     });
     // figures for the note: one-way delay of the vehicle state to a tap on the cockpit (where
-    // physics runs) and on the render host (through both hosts' routers and the link)
-    let local = state_delay_us(&room, &room.ns("cockpit"), "tcp/10.77.0.1:7447");
-    let across = state_delay_us(&room, &room.ns("render"), "tcp/10.77.0.2:7447");
+    // physics runs) and on the render host (through both hosts' routers and the TLS link), each
+    // on its host's loopback endpoint
+    let local = state_delay_us(&room, &room.ns("cockpit"), "tcp/127.0.0.1:7447");
+    let across = state_delay_us(&room, &room.ns("render"), "tcp/127.0.0.1:7447");
     println!(
         "vehicle state physics -> tap: on the cockpit p50 {:.0} µs p99 {:.0} µs; on the render \
          host p50 {:.0} µs p99 {:.0} µs (one hop across the room: +{:.0} µs at p50)",
@@ -440,7 +469,95 @@ fn the_room_runs_across_namespaces_and_survives_a_lost_host() {
     let _ = stalled.kill();
     let _ = stalled.wait();
 
-    // 2. the render host goes: physics and FFB keep running, and the states keep flowing
+    // 2. inside the room, only the rig's hosts: a machine on the room network reaches nothing
+    // over plain TCP; with an engineer's certificate it may read, but what it publishes never
+    // reaches the rig; a host's name on a certificate of another CA is refused at the handshake
+    let intruder = room.ns(INTRUDER.0);
+    let nodes_from = |args: &[&str]| -> Vec<String> {
+        let mut a = vec!["nodes", "--rig", "room"];
+        a.extend_from_slice(args);
+        let out = room.command(&intruder, &a).output().unwrap();
+        String::from_utf8_lossy(&out.stdout)
+            .lines()
+            .skip(1)
+            .filter_map(|l| l.split_whitespace().next().map(String::from))
+            .collect()
+    };
+    let plain = nodes_from(&["--connect", "tcp/10.77.0.1:7447"]);
+    assert!(
+        !plain.iter().any(|m| m == "physics"),
+        "plain TCP: {plain:?}"
+    );
+    let bob = nodes_from(&["--zenoh-config", "bob/bob.json5"]);
+    assert!(
+        bob.iter().any(|m| m == "physics"),
+        "bob, an engineer's certificate, straight to the cockpit reads the telemetry: {bob:?}"
+    );
+    let mallory = nodes_from(&["--zenoh-config", "mallory/cockpit.json5"]);
+    assert!(
+        !mallory.iter().any(|m| m == "physics"),
+        "'cockpit' of another CA: {mallory:?}"
+    );
+    // bob publishes vehicle states of his own (the synthetic node's: 6000 rpm in 4th, never the
+    // physics' values) while a tap on the cockpit's loopback watches the vehicle state
+    let fakes_seen_on_cockpit = |synth_ns: &str, synth_bus: &[&str]| -> usize {
+        let tap = room
+            .command(
+                &room.ns("cockpit"),
+                &[
+                    "tap",
+                    "vehicle/state",
+                    "--rig",
+                    "room",
+                    "--connect",
+                    "tcp/127.0.0.1:7447",
+                    "--json",
+                    "--seconds",
+                    "5",
+                ],
+            )
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(500));
+        let mut a = vec![
+            "node", "synth", "--rig", "room", "--name", "fake", "--rate", "200", "--count", "600",
+            "--topics", "vehicle",
+        ];
+        a.extend_from_slice(synth_bus);
+        let synth = room.command(synth_ns, &a).output().unwrap();
+        let out = tap.wait_with_output().unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            text.lines().count() > 1000,
+            "the cockpit's tap saw the physics' states: {} lines; synth: {}",
+            text.lines().count(),
+            String::from_utf8_lossy(&synth.stderr)
+        );
+        text.lines()
+            .filter(|l| l.contains("\"engine_rpm\":6000.0") && l.contains("\"gear\":4"))
+            .count()
+    };
+    let from_bob = fakes_seen_on_cockpit(&intruder, &["--zenoh-config", "bob/bob.json5"]);
+    assert_eq!(from_bob, 0, "bob's vehicle states reached the cockpit");
+    // the same fake states published on the cockpit itself do arrive (the check can see them)
+    let from_cockpit =
+        fakes_seen_on_cockpit(&room.ns("cockpit"), &["--connect", "tcp/127.0.0.1:7447"]);
+    assert!(
+        from_cockpit >= 300,
+        "fake states from the cockpit's own loopback: {from_cockpit} of 600 seen"
+    );
+    println!(
+        "intruder on the room network: plain TCP sees {} nodes, an engineer's certificate reads \
+         {} nodes but 0 of its 600 vehicle states reach the cockpit ({from_cockpit} of 600 \
+         published on the cockpit's loopback do), another CA's \"cockpit\" sees {} nodes",
+        plain.len(),
+        bob.len(),
+        mallory.len()
+    );
+
+    // 3. the render host goes: physics and FFB keep running, and the states keep flowing
     room.stop("render");
     wait_for("the render host gone", Duration::from_secs(20), || {
         let n = room.nodes_from_remote();

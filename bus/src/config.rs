@@ -197,7 +197,7 @@ fn rig_config(mode: &str) -> Result<zenoh::Config> {
 pub fn router_config(
     listen: &[String],
     connect: &[String],
-    tls: Option<&EdgeTls>,
+    tls: Option<&RouterTls>,
 ) -> Result<zenoh::Config> {
     let mut c = rig_config("router")?;
     for e in listen {
@@ -208,7 +208,7 @@ pub fn router_config(
     }
     let tls_listen = listen.iter().any(|e| e.starts_with("tls/"));
     match tls {
-        Some(t) => edge_tls(&mut c, t)?,
+        Some(t) => router_tls(&mut c, t)?,
         None if tls_listen => {
             bail!("a tls/ listen endpoint needs the room's certificates (--tls DIR)")
         }
@@ -223,22 +223,25 @@ pub fn router_config(
     Ok(c)
 }
 
-/// The edge router's TLS side (issue 21 §2): its certificate and key, the room's CA, and the
-/// engineers' certificate common names (empty: any certificate the room's CA signed).
+/// A room router's TLS side (issue 21 §2): its certificate and key, the room's CA, the
+/// certificate common names of the room's own hosts, and the engineers'.
 #[derive(Debug, Clone, PartialEq)]
-pub struct EdgeTls {
+pub struct RouterTls {
     pub ca: std::path::PathBuf,
     pub certificate: std::path::PathBuf,
     pub private_key: std::path::PathBuf,
+    /// The room's hosts (the `[[host]]` names of `launch/room.toml`): over TLS with one of
+    /// these names they are the rig, and may do anything.
+    pub room_hosts: Vec<String>,
+    /// Engineers let in (empty: any other certificate of the room's CA).
     pub engineers: Vec<String>,
 }
 
 /// TLS with mutual authentication on the router's `tls/` endpoints (a client without a
-/// certificate of the room's CA is refused at the handshake), and access control: whoever
-/// comes in over TLS (the engineers) may declare subscribers and liveliness queries on the
-/// telemetry keys ([`rigsim_schemas::topics::TELEMETRY`]) and receive those, nothing else;
-/// the room's own TCP links may do anything.
-fn edge_tls(c: &mut zenoh::Config, t: &EdgeTls) -> Result<()> {
+/// certificate of the room's CA is refused at the handshake), and access control
+/// ([`access_control`]): the host's own nodes on loopback and the room's hosts (by certificate
+/// name) may do anything; any other certificate (the engineers) may only read telemetry.
+fn router_tls(c: &mut zenoh::Config, t: &RouterTls) -> Result<()> {
     for (what, p) in [
         ("CA certificate", &t.ca),
         ("certificate", &t.certificate),
@@ -246,7 +249,7 @@ fn edge_tls(c: &mut zenoh::Config, t: &EdgeTls) -> Result<()> {
     ] {
         if !p.is_file() {
             bail!(
-                "the edge's {what} {} does not exist (rigsim certs makes it)",
+                "the router's {what} {} does not exist (rigsim certs makes it)",
                 p.display()
             );
         }
@@ -263,17 +266,35 @@ fn edge_tls(c: &mut zenoh::Config, t: &EdgeTls) -> Result<()> {
         "transport/link/tls/listen_private_key",
         &path(&t.private_key)?,
     )?;
+    // the same certificate when this router dials another room host over TLS (mutual TLS
+    // both ways: the other side checks this router's name too)
+    set(
+        c,
+        "transport/link/tls/connect_certificate",
+        &path(&t.certificate)?,
+    )?;
+    set(
+        c,
+        "transport/link/tls/connect_private_key",
+        &path(&t.private_key)?,
+    )?;
     set(c, "transport/link/tls/enable_mtls", "true")?;
     set(
         c,
         "access_control",
-        &serde_json::to_string(&access_control(&t.engineers))?,
+        &serde_json::to_string(&access_control(&t.room_hosts, &t.engineers))?,
     )?;
     Ok(())
 }
 
-/// The edge's access-control rules (zenoh's `access_control` section): default deny.
-pub fn access_control(engineers: &[String]) -> serde_json::Value {
+/// A room router's access-control rules (zenoh's `access_control` section): default deny.
+/// Allowed everything: plain TCP links on the loopback interface (the host's own nodes, and
+/// whoever has a shell on it) and TLS links whose certificate names a room host (`room_hosts`). Engineers
+/// (TLS with any other certificate of the room's CA, or one of `engineers` if given) may only
+/// subscribe to, query the liveliness of, and receive the telemetry keys. Everything else —
+/// plain TCP or UDP from another machine included — is refused: inside the room, control,
+/// steering torque, inputs and setups are accepted only from the rig's own hosts.
+pub fn access_control(room_hosts: &[String], engineers: &[String]) -> serde_json::Value {
     let telemetry: Vec<String> = rigsim_schemas::topics::TELEMETRY
         .iter()
         .map(|k| format!("{}/*/{k}", rigsim_schemas::topics::ROOT))
@@ -281,6 +302,20 @@ pub fn access_control(engineers: &[String]) -> serde_json::Value {
     let mut engineer = serde_json::json!({ "id": "engineers", "link_protocols": ["tls"] });
     if !engineers.is_empty() {
         engineer["cert_common_names"] = serde_json::json!(engineers);
+    }
+    let mut subjects = vec![
+        // plain TCP on loopback only: a TLS client on loopback is judged by its certificate
+        serde_json::json!({ "id": "own-nodes", "interfaces": ["lo"], "link_protocols": ["tcp"] }),
+        engineer,
+    ];
+    let mut trusted = vec!["own-nodes"];
+    if !room_hosts.is_empty() {
+        subjects.push(serde_json::json!({
+            "id": "room-hosts",
+            "link_protocols": ["tls"],
+            "cert_common_names": room_hosts,
+        }));
+        trusted.push("room-hosts");
     }
     serde_json::json!({
         "enabled": true,
@@ -311,12 +346,9 @@ pub fn access_control(engineers: &[String]) -> serde_json::Value {
                 "key_exprs": telemetry,
             },
         ],
-        "subjects": [
-            { "id": "room", "link_protocols": ["tcp", "udp"] },
-            engineer,
-        ],
+        "subjects": subjects,
         "policies": [
-            { "rules": ["room-all"], "subjects": ["room"] },
+            { "rules": ["room-all"], "subjects": trusted },
             { "rules": ["engineers-ask", "engineers-receive"], "subjects": ["engineers"] },
         ],
     })
@@ -340,14 +372,22 @@ pub fn check_room_endpoint(e: &str) -> Result<()> {
              the room network's interface (e.g. tcp/10.77.0.1:7447)"
         );
     }
-    let loopback = host == "localhost"
-        || host
-            .parse::<std::net::IpAddr>()
-            .is_ok_and(|ip| ip.is_loopback());
-    if port.parse::<u16>().map_or(true, |p| p == 0) && !loopback {
+    if port.parse::<u16>().map_or(true, |p| p == 0) && !is_loopback_endpoint(e) {
         bail!("endpoint {e:?}: a room endpoint needs a fixed port (1–65535) for the others to connect to");
     }
     Ok(())
+}
+
+/// An endpoint on the loopback interface (`127.0.0.0/8`, `[::1]`, `localhost`): only this PC
+/// reaches it.
+pub fn is_loopback_endpoint(e: &str) -> bool {
+    let addr = e.split_once('/').map_or(e, |(_, a)| a);
+    let host = addr.rsplit_once(':').map_or(addr, |(h, _)| h);
+    let host = host.trim_start_matches('[').trim_end_matches(']');
+    host == "localhost"
+        || host
+            .parse::<std::net::IpAddr>()
+            .is_ok_and(|ip| ip.is_loopback())
 }
 
 /// What a configuration file leaves unsaid is set safe (issue 21 §1): multicast scouting off

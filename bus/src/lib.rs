@@ -27,8 +27,8 @@ pub mod ticker;
 
 pub use clock::mono_now_ns;
 pub use config::{
-    access_control, check_room_endpoint, hub_port_free, router_config, BusArgs, EdgeTls, HubRole,
-    DEFAULT_HUB,
+    access_control, check_room_endpoint, hub_port_free, is_loopback_endpoint, router_config,
+    BusArgs, HubRole, RouterTls, DEFAULT_HUB,
 };
 pub use counters::{CounterRegistry, TopicCounter};
 pub use logging::init_logging;

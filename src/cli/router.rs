@@ -3,7 +3,7 @@
 //! and routes between the room's hosts and whoever connects to it.
 
 use anyhow::Result;
-use rigsim_bus::{EdgeTls, Node};
+use rigsim_bus::{Node, RouterTls};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -27,6 +27,10 @@ pub struct RouterArgs {
     /// The router's own certificate's name in --tls DIR.
     #[arg(long, default_value = "edge")]
     pub cert_name: String,
+    /// The room's hosts' certificate names: over TLS, these may do anything (the rig's own
+    /// hosts); any other certificate of the room's CA is an engineer's.
+    #[arg(long, value_delimiter = ',')]
+    pub room_host: Vec<String>,
     /// Engineers' certificate names allowed in (default: any certificate of the room's CA).
     #[arg(long, value_delimiter = ',')]
     pub engineer: Vec<String>,
@@ -35,12 +39,19 @@ pub struct RouterArgs {
     pub seconds: Option<f64>,
 }
 
-/// The edge's TLS settings from a certificates directory.
-pub fn edge_tls(dir: &std::path::Path, name: &str, engineers: &[String]) -> EdgeTls {
-    EdgeTls {
+/// A room router's TLS settings from a certificates directory: DIR/ca.pem, DIR/NAME.pem and
+/// DIR/NAME.key.
+pub fn router_tls(
+    dir: &std::path::Path,
+    name: &str,
+    room_hosts: &[String],
+    engineers: &[String],
+) -> RouterTls {
+    RouterTls {
         ca: dir.join("ca.pem"),
         certificate: dir.join(format!("{name}.pem")),
         private_key: dir.join(format!("{name}.key")),
+        room_hosts: room_hosts.to_vec(),
         engineers: engineers.to_vec(),
     }
 }
@@ -49,7 +60,7 @@ pub fn run(a: RouterArgs) -> Result<()> {
     let tls = a
         .tls
         .as_deref()
-        .map(|d| edge_tls(d, &a.cert_name, &a.engineer));
+        .map(|d| router_tls(d, &a.cert_name, &a.room_host, &a.engineer));
     let node = Node::start_router("router", &a.rig, &a.listen, &a.connect, tls.as_ref())?;
     println!(
         "router: listening on {}, connecting to {}",

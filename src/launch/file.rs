@@ -245,6 +245,32 @@ impl LaunchFile {
                     at(i, "tls")
                 );
             }
+            // A host with TLS refuses plain links from other machines (its access control
+            // trusts loopback and the room's certificates only), so a room is TLS throughout
+            // or not at all.
+            if self.hosts.iter().any(|o| o.tls.is_some()) {
+                if h.tls.is_none() {
+                    bail!(
+                        "{}: missing: another host of this room has `tls`, and a TLS host \
+                         accepts only TLS links from the room's hosts; give every host its \
+                         certificates (rigsim certs issue {} --ca certs --san <its address>)",
+                        at(i, "tls"),
+                        h.name
+                    );
+                }
+                for (field, list) in [("listen", &h.listen), ("connect", &h.connect)] {
+                    if let Some(e) = list
+                        .iter()
+                        .find(|e| !e.starts_with("tls/") && !rigsim_bus::is_loopback_endpoint(e))
+                    {
+                        bail!(
+                            "{}: {e:?}: in a room with TLS, links between hosts are tls/ (a \
+                             TLS host refuses plain TCP or UDP from another machine)",
+                            at(i, field)
+                        );
+                    }
+                }
+            }
         }
         for (i, n) in self.nodes.iter().enumerate() {
             let line = line_of(text, "[[node]]", i)
@@ -273,11 +299,12 @@ impl LaunchFile {
 
     /// The hosts' names, comma separated (for messages).
     pub fn host_names(&self) -> String {
-        self.hosts
-            .iter()
-            .map(|h| h.name.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
+        self.host_name_list().join(", ")
+    }
+
+    /// The `[[host]]` names: over TLS, the certificate names of the rig's own hosts.
+    pub fn host_name_list(&self) -> Vec<String> {
+        self.hosts.iter().map(|h| h.name.clone()).collect()
     }
 }
 
@@ -348,6 +375,45 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("no [[host]] entries"), "{e}");
+    }
+
+    #[test]
+    fn a_room_with_tls_is_tls_between_every_pair_of_hosts() {
+        let room = "[[host]]\nname = \"cockpit\"\nlisten = [\"tls/10.77.0.1:7447\"]\n\
+                    tls = \"certs\"\n\
+                    [[host]]\nname = \"edge\"\nlisten = [\"tls/10.77.0.9:7447\"]\n\
+                    connect = [\"tls/10.77.0.1:7447\"]\ntls = \"certs\"\n";
+        let f = parse(room).unwrap();
+        assert_eq!(f.host_name_list(), ["cockpit", "edge"]);
+        // a plain TCP link between two hosts of a TLS room is refused, naming the field
+        let e = parse(&room.replace(
+            "connect = [\"tls/10.77.0.1:7447\"]",
+            "connect = [\"tcp/10.77.0.1:7447\"]",
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("[[host]] #2 field `connect`") && e.contains("\"tcp/10.77.0.1:7447\""),
+            "{e}"
+        );
+        // loopback stays plain (the host's own nodes)
+        parse(&room.replace(
+            "listen = [\"tls/10.77.0.1:7447\"]",
+            "listen = [\"tls/10.77.0.1:7447\", \"tcp/127.0.0.1:7448\"]",
+        ))
+        .unwrap();
+        // one host without certificates in a TLS room
+        let e = parse(&room.replacen("tls = \"certs\"\n", "", 1).replace(
+            "listen = [\"tls/10.77.0.1:7447\"]",
+            "listen = [\"tcp/10.77.0.1:7447\"]",
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("[[host]] #1 field `tls`: missing")
+                && e.contains("rigsim certs issue cockpit"),
+            "{e}"
+        );
     }
 
     #[test]

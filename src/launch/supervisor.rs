@@ -183,11 +183,15 @@ impl Rig {
                 overrides.rig.clone()
             };
         let mut listen = h.listen.clone();
-        listen.push("tcp/127.0.0.1:0".into());
+        // the host's own nodes reach its router on loopback: the file's loopback endpoint
+        // (a fixed port, for tools run by hand on this PC), or a free port
+        if !listen.iter().any(|e| rigsim_bus::is_loopback_endpoint(e)) {
+            listen.push("tcp/127.0.0.1:0".into());
+        }
         let tls = h
             .tls
             .as_deref()
-            .map(|d| crate::cli::router::edge_tls(d, host, &h.engineers));
+            .map(|d| crate::cli::router::router_tls(d, host, &file.host_name_list(), &h.engineers));
         let hub = Node::start_router(
             &format!("launcher-{host}"),
             &rig,
