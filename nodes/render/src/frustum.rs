@@ -84,7 +84,7 @@ impl Frustum {
     }
 
     /// The tangents of the left, right, down and up angles (the view plane at distance 1).
-    fn tangents(&self) -> (f64, f64, f64, f64) {
+    pub(crate) fn tangents(&self) -> (f64, f64, f64, f64) {
         (
             self.left_deg.to_radians().tan(),
             self.right_deg.to_radians().tan(),

@@ -13,6 +13,7 @@
 
 pub mod blend;
 pub mod calibration;
+pub mod camera;
 pub mod cylinder;
 pub mod error;
 pub mod frustum;
@@ -25,6 +26,7 @@ pub mod screen_file;
 pub mod warp;
 
 pub use calibration::{Calibration, Region};
+pub use camera::Pose;
 pub use cylinder::Cylinder;
 pub use error::ScreenFileError;
 pub use frustum::Frustum;
