@@ -23,4 +23,5 @@ mod track;
 pub use error::TrackError;
 pub use lap_timer::LapTimer;
 pub use loader::{CLOSE_TOL_M, CLOSE_TOL_RAD, MIN_CLOSING_RADIUS_M};
+pub use surface::Kerb;
 pub use track::{Closure, RoadSample, SegmentInfo, Track, TrackPosition};

@@ -110,7 +110,8 @@ pub struct Kerb {
 }
 
 impl Kerb {
-    fn covers(&self, s_m: f64) -> bool {
+    /// Whether lap distance `s_m` (m) lies in the kerb's range (which may wrap through 0).
+    pub fn covers(&self, s_m: f64) -> bool {
         if self.s_start_m <= self.s_end_m {
             s_m >= self.s_start_m && s_m <= self.s_end_m
         } else {

@@ -93,6 +93,10 @@ impl Track {
     pub fn segments(&self) -> &[SegmentInfo] {
         &self.segments
     }
+    /// The kerbs, as the file gives them (lap-distance ranges, side, width and height).
+    pub fn kerbs(&self) -> &[Kerb] {
+        &self.kerbs
+    }
     /// Start line: x m, y m, heading rad.
     pub fn start_pose(&self) -> (f64, f64, f64) {
         self.start_xy_heading
