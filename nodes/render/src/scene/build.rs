@@ -42,25 +42,6 @@ pub(crate) fn face(mesh: &mut Mesh, pts: &[Point3<f64>], outward: &Vector3<f64>,
     }
 }
 
-/// A strip of quads between two polylines of equal length (`left` and `right` seen along the
-/// strip), each quad facing `up` as lit from its own normal; `colour_of(k)` colours quad k.
-pub(crate) fn ribbon(
-    mesh: &mut Mesh,
-    left: &[Point3<f64>],
-    right: &[Point3<f64>],
-    up: &Vector3<f64>,
-    colour_of: impl Fn(usize) -> [f32; 3],
-) {
-    for k in 0..left.len().saturating_sub(1) {
-        face(
-            mesh,
-            &[left[k], right[k], right[k + 1], left[k + 1]],
-            up,
-            colour_of(k),
-        );
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -138,7 +138,7 @@ impl CarGeometry {
                 ));
             }
             if let Some(prev) = file.nose_section.get(i.wrapping_sub(1)) {
-                if !(s.x_m > prev.x_m) {
+                if s.x_m.partial_cmp(&prev.x_m) != Some(std::cmp::Ordering::Greater) {
                     return Err(bad(
                         "x_m",
                         format!(

@@ -5,7 +5,9 @@ mod build;
 pub mod car;
 pub mod cockpit_file;
 pub mod mesh;
+pub mod world;
 
 pub use car::car;
 pub use cockpit_file::CarGeometry;
 pub use mesh::{Mesh, Vertex};
+pub use world::{world, SKY_LINEAR};
