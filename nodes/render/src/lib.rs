@@ -20,6 +20,7 @@ pub mod frustum;
 pub mod image;
 pub mod mpcdi;
 pub mod projector;
+pub mod reconstruct;
 pub mod room;
 pub mod scene;
 pub mod screen_file;
