@@ -13,18 +13,21 @@
 
 pub mod blend;
 pub mod calibration;
+pub mod camera;
 pub mod cylinder;
 pub mod error;
 pub mod frustum;
 pub mod image;
 pub mod mpcdi;
 pub mod projector;
+pub mod reconstruct;
 pub mod room;
 pub mod scene;
 pub mod screen_file;
 pub mod warp;
 
 pub use calibration::{Calibration, Region};
+pub use camera::Pose;
 pub use cylinder::Cylinder;
 pub use error::ScreenFileError;
 pub use frustum::Frustum;
