@@ -16,6 +16,7 @@ pub mod calibration;
 pub mod camera;
 pub mod cylinder;
 pub mod error;
+pub mod frame_plan;
 pub mod frustum;
 pub mod image;
 pub mod mpcdi;
