@@ -110,11 +110,12 @@ mod tests {
     }
 
     fn moving(speed_mps: f64) -> VehicleState {
-        let mut s = VehicleState::default();
-        s.position_m = [100.0, 50.0, 0.3];
-        s.orientation_rad = [0.0, 0.0, std::f64::consts::FRAC_PI_2];
-        s.velocity_mps = [speed_mps, 0.0, 0.0];
-        s
+        VehicleState {
+            position_m: [100.0, 50.0, 0.3],
+            orientation_rad: [0.0, 0.0, std::f64::consts::FRAC_PI_2],
+            velocity_mps: [speed_mps, 0.0, 0.0],
+            ..Default::default()
+        }
     }
 
     #[test]
