@@ -16,8 +16,10 @@
 pub mod bench;
 pub mod blend;
 pub mod calibration;
+pub mod camera;
 pub mod cylinder;
 pub mod error;
+pub mod frame_plan;
 pub mod frames;
 pub mod frustum;
 #[cfg(feature = "gpu")]
@@ -25,6 +27,7 @@ pub mod gpu;
 pub mod image;
 pub mod mpcdi;
 pub mod projector;
+pub mod reconstruct;
 pub mod room;
 pub mod scene;
 pub mod screen_file;
@@ -32,6 +35,7 @@ pub mod warp;
 pub mod warp_pass;
 
 pub use calibration::{Calibration, Region};
+pub use camera::Pose;
 pub use cylinder::Cylinder;
 pub use error::ScreenFileError;
 pub use frustum::Frustum;
