@@ -1,5 +1,5 @@
 //! Renders the bench's test card into every channel of a room and writes what comes out, to
-//! look at: per projector `<name>_output.png` (warped and blended, 1280 × 800) and
+//! look at: per projector `<name>.png` (warped and blended, 1280 × 800) and
 //! `views.png` (the channel views side by side, unwarped: the desk preview).
 //!
 //! `cargo run -p rigsim-render --example card_frame -- [screen file] [out dir]`
@@ -17,13 +17,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("adapter: {}", renderer.adapter_name());
     let card = renderer.upload(&bench::test_card(32, 20));
     let outputs = renderer.frame(&[&card], &vec![Matrix4::identity(); cal.regions.len()]);
-    for (r, im) in cal.regions.iter().zip(&outputs) {
-        frames::write_png(im, &out.join(format!("{}_output.png", r.id)))?;
-    }
-    frames::write_png(
-        &frames::panorama(&renderer.read_views()),
-        &out.join("views.png"),
-    )?;
+    frames::write_frame(&out, "", &cal, &outputs, &renderer.read_views())?;
     println!("wrote {}", out.display());
     Ok(())
 }

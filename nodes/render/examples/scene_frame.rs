@@ -1,7 +1,7 @@
 //! One frame of the real scene through the room, to look at: the track's world mesh and the
 //! car's nose and front wheels from the driver's eye, `metres_before_line` before the start
 //! line on the centreline, at rest, wheels turned by `steer_deg`. Writes per projector
-//! `<name>_output.png`, `views.png` (the channel views side by side, unwarped: the desk
+//! `<name>.png`, `views.png` (the channel views side by side, unwarped: the desk
 //! preview) and `eye.png` (the screen rebuilt from the three outputs as seen from the eye).
 //!
 //! `cargo run --release -p rigsim-render --example scene_frame -- [out dir] [metres_before_line]
@@ -10,12 +10,12 @@
 
 use std::path::{Path, PathBuf};
 
+use rigsim_render::bench::state_before_line;
 use rigsim_render::frame_plan::FramePlan;
 use rigsim_render::gpu::Renderer;
 use rigsim_render::reconstruct::eye_view;
 use rigsim_render::scene::{world, CarGeometry, SKY_LINEAR};
 use rigsim_render::{frames, Calibration, Room};
-use rigsim_schemas::VehicleState;
 use rigsim_track::Track;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -34,14 +34,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let car = CarGeometry::load(&root.join("vehicles/f312"))?;
     let plan = FramePlan::new(&cal, car, 0.0);
 
-    let s = track.wrap_s(-before_m);
-    let (x, y, heading) = track.point_at(s, 0.0);
-    let mut state = VehicleState {
-        position_m: [x, y, track.elevation_at(s) + 0.3],
-        orientation_rad: [0.0, 0.0, heading],
-        lap_distance_m: s,
-        ..Default::default()
-    };
+    let mut state = state_before_line(&track, before_m);
     state.corners[0].steer_rad = steer_deg.to_radians();
     state.corners[1].steer_rad = steer_deg.to_radians();
     let frame = plan.plan(&state, 0.0);
@@ -55,10 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let world_gpu = renderer.upload(&world_mesh);
     let car_gpu = renderer.upload(&frame.car_world);
     let outputs = renderer.frame(&[&world_gpu, &car_gpu], &frame.view_projections);
-    for (r, im) in cal.regions.iter().zip(&outputs) {
-        frames::write_png(im, &out.join(format!("{}_output.png", r.id)))?;
-    }
-    frames::write_png(&frames::panorama(&renderer.read_views()), &out.join("views.png"))?;
+    frames::write_frame(&out, "", &cal, &outputs, &renderer.read_views())?;
     let eye = eye_view(&cal, &room, &outputs, cal.gamma, 1400, 400);
     frames::write_png(&eye, &out.join("eye.png"))?;
     println!("wrote {}", out.display());

@@ -5,9 +5,14 @@
 use std::fmt;
 use std::time::{Duration, Instant};
 
+use nalgebra::Matrix4;
+use rigsim_schemas::VehicleState;
+use rigsim_track::Track;
+
 use crate::calibration::Calibration;
+use crate::frame_plan::FramePlan;
 use crate::image::Image;
-use crate::scene::{Mesh, Vertex};
+use crate::scene::{world, Mesh, Vertex};
 use crate::warp_pass::warp_blend_cpu_into;
 
 /// A test card in clip space (draw it with the identity matrix): `nx × ny` cells over the
@@ -37,6 +42,54 @@ pub fn test_card(nx: u32, ny: u32) -> Mesh {
         }
     }
     mesh
+}
+
+/// What the bench's frames draw: a static world, a per-frame mesh (rewritten every frame, as
+/// the car is) and each channel's clip ← world matrix.
+#[derive(Debug, Clone)]
+pub struct BenchScene {
+    /// e.g. "tracks/default.toml at rest 25 m before the line".
+    pub what: String,
+    pub world: Mesh,
+    pub car: Mesh,
+    pub view_projections: Vec<Matrix4<f32>>,
+}
+
+impl BenchScene {
+    /// The track's world and the car from the driver's eye, at rest on the centreline
+    /// `before_m` before the start line (CG 0.3 m above the road, level).
+    pub fn track(track: &Track, plan: &FramePlan, before_m: f64, what: &str) -> BenchScene {
+        let frame = plan.plan(&state_before_line(track, before_m), 0.0);
+        BenchScene {
+            what: what.into(),
+            world: world(track),
+            car: frame.car_world,
+            view_projections: frame.view_projections,
+        }
+    }
+
+    /// No track: [`test_card`] in clip space (identity matrices) for `channels` channels.
+    pub fn test_card(channels: usize) -> BenchScene {
+        BenchScene {
+            what: "test card".into(),
+            world: test_card(32, 20),
+            car: test_card(4, 2),
+            view_projections: vec![Matrix4::identity(); channels],
+        }
+    }
+}
+
+/// A car at rest on the centreline `before_m` before the start line, level, heading along the
+/// track, CG 0.3 m above the road (about the F312's).
+pub fn state_before_line(track: &Track, before_m: f64) -> VehicleState {
+    let s = track.wrap_s(-before_m);
+    let (x, y, heading) = track.point_at(s, 0.0);
+    VehicleState {
+        position_m: [x, y, track.elevation_at(s) + 0.3],
+        orientation_rad: [0.0, 0.0, heading],
+        lap_distance_m: s,
+        ..Default::default()
+    }
 }
 
 /// Median and fastest of a set of timings.
@@ -79,6 +132,8 @@ impl fmt::Display for Timing {
 /// The figures of one run.
 #[derive(Debug, Clone)]
 pub struct RenderBench {
+    /// What the GPU frames drew, with its triangle count.
+    pub scene: String,
     /// Projectors × their resolution, e.g. "3 × 1280 × 800".
     pub outputs: String,
     /// Channel view resolution (px).
@@ -107,8 +162,8 @@ impl fmt::Display for RenderBench {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
-            "outputs {}, views {} × {} px",
-            self.outputs, self.view.0, self.view.1
+            "outputs {}, views {} × {} px, scene {}",
+            self.outputs, self.view.0, self.view.1, self.scene
         )?;
         writeln!(
             f,
@@ -129,8 +184,14 @@ impl fmt::Display for RenderBench {
 
 /// Times the passes for `calibration` with channel views of `view_w × view_h`, `rounds` times
 /// each. The CPU pass warps a synthetic view (its time does not depend on the content); the
-/// GPU frame draws [`test_card`] (1280 triangles) until the scene meshes exist.
-pub fn run(calibration: &Calibration, view_w: u32, view_h: u32, rounds: usize) -> RenderBench {
+/// GPU frames draw `scene`.
+pub fn run(
+    calibration: &Calibration,
+    scene: &BenchScene,
+    view_w: u32,
+    view_h: u32,
+    rounds: usize,
+) -> RenderBench {
     let view = gradient(view_w, view_h);
     // Into images kept between frames, as a frame loop would.
     let mut outs: Vec<Image> = calibration
@@ -146,6 +207,12 @@ pub fn run(calibration: &Calibration, view_w: u32, view_h: u32, rounds: usize) -
     });
     let r0 = &calibration.regions[0];
     RenderBench {
+        scene: format!(
+            "{} ({} + {} triangles)",
+            scene.what,
+            scene.world.triangles(),
+            scene.car.triangles()
+        ),
         outputs: format!(
             "{} × {} × {}",
             calibration.regions.len(),
@@ -155,32 +222,32 @@ pub fn run(calibration: &Calibration, view_w: u32, view_h: u32, rounds: usize) -
         view: (view_w, view_h),
         threads: rayon::current_num_threads(),
         cpu_warp,
-        gpu: gpu_bench(calibration, view_w, view_h, rounds),
+        gpu: gpu_bench(calibration, scene, view_w, view_h, rounds),
     }
 }
 
 #[cfg(feature = "gpu")]
 fn gpu_bench(
     calibration: &Calibration,
+    scene: &BenchScene,
     view_w: u32,
     view_h: u32,
     rounds: usize,
 ) -> Result<GpuBench, String> {
-    use nalgebra::Matrix4;
-    let renderer = crate::gpu::Renderer::new_headless(calibration, view_w, view_h)
+    let mut renderer = crate::gpu::Renderer::new_headless(calibration, view_w, view_h)
         .map_err(|e| e.to_string())?;
-    let world = renderer.upload(&test_card(32, 20));
-    let small = test_card(4, 2);
-    let mut car = renderer.upload(&small);
-    let vps = vec![Matrix4::identity(); calibration.regions.len()];
-    renderer.render_views(&[&world, &car], &vps);
+    renderer.set_sky(crate::scene::SKY_LINEAR.map(f64::from));
+    let world = renderer.upload(&scene.world);
+    let mut car = renderer.upload(&scene.car);
+    let vps = &scene.view_projections;
+    renderer.render_views(&[&world, &car], vps);
     let warp = Timing::measure(rounds, || renderer.warp_no_readback());
     let warp_readback = Timing::measure(rounds, || {
         std::hint::black_box(renderer.warp());
     });
     let frame = Timing::measure(rounds, || {
-        car.update(&renderer.gpu, &small);
-        std::hint::black_box(renderer.frame(&[&world, &car], &vps));
+        car.update(&renderer.gpu, &scene.car);
+        std::hint::black_box(renderer.frame(&[&world, &car], vps));
     });
     Ok(GpuBench {
         adapter: renderer.adapter_name(),
@@ -191,7 +258,13 @@ fn gpu_bench(
 }
 
 #[cfg(not(feature = "gpu"))]
-fn gpu_bench(_: &Calibration, _: u32, _: u32, _: usize) -> Result<GpuBench, String> {
+fn gpu_bench(
+    _: &Calibration,
+    _: &BenchScene,
+    _: u32,
+    _: u32,
+    _: usize,
+) -> Result<GpuBench, String> {
     Err("built without feature `gpu`".into())
 }
 

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use crate::calibration::Calibration;
 use crate::image::Image;
 
 /// Writes `image` as an 8-bit RGBA PNG. The codes are written as they are (for a projector
@@ -17,6 +18,21 @@ pub fn write_png(image: &Image, path: &Path) -> std::io::Result<()> {
         .map_err(io)?
         .write_image_data(&image.rgba8)
         .map_err(io)
+}
+
+/// Writes one frame into `dir`: each projector's output as `<prefix><region id>.png` and the
+/// views' panorama as `<prefix>views.png` (e.g. prefix `frame-0003-`, or empty).
+pub fn write_frame(
+    dir: &Path,
+    prefix: &str,
+    calibration: &Calibration,
+    outputs: &[Image],
+    views: &[Image],
+) -> std::io::Result<()> {
+    for (r, im) in calibration.regions.iter().zip(outputs) {
+        write_png(im, &dir.join(format!("{prefix}{}.png", r.id)))?;
+    }
+    write_png(&panorama(views), &dir.join(format!("{prefix}views.png")))
 }
 
 /// The views side by side, left to right in the order given (the screen file's order: left,
