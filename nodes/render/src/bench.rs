@@ -13,7 +13,7 @@ use crate::calibration::Calibration;
 use crate::frame_plan::FramePlan;
 use crate::image::Image;
 use crate::scene::{world, Mesh, Vertex};
-use crate::warp_pass::warp_blend_cpu_into;
+use crate::warp_pass::CpuWarp;
 
 /// A test card in clip space (draw it with the identity matrix): `nx × ny` cells over the
 /// whole view, each its own quad with a different colour at each corner (gradients inside,
@@ -199,9 +199,15 @@ pub fn run(
         .iter()
         .map(|r| Image::black(r.width, r.height))
         .collect();
+    // Prepared once (the maps are static), applied every frame.
+    let warps: Vec<CpuWarp> = calibration
+        .regions
+        .iter()
+        .map(|r| CpuWarp::new(r, calibration.bit_depth, view_w, view_h))
+        .collect();
     let cpu_warp = Timing::measure(rounds, || {
-        for (r, out) in calibration.regions.iter().zip(&mut outs) {
-            warp_blend_cpu_into(&view, r, calibration.bit_depth, out);
+        for (w, out) in warps.iter().zip(&mut outs) {
+            w.apply(&view, out);
         }
         std::hint::black_box(&outs);
     });

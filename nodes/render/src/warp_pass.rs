@@ -51,80 +51,171 @@ pub fn warp_blend_cpu(view: &Image, region: &Region, bit_depth: u8) -> Image {
 /// [`warp_blend_cpu`] into an image of the region's size that a frame loop keeps (every pixel
 /// is written, so its old content does not matter).
 pub fn warp_blend_cpu_into(view: &Image, region: &Region, bit_depth: u8, out: &mut Image) {
-    let (w, h) = (region.width as usize, region.height as usize);
-    assert_eq!(region.warp.len(), w * h, "warp map size");
-    assert_eq!(region.alpha.len(), w * h, "alpha map size");
-    assert_eq!(
-        (out.width, out.height),
-        (region.width, region.height),
-        "output size"
-    );
-    assert_eq!(
-        view.rgba8.len(),
-        view.width as usize * view.height as usize * 4,
-        "view size"
-    );
-    let scale = 1.0 / max_code(bit_depth) as f32;
-    let texels = view.rgba8.as_chunks::<4>().0;
-    out.rgba8
-        .par_chunks_exact_mut(w * 4)
-        .zip(region.warp.par_chunks_exact(w))
-        .zip(region.alpha.par_chunks_exact(w))
-        .for_each(|((row, warp), alpha)| {
-            let pixels = row.as_chunks_mut::<4>().0.iter_mut();
-            for ((px, &[u, v]), &a) in pixels.zip(warp).zip(alpha) {
+    CpuWarp::new(region, bit_depth, view.width, view.height).apply(view, out);
+}
+
+/// A region's pass prepared for views of one size, for a frame loop: per projector pixel the
+/// view texel of the top-left tap, whether the right and lower taps step away from it (not at
+/// a clamped edge), the fractional weights and the alpha factor. The maps are static, so all
+/// the address arithmetic is done once and a frame only fetches and blends; the results are
+/// those of [`warp_blend_cpu`] bit for bit (the same operations, in the same order).
+#[derive(Debug, Clone)]
+pub struct CpuWarp {
+    width: u32,
+    height: u32,
+    view_width: u32,
+    view_height: u32,
+    taps: Vec<Tap>,
+}
+
+/// One projector pixel's taps. Off the screen: alpha 0 (the output is then round(0) = 0,
+/// black).
+#[derive(Debug, Clone, Copy)]
+struct Tap {
+    /// Texel index of (xa, ya), with [`STEP_X`] and [`STEP_Y`] set where xb = xa + 1 and
+    /// yb = ya + 1.
+    index: u32,
+    fx: f32,
+    fy: f32,
+    alpha: f32,
+}
+
+const STEP_X: u32 = 1 << 31;
+const STEP_Y: u32 = 1 << 30;
+
+impl CpuWarp {
+    /// Prepares `region` (alpha codes of `bit_depth` bits) for views of
+    /// `view_width × view_height` (fewer than 2^30 texels).
+    pub fn new(region: &Region, bit_depth: u8, view_width: u32, view_height: u32) -> CpuWarp {
+        let n = region.width as usize * region.height as usize;
+        assert_eq!(region.warp.len(), n, "warp map size");
+        assert_eq!(region.alpha.len(), n, "alpha map size");
+        assert!(
+            u64::from(view_width) * u64::from(view_height) < 1 << 30,
+            "view size"
+        );
+        let scale = 1.0 / max_code(bit_depth) as f32;
+        let taps = region
+            .warp
+            .par_iter()
+            .zip(&region.alpha)
+            .map(|(&[u, v], &a)| {
                 if u.is_nan() || v.is_nan() {
-                    *px = [0, 0, 0, 255];
-                    continue;
+                    return Tap {
+                        index: 0,
+                        fx: 0.0,
+                        fy: 0.0,
+                        alpha: 0.0,
+                    };
                 }
-                let a = f32::from(a) * scale;
-                let s = sample(texels, view.width, view.height, u, v);
-                // a · s ≥ 0, so the cast truncates to the floor (and saturates at 255).
-                *px = [
-                    (a * s[0] + 0.5) as u8,
-                    (a * s[1] + 0.5) as u8,
-                    (a * s[2] + 0.5) as u8,
-                    255,
-                ];
-            }
-        });
+                let (xa, xb, fx) = taps_1d(u, view_width);
+                let (ya, yb, fy) = taps_1d(v, view_height);
+                let mut index = ya * view_width + xa;
+                if xb > xa {
+                    index |= STEP_X;
+                }
+                if yb > ya {
+                    index |= STEP_Y;
+                }
+                Tap {
+                    index,
+                    fx,
+                    fy,
+                    alpha: f32::from(a) * scale,
+                }
+            })
+            .collect();
+        CpuWarp {
+            width: region.width,
+            height: region.height,
+            view_width,
+            view_height,
+            taps,
+        }
+    }
+
+    /// The pass over `view` (of the size prepared for) into `out` (the region's size).
+    pub fn apply(&self, view: &Image, out: &mut Image) {
+        assert_eq!(
+            (view.width, view.height),
+            (self.view_width, self.view_height),
+            "view size"
+        );
+        assert_eq!(
+            view.rgba8.len(),
+            view.width as usize * view.height as usize * 4
+        );
+        assert_eq!(
+            (out.width, out.height),
+            (self.width, self.height),
+            "output size"
+        );
+        let texels = view.rgba8.as_chunks::<4>().0;
+        let stride = self.view_width as usize;
+        let w = self.width as usize;
+        out.rgba8
+            .par_chunks_exact_mut(w * 4)
+            .zip(self.taps.par_chunks_exact(w))
+            .for_each(|(row, taps)| {
+                for (px, t) in row.as_chunks_mut::<4>().0.iter_mut().zip(taps) {
+                    let i00 = (t.index & !(STEP_X | STEP_Y)) as usize;
+                    let i10 = i00 + usize::from(t.index & STEP_X != 0);
+                    let i01 = i00 + if t.index & STEP_Y != 0 { stride } else { 0 };
+                    let i11 = i01 + (i10 - i00);
+                    let s = blend_taps(
+                        [texels[i00], texels[i10], texels[i01], texels[i11]],
+                        t.fx,
+                        t.fy,
+                    );
+                    // alpha · s ≥ 0, so the cast truncates to the floor (and saturates at 255).
+                    *px = [
+                        (t.alpha * s[0] + 0.5) as u8,
+                        (t.alpha * s[1] + 0.5) as u8,
+                        (t.alpha * s[2] + 0.5) as u8,
+                        255,
+                    ];
+                }
+            });
+    }
 }
 
 /// Bilinear sample of `view`'s R, G, B codes at normalised `(u, v)` (texel coordinates
 /// `(u·W − 0.5, v·H − 0.5)`, clamp to edge), in code units 0–255.
 pub fn sample_bilinear(view: &Image, u: f32, v: f32) -> [f32; 3] {
-    sample(view.rgba8.as_chunks::<4>().0, view.width, view.height, u, v)
+    let (xa, xb, fx) = taps_1d(u, view.width);
+    let (ya, yb, fy) = taps_1d(v, view.height);
+    let t = |x: u32, y: u32| {
+        let i = (y as usize * view.width as usize + x as usize) * 4;
+        [
+            view.rgba8[i],
+            view.rgba8[i + 1],
+            view.rgba8[i + 2],
+            view.rgba8[i + 3],
+        ]
+    };
+    blend_taps([t(xa, ya), t(xb, ya), t(xa, yb), t(xb, yb)], fx, fy)
 }
 
-/// [`sample_bilinear`] written for speed (3 × 1280 × 800 samples a frame): the texel coordinate
-/// is first clamped to [−1, W] (beyond that both neighbours clamp to the same edge texel, so
-/// nothing changes), which makes it non-negative after adding 1, so a cast truncates it to the
-/// floor (`f32::floor` is a library call on baseline x86-64).
+/// Along one axis of `n` texels, at normalised coordinate `t`: the two texels (clamped to the
+/// image) and the weight of the second. The texel coordinate `t·n − 0.5` is first clamped to
+/// [−1, n] (beyond that both texels clamp to the same edge texel, so nothing changes), which
+/// makes it non-negative after adding 1, so a cast truncates it to the floor.
+fn taps_1d(t: f32, n: u32) -> (u32, u32, f32) {
+    let s = (t * n as f32 - 0.5).clamp(-1.0, n as f32);
+    let i0 = (s + 1.0) as i64 - 1;
+    let f = s - i0 as f32;
+    let max = i64::from(n) - 1;
+    (i0.clamp(0, max) as u32, (i0 + 1).clamp(0, max) as u32, f)
+}
+
+/// The four taps (x0y0, x1y0, x0y1, x1y1) blended with weights `fx`, `fy`: R, G, B, 0–255.
 #[inline]
-fn sample(texels: &[[u8; 4]], width: u32, height: u32, u: f32, v: f32) -> [f32; 3] {
-    let (wv, hv) = (width as f32, height as f32);
-    let sx = (u * wv - 0.5).clamp(-1.0, wv);
-    let sy = (v * hv - 0.5).clamp(-1.0, hv);
-    let x0 = (sx + 1.0) as i32 - 1;
-    let y0 = (sy + 1.0) as i32 - 1;
-    let (fx, fy) = (sx - x0 as f32, sy - y0 as f32);
-    let (max_x, max_y) = (width as i32 - 1, height as i32 - 1);
-    let (xa, xb) = (
-        x0.clamp(0, max_x) as usize,
-        (x0 + 1).clamp(0, max_x) as usize,
-    );
-    let (ya, yb) = (
-        y0.clamp(0, max_y) as usize,
-        (y0 + 1).clamp(0, max_y) as usize,
-    );
-    let stride = width as usize;
-    let (top, bottom) = (&texels[ya * stride..], &texels[yb * stride..]);
-    let (t00, t10, t01, t11) = (top[xa], top[xb], bottom[xa], bottom[xb]);
+fn blend_taps(t: [[u8; 4]; 4], fx: f32, fy: f32) -> [f32; 3] {
     let mut s = [0.0f32; 3];
     for (c, sc) in s.iter_mut().enumerate() {
-        let (a, b) = (f32::from(t00[c]), f32::from(t10[c]));
+        let (a, b) = (f32::from(t[0][c]), f32::from(t[1][c]));
         let top = a + (b - a) * fx;
-        let (a, b) = (f32::from(t01[c]), f32::from(t11[c]));
+        let (a, b) = (f32::from(t[2][c]), f32::from(t[3][c]));
         let bottom = a + (b - a) * fx;
         *sc = top + (bottom - top) * fy;
     }
