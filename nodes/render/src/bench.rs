@@ -92,30 +92,53 @@ pub fn state_before_line(track: &Track, before_m: f64) -> VehicleState {
     }
 }
 
-/// Median and fastest of a set of timings.
+/// Median and fastest of a set of timings, and the CPU time the process spent per round.
 #[derive(Debug, Clone, Copy)]
 pub struct Timing {
     pub median: Duration,
     pub min: Duration,
+    /// CPU time of all the process's threads (ours, rayon's, lavapipe's) per round, user +
+    /// system: the work itself, which other programs on a shared machine do not inflate as
+    /// they do the wall time. `None` where `/proc/self/stat` is not readable.
+    pub cpu_per_round: Option<Duration>,
 }
 
 impl Timing {
     /// Runs `f` `rounds` times (after one untimed warm-up).
     pub fn measure(rounds: usize, mut f: impl FnMut()) -> Timing {
         f();
-        let mut t: Vec<Duration> = (0..rounds.max(1))
+        let rounds = rounds.max(1);
+        let cpu0 = process_cpu_s();
+        let mut t: Vec<Duration> = (0..rounds)
             .map(|_| {
                 let s = Instant::now();
                 f();
                 s.elapsed()
             })
             .collect();
+        let cpu_per_round = match (cpu0, process_cpu_s()) {
+            (Some(a), Some(b)) => Some(Duration::from_secs_f64((b - a) / rounds as f64)),
+            _ => None,
+        };
         t.sort();
         Timing {
             median: t[t.len() / 2],
             min: t[0],
+            cpu_per_round,
         }
     }
+}
+
+/// User + system CPU time of this process (s), from `/proc/self/stat` (fields 14 and 15, in
+/// clock ticks of 1/100 s, Linux's `USER_HZ` on every common architecture).
+fn process_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: count after it.
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i)?.parse::<f64>().ok();
+    // rest starts at field 3, so field 14 is index 11.
+    Some((ticks(11)? + ticks(12)?) / 100.0)
 }
 
 impl fmt::Display for Timing {
@@ -125,7 +148,11 @@ impl fmt::Display for Timing {
             "median {:.2} ms (min {:.2} ms)",
             self.median.as_secs_f64() * 1e3,
             self.min.as_secs_f64() * 1e3
-        )
+        )?;
+        if let Some(c) = self.cpu_per_round {
+            write!(f, ", CPU time {:.1} ms a round", c.as_secs_f64() * 1e3)?;
+        }
+        Ok(())
     }
 }
 
@@ -261,6 +288,27 @@ fn gpu_bench(
         warp_readback,
         frame,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_busy_loop_shows_its_cpu_time() {
+        // 30 rounds of about 20 ms of spinning: about 20 ms of CPU time a round (the clock
+        // ticks are 10 ms, over 600 ms in all; the spin cannot take less CPU than wall time
+        // on its own thread, and scheduling may add a little).
+        let t = Timing::measure(30, || {
+            let s = Instant::now();
+            while s.elapsed() < Duration::from_millis(20) {
+                std::hint::spin_loop();
+            }
+        });
+        let cpu = t.cpu_per_round.expect("/proc/self/stat").as_secs_f64();
+        assert!((0.015..=0.025).contains(&cpu), "CPU time a round {cpu} s");
+        assert!(t.min >= Duration::from_millis(20));
+    }
 }
 
 #[cfg(not(feature = "gpu"))]
