@@ -290,27 +290,6 @@ fn gpu_bench(
     })
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_busy_loop_shows_its_cpu_time() {
-        // 30 rounds of about 20 ms of spinning: about 20 ms of CPU time a round (the clock
-        // ticks are 10 ms, over 600 ms in all; the spin cannot take less CPU than wall time
-        // on its own thread, and scheduling may add a little).
-        let t = Timing::measure(30, || {
-            let s = Instant::now();
-            while s.elapsed() < Duration::from_millis(20) {
-                std::hint::spin_loop();
-            }
-        });
-        let cpu = t.cpu_per_round.expect("/proc/self/stat").as_secs_f64();
-        assert!((0.015..=0.025).contains(&cpu), "CPU time a round {cpu} s");
-        assert!(t.min >= Duration::from_millis(20));
-    }
-}
-
 #[cfg(not(feature = "gpu"))]
 fn gpu_bench(
     _: &Calibration,
@@ -332,4 +311,25 @@ fn gradient(w: u32, h: u32) -> Image {
         px[2] = ((x + y) % 256) as u8;
     }
     im
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_busy_loop_shows_its_cpu_time() {
+        // 30 rounds of about 20 ms of spinning: about 20 ms of CPU time a round (the clock
+        // ticks are 10 ms, over 600 ms in all; the spin cannot take less CPU than wall time
+        // on its own thread, and scheduling may add a little).
+        let t = Timing::measure(30, || {
+            let s = Instant::now();
+            while s.elapsed() < Duration::from_millis(20) {
+                std::hint::spin_loop();
+            }
+        });
+        let cpu = t.cpu_per_round.expect("/proc/self/stat").as_secs_f64();
+        assert!((0.015..=0.025).contains(&cpu), "CPU time a round {cpu} s");
+        assert!(t.min >= Duration::from_millis(20));
+    }
 }
