@@ -92,6 +92,9 @@ enum Command {
     /// Run one node in this process.
     #[command(subcommand)]
     Node(NodeCommand),
+    /// Bridges of the rig's telemetry to an engineer's tools.
+    #[command(subcommand)]
+    Bridge(BridgeCommand),
     /// Benchmarks that print figures.
     #[command(subcommand)]
     Bench(BenchCommand),
@@ -116,6 +119,13 @@ enum NodeCommand {
     Logger(rigsim_logger::node::NodeArgs),
     /// The telemetry as JSON on `rigsim/<rig>/json/...`, decimated (Python clients).
     Mirror(cli::mirror::MirrorArgs),
+}
+
+#[derive(Subcommand)]
+enum BridgeCommand {
+    /// The telemetry live in Foxglove: a Foxglove WebSocket server (read-only), one channel per
+    /// topic with its JSON Schema, decimated.
+    Foxglove(cli::foxglove::FoxgloveArgs),
 }
 
 #[derive(Subcommand)]
@@ -168,6 +178,7 @@ fn main() -> Result<()> {
         Command::Node(NodeCommand::Inputs(a)) => rigsim_inputs::node::run(a),
         Command::Node(NodeCommand::Logger(a)) => rigsim_logger::node::run(a),
         Command::Node(NodeCommand::Mirror(a)) => cli::mirror::run(a),
+        Command::Bridge(BridgeCommand::Foxglove(a)) => cli::foxglove::run(a),
         Command::Bench(BenchCommand::Bus(a)) => cli::bench_bus::run(a),
         Command::Bench(BenchCommand::Loop(a)) => cli::bench_loop::run(a),
         Command::Bench(BenchCommand::Logger(a)) => cli::bench_logger::run(a),

@@ -1,60 +1,15 @@
-//! The JSON mirror of a rig's telemetry (issue 21 §3), without the bus: which keys it reads,
-//! the key and JSON text of each mirrored message, and the per-topic decimation.
-//! `rigsim node mirror` ([`crate::cli::mirror`]) wires this to zenoh.
-//!
-//! Why a mirror and not a decoder of the envelope in each client language: the envelope and
-//! body are bincode 2 (varints, schema ids, field order), which a Python client would have to
-//! re-implement and keep in step with every change of a message. The mirror decodes with
-//! [`decode_any`], the decoder `rigsim tap` and the logger use, so its JSON follows the messages
-//! as they change, and a client needs only zenoh and a JSON parser.
+//! Decimation by topic, shared by the JSON mirror and the Foxglove bridge: each topic's newest
+//! payload at most `--rate` times a second, with a cap on the number of topics.
 
-use rigsim_schemas::registry::{decode_any, AnyDecodeError};
-use rigsim_schemas::topics::{Topics, JSON_MIRROR, TELEMETRY};
 use std::collections::HashMap;
 
-/// At most this many distinct topics are mirrored: a publisher of endless distinct keys under
-/// `health/**` must not grow the mirror's memory (and its zenoh publishers) without bound.
+/// At most this many distinct topics are passed on: a publisher of endless distinct keys under
+/// `health/**` must not grow a bridge's memory (its zenoh publishers, its Foxglove channels)
+/// without bound.
 pub const MAX_TOPICS: usize = 1024;
 
-/// Highest `--rate` [Hz]: the rig's fastest topics are 1 kHz, so more would mirror nothing more.
+/// Highest `--rate` [Hz]: the rig's fastest topics are 1 kHz, so more would pass on nothing more.
 pub const MAX_RATE_HZ: f64 = 1000.0;
-
-/// The key suffixes the mirror reads: the telemetry an engineer may read ([`TELEMETRY`]), less
-/// the mirror's own output (it would mirror itself forever) and the liveliness tokens
-/// (`alive/**`: presence, no messages).
-pub fn sources() -> Vec<&'static str> {
-    let own = format!("{JSON_MIRROR}/**");
-    TELEMETRY
-        .iter()
-        .copied()
-        .filter(|s| *s != own && *s != "alive/**")
-        .collect()
-}
-
-/// The mirror's key of the message on `key`, `rigsim/<rig>/json/<suffix>`; `None` for a key of
-/// another rig or one of the mirror's own.
-pub fn json_key(topics: &Topics, key: &str) -> Option<String> {
-    let suffix = topics.suffix_of(key)?;
-    if suffix == JSON_MIRROR || suffix.starts_with(&format!("{JSON_MIRROR}/")) {
-        return None;
-    }
-    Some(topics.key(&format!("{JSON_MIRROR}/{suffix}")))
-}
-
-/// The JSON text the mirror publishes for a payload on `rigsim/<rig>/<suffix>`: one object,
-/// `{"topic": suffix, "type": message type, "header": {seq, tick, sim_time_ns, sent_mono_ns},
-/// "msg": the whole message}` (`msg` holds the header too, so it is the message as `rigsim tap
-/// --json` prints it).
-pub fn to_json(suffix: &str, payload: &[u8]) -> Result<String, AnyDecodeError> {
-    let any = decode_any(payload)?;
-    let v = serde_json::json!({
-        "topic": suffix,
-        "type": any.name,
-        "header": any.header,
-        "msg": any.json,
-    });
-    Ok(v.to_string())
-}
 
 /// Why a `--rate` was refused.
 pub fn check_rate(hz: f64) -> Result<(), String> {
@@ -144,7 +99,7 @@ impl Decimator {
             .min()
     }
 
-    /// Payloads refused because [`MAX_TOPICS`] topics were mirrored already.
+    /// Payloads refused because [`MAX_TOPICS`] topics were passed on already.
     pub fn refused(&self) -> u64 {
         self.refused
     }
@@ -153,59 +108,6 @@ impl Decimator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rigsim_schemas::{codec, VehicleState};
-
-    #[test]
-    fn reads_the_telemetry_but_not_its_own_output_or_liveliness() {
-        let s = sources();
-        assert_eq!(s, ["vehicle/**", "ffb/status", "health/**"]);
-        for t in TELEMETRY {
-            assert!(s.contains(t) || *t == "json/**" || *t == "alive/**", "{t}");
-        }
-    }
-
-    #[test]
-    fn keys_go_under_json_of_the_same_rig() {
-        let t = Topics::new("r1").unwrap();
-        assert_eq!(
-            json_key(&t, "rigsim/r1/vehicle/state").as_deref(),
-            Some("rigsim/r1/json/vehicle/state")
-        );
-        assert_eq!(
-            json_key(&t, "rigsim/r1/health/physics").as_deref(),
-            Some("rigsim/r1/json/health/physics")
-        );
-        assert_eq!(json_key(&t, "rigsim/r2/vehicle/state"), None);
-        assert_eq!(json_key(&t, "rigsim/r1/json/vehicle/state"), None);
-        assert_eq!(json_key(&t, "rigsim/r1/json"), None);
-    }
-
-    #[test]
-    fn json_holds_the_message_that_was_encoded() {
-        let mut v = VehicleState::default();
-        v.header.seq = 7;
-        v.header.tick = 1234;
-        v.speed_mps = 41.5;
-        v.gear = 3;
-        v.corners[2].fz_n = 1812.25;
-        let mut bytes = Vec::new();
-        codec::encode_into(&v, &mut bytes);
-        let text = to_json("vehicle/state", &bytes).unwrap();
-        let j: serde_json::Value = serde_json::from_str(&text).unwrap();
-        assert_eq!(j["topic"], "vehicle/state");
-        assert_eq!(j["type"], "rigsim.VehicleState");
-        assert_eq!(j["header"]["seq"], 7);
-        assert_eq!(j["header"]["tick"], 1234);
-        assert_eq!(j["msg"]["speed_mps"], 41.5);
-        assert_eq!(j["msg"]["gear"], 3);
-        assert_eq!(j["msg"]["corners"][2]["fz_n"], 1812.25);
-    }
-
-    #[test]
-    fn an_undecodable_payload_is_an_error() {
-        assert!(to_json("vehicle/state", b"not a rigsim envelope").is_err());
-        assert!(to_json("vehicle/state", b"").is_err());
-    }
 
     #[test]
     fn rates_out_of_range_are_refused_with_the_range() {
