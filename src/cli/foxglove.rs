@@ -21,6 +21,8 @@ use rigsim_bridge::foxglove::{
 };
 use rigsim_bridge::Decimator;
 use rigsim_bus::{BusArgs, Node};
+use rigsim_schemas::topics::DEFAULT_RIG;
+use std::path::PathBuf;
 use std::sync::atomic::Ordering::Relaxed;
 use std::sync::Arc;
 
@@ -41,15 +43,47 @@ pub struct FoxgloveArgs {
     /// Node name.
     #[arg(long, default_value = "foxglove")]
     pub name: String,
-    #[command(flatten)]
-    pub bus: BusArgs,
+    /// Rig id: the bridge reads `rigsim/<rig>/...`.
+    #[arg(long, default_value = DEFAULT_RIG, env = "RIGSIM_RIG")]
+    pub rig: String,
+    /// A zenoh configuration file (zenoh's json5 format), as for every rigsim process.
+    #[arg(long, value_name = "FILE", env = "RIGSIM_ZENOH_CONFIG")]
+    pub zenoh_config: Option<PathBuf>,
+    /// Zenoh endpoint(s) to connect to (default: the PC's hub); `none` connects nowhere.
+    #[arg(
+        long,
+        value_name = "ENDPOINT",
+        env = "RIGSIM_CONNECT",
+        value_delimiter = ','
+    )]
+    pub connect: Vec<String>,
+    /// Zenoh endpoint(s) to listen on (every other rigsim process's `--listen`; here `--listen`
+    /// is the WebSocket server's).
+    #[arg(
+        long,
+        value_name = "ENDPOINT",
+        env = "RIGSIM_LISTEN",
+        value_delimiter = ','
+    )]
+    pub bus_listen: Vec<String>,
+}
+
+impl FoxgloveArgs {
+    fn bus(&self) -> BusArgs {
+        BusArgs {
+            rig: self.rig.clone(),
+            zenoh_config: self.zenoh_config.clone(),
+            connect: self.connect.clone(),
+            listen: self.bus_listen.clone(),
+        }
+    }
 }
 
 pub fn run(args: FoxgloveArgs) -> Result<()> {
     // Refused before anything connects: a bad address or rate is the user's to fix.
     let listen = parse_listen(&args.listen).map_err(|e| anyhow!(e))?;
     let decimator = Decimator::new(args.rate).map_err(|e| anyhow!(e))?;
-    let node = Node::start(&args.name, &args.bus)?;
+    let node = Node::start(&args.name, &args.bus())?;
     let topics = node.topics().clone();
     let mut pump = TelemetryPump::subscribe(&node, decimator)?;
 
