@@ -21,8 +21,6 @@ use rigsim_bridge::foxglove::{
 };
 use rigsim_bridge::Decimator;
 use rigsim_bus::{BusArgs, Node};
-use rigsim_schemas::topics::DEFAULT_RIG;
-use std::path::PathBuf;
 use std::sync::atomic::Ordering::Relaxed;
 use std::sync::Arc;
 
@@ -32,10 +30,17 @@ use std::sync::Arc;
 pub const MESSAGE_BACKLOG: usize = 256;
 
 #[derive(clap::Args, Debug)]
+// The bus's own `--listen` (zenoh endpoints) is `--bus-listen` here: `--listen` is the server's.
+#[command(mut_arg("listen", |a| a.long("bus-listen")))]
 pub struct FoxgloveArgs {
     /// Where the WebSocket server listens, IP:PORT: loopback unless told otherwise (give one of
     /// this PC's addresses for the room); port 0 picks a free port (printed).
-    #[arg(long, default_value = DEFAULT_LISTEN)]
+    #[arg(
+        id = "ws_listen",
+        long = "listen",
+        value_name = "IP:PORT",
+        default_value = DEFAULT_LISTEN
+    )]
     pub listen: String,
     /// Messages per second per channel at most [Hz]: each topic's newest message, decimated.
     #[arg(long, default_value_t = 50.0)]
@@ -43,47 +48,15 @@ pub struct FoxgloveArgs {
     /// Node name.
     #[arg(long, default_value = "foxglove")]
     pub name: String,
-    /// Rig id: the bridge reads `rigsim/<rig>/...`.
-    #[arg(long, default_value = DEFAULT_RIG, env = "RIGSIM_RIG")]
-    pub rig: String,
-    /// A zenoh configuration file (zenoh's json5 format), as for every rigsim process.
-    #[arg(long, value_name = "FILE", env = "RIGSIM_ZENOH_CONFIG")]
-    pub zenoh_config: Option<PathBuf>,
-    /// Zenoh endpoint(s) to connect to (default: the PC's hub); `none` connects nowhere.
-    #[arg(
-        long,
-        value_name = "ENDPOINT",
-        env = "RIGSIM_CONNECT",
-        value_delimiter = ','
-    )]
-    pub connect: Vec<String>,
-    /// Zenoh endpoint(s) to listen on (every other rigsim process's `--listen`; here `--listen`
-    /// is the WebSocket server's).
-    #[arg(
-        long,
-        value_name = "ENDPOINT",
-        env = "RIGSIM_LISTEN",
-        value_delimiter = ','
-    )]
-    pub bus_listen: Vec<String>,
-}
-
-impl FoxgloveArgs {
-    fn bus(&self) -> BusArgs {
-        BusArgs {
-            rig: self.rig.clone(),
-            zenoh_config: self.zenoh_config.clone(),
-            connect: self.connect.clone(),
-            listen: self.bus_listen.clone(),
-        }
-    }
+    #[command(flatten)]
+    pub bus: BusArgs,
 }
 
 pub fn run(args: FoxgloveArgs) -> Result<()> {
     // Refused before anything connects: a bad address or rate is the user's to fix.
     let listen = parse_listen(&args.listen).map_err(|e| anyhow!(e))?;
     let decimator = Decimator::new(args.rate).map_err(|e| anyhow!(e))?;
-    let node = Node::start(&args.name, &args.bus())?;
+    let node = Node::start(&args.name, &args.bus)?;
     let topics = node.topics().clone();
     let mut pump = TelemetryPump::subscribe(&node, decimator)?;
 

@@ -158,24 +158,9 @@ impl<C> ChannelTable<C> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rigsim_schemas::{codec, FfbStatus, Message, NodeHealth, VehicleState};
+    use crate::test_messages::{encoded, state};
+    use rigsim_schemas::{FfbStatus, NodeHealth};
     use serde_json::Value;
-
-    fn encoded<T: Message>(msg: &T) -> Vec<u8> {
-        let mut bytes = Vec::new();
-        codec::encode_into(msg, &mut bytes);
-        bytes
-    }
-
-    fn state() -> VehicleState {
-        let mut v = VehicleState::default();
-        v.header.seq = 7;
-        v.header.tick = 1234;
-        v.speed_mps = 41.5;
-        v.gear = 3;
-        v.corners[2].fz_n = 1812.25;
-        v
-    }
 
     #[test]
     fn vehicle_state_opens_one_json_channel_with_its_schema() {

@@ -13,3 +13,26 @@ mod telemetry;
 
 pub use decimate::{check_rate, Decimator, MAX_RATE_HZ, MAX_TOPICS};
 pub use telemetry::sources;
+
+/// Messages the tests of both bridges encode.
+#[cfg(test)]
+mod test_messages {
+    use rigsim_schemas::{codec, Message, VehicleState};
+
+    pub fn encoded<T: Message>(msg: &T) -> Vec<u8> {
+        let mut bytes = Vec::new();
+        codec::encode_into(msg, &mut bytes);
+        bytes
+    }
+
+    /// A vehicle state with a few fields set, to find again in the JSON.
+    pub fn state() -> VehicleState {
+        let mut v = VehicleState::default();
+        v.header.seq = 7;
+        v.header.tick = 1234;
+        v.speed_mps = 41.5;
+        v.gear = 3;
+        v.corners[2].fz_n = 1812.25;
+        v
+    }
+}

@@ -39,7 +39,7 @@ pub fn to_json(suffix: &str, payload: &[u8]) -> Result<String, AnyDecodeError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rigsim_schemas::{codec, VehicleState};
+    use crate::test_messages::{encoded, state};
 
     #[test]
     fn keys_go_under_json_of_the_same_rig() {
@@ -59,15 +59,7 @@ mod tests {
 
     #[test]
     fn json_holds_the_message_that_was_encoded() {
-        let mut v = VehicleState::default();
-        v.header.seq = 7;
-        v.header.tick = 1234;
-        v.speed_mps = 41.5;
-        v.gear = 3;
-        v.corners[2].fz_n = 1812.25;
-        let mut bytes = Vec::new();
-        codec::encode_into(&v, &mut bytes);
-        let text = to_json("vehicle/state", &bytes).unwrap();
+        let text = to_json("vehicle/state", &encoded(&state())).unwrap();
         let j: serde_json::Value = serde_json::from_str(&text).unwrap();
         assert_eq!(j["topic"], "vehicle/state");
         assert_eq!(j["type"], "rigsim.VehicleState");
