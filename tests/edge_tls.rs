@@ -11,15 +11,6 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 use zenoh::Wait;
 
-fn certs(args: &[&str]) {
-    let out = rigsim().arg("certs").args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "rigsim certs {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
 struct Edge {
     _router: Proc,
     tcp: String,

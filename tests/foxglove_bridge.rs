@@ -263,6 +263,47 @@ fn a_client_cannot_publish_onto_the_bus() {
     assert_eq!(one(&f, "refused")["status"], 400);
 }
 
+/// A remote engineer's PC: the bridge runs there as a zenoh client of the room's edge over
+/// mutual TLS (the engineer's certificate, where access control lets engineers only read
+/// telemetry), listening on the PC's loopback, where Foxglove connects.
+#[test]
+fn an_engineer_runs_the_bridge_on_their_pc_through_the_edge_over_tls() {
+    require_python_websockets();
+    let rig = unique_rig("foxtls");
+    let dir = tempfile::tempdir().unwrap();
+    let edge = tls_edge(&rig, dir.path(), "alice");
+    // the rig: a room node connected to the edge's room side
+    let room = Node::start(
+        "test-rig",
+        &rigsim_bus::BusArgs {
+            rig: rig.clone(),
+            connect: vec![edge.tcp.clone()],
+            listen: vec!["tcp/127.0.0.1:0".into()],
+            zenoh_config: None,
+        },
+    )
+    .unwrap();
+    let _publishing = publish_states(&room, 200.0);
+    let config = edge.engineer_config.to_str().unwrap().to_string();
+    let (_bridge, url) = bridge(
+        &["--rig".into(), rig, "--zenoh-config".into(), config],
+        20.0,
+    );
+    assert!(url.starts_with("ws://127.0.0.1:"), "{url}");
+
+    let f = facts(
+        client("subscribe", &url, &["--count", "3"]),
+        Duration::from_secs(40),
+    );
+    for m in all(&f, "message") {
+        let msg = &m["msg"];
+        let want = state_at(msg["header"]["tick"].as_u64().unwrap());
+        assert_eq!(msg["speed_mps"], want.speed_mps, "{msg}");
+        assert_eq!(msg["corners"][3]["fz_n"], want.corners[3].fz_n, "{msg}");
+    }
+    assert_eq!(all(&f, "message").len(), 3);
+}
+
 /// VmRSS of a process [kB].
 fn rss_kb(pid: u32) -> u64 {
     let s = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();

@@ -146,15 +146,6 @@ fn python_prints_the_published_vehicle_state_through_the_mirror() {
     eprintln!("took {:.1} s", started.elapsed().as_secs_f64());
 }
 
-fn certs(args: &[&str]) {
-    let out = rigsim().arg("certs").args(args).output().unwrap();
-    assert!(
-        out.status.success(),
-        "rigsim certs {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
-
 /// A remote engineer's PC: Python with the file `rigsim certs issue --client-config` wrote,
 /// through the edge router over mutual TLS, where access control lets engineers read only
 /// telemetry (`json/**` included).
@@ -164,53 +155,15 @@ fn an_engineer_reads_the_mirror_from_python_through_the_edge_over_tls() {
     let started = Instant::now();
     let rig = unique_rig("pytls");
     let dir = tempfile::tempdir().unwrap();
-    let ca = dir.path().join("ca");
-    let ca_s = ca.to_str().unwrap();
-    certs(&["ca", "--out", ca_s]);
-    certs(&[
-        "issue",
-        "edge",
-        "--ca",
-        ca_s,
-        "--san",
-        "127.0.0.1",
-        "--out",
-        ca_s,
-    ]);
-    let (_router, endpoints) = start_router(&[
-        "--rig",
-        &rig,
-        "--listen",
-        "tcp/127.0.0.1:0,tls/127.0.0.1:0",
-        "--tls",
-        ca_s,
-    ]);
-    let endpoint = |proto: &str| {
-        endpoints
-            .iter()
-            .find(|e| e.starts_with(proto))
-            .unwrap_or_else(|| panic!("a {proto} endpoint in {endpoints:?}"))
-            .clone()
-    };
-    let alice = dir.path().join("alice");
-    certs(&[
-        "issue",
-        "alice",
-        "--ca",
-        ca_s,
-        "--client-config",
-        &endpoint("tls/"),
-        "--out",
-        alice.to_str().unwrap(),
-    ]);
+    let edge = tls_edge(&rig, dir.path(), "alice");
     let room = [
         "--rig".to_string(),
         rig.clone(),
         "--connect".into(),
-        endpoint("tcp/"),
+        edge.tcp.clone(),
     ];
     let _rig = rig_and_mirror(&room);
-    let config = alice.join("alice.json5");
+    let config = &edge.engineer_config;
     check_printed(&python_prints(
         &["--config", config.to_str().unwrap()],
         &rig,

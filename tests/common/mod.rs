@@ -253,6 +253,74 @@ pub fn start_router<S: AsRef<std::ffi::OsStr>>(args: &[S]) -> (Proc, Vec<String>
     (router, endpoints)
 }
 
+/// `rigsim certs ARGS`, which must succeed.
+pub fn certs(args: &[&str]) {
+    let out = rigsim().arg("certs").args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "rigsim certs {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A room's edge router for a remote engineer: a CA and the edge's certificate made in `dir`,
+/// the router on free loopback ports (TCP for the room's nodes, TLS for engineers), and the
+/// engineer `name`'s zenoh file (`rigsim certs issue --client-config`, dialling the TLS port).
+pub struct TlsEdge {
+    pub router: Proc,
+    /// The room side's endpoint, `tcp/127.0.0.1:PORT`.
+    pub tcp: String,
+    /// The engineer's zenoh configuration file.
+    pub engineer_config: std::path::PathBuf,
+}
+
+pub fn tls_edge(rig: &str, dir: &std::path::Path, name: &str) -> TlsEdge {
+    let ca = dir.join("ca");
+    let ca_s = ca.to_str().unwrap();
+    certs(&["ca", "--out", ca_s]);
+    certs(&[
+        "issue",
+        "edge",
+        "--ca",
+        ca_s,
+        "--san",
+        "127.0.0.1",
+        "--out",
+        ca_s,
+    ]);
+    let (router, endpoints) = start_router(&[
+        "--rig",
+        rig,
+        "--listen",
+        "tcp/127.0.0.1:0,tls/127.0.0.1:0",
+        "--tls",
+        ca_s,
+    ]);
+    let endpoint = |proto: &str| {
+        endpoints
+            .iter()
+            .find(|e| e.starts_with(proto))
+            .unwrap_or_else(|| panic!("a {proto} endpoint in {endpoints:?}"))
+            .clone()
+    };
+    let out = dir.join(name);
+    certs(&[
+        "issue",
+        name,
+        "--ca",
+        ca_s,
+        "--client-config",
+        &endpoint("tls/"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    TlsEdge {
+        router,
+        tcp: endpoint("tcp/"),
+        engineer_config: out.join(format!("{name}.json5")),
+    }
+}
+
 /// Reads `n` JSON lines of `rigsim tap --json --count n` from `tap`, each on `topic`, and
 /// checks that it then exits successfully; `what` names the tap in failures.
 pub fn tap_sees(tap: &mut Proc, n: usize, topic: &str, what: &str) {
