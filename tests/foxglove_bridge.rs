@@ -213,7 +213,7 @@ fn a_client_decodes_the_published_vehicle_state_with_its_schema_at_the_rate() {
     let rate = n / count["seconds"].as_f64().unwrap();
     eprintln!("{n} messages in {window_s} s: {rate:.1} Hz (--rate {RATE_HZ}, published at {PUBLISH_HZ} Hz)");
     assert!(
-        rate <= RATE_HZ * 1.25 && rate >= RATE_HZ * 0.5,
+        (RATE_HZ * 0.5..=RATE_HZ * 1.25).contains(&rate),
         "{rate:.1} Hz at --rate {RATE_HZ}"
     );
     eprintln!("took {:.1} s", started.elapsed().as_secs_f64());
