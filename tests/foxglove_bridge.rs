@@ -355,9 +355,11 @@ fn a_stalled_client_neither_grows_memory_nor_stops_another() {
             .map(|k| format!("{:.1}", *k as f64 / 1024.0))
             .collect::<Vec<_>>()
     );
-    // 10 s of 1 kHz vehicle state is about 25 MB of JSON: queued for the stalled client it
-    // would show; the bound holds 256 messages (about 0.6 MB)
-    assert!(grown_mb < 50.0, "the bridge grew {grown_mb:.1} MB");
+    // 10 s of the synthetic 1 kHz vehicle state is 10 000 messages of about 1.2 kB of JSON
+    // (the stalled client's `mean_bytes`), 12 MB: queued for the stalled client it would show;
+    // the server's bound holds 256 messages (0.3 MB), and the allocator's and zenoh's buffers
+    // move by a few MB
+    assert!(grown_mb < 8.0, "the bridge grew {grown_mb:.1} MB");
 
     // the server dropped for the stalled client: after its socket's buffered messages, the
     // next it got was thousands of seq later (each message passed on is a few apart at most)

@@ -213,16 +213,17 @@ def stall(args):
     time.sleep(args.seconds)
     # the socket's buffers hold the oldest messages, then come the newest the server kept;
     # read until a jump in seq shows the messages dropped between them, or `--count` messages
-    seqs, largest = [], 0
+    seqs, largest, size = [], 0, 0
     while len(seqs) < args.count and largest < 100:
         op, p = c.frame()
         if op == 2:
             _, _, payload = message_data(p)
+            size += len(payload)
             seqs.append(json.loads(payload)["header"]["seq"])
             if len(seqs) > 1:
                 largest = max(largest, seqs[-1] - seqs[-2])
     out("after-stall", {"messages": len(seqs), "largest_seq_jump": largest, "first_seq": seqs[0],
-                        "last_seq": seqs[-1]})
+                        "last_seq": seqs[-1], "mean_bytes": size // len(seqs)})
 
 
 def main():

@@ -5,8 +5,8 @@
 //! Subscribes to the telemetry keys ([`TelemetryPump`]), one Foxglove channel per rig topic
 //! with its message type's JSON Schema ([`ChannelTable`]), each topic's newest message at most
 //! `--rate` times a second. Read-only: the server advertises no capability, so a client's
-//! publish, parameters and services are refused by the server, and this process declares no
-//! publisher on the bus at all.
+//! publish, parameters and services are refused by the server, and nothing a client sends is
+//! put on the bus (this process publishes only its node's health and liveliness).
 //!
 //! A slow client costs the others nothing: the server queues at most [`MESSAGE_BACKLOG`]
 //! messages per client and drops the oldest beyond that (the `foxglove` crate's per-client
@@ -26,7 +26,8 @@ use std::sync::Arc;
 
 /// Messages the server holds per client before it drops the oldest: a quarter of a second of
 /// the 1 kHz vehicle state at `--rate 1000`, five seconds at the default 50 Hz. A vehicle
-/// state is about 2.5 kB of JSON, so a stalled client costs at most about 0.6 MB here.
+/// state is at most about 2.2 kB of JSON (full-precision numbers), so a stalled client costs at
+/// most about 0.6 MB here, besides its socket's kernel buffers.
 pub const MESSAGE_BACKLOG: usize = 256;
 
 #[derive(clap::Args, Debug)]

@@ -3,8 +3,9 @@
 //! keys and text ([`mirror`]) and the Foxglove bridge's channel table ([`foxglove`]).
 //!
 //! `rigsim node mirror` and `rigsim bridge foxglove` (the `rigsim` CLI, `src/cli/`) wire these
-//! to zenoh and, for Foxglove, to the `foxglove` crate's WebSocket server. Both only read: they
-//! subscribe to telemetry and publish nothing on the rig's own keys.
+//! to zenoh and, for Foxglove, to the `foxglove` crate's WebSocket server. Neither writes onto the
+//! rig's topics: the mirror publishes only under `json/`, the Foxglove bridge only to its
+//! WebSocket clients (and both, like every node, their own health and liveliness).
 
 mod decimate;
 pub mod foxglove;
