@@ -3,7 +3,6 @@
 
 use super::parts::{colour_attachment, pipeline, texture_desc};
 use super::readback::Readback;
-use super::view::VIEW_FORMAT;
 use super::Gpu;
 use crate::blend::max_code;
 use crate::calibration::{Calibration, Region};
@@ -82,7 +81,8 @@ impl WarpPass {
         }
     }
 
-    /// Records, per projector `k`, the pass over `views[k]` (textures of [`VIEW_FORMAT`]).
+    /// Records, per projector `k`, the pass over `views[k]` (textures of
+    /// [`VIEW_FORMAT`](super::VIEW_FORMAT), any size).
     pub fn record(
         &self,
         gpu: &Gpu,
@@ -143,7 +143,6 @@ impl ProjectorTarget {
             OUTPUT_FORMAT,
             wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
         ));
-        debug_assert_eq!(VIEW_FORMAT, OUTPUT_FORMAT);
         ProjectorTarget {
             map_view: map.create_view(&Default::default()),
             output_view: output.create_view(&Default::default()),
