@@ -319,17 +319,19 @@ mod tests {
 
     #[test]
     fn a_busy_loop_shows_its_cpu_time() {
-        // 30 rounds of about 20 ms of spinning: about 20 ms of CPU time a round (the clock
-        // ticks are 10 ms, over 600 ms in all; the spin cannot take less CPU than wall time
-        // on its own thread, and scheduling may add a little).
+        // 30 rounds of 20 ms of spinning: about 20 ms of CPU time a round on an idle machine.
+        // Only "more than none" is asserted: the figure counts every thread of the process
+        // (other tests run beside this one) and a loaded machine gives the spinning thread
+        // less than its wall time; at even a tenth of a core, 600 ms of spinning is 6 ticks.
         let t = Timing::measure(30, || {
             let s = Instant::now();
             while s.elapsed() < Duration::from_millis(20) {
                 std::hint::spin_loop();
             }
         });
-        let cpu = t.cpu_per_round.expect("/proc/self/stat").as_secs_f64();
-        assert!((0.015..=0.025).contains(&cpu), "CPU time a round {cpu} s");
+        let cpu = t.cpu_per_round.expect("/proc/self/stat parsed");
+        println!("CPU time a round: {cpu:?}");
+        assert!(cpu > Duration::ZERO);
         assert!(t.min >= Duration::from_millis(20));
     }
 }
