@@ -1,4 +1,6 @@
-//! Screen and projector geometry of the rig's projection room (pure: no GPU, no window, no bus).
+//! Screen and projector geometry of the rig's projection room (pure: no GPU, no window, no bus),
+//! the warp-and-blend pass on the CPU ([`warp_pass`]), and the wgpu renderer ([`gpu`], feature
+//! `gpu`, on by default).
 //!
 //! The thesis's room (§2.2.4–2.2.5) projects the driver's view with three short-throw projectors
 //! onto one curved screen; a commercial warper did the warping and blending there. This crate
@@ -11,13 +13,17 @@
 //! Frame everywhere: the rig frame, metres, x forward, y left, z up (ISO 8855-like), origin as
 //! the screen file says (`rig/screen-f312-room.toml`: on the floor below the eye).
 
+pub mod bench;
 pub mod blend;
 pub mod calibration;
 pub mod camera;
 pub mod cylinder;
 pub mod error;
 pub mod frame_plan;
+pub mod frames;
 pub mod frustum;
+#[cfg(feature = "gpu")]
+pub mod gpu;
 pub mod image;
 pub mod mpcdi;
 pub mod projector;
@@ -26,6 +32,7 @@ pub mod room;
 pub mod scene;
 pub mod screen_file;
 pub mod warp;
+pub mod warp_pass;
 
 pub use calibration::{Calibration, Region};
 pub use camera::Pose;
