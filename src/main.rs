@@ -119,6 +119,8 @@ enum NodeCommand {
     Logger(rigsim_logger::node::NodeArgs),
     /// The telemetry as JSON on `rigsim/<rig>/json/...`, decimated (Python clients).
     Mirror(cli::mirror::MirrorArgs),
+    /// The driver's view, warped and blended for the room's projectors (headless: to PNG).
+    Render(rigsim_render::node::NodeArgs),
 }
 
 #[derive(Subcommand)]
@@ -140,6 +142,8 @@ enum BenchCommand {
     Gap(cli::bench_gap::BenchGapArgs),
     /// Setup sweeps: runs per second in-process and with 1 and 2 local workers over zenoh.
     Sweep(cli::bench_sweep::BenchSweepArgs),
+    /// The render node: CPU and GPU warp, whole frames, and the physics loop with and without it.
+    Render(cli::bench_render::BenchRenderArgs),
 }
 
 fn main() -> Result<()> {
@@ -178,12 +182,14 @@ fn main() -> Result<()> {
         Command::Node(NodeCommand::Inputs(a)) => rigsim_inputs::node::run(a),
         Command::Node(NodeCommand::Logger(a)) => rigsim_logger::node::run(a),
         Command::Node(NodeCommand::Mirror(a)) => cli::mirror::run(a),
+        Command::Node(NodeCommand::Render(a)) => rigsim_render::node::run(a),
         Command::Bridge(BridgeCommand::Foxglove(a)) => cli::foxglove::run(a),
         Command::Bench(BenchCommand::Bus(a)) => cli::bench_bus::run(a),
         Command::Bench(BenchCommand::Loop(a)) => cli::bench_loop::run(a),
         Command::Bench(BenchCommand::Logger(a)) => cli::bench_logger::run(a),
         Command::Bench(BenchCommand::Gap(a)) => cli::bench_gap::run(a),
         Command::Bench(BenchCommand::Sweep(a)) => cli::bench_sweep::run(a),
+        Command::Bench(BenchCommand::Render(a)) => cli::bench_render::run(a),
         Command::BenchSource(a) => cli::bench_bus::run_source(a),
     }
 }

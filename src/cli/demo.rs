@@ -43,6 +43,22 @@ pub struct DemoArgs {
     /// Leave out the logger.
     #[arg(long)]
     pub no_log: bool,
+    /// Leave out the render node (headless frames of the driver's view).
+    #[arg(long)]
+    pub no_render: bool,
+    /// Where the render node writes its frames (default: LOG_DIR/frames).
+    #[arg(long, value_name = "DIR")]
+    pub render_out: Option<PathBuf>,
+    /// The render node's display rate [Hz]: low by default, since without a GPU every frame
+    /// is drawn on the CPU (Mesa's lavapipe) beside the rig.
+    #[arg(long, value_name = "HZ", default_value_t = 10.0)]
+    pub render_rate: f64,
+    /// Frames the render node writes, then it stops.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub render_frames: u32,
+    /// Seconds between the frames written.
+    #[arg(long, value_name = "S", default_value_t = 20.0)]
+    pub render_every: f64,
     #[command(flatten)]
     pub bus: BusArgs,
 }
@@ -124,6 +140,33 @@ pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
             "nodes/inputs/pedals.example.toml".into(),
         ],
     ));
+    if !a.no_render {
+        // Headless: a few frames of what the three projectors show, to files (no windows on a
+        // desk PC without the room's projectors). Never restarted: without a Vulkan driver it
+        // says why once and the rig runs on without it.
+        let mut render = node(
+            "render",
+            vec![
+                "--headless".into(),
+                "--screen".into(),
+                "rig/screen-f312-room.toml".into(),
+                "--vehicle".into(),
+                v.clone(),
+                "--track".into(),
+                a.track.display().to_string(),
+                "--rate".into(),
+                a.render_rate.to_string(),
+                "--frames".into(),
+                a.render_frames.to_string(),
+                "--every".into(),
+                a.render_every.to_string(),
+                "--out".into(),
+                render_out(a).display().to_string(),
+            ],
+        );
+        render.restart = Restart::Never;
+        nodes.push(render);
+    }
     // The FFB gain calibrated for this car (`rigsim ffb calibrate` on a demo session; the file
     // says which), so the demo's clip share is the calibrated one, not gain 1.0's.
     nodes.push(node(
@@ -137,6 +180,13 @@ pub fn demo_launch(a: &DemoArgs) -> LaunchFile {
         hosts: vec![],
         source: None,
     }
+}
+
+/// Where the demo's render node writes its frames.
+pub fn render_out(a: &DemoArgs) -> PathBuf {
+    a.render_out
+        .clone()
+        .unwrap_or_else(|| a.log_dir.join("frames"))
 }
 
 #[derive(Default)]
@@ -256,6 +306,9 @@ pub fn run(a: DemoArgs) -> Result<()> {
         Some(f) => println!("FFB clipping share        {:.2} % (peak requested {:.1} Nm, limit {:.1} Nm, {} watchdog trip(s))", f.clip_share * 100.0, f.peak_requested_nm, f.limit_nm, f.watchdog_trips),
         None => println!("FFB                       (no status received)"),
     }
+    if !a.no_render {
+        print_render(&render_out(&a));
+    }
     for o in &outcomes {
         if o.restarts > 0 {
             println!("node {} restarted {} time(s)", o.name, o.restarts);
@@ -284,6 +337,37 @@ pub fn run(a: DemoArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The render node's summary, which it writes when it stops (it stops after its frames or
+/// with the rig).
+fn print_render(out: &std::path::Path) {
+    let path = out.join(rigsim_render::node::SUMMARY_FILE);
+    let summary = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|t| serde_json::from_str::<rigsim_render::node::RenderSummary>(&t).ok());
+    match summary {
+        Some(r) => {
+            println!(
+                "render                    {} frame(s) at {:.1} Hz on {} (frame p50 {:.0} ms; vehicle state to frame p50 {:.0} ms, p99 {:.0} ms)",
+                r.frames_rendered,
+                r.rate_hz,
+                r.adapter,
+                r.frame_ms_p50,
+                r.state_to_frame_ms_p50,
+                r.state_to_frame_ms_p99
+            );
+            println!(
+                "render frames             {} file(s) in {} (frame-K-<projector>.png, frame-K-views.png, frame-K-eye.png)",
+                r.files.len(),
+                out.display()
+            );
+        }
+        None => println!(
+            "render                    (no summary in {}: see the render node's log above; without a Vulkan driver: apt-get install mesa-vulkan-drivers)",
+            out.display()
+        ),
+    }
 }
 
 fn newest_mcap(dir: &std::path::Path) -> Option<PathBuf> {

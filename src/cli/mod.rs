@@ -4,6 +4,7 @@ pub mod bench_e2e;
 pub mod bench_gap;
 pub mod bench_logger;
 pub mod bench_loop;
+pub mod bench_render;
 pub mod bench_sweep;
 pub mod certs;
 pub mod demo;

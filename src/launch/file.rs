@@ -126,7 +126,7 @@ fn yes() -> bool {
 
 /// Built-in nodes `rigsim node <name>` can run.
 pub const BUILTIN_NODES: &[&str] = &[
-    "synth", "physics", "driver", "ffb", "inputs", "logger", "mirror",
+    "synth", "physics", "driver", "ffb", "inputs", "logger", "mirror", "render",
 ];
 
 impl LaunchFile {

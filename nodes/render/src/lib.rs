@@ -26,6 +26,8 @@ pub mod frustum;
 pub mod gpu;
 pub mod image;
 pub mod mpcdi;
+#[cfg(feature = "node")]
+pub mod node;
 pub mod projector;
 pub mod reconstruct;
 pub mod room;
