@@ -78,7 +78,7 @@ pub fn run(a: BenchRenderArgs) -> Result<()> {
     let without = phase_without_render(&a)?;
     let (with, summary) = phase_with_render(&a)?;
     println!("physics 1 kHz loop            without render    with render");
-    let row = |what: &str, x: f64, y: f64| println!("{what:<30}{x:>10.0}{y:>17.0}");
+    let row = |what: &str, x: f64, y: f64| println!("{what:<30}{x:>10.1}{y:>17.1}");
     row(
         "period error p50 [µs]",
         without.period_error_p50_us,
