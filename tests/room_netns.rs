@@ -573,22 +573,31 @@ fn the_room_runs_across_namespaces_and_survives_a_lost_host() {
     );
 }
 
-/// KNOWN TO FAIL INTERMITTENTLY, so not in CI: after the engineering PC's link has been down for
-/// longer than the lease and comes back, its logger is seen again from the remote at once (its
-/// liveliness token), but in some runs it then receives no vehicle state within 40 s (2 of 4
-/// runs here; the other two received again 1–4 s after the link returned). With the edge
-/// dialling only the cockpit, the logger even stayed visible from the remote while its link was
-/// down. What the hosts' debug logs show (`RIGSIM_KEEP_ROOM_LOGS=1 RUST_LOG=info,zenoh=info,
-/// zenoh_transport=debug,zenoh::net::runtime=debug` keeps them): when the engineering router
-/// closes its transport to the edge on the lease (10 s after the link went down), it logs
-/// nothing at all for the next 10 s, and its RX tasks stand still meanwhile, so its own
-/// loopback link to the logger expires too and the logger's subscriber and token are dropped;
-/// the cockpit router closes its transport to the engineering router twice, 5 s apart
-/// ("Unable to push non droppable network message", zenoh's 5 s `wait_before_close`). So a
-/// zenoh router on a dead link stalls for a lease; the cause inside zenoh 1.10.2 is not found.
-/// `cargo test -p rigsim --test room_netns -- --ignored` runs it.
+/// After the engineering PC's link has been down for longer than the lease (12 s) its logger is
+/// out of sight from the remote, and when the link comes back its router reconnects by itself,
+/// the logger is seen again and records again, no node restarted.
+///
+/// This failed in every run (9 of 9 on this 2-core VM; earlier, over plain TCP, about 1 run in
+/// 4) until the routers bounded their sockets' unacknowledged data (`TCP_USER_TIMEOUT`,
+/// `rigsim_bus::bound_unacknowledged_tcp`): the cockpit, still sending 1 kHz of vehicle states
+/// to the dead link, filled its socket's send buffer, and when zenoh closed the transport (on the
+/// lease, or on "Unable to push non droppable network message") its TLS link's close flushed the
+/// TLS stream with no timeout, waiting for the kernel to give up on the connection (15
+/// retransmissions, about 15 minutes). Half closed, the transport kept its routing face, so the
+/// remote still saw the logger through the cockpit while its link was down, and the returning
+/// host met the stale face. And the engineering and edge routers, closing theirs with unsent
+/// data in the socket, stood still for 10 s: zenoh sets `SO_LINGER` to 10 s, so that close(2)
+/// blocks, here on the router's one receive thread (`rigsim_bus::ONE_RECEIVE_THREAD`), and
+/// every other lease of the router expired meanwhile, its own logger's loopback link included
+/// (the logger's subscriber and token dropped). With the timeout (8 s, below the lease) the
+/// kernel fails the dead connection first: 12 of 12 runs passed, the logger seen again about
+/// 1.4 s and recording again about 5 s after the link returned; 30 of 31 over every run with it
+/// (the one failure: the logger not seen again from the remote within 30 s, the engineering
+/// router logging "Unknown resource" for an undeclared `health/*` subscription as the link
+/// returned; not explained, see zenoh issue #1886).
+/// (`RIGSIM_KEEP_ROOM_LOGS=1 RUST_LOG=info,zenoh_link_tls=trace,zenoh_transport=debug`
+/// keeps the hosts' logs, which show each close.)
 #[test]
-#[ignore = "intermittent: the logger is seen again but in some runs receives nothing (doc comment)"]
 fn a_room_link_down_for_longer_than_the_lease_comes_back() {
     let Some(room) = started_room('b') else {
         return;

@@ -23,6 +23,7 @@ mod pubsub;
 pub mod reliable_sender;
 mod runtime;
 pub mod signals;
+mod tcp_timeout;
 pub mod ticker;
 
 pub use clock::mono_now_ns;
@@ -36,6 +37,7 @@ pub use node::{live_nodes, Node, HEALTH_PERIOD};
 pub use pubsub::{Latest, Publisher, Queue, RawQueue, RawSample, Received};
 pub use runtime::{zenoh_receive_on_one_thread, ONE_RECEIVE_THREAD};
 pub use signals::SHUTDOWN_GRACE;
+pub use tcp_timeout::{bound_unacknowledged_tcp, ROOM_TCP_USER_TIMEOUT};
 pub use ticker::{Tick, Ticker};
 
 /// zenoh itself, for the few tools (tap, launcher) that need the raw session.

@@ -59,6 +59,10 @@ impl Node {
         validate_name("node name", name)?;
         let topics = Topics::new(rig).map_err(|e| anyhow!("--rig: {e}"))?;
         let config = crate::config::router_config(listen, connect, tls)?;
+        // the links to other PCs: a dead one's close must not wait on its full send buffer
+        // (tcp_timeout.rs)
+        crate::tcp_timeout::bound_unacknowledged_tcp(crate::tcp_timeout::ROOM_TCP_USER_TIMEOUT)
+            .map_err(|e| anyhow!("starting the TCP user-timeout thread: {e}"))?;
         let session = zenoh::open(config).wait().map_err(|e| {
             anyhow!(
                 "opening the zenoh router {name} on {}: {e} (is the endpoint already in use, or \
