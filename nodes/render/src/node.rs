@@ -97,6 +97,12 @@ pub struct RenderSummary {
 
 pub const SUMMARY_FILE: &str = "render-summary.json";
 
+/// The render node's CPU niceness: below the rig's real-time nodes. Without a GPU, Mesa's
+/// lavapipe draws on every core; at the default niceness it competed with the FFB node's loop
+/// and the FFB watchdog tripped once in each of two demo runs (none without the render node).
+/// Threads started later (lavapipe's, zenoh's) inherit it.
+pub const RENDER_NICE: libc::c_int = 10;
+
 pub fn run(args: NodeArgs) -> Result<()> {
     if !args.headless {
         bail!("only --headless rendering (frames to files) is built so far; fullscreen projector windows and --preview are not");
@@ -121,6 +127,11 @@ pub fn run(args: NodeArgs) -> Result<()> {
     };
     if !(16..=8192).contains(&view_w) || !(16..=8192).contains(&view_h) {
         bail!("--view-size {view_w},{view_h}: expected 16 to 8192 px each");
+    }
+    // SAFETY: setpriority on this thread (Linux: who = 0 is the calling thread); a failure
+    // only leaves the niceness as it was.
+    if unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, RENDER_NICE) } != 0 {
+        tracing::warn!("render: could not lower the CPU priority (nice {RENDER_NICE})");
     }
     let room = crate::screen_file::load(&args.screen)?;
     let cal = Calibration::compute(&room).with_context(|| {
