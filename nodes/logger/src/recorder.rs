@@ -368,6 +368,11 @@ fn writer_loop(
         // queue); a full queue is emptied without sleeping.
         let mut disconnected = false;
         let mut n = 0usize;
+        // A pass may stop early for a due flush only once it has written for a quarter of the
+        // flush interval (a backlog). Stopping at once, as it did, flushed only the first 64
+        // records of a pass that woke at the flush time; the rest reached the disk one flush
+        // later, and a SIGKILLed logger lost up to 1.1 s instead of 0.6 s.
+        let may_stop_at = Instant::now() + cfg.flush_interval / 4;
         loop {
             match rx.try_recv() {
                 Ok(rec) => {
@@ -383,7 +388,8 @@ fn writer_loop(
                     // Count in batches: one atomic add per 64 records.
                     if n.is_multiple_of(64) {
                         shared.written.fetch_add(64, Ordering::Relaxed);
-                        if Instant::now() >= next_flush {
+                        let t = Instant::now();
+                        if t >= next_flush && t >= may_stop_at {
                             break;
                         }
                     }

@@ -430,3 +430,45 @@ fn a_filling_queue_wakes_the_writer_before_its_poll() {
     assert_eq!(rec.counters().dropped, 0);
     rec.finish().unwrap();
 }
+
+/// Everything queued when a flush falls due is on disk after that flush: a writer killed
+/// afterwards loses none of it. (Before the fix a pass that woke at the flush time flushed only
+/// its first 64 records; the rest waited a whole flush interval more.)
+#[test]
+fn records_queued_before_a_flush_are_on_disk_after_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut cfg = RecorderConfig::new(dir.path().join("logs"));
+    // Flushes at about 1 s, 2 s, ...; the poll is the flush, as in the node.
+    cfg.flush_interval = Duration::from_secs(1);
+    cfg.poll_interval = Duration::from_secs(1);
+    cfg.stats_interval = Duration::from_secs(60);
+    let started = std::time::Instant::now();
+    let rec = Recorder::start(cfg, session(dir.path())).unwrap();
+    // 1 000 records, far under the quarter-full wake-up (32 768), queued while the writer sleeps
+    // towards its first flush.
+    std::thread::sleep(Duration::from_millis(100));
+    let records = traffic(250);
+    let pushed = records.len();
+    let keys: std::collections::BTreeSet<String> = records.iter().map(|r| r.key.clone()).collect();
+    assert!(pushed > 64, "more records than one counting batch");
+    for r in records {
+        assert!(rec.push(r));
+    }
+    // Read the open file half-way between the first flush (~1 s) and the second (~2 s): 0.5 s
+    // of margin either side for a stall of this VM.
+    std::thread::sleep(Duration::from_millis(1500).saturating_sub(started.elapsed()));
+    // What a killed writer's file holds now: recovered (complete chunks only) into a copy.
+    let copy = dir.path().join("now.mcap");
+    rigsim_logger::recover::recover(&rec.current_file(), Some(&copy)).unwrap();
+    let bytes = std::fs::read(&copy).unwrap();
+    let on_disk = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .filter(|m| keys.contains(&m.as_ref().unwrap().channel.topic))
+        .count();
+    assert!(
+        started.elapsed() < Duration::from_millis(1900),
+        "the test itself was stalled past the second flush; nothing shown"
+    );
+    assert_eq!(on_disk, pushed, "records on disk after the first flush");
+    rec.finish().unwrap();
+}
