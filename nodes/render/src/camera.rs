@@ -9,7 +9,8 @@
 //! - **eye**: origin the driver's eye, axes the body's. The rig frame of the screen file has the
 //!   same axes (it is fixed to the monocoque), so a channel's `Frustum` applies to it unchanged;
 //! - **view**: a channel's frame (`Frustum::basis`), x along its view direction;
-//! - **clip**: wgpu's, x right, y up, z ∈ [0, 1] from the near to the far plane, w > 0 in front.
+//! - **clip**: wgpu's, x right, y up, z ∈ [0, 1] from the far to the near plane (reversed depth,
+//!   see [`view_projection`]), w > 0 in front.
 
 use nalgebra::{Isometry3, Matrix3, Matrix4, Point3, Rotation3, Translation3, Vector3};
 use rigsim_schemas::VehicleState;
@@ -61,7 +62,12 @@ pub fn eye_from_body(eye_in_body_m: &Point3<f64>) -> Isometry3<f64> {
 }
 
 /// Clip ← eye for one channel: a point in the eye frame (x forward, y left, z up, m) to wgpu
-/// clip space. Depth is z_ndc = 0 at `near_m` and 1 at `far_m` along the view direction.
+/// clip space. Depth is **reversed**: z_ndc = 1 at `near_m` and 0 at `far_m` along the view
+/// direction (the view pass keeps the greater depth). z_ndc = n·(f − x)/((f − n)·x) falls
+/// like 1/x, and a float's steps shrink towards 0 in proportion, so the relative depth
+/// resolution is about the same at every distance (2⁻²⁴ of f32). The usual mapping (0 at
+/// near) spends the float's fine steps near the eye: with near 0.05 m, 1 − z_ndc ≈ n/x leaves
+/// steps of ~x²/n·2⁻²⁴, 1.2 m at 1 km and 30 m at 5 km, where the ground plane's edge is.
 ///
 /// Normalised device (x, y) are exactly the warp map's (u, v) of that channel
 /// (`Frustum::project`): u = (x_ndc + 1)/2, v = (1 − y_ndc)/2, so the warp pass samples the
@@ -88,7 +94,7 @@ pub fn world_to_clip(
 /// In the view frame a direction (x, y, z) appears at tangents right th = −y/x and up tv = z/x;
 /// `Frustum::project` gives u = (th − tl)/(tr − tl), v = (tu − tv)/(tu − td). With w = x:
 /// x_clip = 2u·w − w = (−2y − (tl + tr)·x)/(tr − tl), y_clip = (1 − 2v)·w =
-/// (2z − (tu + td)·x)/(tu − td), and z_clip = f/(f − n)·x − f·n/(f − n) (0 at x = n, w at x = f).
+/// (2z − (tu + td)·x)/(tu − td), and z_clip = n·f/(f − n) − n/(f − n)·x (w at x = n, 0 at x = f).
 fn clip_from_eye(frustum: &Frustum, near_m: f64, far_m: f64) -> Matrix4<f64> {
     let (tl, tr, td, tu) = frustum.tangents();
     let (n, f) = (near_m, far_m);
@@ -98,7 +104,7 @@ fn clip_from_eye(frustum: &Frustum, near_m: f64, far_m: f64) -> Matrix4<f64> {
     let proj = Matrix4::new(
         -(tl + tr) / w, -2.0 / w, 0.0,     0.0,
         -(tu + td) / h, 0.0,      2.0 / h, 0.0,
-        f / (f - n),    0.0,      0.0,     -f * n / (f - n),
+        -n / (f - n),   0.0,      0.0,     n * f / (f - n),
         1.0,            0.0,      0.0,     0.0,
     );
     proj * frustum.basis().inverse().to_homogeneous()
@@ -236,15 +242,35 @@ mod tests {
     }
 
     #[test]
+    fn reversed_depth_orders_points_a_metre_apart_at_the_ground_planes_edge() {
+        // The rig's planes (near 0.05 m, far 8 km), in f32 as the GPU computes it. At 5 km the
+        // usual mapping's depth steps are ~x²/n·2⁻²⁴ = 30 m (module doc), so points 1 m apart
+        // would share a depth; reversed, z_ndc ≈ n/x = 1e-5 and f32 resolves 1e-5 · 2⁻²⁴.
+        let m = view_projection(
+            &symmetric(45.0, 45.0, 0.0),
+            crate::frame_plan::NEAR_M,
+            crate::frame_plan::FAR_M,
+        );
+        for x in [100.0f32, 1000.0, 4000.0, 5000.0] {
+            let (near, far) = (ndc(&m, [x, 0.0, 0.0])[2], ndc(&m, [x + 1.0, 0.0, 0.0])[2]);
+            assert!(near > far, "{x} m: {near} vs {far} 1 m beyond");
+            assert!(far > 0.0 && near < 1.0, "{x} m: inside the depth range");
+        }
+    }
+
+    #[test]
     fn view_projection_by_hand() {
         // Hand: a 90°×90° frustum straight ahead; near 0.1 m, far 100 m.
         let m = view_projection(&symmetric(45.0, 45.0, 0.0), 0.1, 100.0);
-        // Straight ahead at the near plane: centre, depth 0, w = 0.1.
+        // Straight ahead at the near plane: centre, depth 1 (reversed), w = 0.1.
         let c = ndc(&m, [0.1, 0.0, 0.0]);
-        assert!(close(&c.map(f64::from), &[0.0, 0.0, 0.0, 0.1], 1e-6));
-        // 45° to the left at the far plane: left edge (x_ndc −1), depth 1.
+        assert!(close(&c.map(f64::from), &[0.0, 0.0, 1.0, 0.1], 1e-6));
+        // 45° to the left at the far plane: left edge (x_ndc −1), depth 0.
         let c = ndc(&m, [100.0, 100.0, 0.0]);
-        assert!(close(&c.map(f64::from)[..3], &[-1.0, 0.0, 1.0], 1e-6));
+        assert!(close(&c.map(f64::from)[..3], &[-1.0, 0.0, 0.0], 1e-6));
+        // Half-way in 1/x: x = 2n·f/(n + f) = 0.1998 m has z_ndc = n(f − x)/((f − n)x) = 0.5.
+        let c = ndc(&m, [2.0 * 0.1 * 100.0 / 100.1, 0.0, 0.0]);
+        assert!((f64::from(c[2]) - 0.5).abs() < 1e-6, "{c:?}");
         // 45° up: top edge, y_ndc +1 (wgpu y up), i.e. v = 0.
         let c = ndc(&m, [2.0, 0.0, 2.0]);
         assert!(close(&c.map(f64::from)[..2], &[0.0, 1.0], 1e-6));

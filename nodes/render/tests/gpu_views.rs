@@ -40,25 +40,26 @@ fn quads_in_clip_space_land_on_the_expected_pixels_and_depth_hides_the_far_one()
     let mut views = ViewPass::new(&gpu, 1, W, H, 2.2);
     // Sky (0.5, 0.5, 1) in light: 255 · 0.5^(1/2.2) = 186.08 → 186; 1 → 255.
     views.set_sky([0.5, 0.5, 1.0], 2.2);
-    // Red quad, NDC x −0.5..0.5, y 0..0.5, depth 0.5: columns (x+1)/2 · 64 = 16..48, rows
+    // Depth is reversed (1 at the near plane, the greater depth kept: `camera::view_projection`).
+    // Red quad, NDC x −0.5..0.5, y 0..0.5, depth 0.8: columns (x+1)/2 · 64 = 16..48, rows
     // (1−y)/2 · 40 = 10..20, edges on pixel boundaries: 32 × 10 = 320 pixels.
     let red = quad(
         [
-            [-0.5, 0.0, 0.5],
-            [0.5, 0.0, 0.5],
-            [0.5, 0.5, 0.5],
-            [-0.5, 0.5, 0.5],
+            [-0.5, 0.0, 0.8],
+            [0.5, 0.0, 0.8],
+            [0.5, 0.5, 0.8],
+            [-0.5, 0.5, 0.8],
         ],
         [1.0, 0.0, 0.0],
     );
-    // Green quad, the right half (columns 32..64, all 40 rows), farther (depth 0.8), drawn
+    // Green quad, the right half (columns 32..64, all 40 rows), farther (depth 0.5), drawn
     // after the red one: it covers 32 · 40 − 16 · 10 (behind red) = 1120 pixels.
     let green = quad(
         [
-            [0.0, -1.0, 0.8],
-            [1.0, -1.0, 0.8],
-            [1.0, 1.0, 0.8],
-            [0.0, 1.0, 0.8],
+            [0.0, -1.0, 0.5],
+            [1.0, -1.0, 0.5],
+            [1.0, 1.0, 0.5],
+            [0.0, 1.0, 0.5],
         ],
         [0.0, 1.0, 0.0],
     );
@@ -81,14 +82,14 @@ fn quads_in_clip_space_land_on_the_expected_pixels_and_depth_hides_the_far_one()
 
 #[test]
 fn a_perspective_matrix_is_applied_column_major_with_the_divide() {
-    // Eye frame x forward, y left, z up; a 90° × 90° frustum: clip = (−y, z, f(x − n)/(f − n), x),
-    // n = 0.1, f = 100 (depth 0 at the near plane, 1 at the far one).
+    // Eye frame x forward, y left, z up; a 90° × 90° frustum: clip = (−y, z, n(f − x)/(f − n), x),
+    // n = 0.1, f = 100 (reversed depth: 1 at the near plane, 0 at the far one).
     let (n, f) = (0.1f32, 100.0f32);
     #[rustfmt::skip]
     let vp = Matrix4::new(
         0.0, -1.0, 0.0, 0.0,
         0.0, 0.0, 1.0, 0.0,
-        f / (f - n), 0.0, 0.0, -f * n / (f - n),
+        -n / (f - n), 0.0, 0.0, n * f / (f - n),
         1.0, 0.0, 0.0, 0.0,
     );
     // A grey quad 2 m ahead, 0.5..1 m right, 0..1 m up: NDC x = −y/x = 0.25..0.5, y = z/x =

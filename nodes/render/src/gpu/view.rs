@@ -13,6 +13,8 @@ use crate::scene::Mesh;
 /// The views' colour format: 8-bit codes in the projector's power-law encoding, written by the
 /// shader (not sRGB: see `warp_pass`).
 pub const VIEW_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// Float depth with reversed depth (cleared to 0, the greater kept): even relative resolution
+/// out to the far plane (`camera::view_projection`).
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Bytes of one vertex: position then colour, 3 × f32 each (`scene::Vertex`).
 const VERTEX_BYTES: u64 = 24;
@@ -133,7 +135,7 @@ impl ViewPass {
             Some(wgpu::DepthStencilState {
                 format: DEPTH_FORMAT,
                 depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
+                depth_compare: Some(wgpu::CompareFunction::Greater),
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
@@ -253,7 +255,7 @@ impl ViewPass {
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &ch.depth_view,
                     depth_ops: Some(wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(1.0),
+                        load: wgpu::LoadOp::Clear(0.0),
                         store: wgpu::StoreOp::Discard,
                     }),
                     stencil_ops: None,
