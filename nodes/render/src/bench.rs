@@ -230,7 +230,7 @@ pub fn run(
     let warps: Vec<CpuWarp> = calibration
         .regions
         .iter()
-        .map(|r| CpuWarp::new(r, calibration.bit_depth, view_w, view_h))
+        .map(|r| CpuWarp::new(r, calibration.bit_depth, calibration.gamma, view_w, view_h))
         .collect();
     let cpu_warp = Timing::measure(rounds, || {
         for (w, out) in warps.iter().zip(&mut outs) {

@@ -14,6 +14,11 @@
 //!    (0–255), per R, G, B.
 //! 3. `a = region.alpha[i] / (2^bit_depth − 1)`, the blend weight as stored (gamma-encoded).
 //! 4. Output code = `round(a · s)` (to nearest, halves up), alpha channel 255.
+//! 5. With black-level lift (`region.beta`, linear), where `β = region.beta[i] / (2^bit_depth
+//!    − 1)` is above 0, step 4 is instead: the content in light `(a · s / 255)^γ` (= weight ·
+//!    view in light), the drive `d = β + (1 − β) · (a · s / 255)^γ` and the code
+//!    `round(255 · d^(1/γ))`, in f32. Black is lifted by β in light, white stays full (no code
+//!    above 255). Pixels with β = 0 (where the most projectors overlap) take step 4 exactly.
 //!
 //! # Why codes times encoded alpha is right
 //!
@@ -30,7 +35,13 @@
 //! as commercial warpers do; the view is rendered at about the projector's resolution, so the
 //! difference from filtering in light is small.)
 //!
-//! Black-level lift (`Region::beta`, off for the room) is not applied by this pass.
+//! # Black-level lift
+//!
+//! A projector's black is not black (`black_level_fraction` of white, 0.2 % assumed for the
+//! room's), so overlaps, lit by two, are greyer in a dark scene than the rest. The beta map
+//! (`blend::black_lift`) raises every other pixel's black to the overlaps' in light. It must
+//! be added in light, so the lifted pixels decode, add and re-encode (one power each way);
+//! the room has it off (`black_level_lift = false`), where the pass is step 4 alone.
 
 use rayon::prelude::*;
 
@@ -40,18 +51,25 @@ use crate::image::Image;
 
 /// Warps and blends a channel's rendered `view` for `region`'s projector: a
 /// `region.width × region.height` image (see the module doc for the exact pass). `bit_depth` is
-/// the alpha map's ([`Calibration::bit_depth`](crate::Calibration::bit_depth)). Rows run in
-/// parallel (rayon).
-pub fn warp_blend_cpu(view: &Image, region: &Region, bit_depth: u8) -> Image {
+/// the alpha and beta maps' ([`Calibration::bit_depth`](crate::Calibration::bit_depth)),
+/// `gamma` the one embedded in the alpha map ([`Calibration::gamma`](crate::Calibration::gamma)).
+/// Rows run in parallel (rayon).
+pub fn warp_blend_cpu(view: &Image, region: &Region, bit_depth: u8, gamma: f64) -> Image {
     let mut out = Image::black(region.width, region.height);
-    warp_blend_cpu_into(view, region, bit_depth, &mut out);
+    warp_blend_cpu_into(view, region, bit_depth, gamma, &mut out);
     out
 }
 
 /// [`warp_blend_cpu`] into an image of the region's size that a frame loop keeps (every pixel
 /// is written, so its old content does not matter).
-pub fn warp_blend_cpu_into(view: &Image, region: &Region, bit_depth: u8, out: &mut Image) {
-    CpuWarp::new(region, bit_depth, view.width, view.height).apply(view, out);
+pub fn warp_blend_cpu_into(
+    view: &Image,
+    region: &Region,
+    bit_depth: u8,
+    gamma: f64,
+    out: &mut Image,
+) {
+    CpuWarp::new(region, bit_depth, gamma, view.width, view.height).apply(view, out);
 }
 
 /// A region's pass prepared for views of one size, for a frame loop: per projector pixel the
@@ -66,6 +84,16 @@ pub struct CpuWarp {
     view_width: u32,
     view_height: u32,
     taps: Vec<Tap>,
+    /// Black-level lift, when the region has a beta map.
+    lift: Option<Lift>,
+}
+
+/// Step 5 of the pass: β per pixel (linear, 0–1), and the map's γ.
+#[derive(Debug, Clone)]
+struct Lift {
+    beta: Vec<f32>,
+    gamma: f32,
+    inv_gamma: f32,
 }
 
 /// One projector pixel's taps. Off the screen: alpha 0 (the output is then round(0) = 0,
@@ -84,9 +112,15 @@ const STEP_X: u32 = 1 << 31;
 const STEP_Y: u32 = 1 << 30;
 
 impl CpuWarp {
-    /// Prepares `region` (alpha codes of `bit_depth` bits) for views of
-    /// `view_width × view_height` (fewer than 2^30 texels).
-    pub fn new(region: &Region, bit_depth: u8, view_width: u32, view_height: u32) -> CpuWarp {
+    /// Prepares `region` (alpha and beta codes of `bit_depth` bits, alpha encoded with `gamma`)
+    /// for views of `view_width × view_height` (fewer than 2^30 texels).
+    pub fn new(
+        region: &Region,
+        bit_depth: u8,
+        gamma: f64,
+        view_width: u32,
+        view_height: u32,
+    ) -> CpuWarp {
         let n = region.width as usize * region.height as usize;
         assert_eq!(region.warp.len(), n, "warp map size");
         assert_eq!(region.alpha.len(), n, "alpha map size");
@@ -125,12 +159,21 @@ impl CpuWarp {
                 }
             })
             .collect();
+        let lift = region.beta.as_ref().map(|beta| {
+            assert_eq!(beta.len(), n, "beta map size");
+            Lift {
+                beta: beta.iter().map(|&b| f32::from(b) * scale).collect(),
+                gamma: gamma as f32,
+                inv_gamma: (1.0 / gamma) as f32,
+            }
+        });
         CpuWarp {
             width: region.width,
             height: region.height,
             view_width,
             view_height,
             taps,
+            lift,
         }
     }
 
@@ -153,11 +196,13 @@ impl CpuWarp {
         let texels = view.rgba8.as_chunks::<4>().0;
         let stride = self.view_width as usize;
         let w = self.width as usize;
+        let lift = self.lift.as_ref();
         out.rgba8
             .par_chunks_exact_mut(w * 4)
             .zip(self.taps.par_chunks_exact(w))
-            .for_each(|(row, taps)| {
-                for (px, t) in row.as_chunks_mut::<4>().0.iter_mut().zip(taps) {
+            .enumerate()
+            .for_each(|(y, (row, taps))| {
+                for (x, (px, t)) in row.as_chunks_mut::<4>().0.iter_mut().zip(taps).enumerate() {
                     let i00 = (t.index & !(STEP_X | STEP_Y)) as usize;
                     let i10 = i00 + usize::from(t.index & STEP_X != 0);
                     let i01 = i00 + if t.index & STEP_Y != 0 { stride } else { 0 };
@@ -167,6 +212,13 @@ impl CpuWarp {
                         t.fx,
                         t.fy,
                     );
+                    if let Some(l) = lift {
+                        let beta = l.beta[y * w + x];
+                        if beta > 0.0 {
+                            *px = lifted(s, t.alpha, beta, l);
+                            continue;
+                        }
+                    }
                     // alpha · s ≥ 0, so the cast truncates to the floor (and saturates at 255).
                     *px = [
                         (t.alpha * s[0] + 0.5) as u8,
@@ -177,6 +229,17 @@ impl CpuWarp {
                 }
             });
     }
+}
+
+/// Step 5: the lifted codes of sample `s` (0–255) at alpha `a` and lift `beta` (0–1).
+#[inline]
+fn lifted(s: [f32; 3], a: f32, beta: f32, l: &Lift) -> [u8; 4] {
+    let code = |s: f32| {
+        let drive = beta + (1.0 - beta) * (a * s / 255.0).powf(l.gamma);
+        // drive ∈ [β, 1], so the cast truncates a positive number (and saturates at 255).
+        (255.0 * drive.powf(l.inv_gamma) + 0.5) as u8
+    };
+    [code(s[0]), code(s[1]), code(s[2]), 255]
 }
 
 /// Bilinear sample of `view`'s R, G, B codes at normalised `(u, v)` (texel coordinates
@@ -264,7 +327,7 @@ mod tests {
         // Weight 0.5 in light, 16-bit, γ 2.2: 0.5^(1/2.2) = 0.729740, · 65535 = 47823.5 → 47824.
         let a = encode(0.5, 2.2, 16);
         assert_eq!(a, 47824);
-        let out = warp_blend_cpu(&uniform(8, 4, 200), &region(3, 2, [0.3, 0.6], a), 16);
+        let out = warp_blend_cpu(&uniform(8, 4, 200), &region(3, 2, [0.3, 0.6], a), 16, 2.2);
         // 200 · 47824 / 65535 = 145.95 → 146, on every pixel; the projector then emits
         // (146/255)^2.2 ≈ 0.293 ≈ 0.5 · (200/255)^2.2 = 0.293 of full light.
         for y in 0..2 {
@@ -278,12 +341,12 @@ mod tests {
     fn off_screen_pixels_are_black() {
         let mut r = region(2, 1, [0.5, 0.5], 65535);
         r.warp[1] = [f32::NAN, f32::NAN];
-        let out = warp_blend_cpu(&uniform(4, 4, 90), &r, 16);
+        let out = warp_blend_cpu(&uniform(4, 4, 90), &r, 16, 2.2);
         assert_eq!(out.pixel(0, 0), [90, 90, 90, 255]);
         assert_eq!(out.pixel(1, 0), [0, 0, 0, 255]);
         // Into a kept image: every pixel is written, the off-screen one black again.
         let mut kept = uniform(2, 1, 77);
-        warp_blend_cpu_into(&uniform(4, 4, 90), &r, 16, &mut kept);
+        warp_blend_cpu_into(&uniform(4, 4, 90), &r, 16, 2.2, &mut kept);
         assert_eq!(kept, out);
     }
 
@@ -304,10 +367,10 @@ mod tests {
     fn ramp_is_interpolated_between_texel_centres() {
         // u = 0.4375: x = 0.4375 · 4 − 0.5 = 1.25, a quarter from texel 1 (100) to 2 (200):
         // 125. v = 0.5: y = 0.5 · 2 − 0.5 = 0.5, halfway from row 0 (0) to row 1 (80): 40.
-        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.4375, 0.5], 65535), 16);
+        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.4375, 0.5], 65535), 16, 2.2);
         assert_eq!(out.pixel(0, 0), [125, 40, 0, 255]);
         // Halved alpha code at 8 bits: 128/255 · (125, 40) = (62.75, 20.08) → (63, 20).
-        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.4375, 0.5], 128), 8);
+        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.4375, 0.5], 128), 8, 2.2);
         assert_eq!(out.pixel(0, 0), [63, 20, 0, 255]);
     }
 
@@ -316,9 +379,32 @@ mod tests {
         // u = 0.99: x = 3.46, between texel 3 and a clamped texel 3: 250. v = 0.1: y = −0.3,
         // between a clamped row 0 and row 0: 0. u = 0.05: x = −0.3 → texel 0: 0; v = 0.95:
         // y = 1.4 → row 1: 80.
-        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.99, 0.1], 65535), 16);
+        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.99, 0.1], 65535), 16, 2.2);
         assert_eq!(out.pixel(0, 0), [250, 0, 0, 255]);
-        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.05, 0.95], 65535), 16);
+        let out = warp_blend_cpu(&ramp(), &region(1, 1, [0.05, 0.95], 65535), 16, 2.2);
         assert_eq!(out.pixel(0, 0), [0, 80, 0, 255]);
+    }
+
+    #[test]
+    fn black_level_lift_adds_beta_in_light_and_keeps_white() {
+        // β = 0.2 % of white (the room file's black_level_fraction), 16 bits: code
+        // round(0.002 · 65535) = 131, β = 131/65535. Full alpha, γ 2.2. By hand (calculator):
+        // view 0 → 255 · β^(1/2.2) = 15.12 → 15; view 20 → 255 · (β + (1 − β)(20/255)^2.2)^(1/2.2)
+        // = 24.33 → 24; view 200 → 200.13 → 200; view 255 → 255 (white kept).
+        for (view, want) in [(0u8, 15u8), (20, 24), (200, 200), (255, 255)] {
+            let mut r = region(2, 1, [0.5, 0.5], 65535);
+            r.beta = Some(vec![131, 0]);
+            let out = warp_blend_cpu(&uniform(4, 4, view), &r, 16, 2.2);
+            assert_eq!(out.pixel(0, 0), [want, want, want, 255], "view {view}");
+            // β = 0: the plain pass, the view's code itself.
+            assert_eq!(out.pixel(1, 0), [view, view, view, 255], "view {view}, β 0");
+        }
+        // Off the screen stays black: alpha 0 there and β 0 (black_lift is 0 where n = 0).
+        let mut r = region(1, 1, [f32::NAN, f32::NAN], 0);
+        r.beta = Some(vec![0]);
+        assert_eq!(
+            warp_blend_cpu(&uniform(4, 4, 90), &r, 16, 2.2).pixel(0, 0),
+            [0, 0, 0, 255]
+        );
     }
 }

@@ -15,8 +15,27 @@ use rigsim_render::Calibration;
 
 #[test]
 fn gpu_warp_matches_the_cpu_reference_within_one_lsb_mean_and_four_max() {
+    gpu_matches_cpu(common::room());
+}
+
+/// The same with black-level lift on (the room has it off): the lifted pixels go through
+/// step 5 of the pass (decode, add β in light, encode) on both.
+#[test]
+fn with_black_level_lift_the_gpu_warp_matches_the_cpu_reference_too() {
+    let mut room = common::room();
+    room.blend.black_level_lift = true;
+    gpu_matches_cpu(room);
+}
+
+fn gpu_matches_cpu(room: rigsim_render::Room) {
     let t = Instant::now();
-    let cal = Calibration::compute(&common::room()).expect("calibration");
+    let cal = Calibration::compute(&room).expect("calibration");
+    if let Some(beta) = &cal.regions[1].beta {
+        // Where the centre projector is the only one (most of it), β > 0.
+        let lifted = beta.iter().filter(|&&b| b > 0).count();
+        println!("centre: β > 0 on {lifted} of {} pixels", beta.len());
+        assert!(lifted * 2 > beta.len(), "the lift is exercised");
+    }
     println!("calibration: {:.1} s", t.elapsed().as_secs_f64());
     // Views of 1000 × 700, not the projectors' 1280 × 800: the pass must scale by the view's
     // size, and a row of 4000 bytes is no multiple of 256, so the views' readback must undo
@@ -39,7 +58,7 @@ fn gpu_warp_matches_the_cpu_reference_within_one_lsb_mean_and_four_max() {
         "frame() differs from render_views + warp"
     );
     for ((region, view), g) in cal.regions.iter().zip(&views).zip(&gpu) {
-        let c = warp_blend_cpu(view, region, cal.bit_depth);
+        let c = warp_blend_cpu(view, region, cal.bit_depth, cal.gamma);
         assert_eq!((g.width, g.height), (1280, 800));
         let (mut sum, mut max, mut n, mut lit, mut differ) = (0u64, 0u8, 0u64, 0u64, 0u64);
         for (pg, pc) in g.rgba8.chunks_exact(4).zip(c.rgba8.chunks_exact(4)) {

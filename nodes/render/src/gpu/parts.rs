@@ -37,6 +37,30 @@ pub(super) fn pipeline(
     depth_stencil: Option<wgpu::DepthStencilState>,
     format: wgpu::TextureFormat,
 ) -> wgpu::RenderPipeline {
+    pipeline_with_constants(
+        device,
+        label,
+        module,
+        bind_group,
+        buffers,
+        depth_stencil,
+        format,
+        &[],
+    )
+}
+
+/// [`pipeline`] with values for the fragment shader's `override` constants.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn pipeline_with_constants(
+    device: &wgpu::Device,
+    label: &'static str,
+    module: &wgpu::ShaderModule,
+    bind_group: &wgpu::BindGroupLayout,
+    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    depth_stencil: Option<wgpu::DepthStencilState>,
+    format: wgpu::TextureFormat,
+    fragment_constants: &[(&str, f64)],
+) -> wgpu::RenderPipeline {
     let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
         label: Some(label),
         bind_group_layouts: &[Some(bind_group)],
@@ -57,7 +81,10 @@ pub(super) fn pipeline(
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some("fs"),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: fragment_constants,
+                ..Default::default()
+            },
             targets: &[Some(format.into())],
         }),
         multiview_mask: None,

@@ -1,7 +1,7 @@
 //! The warp-and-blend pass on the GPU, per projector (`warp.wgsl`); the pass itself is defined
 //! once, in [`crate::warp_pass`].
 
-use super::parts::{colour_attachment, pipeline, texture_desc};
+use super::parts::{colour_attachment, pipeline_with_constants, texture_desc};
 use super::readback::Readback;
 use super::Gpu;
 use crate::blend::max_code;
@@ -28,9 +28,10 @@ pub struct WarpPass {
 }
 
 impl WarpPass {
-    /// Uploads each region's warp and alpha as one `Rgba32Float` texture (u, v, alpha 0–1, 0):
-    /// core WebGPU, read with `textureLoad` (no filtering, so no float-filtering feature), one
-    /// load per pixel. NaN (off the screen) becomes (0, 0, 0): alpha 0 gives black.
+    /// Uploads each region's warp, alpha and beta as one `Rgba32Float` texture (u, v, alpha
+    /// 0–1, beta 0–1; beta 0 without black-level lift): core WebGPU, read with `textureLoad`
+    /// (no filtering, so no float-filtering feature), one load per pixel. NaN (off the screen)
+    /// becomes (0, 0, 0, 0): alpha 0 gives black. The map's γ is the shader's `GAMMA`.
     pub fn new(gpu: &Gpu, calibration: &Calibration) -> WarpPass {
         let device = &gpu.device;
         let module = device.create_shader_module(wgpu::include_wgsl!("warp.wgsl"));
@@ -57,7 +58,16 @@ impl WarpPass {
                 },
             ],
         });
-        let pipeline = pipeline(device, "warp", &module, &layout, &[], None, OUTPUT_FORMAT);
+        let pipeline = pipeline_with_constants(
+            device,
+            "warp",
+            &module,
+            &layout,
+            &[],
+            None,
+            OUTPUT_FORMAT,
+            &[("GAMMA", calibration.gamma)],
+        );
         // Bilinear, clamp to edge: the CPU reference's sampling.
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("view"),
@@ -152,19 +162,26 @@ impl ProjectorTarget {
     }
 }
 
-/// (u, v, alpha, 0) per pixel; alpha normalised as the CPU pass does (code · (1 / max code),
-/// in f32), so both multiply by the same number.
+/// (u, v, alpha, beta) per pixel; alpha and beta normalised as the CPU pass does (code ·
+/// (1 / max code), in f32), so both compute with the same numbers.
 fn map_texels(region: &Region, bit_depth: u8) -> Vec<[f32; 4]> {
     let scale = 1.0 / max_code(bit_depth) as f32;
+    let beta = |i: usize| {
+        region
+            .beta
+            .as_ref()
+            .map_or(0.0, |b| f32::from(b[i]) * scale)
+    };
     region
         .warp
         .iter()
         .zip(&region.alpha)
-        .map(|(&[u, v], &a)| {
+        .enumerate()
+        .map(|(i, (&[u, v], &a))| {
             if u.is_nan() || v.is_nan() {
                 [0.0; 4]
             } else {
-                [u, v, f32::from(a) * scale, 0.0]
+                [u, v, f32::from(a) * scale, beta(i)]
             }
         })
         .collect()
