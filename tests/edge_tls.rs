@@ -21,27 +21,11 @@ struct Edge {
 /// The edge router on free loopback ports: TCP for the room (as a room host's router, its
 /// nodes connect to it) and TLS for the engineers.
 fn edge(rig: &str, ca: &Path) -> Edge {
-    let ca = ca.display().to_string();
-    let (router, endpoints) = start_router(&[
-        "--rig",
-        rig,
-        "--listen",
-        "tcp/127.0.0.1:0,tls/127.0.0.1:0",
-        "--tls",
-        &ca,
-        "--room-host",
-        "render",
-    ]);
-    let endpoint = |proto: &str| {
-        endpoints
-            .iter()
-            .find(|e| e.starts_with(proto))
-            .unwrap_or_else(|| panic!("a {proto} endpoint in {endpoints:?}"))
-            .clone()
-    };
+    let (router, tcp, tls) =
+        start_tls_router(rig, &ca.display().to_string(), &["--room-host", "render"]);
     Edge {
-        tcp: endpoint("tcp/"),
-        tls: endpoint("tls/"),
+        tcp,
+        tls,
         _router: router,
     }
 }

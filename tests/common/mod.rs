@@ -263,6 +263,30 @@ pub fn certs(args: &[&str]) {
     );
 }
 
+/// `rigsim router` for `rig` with the room CA directory `ca` on free loopback ports, TCP and
+/// TLS, plus `extra` arguments: the router and its (tcp, tls) endpoints.
+pub fn start_tls_router(rig: &str, ca: &str, extra: &[&str]) -> (Proc, String, String) {
+    let mut args = vec![
+        "--rig",
+        rig,
+        "--listen",
+        "tcp/127.0.0.1:0,tls/127.0.0.1:0",
+        "--tls",
+        ca,
+    ];
+    args.extend_from_slice(extra);
+    let (router, endpoints) = start_router(&args);
+    let endpoint = |proto: &str| {
+        endpoints
+            .iter()
+            .find(|e| e.starts_with(proto))
+            .unwrap_or_else(|| panic!("a {proto} endpoint in {endpoints:?}"))
+            .clone()
+    };
+    let (tcp, tls) = (endpoint("tcp/"), endpoint("tls/"));
+    (router, tcp, tls)
+}
+
 /// A room's edge router for a remote engineer: a CA and the edge's certificate made in `dir`,
 /// the router on free loopback ports (TCP for the room's nodes, TLS for engineers), and the
 /// engineer `name`'s zenoh file (`rigsim certs issue --client-config`, dialling the TLS port).
@@ -288,21 +312,7 @@ pub fn tls_edge(rig: &str, dir: &std::path::Path, name: &str) -> TlsEdge {
         "--out",
         ca_s,
     ]);
-    let (router, endpoints) = start_router(&[
-        "--rig",
-        rig,
-        "--listen",
-        "tcp/127.0.0.1:0,tls/127.0.0.1:0",
-        "--tls",
-        ca_s,
-    ]);
-    let endpoint = |proto: &str| {
-        endpoints
-            .iter()
-            .find(|e| e.starts_with(proto))
-            .unwrap_or_else(|| panic!("a {proto} endpoint in {endpoints:?}"))
-            .clone()
-    };
+    let (router, tcp, tls) = start_tls_router(rig, ca_s, &[]);
     let out = dir.join(name);
     certs(&[
         "issue",
@@ -310,13 +320,13 @@ pub fn tls_edge(rig: &str, dir: &std::path::Path, name: &str) -> TlsEdge {
         "--ca",
         ca_s,
         "--client-config",
-        &endpoint("tls/"),
+        &tls,
         "--out",
         out.to_str().unwrap(),
     ]);
     TlsEdge {
         router,
-        tcp: endpoint("tcp/"),
+        tcp,
         engineer_config: out.join(format!("{name}.json5")),
     }
 }

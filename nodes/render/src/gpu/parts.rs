@@ -26,32 +26,11 @@ pub(super) fn texture_desc(
 }
 
 /// A render pipeline over one bind group, with entry points `vs` and `fs` of `module`, one
-/// colour target of `format`, triangles without culling (a mesh's winding is its maker's
-/// promise, and both sides cost nothing worth saving here).
-pub(super) fn pipeline(
-    device: &wgpu::Device,
-    label: &'static str,
-    module: &wgpu::ShaderModule,
-    bind_group: &wgpu::BindGroupLayout,
-    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
-    depth_stencil: Option<wgpu::DepthStencilState>,
-    format: wgpu::TextureFormat,
-) -> wgpu::RenderPipeline {
-    pipeline_with_constants(
-        device,
-        label,
-        module,
-        bind_group,
-        buffers,
-        depth_stencil,
-        format,
-        &[],
-    )
-}
-
-/// [`pipeline`] with values for the fragment shader's `override` constants.
+/// colour target of `format`, `fragment_constants` for the fragment shader's `override`s,
+/// triangles without culling (a mesh's winding is its maker's promise, and both sides cost
+/// nothing worth saving here).
 #[allow(clippy::too_many_arguments)]
-pub(super) fn pipeline_with_constants(
+pub(super) fn pipeline(
     device: &wgpu::Device,
     label: &'static str,
     module: &wgpu::ShaderModule,

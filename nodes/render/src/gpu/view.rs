@@ -140,6 +140,7 @@ impl ViewPass {
                 bias: Default::default(),
             }),
             VIEW_FORMAT,
+            &[],
         );
         let texture = |label, format, usage| {
             device.create_texture(&texture_desc(label, width, height, format, usage))

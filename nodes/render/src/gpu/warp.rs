@@ -1,7 +1,7 @@
 //! The warp-and-blend pass on the GPU, per projector (`warp.wgsl`); the pass itself is defined
 //! once, in [`crate::warp_pass`].
 
-use super::parts::{colour_attachment, pipeline_with_constants, texture_desc};
+use super::parts::{colour_attachment, pipeline, texture_desc};
 use super::readback::Readback;
 use super::Gpu;
 use crate::blend::max_code;
@@ -58,7 +58,7 @@ impl WarpPass {
                 },
             ],
         });
-        let pipeline = pipeline_with_constants(
+        let pipeline = pipeline(
             device,
             "warp",
             &module,
