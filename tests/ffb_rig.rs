@@ -131,7 +131,7 @@ impl Queues {
 fn start_rig(hub: &Node, q: &Queues, rec: &mut Recording, config: &Path) -> Rig {
     let bus = child_bus_args(hub);
     let mut cmd = rigsim();
-    cmd.args(["node", "ffb", "--mock", "--config"])
+    cmd.args(["node", "ffb", "--mock", "--no-realtime", "--config"])
         .arg(config)
         .args(&bus);
     let ffb = Proc::spawn(cmd);

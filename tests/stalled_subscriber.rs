@@ -135,7 +135,8 @@ fn a_stopped_subscriber_does_not_stall_the_ffb_or_physics_loop() {
 
     let bus = child_bus_args(&hub);
     let mut cmd = rigsim();
-    cmd.args(["node", "ffb", "--mock"]).args(&bus);
+    cmd.args(["node", "ffb", "--mock", "--no-realtime"])
+        .args(&bus);
     let mut ffb = Proc::spawn(cmd);
     let mut cmd = rigsim();
     cmd.args(["node", "driver", "--mode", "lap", "--track"])

@@ -22,6 +22,7 @@ mod node;
 mod pubsub;
 pub mod reliable_sender;
 mod runtime;
+pub mod sched;
 pub mod signals;
 mod tcp_timeout;
 pub mod ticker;

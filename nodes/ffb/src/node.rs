@@ -64,7 +64,18 @@ pub struct NodeArgs {
     /// Stop after this long [s] (tests, demos); runs until SIGINT/SIGTERM otherwise.
     #[arg(long, value_name = "SECONDS")]
     pub duration_s: Option<f64>,
+    /// Don't ask for SCHED_FIFO priority for the 1 kHz loop.
+    #[arg(long)]
+    pub no_realtime: bool,
 }
+
+/// SCHED_FIFO priority of the FFB loop when permitted: one above the physics loop's (40), so
+/// the device's output wins a CPU they share; below the kernel's IRQ threads at 50. At normal
+/// priority, with two nice-0 CPU hogs on this 2-core VM, the loop skipped 12 242 and 11 698 of
+/// 60 000 ticks in two 60 s demo runs (the physics loop at SCHED_FIFO: 14 and 17); at
+/// SCHED_FIFO, 85 and 88, and a torque's receipt to its device write went from p99 3.9–5.0 ms
+/// to 1.0 ms.
+const RT_PRIORITY: i32 = 41;
 
 fn parse_vid_pid(s: &str) -> Result<(u16, u16)> {
     let (v, p) = s
@@ -157,6 +168,13 @@ pub fn run(args: NodeArgs) -> Result<()> {
         cfg.limit_nm
     );
 
+    // After the bus is up: threads started later inherit the policy, and zenoh's must not.
+    if !args.no_realtime {
+        match rigsim_bus::sched::set_realtime_priority(RT_PRIORITY) {
+            Ok(()) => tracing::info!("ffb loop at SCHED_FIFO priority {RT_PRIORITY}"),
+            Err(e) => tracing::info!("ffb loop at normal priority ({e})"),
+        }
+    }
     let started = Instant::now();
     let mut ticker = Ticker::kilohertz();
     let (mut period_err, mut cost) = (Window::new(1000), Window::new(1000));

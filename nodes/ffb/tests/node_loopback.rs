@@ -35,6 +35,8 @@ fn start_mock_node(
         wheel_invert_torque: false,
         wheel_invert_angle: false,
         duration_s: Some(duration_s),
+        // in the test process: no SCHED_FIFO for a test harness thread
+        no_realtime: true,
     };
     (hub, std::thread::spawn(move || run(args)))
 }

@@ -112,11 +112,11 @@ pub fn run(args: NodeArgs) -> Result<()> {
     let (built_tx, built_rx) = mpsc::channel::<(String, Built)>();
 
     if !args.lockstep && !args.no_realtime {
-        match crate::rt::os::set_realtime_priority(RT_PRIORITY) {
+        match rigsim_bus::sched::set_realtime_priority(RT_PRIORITY) {
             Ok(()) => tracing::info!("physics loop at SCHED_FIFO priority {RT_PRIORITY}"),
             Err(e) => tracing::info!("physics loop at normal priority ({e})"),
         }
-        match crate::rt::os::pin_to_last_cpu() {
+        match rigsim_bus::sched::pin_to_last_cpu() {
             Ok(cpu) => tracing::info!("physics loop pinned to CPU {cpu}"),
             Err(e) => tracing::info!("physics loop not pinned ({e})"),
         }

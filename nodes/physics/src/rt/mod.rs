@@ -7,14 +7,12 @@
 //! * [`setup_request`]: which setups a load-setup request may name.
 //! * [`sim`]: model + track + lap timer = one tick of the node, producing the bus messages.
 //! * [`stats`]: loop statistics for `NodeHealth`.
-//! * [`os`]: real-time priority and CPU pinning (best effort, Linux).
 //! * [`bench`]: the loop benchmark behind `rigsim bench loop` (uses the wall clock).
 
 #[cfg(feature = "node")]
 pub mod bench;
 pub mod inputs;
 pub mod lockstep;
-pub mod os;
 pub mod road;
 pub mod setup_request;
 pub mod sim;

@@ -1,5 +1,7 @@
-//! Best-effort real-time scheduling for the loop thread (Linux). Refusal is normal on a desktop
-//! without `CAP_SYS_NICE` / rtprio limits; the node logs it and runs at normal priority.
+//! Best-effort real-time scheduling for the rig's 1 kHz loop threads, physics and FFB (Linux):
+//! SCHED_FIFO and CPU pinning. Refusal is normal on a desktop without `CAP_SYS_NICE` / rtprio
+//! limits; the node logs it and runs at normal priority. Set it after the node's bus is up:
+//! threads started later inherit it, and zenoh's must not.
 
 /// Asks for SCHED_FIFO at `priority` (1..99) for the calling thread. Err: why not.
 pub fn set_realtime_priority(priority: i32) -> Result<(), String> {
