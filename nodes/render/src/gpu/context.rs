@@ -26,6 +26,16 @@ impl fmt::Display for GpuError {
 
 impl std::error::Error for GpuError {}
 
+/// A wgpu instance with the Vulkan backend only. Vulkan needs no display handle at instance
+/// creation (wgpu uses it for GL only), so the same instance serves headless rendering and
+/// windows' surfaces.
+pub fn vulkan_instance() -> wgpu::Instance {
+    wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends: wgpu::Backends::VULKAN,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    })
+}
+
 /// A device and its queue on the first Vulkan adapter wgpu prefers (a discrete GPU over an
 /// integrated one over a software driver such as Mesa's lavapipe).
 pub struct Gpu {
@@ -33,20 +43,38 @@ pub struct Gpu {
     pub queue: wgpu::Queue,
     /// What was picked: name, driver, device type.
     pub adapter_info: wgpu::AdapterInfo,
+    /// The adapter itself: a window's surface asks it which formats and present modes it
+    /// offers.
+    pub adapter: wgpu::Adapter,
 }
 
 impl Gpu {
-    /// Opens the device. Asks for the adapter's own limits (lavapipe allows 16384² textures;
-    /// wgpu's portable defaults stop at 8192, which a wide view would pass) and no optional
-    /// feature: the passes use only core formats (Rgba8Unorm, Rgba32Float read with
-    /// `textureLoad`, Depth32Float).
+    /// Opens the device without any surface (frames read back to memory).
     pub fn new_headless() -> Result<Gpu, GpuError> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
-            backends: wgpu::Backends::VULKAN,
-            ..wgpu::InstanceDescriptor::new_without_display_handle()
-        });
+        Gpu::open(&vulkan_instance(), None)
+    }
+
+    /// Opens the device on an adapter that can present to `surface` (made by `instance`, see
+    /// [`vulkan_instance`]); every other window's surface of the same X display is then
+    /// presentable too.
+    pub fn for_surface(
+        instance: &wgpu::Instance,
+        surface: &wgpu::Surface<'_>,
+    ) -> Result<Gpu, GpuError> {
+        Gpu::open(instance, Some(surface))
+    }
+
+    /// Asks for the adapter's own limits (lavapipe allows 16384² textures; wgpu's portable
+    /// defaults stop at 8192, which a wide view would pass) and no optional feature: the
+    /// passes use only core formats (Rgba8Unorm, Rgba32Float read with `textureLoad`,
+    /// Depth32Float).
+    fn open(
+        instance: &wgpu::Instance,
+        compatible_surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Gpu, GpuError> {
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
             power_preference: wgpu::PowerPreference::HighPerformance,
+            compatible_surface,
             ..Default::default()
         }))
         .map_err(|e| GpuError::NoAdapter(e.to_string()))?;
@@ -62,6 +90,7 @@ impl Gpu {
             device,
             queue,
             adapter_info,
+            adapter,
         })
     }
 

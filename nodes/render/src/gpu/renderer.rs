@@ -1,4 +1,4 @@
-//! The whole frame: views, warp, readback.
+//! The whole frame: views, warp, and a readback (headless) or not (windows).
 
 use nalgebra::Matrix4;
 
@@ -26,7 +26,22 @@ impl Renderer {
         view_width: u32,
         view_height: u32,
     ) -> Result<Renderer, GpuError> {
-        let gpu = Gpu::new_headless()?;
+        Ok(Renderer::with_gpu(
+            Gpu::new_headless()?,
+            calibration,
+            view_width,
+            view_height,
+        ))
+    }
+
+    /// The same on a device already open (one that can present to windows:
+    /// [`Gpu::for_surface`]).
+    pub fn with_gpu(
+        gpu: Gpu,
+        calibration: &Calibration,
+        view_width: u32,
+        view_height: u32,
+    ) -> Renderer {
         let views = ViewPass::new(
             &gpu,
             calibration.regions.len(),
@@ -35,12 +50,12 @@ impl Renderer {
             calibration.gamma,
         );
         let warp = WarpPass::new(&gpu, calibration);
-        Ok(Renderer {
+        Renderer {
             gpu,
             views,
             warp,
             gamma: calibration.gamma,
-        })
+        }
     }
 
     /// The adapter in use, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (llvmpipe, Cpu)".
@@ -85,6 +100,39 @@ impl Renderer {
         self.finish_outputs(encoder)
     }
 
+    /// Records a whole frame (views, then the warp) into `encoder` without reading anything
+    /// back: the outputs stay in [`Renderer::output_textures`] and the views in
+    /// [`Renderer::view_textures`] for windows to show.
+    pub fn record_frame(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        meshes: &[&GpuMesh],
+        view_projections: &[Matrix4<f32>],
+    ) {
+        self.views
+            .record(&self.gpu, encoder, meshes, view_projections);
+        self.record_warp(encoder);
+    }
+
+    /// Each projector's output texture ([`OUTPUT_FORMAT`](super::OUTPUT_FORMAT), the
+    /// projector's resolution), in the calibration's order.
+    pub fn output_textures(&self) -> Vec<&wgpu::Texture> {
+        self.warp.projectors.iter().map(|p| &p.output).collect()
+    }
+
+    /// Each channel's rendered view ([`VIEW_FORMAT`](super::VIEW_FORMAT)), in the
+    /// calibration's order.
+    pub fn view_textures(&self) -> Vec<&wgpu::Texture> {
+        self.views.channels.iter().map(|c| &c.colour).collect()
+    }
+
+    /// A new command encoder on this renderer's device.
+    pub fn encoder(&self) -> wgpu::CommandEncoder {
+        self.gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None })
+    }
+
     /// The warp pass only, without reading back (for timing the pass itself).
     pub fn warp_no_readback(&self) {
         let mut encoder = self.encoder();
@@ -105,11 +153,5 @@ impl Renderer {
         self.gpu.queue.submit([encoder.finish()]);
         let r: Vec<_> = self.warp.projectors.iter().map(|p| &p.readback).collect();
         read_all(&self.gpu, &r)
-    }
-
-    fn encoder(&self) -> wgpu::CommandEncoder {
-        self.gpu
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: None })
     }
 }

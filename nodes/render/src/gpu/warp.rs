@@ -141,7 +141,9 @@ impl ProjectorTarget {
         let output = gpu.device.create_texture(&desc(
             "projector output",
             OUTPUT_FORMAT,
-            wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING,
         ));
         ProjectorTarget {
             map_view: map.create_view(&Default::default()),
