@@ -35,6 +35,8 @@ pub mod scene;
 pub mod screen_file;
 pub mod warp;
 pub mod warp_pass;
+#[cfg(feature = "window")]
+pub mod window;
 
 pub use calibration::{Calibration, Region};
 pub use camera::Pose;
