@@ -1,29 +1,36 @@
 //! The render node (`rigsim node render`): subscribes to the vehicle state, renders the driver's
 //! view at the display rate from the newest state (extrapolated by its age and the display
-//! latency: [`FramePlan`]), warps and blends it for each projector, and — headless — writes
-//! frames as PNG files. The GPU work is [`Renderer`]'s; the geometry is the pure library's.
+//! latency: [`FramePlan`]), warps and blends it for each projector, and shows it — in windows
+//! or, headless, as PNG files. The GPU work is [`Renderer`]'s; the geometry is the pure
+//! library's.
+//!
+//! Windows (the render PC, `rigsim node render`): one borderless fullscreen window per
+//! projector of the screen file, each on its own monitor (by default the monitors left to right
+//! in the screen file's order; `--outputs left=DP-1,centre=DP-2,right=HDMI-1` names them); a
+//! monitor whose mode is not the projector's resolution is refused. Frames are presented with
+//! vsync (wgpu's Fifo), so the display rate is the monitors', `--rate` at most. `--preview`
+//! adds the desk preview, an ordinary window with the unwarped channel views side by side;
+//! `--preview --no-projectors` opens only that (a desk without the projectors). Closing a
+//! window, SIGINT or SIGTERM stops the node; it then writes `<out>/render-summary.json`.
 //!
 //! Headless (`--headless --frames N --out DIR`, this machine and CI on Mesa's lavapipe): every
 //! frame is rendered and read back; frame k is written as `frame-k-<projector>.png` (what each
 //! projector shows), `frame-k-views.png` (the unwarped channel views side by side, the desk
 //! preview) and `frame-k-eye.png` (the screen seen from the eye, reconstructed from the three
-//! outputs); after N frames the node writes `render-summary.json` and stops. Windows (one
-//! fullscreen window per projector, a desk preview window) are not built yet.
+//! outputs); after N frames the node writes `render-summary.json` and stops.
 
-use std::path::{Path, PathBuf};
-use std::time::Duration;
+mod headless;
+mod stats;
+mod windowed;
+
+use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
-use rigsim_bus::ticker::{loop_stats, percentile, Window};
-use rigsim_bus::{mono_now_ns, BusArgs, Node, Ticker};
-use rigsim_schemas::VehicleState;
 
 use crate::calibration::Calibration;
 use crate::frame_plan::FramePlan;
-use crate::frames::{panorama, write_png};
-use crate::gpu::Renderer;
-use crate::reconstruct::eye_view;
-use crate::scene::{world, CarGeometry, SKY_LINEAR};
+use crate::room::Room;
+use crate::scene::CarGeometry;
 
 /// Assumed display latency (ms): a projector's input lag, from the frame leaving the GPU to
 /// light on the screen, is typically one to two frames at 60 Hz; 33 ms (two frames) until the
@@ -41,7 +48,8 @@ pub struct NodeArgs {
     /// Track file (the road, kerbs, boards).
     #[arg(long, value_name = "FILE", default_value = "tracks/default.toml")]
     pub track: PathBuf,
-    /// Display rate [Hz]: frames are rendered at most this often.
+    /// Display rate [Hz]: frames are rendered at most this often (in windows, vsync also
+    /// holds them to the monitors' rate).
     #[arg(long, value_name = "HZ", default_value_t = 60.0)]
     pub rate: f64,
     /// The display's own latency [ms] the pose is extrapolated by (beside the state's age).
@@ -56,9 +64,22 @@ pub struct NodeArgs {
         default_value = "1280,800"
     )]
     pub view_size: Vec<u32>,
-    /// Render without windows (the only output so far): frames go to files.
+    /// Render without windows: frames go to files (see --frames, --every, --out).
     #[arg(long)]
     pub headless: bool,
+    /// Windows: which monitor shows which projector, PROJECTOR=MONITOR pairs with the screen
+    /// file's projector names and the monitors' RandR names (`xrandr --listmonitors`), e.g.
+    /// left=DP-1,centre=DP-2,right=HDMI-1. Default: the monitors left to right, in the screen
+    /// file's order.
+    #[arg(long, value_name = "P=M,...")]
+    pub outputs: Option<String>,
+    /// Windows: also open the desk preview, an ordinary window with the unwarped channel views
+    /// side by side.
+    #[arg(long)]
+    pub preview: bool,
+    /// Windows: no projector windows, only the desk preview (with --preview).
+    #[arg(long)]
+    pub no_projectors: bool,
     /// Headless: frames to write, then stop.
     #[arg(long, value_name = "N", default_value_t = 1)]
     pub frames: u32,
@@ -66,11 +87,11 @@ pub struct NodeArgs {
     /// consecutive frames).
     #[arg(long, value_name = "S", default_value_t = 0.0)]
     pub every: f64,
-    /// Headless: where the frames go.
+    /// Where the frames (headless) and the summary (both) go.
     #[arg(long, value_name = "DIR", default_value = "frames")]
     pub out: PathBuf,
     #[command(flatten)]
-    pub bus: BusArgs,
+    pub bus: rigsim_bus::BusArgs,
 }
 
 /// What the node did, written to `<out>/render-summary.json` when it stops (the demo prints it).
@@ -78,21 +99,48 @@ pub struct NodeArgs {
 pub struct RenderSummary {
     /// The GPU (or software driver) used.
     pub adapter: String,
-    /// Frames rendered (written or not).
+    /// Frames rendered (written or shown, or not).
     pub frames_rendered: u64,
     /// Seconds from the first frame to the last.
     pub seconds: f64,
     /// Frames rendered per second.
     pub rate_hz: f64,
-    /// Time of one whole frame (plan, views, warp, readback) [ms], p50 and p99.
+    /// Time of one whole frame [ms], p50 and p99: headless plan, views, warp, readback;
+    /// windows plan, views, warp, and the frames' acquisition and presentation (which wait
+    /// for vsync when the swapchain is full).
     pub frame_ms_p50: f64,
     pub frame_ms_p99: f64,
-    /// From a vehicle state's arrival to the end of the readback of the first frame that
-    /// shows it [ms], p50 and p99 (the display's own latency comes on top).
+    /// From a vehicle state's arrival to the end of the first frame that shows it [ms], p50
+    /// and p99: headless the end of its readback, windows its present call (scan-out and the
+    /// display's own latency come on top).
     pub state_to_frame_ms_p50: f64,
     pub state_to_frame_ms_p99: f64,
-    /// The files written, per frame: the projectors' outputs, the views, the eye's view.
+    /// The files written, per frame: the projectors' outputs, the views, the eye's view
+    /// (headless; none with windows).
     pub files: Vec<PathBuf>,
+    /// The windows shown (none headless).
+    #[serde(default)]
+    pub windows: Vec<WindowSummary>,
+    /// Windows: frames a window skipped (its surface timed out, was occluded, lost or
+    /// outdated and reconfigured).
+    #[serde(default)]
+    pub frames_skipped: u64,
+}
+
+/// One window: where it was and what it showed.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct WindowSummary {
+    /// The projector's name, or "preview".
+    pub shows: String,
+    /// The monitor it was placed on (projector windows).
+    pub monitor: Option<String>,
+    /// The window's inner area on the desktop [px] as winit last reported it.
+    pub x: i32,
+    pub y: i32,
+    pub width: u32,
+    pub height: u32,
+    /// The surface's format, e.g. "Bgra8Unorm".
+    pub format: String,
 }
 
 pub const SUMMARY_FILE: &str = "render-summary.json";
@@ -103,10 +151,17 @@ pub const SUMMARY_FILE: &str = "render-summary.json";
 /// Threads started later (lavapipe's, zenoh's) inherit it.
 pub const RENDER_NICE: libc::c_int = 10;
 
+/// What both outputs render from: the room, its calibration, the frame planner and the track.
+pub(crate) struct Setup {
+    pub room: Room,
+    pub cal: Calibration,
+    pub plan: FramePlan,
+    pub track: rigsim_track::Track,
+    pub view_w: u32,
+    pub view_h: u32,
+}
+
 pub fn run(args: NodeArgs) -> Result<()> {
-    if !args.headless {
-        bail!("only --headless rendering (frames to files) is built so far; fullscreen projector windows and --preview are not");
-    }
     if !(args.rate > 0.0 && args.rate <= 1000.0) {
         bail!(
             "--rate {}: expected a display rate in Hz, above 0 and at most 1000",
@@ -128,6 +183,24 @@ pub fn run(args: NodeArgs) -> Result<()> {
     if !(16..=8192).contains(&view_w) || !(16..=8192).contains(&view_h) {
         bail!("--view-size {view_w},{view_h}: expected 16 to 8192 px each");
     }
+    if args.headless && (args.preview || args.no_projectors || args.outputs.is_some()) {
+        bail!(
+            "--preview, --no-projectors and --outputs are for windows: drop --headless (headless, \
+             the preview is written as frame-K-views.png)"
+        );
+    }
+    if args.no_projectors && !args.preview {
+        bail!("--no-projectors opens no window at all: add --preview (the desk preview)");
+    }
+    if args.no_projectors && args.outputs.is_some() {
+        bail!("--outputs places projector windows: it cannot go with --no-projectors");
+    }
+    let outputs = args
+        .outputs
+        .as_deref()
+        .map(crate::window::parse_outputs)
+        .transpose()
+        .map_err(anyhow::Error::msg)?;
     // SAFETY: setpriority on this thread (Linux: who = 0 is the calling thread); a failure
     // only leaves the niceness as it was.
     if unsafe { libc::setpriority(libc::PRIO_PROCESS, 0, RENDER_NICE) } != 0 {
@@ -147,134 +220,39 @@ pub fn run(args: NodeArgs) -> Result<()> {
         .with_context(|| format!("creating {}", args.out.display()))?;
     // a summary left from an earlier run would be read as this one's
     let _ = std::fs::remove_file(args.out.join(SUMMARY_FILE));
-
     let plan = FramePlan::new(&cal, car, args.display_latency_ms / 1000.0);
-    let mut renderer =
-        Renderer::new_headless(&cal, view_w, view_h).map_err(|e| anyhow::anyhow!("{e}"))?;
-    renderer.set_sky(SKY_LINEAR.map(f64::from));
-    let world_gpu = renderer.upload(&world(&track));
-    let node = Node::start("render", &args.bus)?;
-    let states = node.latest::<VehicleState>()?;
-    tracing::info!(
-        "render: {} channels of {view_w}×{view_h} on {}, {} Hz, display latency {} ms, frames to {}",
-        cal.regions.len(),
-        renderer.adapter_name(),
-        args.rate,
-        args.display_latency_ms,
-        args.out.display()
-    );
-
-    let mut ticker = Ticker::new(
-        Duration::from_secs_f64(1.0 / args.rate),
-        Duration::from_micros(200),
-    );
-    let (mut period_err, mut cost) = (Window::new(600), Window::new(600));
-    let (mut frame_ms, mut latency_ms) = (Vec::new(), Vec::new());
-    let mut car_gpu = None;
-    let mut last_state_tick: Option<(u64, i64)> = None;
-    let (mut rendered, mut written) = (0u64, 0u32);
-    let (mut first_ns, mut last_ns, mut next_write_ns) = (None, 0i64, 0i64);
-    let mut files = Vec::new();
-    let mut last_health = mono_now_ns();
-    while node.running() && written < args.frames {
-        let tick = ticker.wait();
-        period_err.push(tick.period_error_us);
-        let Some(s) = states.get() else {
-            continue;
-        };
-        let start = mono_now_ns();
-        let age_s = (start - s.received_mono_ns) as f64 / 1e9;
-        let f = plan.plan(&s.msg, age_s);
-        let car_mesh = car_gpu.get_or_insert_with(|| renderer.upload(&f.car_world));
-        car_mesh.update(&renderer.gpu, &f.car_world);
-        let outputs = renderer.frame(&[&world_gpu, car_mesh], &f.view_projections);
-        let done = mono_now_ns();
-        rendered += 1;
-        first_ns.get_or_insert(start);
-        last_ns = done;
-        frame_ms.push((done - start) as f64 / 1e6);
-        cost.push((done - start) as f64 / 1e3);
-        // each state's arrival to the first frame that shows it
-        let id = (s.msg.header.tick, s.received_mono_ns);
-        if last_state_tick != Some(id) {
-            latency_ms.push((done - s.received_mono_ns) as f64 / 1e6);
-            last_state_tick = Some(id);
-        }
-        if done >= next_write_ns {
-            files.extend(write_frame(
-                &args.out, written, &renderer, &cal, &room, &outputs,
-            )?);
-            written += 1;
-            next_write_ns = done + (args.every * 1e9) as i64;
-        }
-        if done - last_health > 1_000_000_000 {
-            let mut stats = loop_stats(&period_err, &cost, 0, 0, age_s * 1e3);
-            stats.period_us = 1e6 / args.rate;
-            node.set_loop_stats(stats);
-            last_health = done;
-        }
-    }
-    let seconds = first_ns.map_or(0.0, |f| (last_ns - f) as f64 / 1e9);
-    let p = |v: &[f64], q: f64| percentile(v, q);
-    let summary = RenderSummary {
-        adapter: renderer.adapter_name(),
-        frames_rendered: rendered,
-        seconds,
-        rate_hz: if seconds > 0.0 {
-            (rendered.saturating_sub(1)) as f64 / seconds
-        } else {
-            0.0
-        },
-        frame_ms_p50: p(&frame_ms, 50.0),
-        frame_ms_p99: p(&frame_ms, 99.0),
-        state_to_frame_ms_p50: p(&latency_ms, 50.0),
-        state_to_frame_ms_p99: p(&latency_ms, 99.0),
-        files,
+    let setup = Setup {
+        room,
+        cal,
+        plan,
+        track,
+        view_w,
+        view_h,
     };
-    let path = args.out.join(SUMMARY_FILE);
-    let tmp = args.out.join(format!("{SUMMARY_FILE}.tmp"));
-    std::fs::write(&tmp, serde_json::to_string_pretty(&summary)?)
+    let summary = if args.headless {
+        headless::run(&args, &setup)?
+    } else {
+        windowed::run(&args, setup, outputs)?
+    };
+    write_summary(&args.out, &summary)
+}
+
+/// Writes the summary atomically (a reader never sees half of it).
+fn write_summary(out: &std::path::Path, summary: &RenderSummary) -> Result<()> {
+    let path = out.join(SUMMARY_FILE);
+    let tmp = out.join(format!("{SUMMARY_FILE}.tmp"));
+    std::fs::write(&tmp, serde_json::to_string_pretty(summary)?)
         .with_context(|| format!("writing {}", tmp.display()))?;
     std::fs::rename(&tmp, &path).with_context(|| format!("writing {}", path.display()))?;
     tracing::info!(
-        "render: {} frames in {:.1} s ({:.1} Hz, frame p50 {:.0} ms), {} written; {}",
-        rendered,
-        seconds,
+        "render: {} frames in {:.1} s ({:.1} Hz, frame p50 {:.0} ms), {} files, {} windows; {}",
+        summary.frames_rendered,
+        summary.seconds,
         summary.rate_hz,
         summary.frame_ms_p50,
-        written,
+        summary.files.len(),
+        summary.windows.len(),
         path.display()
     );
     Ok(())
-}
-
-/// Writes frame `k`: each projector's output, the views side by side, and the screen seen
-/// from the eye (reconstructed from the outputs). Returns the files.
-fn write_frame(
-    out: &Path,
-    k: u32,
-    renderer: &Renderer,
-    cal: &Calibration,
-    room: &crate::room::Room,
-    outputs: &[crate::image::Image],
-) -> Result<Vec<PathBuf>> {
-    let mut files = Vec::new();
-    let mut put = |name: String, image: &crate::image::Image| -> Result<()> {
-        let path = out.join(name);
-        write_png(image, &path).with_context(|| format!("writing {}", path.display()))?;
-        files.push(path);
-        Ok(())
-    };
-    for (region, image) in cal.regions.iter().zip(outputs) {
-        put(format!("frame-{k}-{}.png", region.id), image)?;
-    }
-    put(
-        format!("frame-{k}-views.png"),
-        &panorama(&renderer.read_views()),
-    )?;
-    put(
-        format!("frame-{k}-eye.png"),
-        &eye_view(cal, room, outputs, cal.gamma, 1600, 400),
-    )?;
-    Ok(files)
 }
