@@ -6,10 +6,7 @@
 
 mod common;
 use common::*;
-use rigsim_schemas::VehicleState;
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use std::time::Duration;
 
 /// Width, height and RGBA pixels of a PNG the node wrote.
@@ -25,36 +22,13 @@ fn read_png(path: &Path) -> (u32, u32, Vec<u8>) {
     (info.width, info.height, buf)
 }
 
-/// γ-2.2 code of a linear value, as the renderer encodes (the screen file's gamma).
-fn code(linear: f32) -> u8 {
-    (f64::from(linear).powf(1.0 / 2.2) * 255.0).round() as u8
-}
-
 #[test]
 fn headless_frames_of_the_published_state_are_written_with_the_summary() {
     let rig = unique_rig("render");
     let hub = hub(&rig);
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("frames");
-    // the car at rest on the start line, facing along the straight (the track's +x)
-    let stop = Arc::new(AtomicBool::new(false));
-    let publisher = {
-        let p = hub.publisher::<VehicleState>().unwrap();
-        let stop = stop.clone();
-        std::thread::spawn(move || {
-            let mut n = 0;
-            while !stop.load(Ordering::Relaxed) {
-                let mut s = VehicleState {
-                    position_m: [0.0, 0.0, 0.3],
-                    ..Default::default()
-                };
-                s.header.tick = n;
-                p.put(&mut s).unwrap();
-                n += 1;
-                std::thread::sleep(Duration::from_millis(10));
-            }
-        })
-    };
+    let publisher = StatePublisher::start(&hub, car_on_the_start_line());
     let mut cmd = rigsim();
     cmd.args([
         "node",
@@ -72,8 +46,7 @@ fn headless_frames_of_the_published_state_are_written_with_the_summary() {
     let status = node
         .wait_exit(Duration::from_secs(120))
         .expect("the render node stops after its frames");
-    stop.store(true, Ordering::Relaxed);
-    publisher.join().unwrap();
+    drop(publisher);
     assert!(status.success(), "render node: {status}");
 
     let summary: serde_json::Value =
@@ -110,8 +83,7 @@ fn headless_frames_of_the_published_state_are_written_with_the_summary() {
         let i = ((y * w + x) * 4) as usize;
         [px[i], px[i + 1], px[i + 2]]
     };
-    let sky = rigsim_render::scene::SKY_LINEAR.map(code);
-    assert_eq!(sky, [148, 188, 234], "hand-computed codes");
+    let sky = sky_codes();
     let got = at(640, 60);
     for c in 0..3 {
         assert!(got[c].abs_diff(sky[c]) <= 1, "sky at (640, 60): {got:?}");
@@ -154,18 +126,31 @@ fn bad_arguments_are_refused_with_what_was_expected() {
         assert!(!out.status.success(), "{args:?}");
         assert!(err.contains(expected), "{args:?}: {err}");
     }
-    // without --headless: windows are not built, and it says so
-    let out = rigsim()
-        .args([
-            "node",
-            "render",
-            "--rig",
-            &unique_rig("render-bad"),
-            "--connect",
-            "none",
-        ])
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("only --headless"));
+    // window options that contradict each other, or a bad --outputs
+    for (args, expected) in [
+        (
+            vec!["--headless", "--preview"],
+            "--preview, --no-projectors and --outputs are for windows: drop --headless",
+        ),
+        (vec!["--no-projectors"], "add --preview"),
+        (
+            vec!["--outputs", "left:DP-1"],
+            "expected PROJECTOR=MONITOR pairs separated by commas",
+        ),
+        // without a window system (no DISPLAY) windows cannot open, and it says what to do
+        (vec![], "no window system for the render node's windows"),
+    ] {
+        let out = rigsim()
+            .args(["node", "render", "--out"])
+            .arg(dir.path())
+            .args(&args)
+            .args(["--rig", &unique_rig("render-bad"), "--connect", "none"])
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success(), "{args:?}");
+        assert!(err.contains(expected), "{args:?}: {err}");
+    }
 }

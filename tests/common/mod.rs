@@ -338,3 +338,66 @@ pub fn tap_sees(tap: &mut Proc, n: usize, topic: &str, what: &str) {
         "{what}"
     );
 }
+
+/// Publishes one vehicle state every 10 ms (its tick counting up) from the hub until dropped:
+/// a stand-in for the physics node for the render node's tests.
+pub struct StatePublisher {
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+impl StatePublisher {
+    pub fn start(hub: &Node, state: rigsim_schemas::VehicleState) -> StatePublisher {
+        let p = hub
+            .publisher::<rigsim_schemas::VehicleState>()
+            .expect("vehicle state publisher");
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let thread = {
+            let stop = stop.clone();
+            std::thread::spawn(move || {
+                let mut n = 0;
+                while !stop.load(Ordering::Relaxed) {
+                    let mut s = state.clone();
+                    s.header.tick = n;
+                    p.put(&mut s).expect("publishing the vehicle state");
+                    n += 1;
+                    std::thread::sleep(Duration::from_millis(10));
+                }
+            })
+        };
+        StatePublisher {
+            stop,
+            thread: Some(thread),
+        }
+    }
+}
+
+impl Drop for StatePublisher {
+    fn drop(&mut self) {
+        self.stop.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// The car at rest on the start line, facing along the straight (the track's +x).
+pub fn car_on_the_start_line() -> rigsim_schemas::VehicleState {
+    rigsim_schemas::VehicleState {
+        position_m: [0.0, 0.0, 0.3],
+        ..Default::default()
+    }
+}
+
+/// γ-2.2 code of a linear value, as the renderer encodes (the room's screen file's gamma).
+pub fn gamma_code(linear: f32) -> u8 {
+    (f64::from(linear).powf(1.0 / 2.2) * 255.0).round() as u8
+}
+
+/// The sky's codes as every output shows them (hand: 0.30^(1/2.2)·255 = 147.5 → 148,
+/// 0.51 → 188, 0.83 → 234); asserted against the renderer's SKY_LINEAR so a change there shows.
+pub fn sky_codes() -> [u8; 3] {
+    let sky = rigsim_render::scene::SKY_LINEAR.map(gamma_code);
+    assert_eq!(sky, [148, 188, 234], "hand-computed codes");
+    sky
+}
