@@ -22,6 +22,9 @@ pub struct WindowSurface {
     /// The format the frame is drawn in: the surface's own if it is Unorm, else its non-sRGB
     /// view (see [`choose_format`]).
     pub view_format: wgpu::TextureFormat,
+    /// The last frame was suboptimal: reconfigure before the next (not while its texture is
+    /// out: a surface is configured only with no frame acquired).
+    stale: bool,
 }
 
 /// Picks (surface format, view format). The warp's output is already the projector's
@@ -90,6 +93,7 @@ impl WindowSurface {
             surface,
             config,
             view_format,
+            stale: false,
         })
     }
 
@@ -109,14 +113,18 @@ impl WindowSurface {
     }
 
     /// The next frame to draw into. Lost and Outdated surfaces are reconfigured (to the
-    /// window's current size) and the frame skipped; a timeout or an occluded window skips it.
+    /// window's current size) and the frame skipped; a suboptimal one is used and reconfigured
+    /// before the next; a timeout or an occluded window skips the frame.
     pub fn acquire(&mut self, gpu: &Gpu) -> Acquired {
         use wgpu::CurrentSurfaceTexture as C;
+        if std::mem::take(&mut self.stale) {
+            self.reconfigure(gpu);
+        }
         let texture = match self.surface.get_current_texture() {
             C::Success(t) => t,
             C::Suboptimal(t) => {
                 // drawn and presented; reconfigured before the next frame
-                self.reconfigure(gpu);
+                self.stale = true;
                 t
             }
             C::Timeout => return Acquired::Skip("timeout"),
