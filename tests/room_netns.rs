@@ -3,7 +3,8 @@
 //! file's addresses) and one for a remote engineer, who reaches only the edge (10.78.0.0/24;
 //! namespaces do not forward, so the edge's router is the only way in), over TLS with a
 //! certificate `rigsim certs` made. Each host runs `rigsim launch launch/room.toml --host NAME`
-//! in its namespace.
+//! in its namespace; the one change to the file is the render host's view, a tap of the
+//! vehicle state in place of the fullscreen render node (no display in a namespace).
 //!
 //! Needs root and `ip` (iproute2): the test says so and does nothing where it cannot make
 //! namespaces. Only the namespaces' own addresses and loopback are used.
@@ -105,10 +106,27 @@ impl Room {
         ip(&["-n", &remote, "link", "set", "eth0", "up"])?;
         // the launch file's relative paths, with the logger's logs/ in the test's own directory
         let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
-        for d in ["vehicles", "tracks", "nodes", "launch"] {
+        for d in ["vehicles", "tracks", "nodes"] {
             std::os::unix::fs::symlink(repo.join(d), room.dir.path().join(d))
                 .map_err(|e| e.to_string())?;
         }
+        // The namespaces have no display: the render host's view (the render node, fullscreen)
+        // becomes a tap of the vehicle state, whose rates the test reads; the rest of the
+        // file is the room's own.
+        let file =
+            std::fs::read_to_string(repo.join("launch/room.toml")).map_err(|e| e.to_string())?;
+        let view = "name = \"view\"\nhost = \"render\"\nnode = \"render\"\nargs = [\"--out\", \"logs/render\"]\n";
+        assert!(
+            file.contains(view),
+            "launch/room.toml's view node changed: update this test"
+        );
+        let tap = "name = \"view\"\nhost = \"render\"\nprogram = \"rigsim\"\nargs = [\"tap\", \"vehicle/state\", \"--rates\"]\n";
+        std::fs::create_dir(room.dir.path().join("launch")).map_err(|e| e.to_string())?;
+        std::fs::write(
+            room.dir.path().join("launch/room.toml"),
+            file.replace(view, tap),
+        )
+        .map_err(|e| e.to_string())?;
         // the room's certificates, as the launch file's comment says to make them (one
         // directory for all: every namespace sees the same files), and two for the intruder:
         // bob, an engineer of the room's CA, and a "cockpit" of another CA
