@@ -616,11 +616,14 @@ fn the_room_runs_across_namespaces_and_survives_a_lost_host() {
 /// (`RIGSIM_KEEP_ROOM_LOGS=1 RUST_LOG=info,zenoh_link_tls=trace,zenoh_transport=debug`
 /// keeps the hosts' logs, which show each close.)
 ///
-/// Not in CI (`#[ignore]`): one unexplained failure in 31 would fail about one CI run in 30,
-/// and a CI failure keeps everything else from landing. Run it by hand after touching the bus
-/// or the room: `cargo test -p rigsim --test room_netns -- --ignored`.
+/// Later, 35 of 35 more runs passed (with another build loading the machine): 65 of 66 in all.
+///
+/// Out of the blocking tests (`#[ignore]`): one unexplained failure in 66 would still fail about
+/// one CI run in 66, and a CI failure keeps everything else from landing. `.ci/run` runs it
+/// after the tests and prints its result without failing; run it by hand after touching the
+/// bus or the room: `cargo test -p rigsim --test room_netns -- --ignored`.
 #[test]
-#[ignore = "passes 30 of 31 runs; the one failure is not explained (doc comment): run by hand"]
+#[ignore = "65 of 66 runs passed; the one failure is not explained (doc comment): .ci/run runs it without blocking"]
 fn a_room_link_down_for_longer_than_the_lease_comes_back() {
     let Some(room) = started_room('b') else {
         return;
