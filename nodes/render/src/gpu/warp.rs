@@ -66,7 +66,15 @@ impl WarpPass {
             &[],
             None,
             OUTPUT_FORMAT,
-            &[("GAMMA", calibration.gamma)],
+            &[
+                ("GAMMA", calibration.gamma),
+                (
+                    "LIFT",
+                    f64::from(u8::from(
+                        calibration.regions.iter().any(|r| r.beta.is_some()),
+                    )),
+                ),
+            ],
         );
         // Bilinear, clamp to edge: the CPU reference's sampling.
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {

@@ -9,6 +9,10 @@
 // gamma-encoded code / max code), beta (0..1 of white in light, 0 without lift).
 // The gamma embedded in the alpha map (the calibration's, 2.2 for the room).
 override GAMMA: f32;
+// Whether the calibration has beta maps: a constant of the pipeline, so without lift the lift's
+// code is compiled out (lavapipe if-converts a branch and evaluated both sides: the pass took
+// ~20 % longer with the lift off).
+override LIFT: bool;
 @group(0) @binding(0) var map: texture_2d<f32>;
 @group(0) @binding(1) var view: texture_2d<f32>;
 @group(0) @binding(2) var view_sampler: sampler;
@@ -26,7 +30,7 @@ fn fs(@builtin(position) pos: vec4<f32>) -> @location(0) vec4<f32> {
     // pos.xy is the pixel centre (x + 0.5, y + 0.5), rows from the top.
     let m = textureLoad(map, vec2<i32>(floor(pos.xy)), 0);
     let s = textureSampleLevel(view, view_sampler, m.xy, 0.0).rgb * 255.0;
-    if m.w > 0.0 {
+    if LIFT && m.w > 0.0 {
         let drive = m.w + (1.0 - m.w) * pow(m.z * s / 255.0, vec3<f32>(GAMMA));
         let lifted = floor(255.0 * pow(drive, vec3<f32>(1.0 / GAMMA)) + vec3<f32>(0.5));
         return vec4<f32>(lifted / 255.0, 1.0);
