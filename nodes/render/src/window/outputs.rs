@@ -242,13 +242,18 @@ mod tests {
 
     #[test]
     fn outputs_name_the_monitors() {
-        let ms = [
+        let ms = abc();
+        let e = parse_outputs("left=C, centre=A,right=B").unwrap();
+        assert_eq!(assign(&room(), &ms, Some(&e)).unwrap(), vec![2, 0, 1]);
+    }
+
+    /// Monitors A, B, C left to right, each 1280×800.
+    fn abc() -> [Monitor; 3] {
+        [
             mon("A", 0, 1280, 800),
             mon("B", 1280, 1280, 800),
             mon("C", 2560, 1280, 800),
-        ];
-        let e = parse_outputs("left=C, centre=A,right=B").unwrap();
-        assert_eq!(assign(&room(), &ms, Some(&e)).unwrap(), vec![2, 0, 1]);
+        ]
     }
 
     #[test]
@@ -267,11 +272,7 @@ mod tests {
 
     #[test]
     fn an_unknown_monitor_name_is_an_error() {
-        let ms = [
-            mon("A", 0, 1280, 800),
-            mon("B", 1280, 1280, 800),
-            mon("C", 2560, 1280, 800),
-        ];
+        let ms = abc();
         let e = parse_outputs("left=A,centre=DP-9,right=C").unwrap();
         let msg = assign(&room(), &ms, Some(&e)).unwrap_err().to_string();
         assert!(
@@ -283,11 +284,7 @@ mod tests {
 
     #[test]
     fn a_monitor_twice_or_a_projector_left_out_is_an_error() {
-        let ms = [
-            mon("A", 0, 1280, 800),
-            mon("B", 1280, 1280, 800),
-            mon("C", 2560, 1280, 800),
-        ];
+        let ms = abc();
         let twice = parse_outputs("left=A,centre=A,right=C").unwrap();
         let msg = assign(&room(), &ms, Some(&twice)).unwrap_err().to_string();
         assert!(
