@@ -163,6 +163,13 @@ impl Room {
                 "certs",
                 &["--client-config", "tls/10.77.0.1:7447", "--out", "bob"],
             ),
+            // the cockpit's name on a second certificate of the room's CA, dialling the edge
+            // from outside (a host's key gone astray)
+            issue(
+                "cockpit",
+                "certs",
+                &["--client-config", "tls/10.78.0.1:7447", "--out", "stolen"],
+            ),
             vec!["certs", "ca", "--out", "other-ca"],
             issue(
                 "cockpit",
@@ -302,8 +309,20 @@ impl Drop for Room {
         if std::thread::panicking() || std::env::var_os("RIGSIM_KEEP_ROOM_LOGS").is_some() {
             let keep = std::env::temp_dir().join(format!("room-netns-failed-{}", self.prefix));
             if std::fs::create_dir_all(&keep).is_ok() {
-                for (h, _) in &self.launchers {
+                for (h, c) in &self.launchers {
                     let _ = std::fs::copy(self.log(h), keep.join(format!("{h}.log")));
+                    // where each of the launcher's threads is, while it still runs: a router
+                    // that stood still shows what it waits on (needs gdb; skipped without it)
+                    if !std::thread::panicking() {
+                        continue;
+                    }
+                    if let Ok(out) = Command::new("timeout")
+                        .args(["30", "gdb", "-p", &c.id().to_string(), "-batch", "-ex"])
+                        .arg("thread apply all bt 30")
+                        .output()
+                    {
+                        let _ = std::fs::write(keep.join(format!("{h}.stacks.txt")), out.stdout);
+                    }
                 }
                 eprintln!("the hosts' logs are kept in {}", keep.display());
             }
@@ -506,10 +525,12 @@ fn the_room_runs_across_namespaces_and_survives_a_lost_host() {
         !plain.iter().any(|m| m == "physics"),
         "plain TCP: {plain:?}"
     );
+    // engineers come in only on the edge's outside interface: bob, an engineer's certificate
+    // straight to the cockpit on the room network, reads nothing
     let bob = nodes_from(&["--zenoh-config", "bob/bob.json5"]);
     assert!(
-        bob.iter().any(|m| m == "physics"),
-        "bob, an engineer's certificate, straight to the cockpit reads the telemetry: {bob:?}"
+        !bob.iter().any(|m| m == "physics"),
+        "bob, an engineer's certificate, straight to the cockpit: {bob:?}"
     );
     let mallory = nodes_from(&["--zenoh-config", "mallory/cockpit.json5"]);
     assert!(
@@ -567,12 +588,35 @@ fn the_room_runs_across_namespaces_and_survives_a_lost_host() {
         "fake states from the cockpit's own loopback: {from_cockpit} of 600 seen"
     );
     println!(
-        "intruder on the room network: plain TCP sees {} nodes, an engineer's certificate reads \
-         {} nodes but 0 of its 600 vehicle states reach the cockpit ({from_cockpit} of 600 \
+        "intruder on the room network: plain TCP sees {} nodes, an engineer's certificate {} \
+         nodes and 0 of its 600 vehicle states reach the cockpit ({from_cockpit} of 600 \
          published on the cockpit's loopback do), another CA's \"cockpit\" sees {} nodes",
         plain.len(),
         bob.len(),
         mallory.len()
+    );
+    // a room host's own certificate (the room's CA, name "cockpit") used from outside, through
+    // the edge's outside interface: an engineer's rights there, not the rig's — it reads the
+    // telemetry, and none of what it publishes reaches the rig
+    let stolen = ["--zenoh-config", "stolen/cockpit.json5"];
+    let mut a = vec!["nodes", "--rig", "room"];
+    a.extend_from_slice(&stolen);
+    let out = room.command(&room.ns("remote"), &a).output().unwrap();
+    let seen = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        seen.lines().any(|l| l.starts_with("physics")),
+        "the cockpit's certificate from outside reads the telemetry: {seen}"
+    );
+    let from_stolen = fakes_seen_on_cockpit(&room.ns("remote"), &stolen);
+    assert_eq!(
+        from_stolen, 0,
+        "vehicle states published from outside with the cockpit's own certificate reached the \
+         cockpit"
+    );
+    println!(
+        "the cockpit's certificate from outside: reads {} nodes, 0 of its 600 vehicle states \
+         reach the cockpit",
+        seen.lines().skip(1).count()
     );
 
     // 3. the render host goes: physics and FFB keep running, and the states keep flowing
@@ -617,13 +661,20 @@ fn the_room_runs_across_namespaces_and_survives_a_lost_host() {
 /// keeps the hosts' logs, which show each close.)
 ///
 /// Later, 35 of 35 more runs passed (with another build loading the machine): 65 of 66 in all.
+/// On 2026-12-25 it failed 4 times in 21 runs (the logger not seen again, or not recording
+/// again), and one failure's logs showed the cockpit's router failing its reopened link to the
+/// engineering PC 12.6 s after opening it with "TX task failed: handshake not complete": zenoh's
+/// TLS link used one rustls connection from its reading and writing tasks at once
+/// (eclipse-zenoh/zenoh#2557). With that crate patched (`third_party/zenoh-link-tls/`, the
+/// stream behind a per-poll lock): 14 of 14 runs passed, the logger seen again after 1.3–1.4 s
+/// and recording again after 4.5–5.5 s, and no "handshake not complete" in any host's log.
 ///
-/// Out of the blocking tests (`#[ignore]`): one unexplained failure in 66 would still fail about
-/// one CI run in 66, and a CI failure keeps everything else from landing. `.ci/run` runs it
+/// Out of the blocking tests (`#[ignore]`) until it has a longer clean record: a failure keeps
+/// everything else from landing. `.ci/run` runs it
 /// after the tests and prints its result without failing; run it by hand after touching the
 /// bus or the room: `cargo test -p rigsim --test room_netns -- --ignored`.
 #[test]
-#[ignore = "65 of 66 runs passed; the one failure is not explained (doc comment): .ci/run runs it without blocking"]
+#[ignore = "14 of 14 passed since the TLS link fix, 4 of 21 failed before it (doc comment): .ci/run runs it without blocking"]
 fn a_room_link_down_for_longer_than_the_lease_comes_back() {
     let Some(room) = started_room('b') else {
         return;

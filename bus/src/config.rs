@@ -1,5 +1,6 @@
 //! Command-line bus options and the zenoh configuration they produce.
 
+use crate::room_access::RouterTls;
 use anyhow::{bail, Context, Result};
 use rigsim_schemas::topics::{validate_name, DEFAULT_RIG};
 use std::path::PathBuf;
@@ -208,7 +209,7 @@ pub fn router_config(
     }
     let tls_listen = listen.iter().any(|e| e.starts_with("tls/"));
     match tls {
-        Some(t) => router_tls(&mut c, t)?,
+        Some(t) => router_tls(&mut c, t, listen)?,
         None if tls_listen => {
             bail!("a tls/ listen endpoint needs the room's certificates (--tls DIR)")
         }
@@ -223,25 +224,12 @@ pub fn router_config(
     Ok(c)
 }
 
-/// A room router's TLS side (issue 21 §2): its certificate and key, the room's CA, the
-/// certificate common names of the room's own hosts, and the engineers'.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RouterTls {
-    pub ca: std::path::PathBuf,
-    pub certificate: std::path::PathBuf,
-    pub private_key: std::path::PathBuf,
-    /// The room's hosts (the `[[host]]` names of `launch/room.toml`): over TLS with one of
-    /// these names they are the rig, and may do anything.
-    pub room_hosts: Vec<String>,
-    /// Engineers let in (empty: any other certificate of the room's CA).
-    pub engineers: Vec<String>,
-}
-
 /// TLS with mutual authentication on the router's `tls/` endpoints (a client without a
-/// certificate of the room's CA is refused at the handshake), and access control
-/// ([`access_control`]): the host's own nodes on loopback and the room's hosts (by certificate
-/// name) may do anything; any other certificate (the engineers) may only read telemetry.
-fn router_tls(c: &mut zenoh::Config, t: &RouterTls) -> Result<()> {
+/// certificate of the room's CA is refused at the handshake), access control by certificate
+/// name and interface, and telemetry to other PCs dropped rather than waited for
+/// ([`crate::room_access`]).
+fn router_tls(c: &mut zenoh::Config, t: &RouterTls, listen: &[String]) -> Result<()> {
+    let ifs = crate::room_access::this_pcs_router_interfaces(listen, &t.engineers_on)?;
     for (what, p) in [
         ("CA certificate", &t.ca),
         ("certificate", &t.certificate),
@@ -282,76 +270,14 @@ fn router_tls(c: &mut zenoh::Config, t: &RouterTls) -> Result<()> {
     set(
         c,
         "access_control",
-        &serde_json::to_string(&access_control(&t.room_hosts, &t.engineers))?,
+        &serde_json::to_string(&crate::room_access::access_control(t, &ifs))?,
+    )?;
+    set(
+        c,
+        "qos/network",
+        &serde_json::to_string(&crate::room_access::telemetry_never_blocks())?,
     )?;
     Ok(())
-}
-
-/// A room router's access-control rules (zenoh's `access_control` section): default deny.
-/// Allowed everything: plain TCP links on the loopback interface (the host's own nodes, and
-/// whoever has a shell on it) and TLS links whose certificate names a room host (`room_hosts`). Engineers
-/// (TLS with any other certificate of the room's CA, or one of `engineers` if given) may only
-/// subscribe to, query the liveliness of, and receive the telemetry keys. Everything else —
-/// plain TCP or UDP from another machine included — is refused: inside the room, control,
-/// steering torque, inputs and setups are accepted only from the rig's own hosts.
-pub fn access_control(room_hosts: &[String], engineers: &[String]) -> serde_json::Value {
-    let telemetry: Vec<String> = rigsim_schemas::topics::TELEMETRY
-        .iter()
-        .map(|k| format!("{}/*/{k}", rigsim_schemas::topics::ROOT))
-        .collect();
-    let mut engineer = serde_json::json!({ "id": "engineers", "link_protocols": ["tls"] });
-    if !engineers.is_empty() {
-        engineer["cert_common_names"] = serde_json::json!(engineers);
-    }
-    let mut subjects = vec![
-        // plain TCP on loopback only: a TLS client on loopback is judged by its certificate
-        serde_json::json!({ "id": "own-nodes", "interfaces": ["lo"], "link_protocols": ["tcp"] }),
-        engineer,
-    ];
-    let mut trusted = vec!["own-nodes"];
-    if !room_hosts.is_empty() {
-        subjects.push(serde_json::json!({
-            "id": "room-hosts",
-            "link_protocols": ["tls"],
-            "cert_common_names": room_hosts,
-        }));
-        trusted.push("room-hosts");
-    }
-    serde_json::json!({
-        "enabled": true,
-        "default_permission": "deny",
-        "rules": [
-            {
-                "id": "room-all",
-                "messages": ["put", "delete", "declare_subscriber", "query", "reply",
-                             "declare_queryable", "liveliness_token", "liveliness_query",
-                             "declare_liveliness_subscriber"],
-                "flows": ["ingress", "egress"],
-                "permission": "allow",
-                "key_exprs": ["**"],
-            },
-            {
-                "id": "engineers-ask",
-                "messages": ["declare_subscriber", "liveliness_query",
-                             "declare_liveliness_subscriber"],
-                "flows": ["ingress"],
-                "permission": "allow",
-                "key_exprs": telemetry,
-            },
-            {
-                "id": "engineers-receive",
-                "messages": ["put", "delete", "reply", "liveliness_token"],
-                "flows": ["egress"],
-                "permission": "allow",
-                "key_exprs": telemetry,
-            },
-        ],
-        "subjects": subjects,
-        "policies": [
-            { "rules": ["room-all"], "subjects": trusted },
-            { "rules": ["engineers-ask", "engineers-receive"], "subjects": ["engineers"] },
-        ],
-    })
 }
 
 /// An endpoint a room host listens on: a named address, never a wildcard (`0.0.0.0`, `[::]`:
@@ -359,9 +285,7 @@ pub fn access_control(room_hosts: &[String], engineers: &[String]) -> serde_json
 /// on loopback, where port 0 (a free one) serves the host's own nodes.
 pub fn check_room_endpoint(e: &str) -> Result<()> {
     check_endpoint(e)?;
-    let addr = e.split_once('/').map_or(e, |(_, a)| a);
-    let (host, port) = addr.rsplit_once(':').unwrap_or((addr, ""));
-    let host = host.trim_start_matches('[').trim_end_matches(']');
+    let (host, port) = endpoint_host_port(e);
     let wildcard = host.is_empty()
         || host
             .parse::<std::net::IpAddr>()
@@ -378,12 +302,18 @@ pub fn check_room_endpoint(e: &str) -> Result<()> {
     Ok(())
 }
 
+/// The host (brackets of an IPv6 address removed) and port of an endpoint `proto/host:port`;
+/// the port is "" when there is none.
+pub(crate) fn endpoint_host_port(e: &str) -> (&str, &str) {
+    let addr = e.split_once('/').map_or(e, |(_, a)| a);
+    let (host, port) = addr.rsplit_once(':').unwrap_or((addr, ""));
+    (host.trim_start_matches('[').trim_end_matches(']'), port)
+}
+
 /// An endpoint on the loopback interface (`127.0.0.0/8`, `[::1]`, `localhost`): only this PC
 /// reaches it.
 pub fn is_loopback_endpoint(e: &str) -> bool {
-    let addr = e.split_once('/').map_or(e, |(_, a)| a);
-    let host = addr.rsplit_once(':').map_or(addr, |(h, _)| h);
-    let host = host.trim_start_matches('[').trim_end_matches(']');
+    let (host, _) = endpoint_host_port(e);
     host == "localhost"
         || host
             .parse::<std::net::IpAddr>()

@@ -21,6 +21,7 @@ mod logging;
 mod node;
 mod pubsub;
 pub mod reliable_sender;
+pub mod room_access;
 mod runtime;
 pub mod sched;
 pub mod signals;
@@ -29,13 +30,14 @@ pub mod ticker;
 
 pub use clock::mono_now_ns;
 pub use config::{
-    access_control, check_room_endpoint, hub_port_free, is_loopback_endpoint, router_config,
-    BusArgs, HubRole, RouterTls, DEFAULT_HUB,
+    check_room_endpoint, hub_port_free, is_loopback_endpoint, router_config, BusArgs, HubRole,
+    DEFAULT_HUB,
 };
 pub use counters::{CounterRegistry, TopicCounter};
 pub use logging::init_logging;
 pub use node::{live_nodes, Node, HEALTH_PERIOD};
 pub use pubsub::{Latest, Publisher, Queue, RawQueue, RawSample, Received};
+pub use room_access::{EngineersOn, RouterTls};
 pub use runtime::{zenoh_receive_on_one_thread, ONE_RECEIVE_THREAD};
 pub use signals::SHUTDOWN_GRACE;
 pub use tcp_timeout::{bound_unacknowledged_tcp, ROOM_TCP_USER_TIMEOUT};

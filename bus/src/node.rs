@@ -54,7 +54,7 @@ impl Node {
         rig: &str,
         listen: &[String],
         connect: &[String],
-        tls: Option<&crate::config::RouterTls>,
+        tls: Option<&crate::room_access::RouterTls>,
     ) -> Result<Node> {
         validate_name("node name", name)?;
         let topics = Topics::new(rig).map_err(|e| anyhow!("--rig: {e}"))?;

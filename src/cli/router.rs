@@ -3,7 +3,7 @@
 //! and routes between the room's hosts and whoever connects to it.
 
 use anyhow::Result;
-use rigsim_bus::{Node, RouterTls};
+use rigsim_bus::{EngineersOn, Node, RouterTls};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -34,6 +34,11 @@ pub struct RouterArgs {
     /// Engineers' certificate names allowed in (default: any certificate of the room's CA).
     #[arg(long, value_delimiter = ',')]
     pub engineer: Vec<String>,
+    /// The `tls/` listen endpoints that face the outside network, e.g. `tls/10.78.0.1:7447`:
+    /// engineers are let in only on their interfaces, room hosts only on the others. Without it
+    /// any interface serves both.
+    #[arg(long, value_delimiter = ',')]
+    pub outside: Vec<String>,
     /// Stop after this many seconds.
     #[arg(long)]
     pub seconds: Option<f64>,
@@ -46,6 +51,7 @@ pub fn router_tls(
     name: &str,
     room_hosts: &[String],
     engineers: &[String],
+    engineers_on: EngineersOn,
 ) -> RouterTls {
     RouterTls {
         ca: dir.join("ca.pem"),
@@ -53,14 +59,25 @@ pub fn router_tls(
         private_key: dir.join(format!("{name}.key")),
         room_hosts: room_hosts.to_vec(),
         engineers: engineers.to_vec(),
+        engineers_on,
     }
 }
 
 pub fn run(a: RouterArgs) -> Result<()> {
+    let engineers_on = if a.outside.is_empty() {
+        EngineersOn::Anywhere
+    } else {
+        EngineersOn::Outside(a.outside.clone())
+    };
+    if a.tls.is_none() && !a.outside.is_empty() {
+        anyhow::bail!(
+            "--outside: engineers connect over TLS; give the room's certificates (--tls DIR)"
+        );
+    }
     let tls = a
         .tls
         .as_deref()
-        .map(|d| router_tls(d, &a.cert_name, &a.room_host, &a.engineer));
+        .map(|d| router_tls(d, &a.cert_name, &a.room_host, &a.engineer, engineers_on));
     let node = Node::start_router("router", &a.rig, &a.listen, &a.connect, tls.as_ref())?;
     println!(
         "router: listening on {}, connecting to {}",

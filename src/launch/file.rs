@@ -86,9 +86,15 @@ pub struct HostSpec {
     /// who may only read telemetry.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tls: Option<PathBuf>,
-    /// Engineers' certificate names let in (empty: any certificate of the room's CA).
+    /// Engineers' certificate names let in on the `outside` endpoints (empty: any certificate
+    /// of the room's CA).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub engineers: Vec<String>,
+    /// The `tls/` listen endpoints facing the outside network (the edge's): engineers are let
+    /// in there and nowhere else, and the room's hosts only on the other interfaces. A host
+    /// without any lets no engineer in.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub outside: Vec<String>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
@@ -238,6 +244,30 @@ impl LaunchFile {
             for e in &h.connect {
                 rigsim_bus::check_room_endpoint(e)
                     .map_err(|err| anyhow::anyhow!("{}: {err}", at(i, "connect")))?;
+            }
+            if !h.engineers.is_empty() && h.outside.is_empty() {
+                bail!(
+                    "{}: {:?}, but the host has no `outside` endpoint: engineers come in only \
+                     there (the edge's), so these could never connect",
+                    at(i, "engineers"),
+                    h.engineers
+                );
+            }
+            for e in &h.outside {
+                if !h.listen.contains(e) {
+                    bail!(
+                        "{}: {e:?}: not one of this host's `listen` endpoints ({})",
+                        at(i, "outside"),
+                        h.listen.join(", ")
+                    );
+                }
+                if !e.starts_with("tls/") || h.tls.is_none() {
+                    bail!(
+                        "{}: {e:?}: engineers connect over TLS only: expected a tls/ endpoint \
+                         and the host's `tls` certificates",
+                        at(i, "outside")
+                    );
+                }
             }
             if h.tls.is_none() && h.listen.iter().any(|e| e.starts_with("tls/")) {
                 bail!(
@@ -412,6 +442,45 @@ mod tests {
         assert!(
             e.contains("[[host]] #1 field `tls`: missing")
                 && e.contains("rigsim certs issue cockpit"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn the_outside_endpoints_are_tls_listen_endpoints_of_their_host() {
+        let room = "[[host]]\nname = \"edge\"\n\
+                    listen = [\"tls/10.77.0.9:7447\", \"tls/10.78.0.1:7447\"]\n\
+                    outside = [\"tls/10.78.0.1:7447\"]\ntls = \"certs\"\n";
+        let f = parse(room).unwrap();
+        assert_eq!(f.hosts[0].outside, ["tls/10.78.0.1:7447"]);
+        let e = parse(&room.replace(
+            "outside = [\"tls/10.78.0.1:7447\"]",
+            "outside = [\"tls/10.78.0.2:7447\"]",
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("[[host]] #1 field `outside`")
+                && e.contains("not one of this host's `listen` endpoints"),
+            "{e}"
+        );
+        let plain = "[[host]]\nname = \"edge\"\n\
+                     listen = [\"tcp/10.77.0.9:7447\", \"tcp/10.78.0.1:7447\"]\n\
+                     outside = [\"tcp/10.78.0.1:7447\"]\n";
+        let e = parse(plain).unwrap_err().to_string();
+        assert!(
+            e.contains("field `outside`") && e.contains("over TLS only"),
+            "{e}"
+        );
+        // engineers named on a host where no engineer can connect
+        let e = parse(&room.replace(
+            "outside = [\"tls/10.78.0.1:7447\"]\n",
+            "engineers = [\"alice\"]\n",
+        ))
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("field `engineers`") && e.contains("no `outside` endpoint"),
             "{e}"
         );
     }

@@ -188,10 +188,15 @@ impl Rig {
         if !listen.iter().any(|e| rigsim_bus::is_loopback_endpoint(e)) {
             listen.push("tcp/127.0.0.1:0".into());
         }
-        let tls = h
-            .tls
-            .as_deref()
-            .map(|d| crate::cli::router::router_tls(d, host, &file.host_name_list(), &h.engineers));
+        let tls = h.tls.as_deref().map(|d| {
+            // engineers only on the edge's outside endpoints; on any other host, none
+            let on = if h.outside.is_empty() {
+                rigsim_bus::EngineersOn::Nowhere
+            } else {
+                rigsim_bus::EngineersOn::Outside(h.outside.clone())
+            };
+            crate::cli::router::router_tls(d, host, &file.host_name_list(), &h.engineers, on)
+        });
         let hub = Node::start_router(
             &format!("launcher-{host}"),
             &rig,
@@ -522,7 +527,7 @@ pub fn launch(
                 .map(|n| n.name.as_str())
                 .collect();
             say(format!(
-                "{}: host {} listens on {}, dials {}: {}",
+                "{}: host {} listens on {}, dials {}, engineers {}: {}",
                 file_path.display(),
                 h.name,
                 h.listen.join(", "),
@@ -530,6 +535,11 @@ pub fn launch(
                     "-".to_string()
                 } else {
                     h.connect.join(", ")
+                },
+                if h.outside.is_empty() {
+                    "none".to_string()
+                } else {
+                    format!("on {}", h.outside.join(", "))
                 },
                 if nodes.is_empty() {
                     "router only".to_string()

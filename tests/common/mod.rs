@@ -299,6 +299,16 @@ pub struct TlsEdge {
 }
 
 pub fn tls_edge(rig: &str, dir: &std::path::Path, name: &str) -> TlsEdge {
+    tls_edge_with(rig, dir, name, &[])
+}
+
+/// [`tls_edge`] with more arguments for `rigsim router` (e.g. `--outside`).
+pub fn tls_edge_with(
+    rig: &str,
+    dir: &std::path::Path,
+    name: &str,
+    router_args: &[&str],
+) -> TlsEdge {
     let ca = dir.join("ca");
     let ca_s = ca.to_str().unwrap();
     certs(&["ca", "--out", ca_s]);
@@ -312,7 +322,7 @@ pub fn tls_edge(rig: &str, dir: &std::path::Path, name: &str) -> TlsEdge {
         "--out",
         ca_s,
     ]);
-    let (router, tcp, tls) = start_tls_router(rig, ca_s, &[]);
+    let (router, tcp, tls) = start_tls_router(rig, ca_s, router_args);
     let out = dir.join(name);
     certs(&[
         "issue",
