@@ -29,7 +29,9 @@ use rigsim_ffb::FfbConfig;
 use rigsim_physics::rt::inputs::StalePolicy;
 use rigsim_physics::rt::sim::Sim;
 use rigsim_physics::{Model, Setup};
-use rigsim_schemas::{FfbStatus, SteeringTorque, VehicleState, WatchdogState, WheelState};
+use rigsim_schemas::{
+    FfbStatus, NodeHealth, SteeringTorque, VehicleState, WatchdogState, WheelState,
+};
 use rigsim_track::Track;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -106,6 +108,8 @@ struct Queues {
     states: Queue<VehicleState>,
     status: Queue<FfbStatus>,
     wheel: Queue<WheelState>,
+    /// The FFB node's health, for a failure's message: what it received, per topic.
+    ffb_health: Queue<NodeHealth>,
 }
 
 impl Queues {
@@ -115,7 +119,29 @@ impl Queues {
             states: hub.queue(100_000).unwrap(),
             status: hub.queue(100_000).unwrap(),
             wheel: hub.queue(100_000).unwrap(),
+            ffb_health: hub.queue_on(hub.topics().health("ffb"), 100).unwrap(),
         }
+    }
+    /// The FFB's newest health report's topic counters, as text.
+    fn ffb_counters(&self) -> String {
+        let mut last = None;
+        while let Some(h) = self.ffb_health.try_recv() {
+            last = Some(h.msg);
+        }
+        last.map_or("no FFB health received".into(), |h| {
+            let topics = h
+                .topics
+                .iter()
+                .map(|t| {
+                    format!(
+                        "{}: sent {} received {} dropped {}",
+                        t.topic, t.sent, t.received, t.dropped
+                    )
+                })
+                .collect::<Vec<_>>()
+                .join("; ");
+            format!("{topics}; warnings {:?}", h.warnings)
+        })
     }
     fn drain(&self, r: &mut Recording) {
         drain(&self.torques, &mut r.torques);
@@ -351,12 +377,14 @@ fn calibrated_ffb_clips_under_1_percent_and_ramps_to_zero_when_physics_is_killed
     q.drain(&mut s2);
     let st2 = check_status(&s2.status, gain2);
     eprintln!(
-        "session 2: {} torques; FFB clip share {:.3} %, peak requested {:.1} Nm, {} watchdog trip(s) during the session",
+        "session 2: {} torques; FFB clip share {:.3} %, peak requested {:.1} Nm, {} watchdog trip(s) during the session; the FFB's health: {}",
         s2.torques.len(),
         st2.clip_share * 100.0,
         st2.peak_requested_nm,
-        st2.watchdog_trips
+        st2.watchdog_trips,
+        q.ffb_counters()
     );
+    eprintln!("session 2: the FFB's last status: {st2:?}");
     assert!(
         st2.clip_share < 0.01,
         "clip share {:.2} % after calibration (peak requested {:.0} Nm: one-tick spikes of hundreds of Nm come from the column's \
