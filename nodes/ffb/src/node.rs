@@ -195,6 +195,7 @@ pub fn run(args: NodeArgs) -> Result<()> {
         status: DeviceStatus::Disconnected,
     };
     let mut device_errors = 0u64;
+    let mut sign_check_reported = false;
 
     while node.running()
         && args
@@ -216,9 +217,9 @@ pub fn run(args: NodeArgs) -> Result<()> {
             }
         }
         if let Wheel::Mock(m) = &mut wheel {
-            if let Some(d) = driver_in.get() {
-                m.set_hands_target(d.msg.steer_target_rad);
-            }
+            let check = pipeline.last().sign_check;
+            let target = driver_in.get().and_then(|d| d.msg.steer_target_rad);
+            m.set_driver_hands(check.allows_output() || check.failed(), target);
         }
         let now = mono_now_ns();
         let torque = torque_in.get();
@@ -264,6 +265,17 @@ pub fn run(args: NodeArgs) -> Result<()> {
             speed_mps: vehicle_in.get().map(|v| v.msg.speed_mps),
             estop: estop || sample.is_none(),
         });
+        // The check's outcome, once each time it is reached (a Reset or an e-stop restarts it):
+        // a wheel without force feedback says why in the node's log, not only in its health.
+        let check_over = out.sign_check.allows_output() || out.sign_check.failed();
+        if check_over && !sign_check_reported {
+            if out.sign_check.failed() {
+                tracing::warn!("ffb: {}", out.sign_check.describe());
+            } else {
+                tracing::info!("ffb: {}", out.sign_check.describe());
+            }
+        }
+        sign_check_reported = check_over;
         match wheel.dev().write_torque(out.motor_nm) {
             Ok(()) => {
                 if let Some(r) = &torque {

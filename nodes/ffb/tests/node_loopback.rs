@@ -23,8 +23,18 @@ fn start_mock_node(
         },
     )
     .unwrap();
+    let node = start_mock_node_on(&hub, &rig, duration_s);
+    (hub, node)
+}
+
+/// The FFB node (mock wheel) on a thread, connected to `hub` of rig `rig`, for `duration_s`.
+fn start_mock_node_on(
+    hub: &Node,
+    rig: &str,
+    duration_s: f64,
+) -> std::thread::JoinHandle<anyhow::Result<()>> {
     let args = NodeArgs {
-        bus: BusArgs::connecting_to(&rig, &hub.locators()),
+        bus: BusArgs::connecting_to(rig, &hub.locators()),
         config: None,
         mock: true,
         wheel_path: None,
@@ -38,7 +48,7 @@ fn start_mock_node(
         // in the test process: no SCHED_FIFO for a test harness thread
         no_realtime: true,
     };
-    (hub, std::thread::spawn(move || run(args)))
+    std::thread::spawn(move || run(args))
 }
 
 #[test]
@@ -95,6 +105,70 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
     assert_eq!(last.watchdog, WatchdogState::Tripped);
     assert_eq!(last.output_nm, 0.0);
     assert!(last.watchdog_trips >= 1);
+    node.join().unwrap().unwrap();
+}
+
+/// The autonomous driver steers from its first message, and `rigsim demo` starts it before the
+/// FFB node: its hands (the mock's, 40 Nm/rad) pulled the wheel to the driver's target while the
+/// start-up sign check's 1 Nm test torque was on, the check read the motion as a reversed motor
+/// and held the output at zero for the whole session (the cause of a CI failure of
+/// tests/ffb_rig.rs, and of demos without force feedback). The node's mock hands now rest during
+/// the check and steer only after it: with a driver holding 0.2 rad from before the node starts,
+/// the check passes, the 8 Nm physics torque comes through, and the wheel then settles where
+/// the hands' spring balances it: 8 Nm = 40 Nm/rad × (θ − 0.2 rad) → θ = 0.4 rad. (Before:
+/// FailedInverted, output 0 throughout.)
+#[test]
+fn a_driver_already_steering_when_the_node_starts_does_not_fail_its_sign_check() {
+    let rig = format!("ffbsteer{}", std::process::id());
+    let hub = Node::start(
+        "test-hub",
+        &BusArgs {
+            rig: rig.clone(),
+            listen: vec!["tcp/127.0.0.1:0".into()],
+            connect: vec!["none".into()],
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let torque = hub.publisher::<SteeringTorque>().unwrap();
+    let driver = hub.publisher::<DriverInputs>().unwrap();
+    let status = hub.queue::<FfbStatus>(10_000).unwrap();
+    let wheel = hub.latest::<WheelState>().unwrap();
+    let publish = || {
+        torque
+            .put(&mut SteeringTorque {
+                column_torque_nm: 8.0,
+                ..Default::default()
+            })
+            .unwrap();
+        driver
+            .put(&mut DriverInputs {
+                steer_target_rad: Some(0.2),
+                ..Default::default()
+            })
+            .unwrap();
+        std::thread::sleep(Duration::from_millis(1));
+    };
+    for _ in 0..100 {
+        publish();
+    }
+    let node = start_mock_node_on(&hub, &rig, 4.0);
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(3) {
+        publish();
+    }
+    let mut seen_full = false;
+    while let Some(s) = status.try_recv() {
+        assert!(s.msg.output_nm.abs() <= s.msg.limit_nm);
+        seen_full |= s.msg.watchdog == WatchdogState::Ok && (s.msg.output_nm - 8.0).abs() < 1e-9;
+    }
+    assert!(seen_full, "the node never reached the full 8 Nm");
+    let angle = wheel
+        .get()
+        .expect("no WheelState from the node")
+        .msg
+        .angle_rad;
+    assert!((angle - 0.4).abs() < 0.01, "wheel at {angle} rad");
     node.join().unwrap().unwrap();
 }
 

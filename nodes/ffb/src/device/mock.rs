@@ -59,6 +59,8 @@ pub struct MockWheel {
     since_command_s: f64,
     enabled: bool,
     hands_target_rad: Option<f64>,
+    /// Where the hands rest while the start-up sign check runs [rad] (see [`Self::set_driver_hands`]).
+    resting_rad: Option<f64>,
     buttons: u32,
 }
 
@@ -72,7 +74,27 @@ impl MockWheel {
             since_command_s: 0.0,
             enabled: false,
             hands_target_rad: None,
+            resting_rad: None,
             buttons: 0,
+        }
+    }
+
+    /// The simulated driver's hands as the FFB node drives them, following the start-up
+    /// procedure a driver is given: hands resting on the rim, not steering, while the sign check
+    /// runs (`check_over == false`): they hold the angle where they came to rest, a firm grip the
+    /// check's test torque must still move (1 Nm against 40 Nm/rad: 0.025 rad, over the 0.01 rad
+    /// it needs); once the check is over, they pull towards `driver_target_rad`. A driver who
+    /// steers during the check can fail it (the wheel then moves against a test torque): the
+    /// check fails safe, output zero until a Reset (tests/mock_loop.rs); the autonomous driver
+    /// steers from its first message, so without this rule `rigsim demo` and the rig tests lost
+    /// their force feedback whenever the driver started during the ~0.1 s check.
+    pub fn set_driver_hands(&mut self, check_over: bool, driver_target_rad: Option<f64>) {
+        if check_over {
+            self.resting_rad = None;
+            self.set_hands_target(driver_target_rad);
+        } else {
+            let rest = *self.resting_rad.get_or_insert(self.angle_rad);
+            self.hands_target_rad = Some(rest);
         }
     }
 
