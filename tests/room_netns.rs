@@ -667,14 +667,15 @@ fn the_room_runs_across_namespaces_and_survives_a_lost_host() {
 /// TLS link used one rustls connection from its reading and writing tasks at once
 /// (eclipse-zenoh/zenoh#2557). With that crate patched (`third_party/zenoh-link-tls/`, the
 /// stream behind a per-poll lock): 14 of 14 runs passed, the logger seen again after 1.3–1.4 s
-/// and recording again after 4.5–5.5 s, and no "handshake not complete" in any host's log.
+/// and recording again after 4.5–5.5 s, and no "handshake not complete" in any host's log; on
+/// 2026-12-25 34 more (25 on a quiet machine, then 8 with two `yes` processes keeping both cores
+/// busy, then one printing: seen again after 1.4 s, recording again after 5.0 s): 48 of 48.
 ///
-/// Out of the blocking tests (`#[ignore]`) until it has a longer clean record: a failure keeps
-/// everything else from landing. `.ci/run` runs it
-/// after the tests and prints its result without failing; run it by hand after touching the
+/// `#[ignore]`d so that it runs on its own, as it was measured, not beside the other room test:
+/// `.ci/run` runs it after the tests, and its failure fails CI. Run it by hand after touching the
 /// bus or the room: `cargo test -p rigsim --test room_netns -- --ignored`.
 #[test]
-#[ignore = "14 of 14 passed since the TLS link fix, 4 of 21 failed before it (doc comment): .ci/run runs it without blocking"]
+#[ignore = "runs on its own (.ci/run, after the tests; blocking): cargo test --test room_netns -- --ignored"]
 fn a_room_link_down_for_longer_than_the_lease_comes_back() {
     let Some(room) = started_room('b') else {
         return;
