@@ -7,11 +7,8 @@ use rigsim_ffb::node::{run, NodeArgs};
 use rigsim_schemas::{DriverInputs, FfbStatus, SteeringTorque, WatchdogState, WheelState};
 use std::time::{Duration, Instant};
 
-/// A hub in this process and the FFB node (mock wheel) on a thread, for `duration_s`.
-fn start_mock_node(
-    tag: &str,
-    duration_s: f64,
-) -> (Node, std::thread::JoinHandle<anyhow::Result<()>>) {
+/// A hub in this process on a rig of its own (`tag` + the process id), and that rig's name.
+fn hub(tag: &str) -> (Node, String) {
     let rig = format!("{tag}{}", std::process::id());
     let hub = Node::start(
         "test-hub",
@@ -23,6 +20,15 @@ fn start_mock_node(
         },
     )
     .unwrap();
+    (hub, rig)
+}
+
+/// A hub in this process and the FFB node (mock wheel) on a thread, for `duration_s`.
+fn start_mock_node(
+    tag: &str,
+    duration_s: f64,
+) -> (Node, std::thread::JoinHandle<anyhow::Result<()>>) {
+    let (hub, rig) = hub(tag);
     let node = start_mock_node_on(&hub, &rig, duration_s);
     (hub, node)
 }
@@ -119,17 +125,7 @@ fn mock_node_follows_torque_and_watchdog_trips_when_it_stops() {
 /// FailedInverted, output 0 throughout.)
 #[test]
 fn a_driver_already_steering_when_the_node_starts_does_not_fail_its_sign_check() {
-    let rig = format!("ffbsteer{}", std::process::id());
-    let hub = Node::start(
-        "test-hub",
-        &BusArgs {
-            rig: rig.clone(),
-            listen: vec!["tcp/127.0.0.1:0".into()],
-            connect: vec!["none".into()],
-            ..Default::default()
-        },
-    )
-    .unwrap();
+    let (hub, rig) = hub("ffbsteer");
     let torque = hub.publisher::<SteeringTorque>().unwrap();
     let driver = hub.publisher::<DriverInputs>().unwrap();
     let status = hub.queue::<FfbStatus>(10_000).unwrap();
