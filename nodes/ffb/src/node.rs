@@ -217,9 +217,8 @@ pub fn run(args: NodeArgs) -> Result<()> {
             }
         }
         if let Wheel::Mock(m) = &mut wheel {
-            let check = pipeline.last().sign_check;
             let target = driver_in.get().and_then(|d| d.msg.steer_target_rad);
-            m.set_driver_hands(check.allows_output() || check.failed(), target);
+            m.set_driver_hands(pipeline.last().sign_check.is_over(), target);
         }
         let now = mono_now_ns();
         let torque = torque_in.get();
@@ -267,7 +266,7 @@ pub fn run(args: NodeArgs) -> Result<()> {
         });
         // The check's outcome, once each time it is reached (a Reset or an e-stop restarts it):
         // a wheel without force feedback says why in the node's log, not only in its health.
-        let check_over = out.sign_check.allows_output() || out.sign_check.failed();
+        let check_over = out.sign_check.is_over();
         if check_over && !sign_check_reported {
             if out.sign_check.failed() {
                 tracing::warn!("ffb: {}", out.sign_check.describe());

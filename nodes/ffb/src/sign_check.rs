@@ -51,6 +51,11 @@ impl SignCheckState {
             SignCheckState::FailedInverted | SignCheckState::FailedNoMotion
         )
     }
+    /// True once the check has ended, passed, skipped or failed (it is neither waiting nor
+    /// running).
+    pub fn is_over(self) -> bool {
+        self.allows_output() || self.failed()
+    }
     /// A human-readable line for status and warnings.
     pub fn describe(self) -> String {
         match self {

@@ -133,8 +133,7 @@ fn resting_hands_during_the_check_let_it_pass_then_follow_the_driver() {
     let mut w = MockWheel::new(MockWheelParams::default());
     w.set_enabled(true).unwrap();
     let trace = run_on(&mut p, &mut w, 0..4000, false, |w, last| {
-        let over = last.sign_check.allows_output() || last.sign_check.failed();
-        w.set_driver_hands(over, Some(0.2));
+        w.set_driver_hands(last.sign_check.is_over(), Some(0.2));
     });
     assert_eq!(p.last().sign_check, SignCheckState::Passed);
     let angle = trace.last().unwrap().0;
